@@ -1,0 +1,199 @@
+#include "vds/sweep.h"
+
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_min.h>
+#include <gsl/gsl_roots.h>
+#include <math.h>
+
+vds_sweep vds_sweep_paper(const vds_vehicle_spec *spec, vds_sweep_case which)
+{
+    const double u_fd = spec->model.u_fd;
+    vds_sweep sw = {which, 0.1 * u_fd, 2.0 * u_fd, 2.1 * u_fd};
+    return sw;
+}
+
+int vds_sweep_check_axles(const vds_vehicle_spec *spec)
+{
+    int has1 = 0, has2 = 0;
+    for (size_t i = 0; i < spec->model.n; ++i) {
+        has1 |= spec->info[i].axle == 1;
+        has2 |= spec->info[i].axle == 2;
+    }
+    return has1 && has2 ? 0 : -1;
+}
+
+void vds_sweep_axle_ratios(const vds_sweep *sw, double u_fd, double p, double *u1, double *u2)
+{
+    switch (sw->which) {
+    case VDS_CASE_I: *u1 = p; *u2 = u_fd; break;
+    case VDS_CASE_II: *u1 = u_fd; *u2 = p; break;
+    case VDS_CASE_III: *u1 = p; *u2 = sw->ratio_sum - p; break;
+    }
+}
+
+void vds_sweep_ratios(const vds_sweep *sw, const vds_vehicle_spec *spec, double p, double *u)
+{
+    double u1 = 0.0, u2 = 0.0;
+    vds_sweep_axle_ratios(sw, spec->model.u_fd, p, &u1, &u2);
+    for (size_t i = 0; i < spec->model.n; ++i)
+        u[i] = spec->info[i].axle == 1 ? u1 : spec->info[i].axle == 2 ? u2 : spec->model.u_fd;
+}
+
+vds_axle_values vds_axle_summary(const vds_vehicle_spec *spec, const vds_state *st, int axle)
+{
+    vds_axle_values v = {0.0, 0.0, 0.0};
+    int count = 0;
+    for (size_t i = 0; i < spec->model.n; ++i)
+        if (spec->info[i].axle == axle) {
+            v.m_H += st->m_H[i];
+            v.s += st->s[i];
+            v.F_x_N += st->F_x_N[i];
+            ++count;
+        }
+    if (count) {
+        v.m_H /= count;
+        v.s /= count;
+    }
+    return v;
+}
+
+typedef struct {
+    const vds_vehicle_spec *spec;
+    const vds_sweep *sw;
+    int axle;
+    vds_status status;
+} sweep_fn_ctx;
+
+static vds_status eval_at(const vds_vehicle_spec *spec, const vds_sweep *sw, double p,
+                          vds_state *st)
+{
+    double u[VDS_MAX_WHEELS];
+    vds_sweep_ratios(sw, spec, p, u);
+    return vds_evaluate(&spec->model, u, NULL, st);
+}
+
+/* -eta_vmp for GSL's minimizer; an immobilized point counts as eta = 0. */
+static double neg_eta(double p, void *params)
+{
+    sweep_fn_ctx *c = params;
+    vds_state st;
+    c->status = eval_at(c->spec, c->sw, p, &st);
+    return c->status == VDS_OK ? -st.eta_vmp : 0.0;
+}
+
+static double axle_force(double p, void *params)
+{
+    sweep_fn_ctx *c = params;
+    vds_state st;
+    c->status = eval_at(c->spec, c->sw, p, &st);
+    return vds_axle_summary(c->spec, &st, c->axle).F_x_N;
+}
+
+static double grid_p(const vds_sweep *sw, int k, int points)
+{
+    return sw->p_min + (sw->p_max - sw->p_min) * (double)k / (double)(points - 1);
+}
+
+vds_sweep_optimum vds_sweep_maximize(const vds_vehicle_spec *spec, const vds_sweep *sw,
+                                     int points, double tol_p)
+{
+    vds_sweep_optimum o = {VDS_IMMOBILIZED, 0, 0, 0, 0, 0, 0, 0, 0};
+    sweep_fn_ctx c = {spec, sw, 0, VDS_OK};
+    if (points < 3)
+        points = 3;
+    int best = -1;
+    double best_f = HUGE_VAL;
+    vds_status any = VDS_IMMOBILIZED;
+    for (int k = 0; k < points; ++k) {
+        const double f = neg_eta(grid_p(sw, k, points), &c);
+        if (c.status == VDS_OK && f < best_f) {
+            best_f = f;
+            best = k;
+        }
+        if (c.status != VDS_OK)
+            any = c.status;
+    }
+    if (best < 0) {
+        o.status = any;
+        return o;
+    }
+    double p = grid_p(sw, best, points);
+    if (best > 0 && best < points - 1) {
+        gsl_min_fminimizer *m = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
+        gsl_function F = {neg_eta, &c};
+        double lo = grid_p(sw, best - 1, points), hi = grid_p(sw, best + 1, points);
+        if (m && gsl_min_fminimizer_set_with_values(m, &F, p, best_f, lo, neg_eta(lo, &c), hi,
+                                                    neg_eta(hi, &c)) == GSL_SUCCESS) {
+            for (int it = 0; it < 200; ++it) {
+                if (gsl_min_fminimizer_iterate(m) != GSL_SUCCESS)
+                    break;
+                lo = gsl_min_fminimizer_x_lower(m);
+                hi = gsl_min_fminimizer_x_upper(m);
+                if (gsl_min_test_interval(lo, hi, tol_p, 0.0) == GSL_SUCCESS)
+                    break;
+            }
+            p = gsl_min_fminimizer_x_minimum(m);
+        }
+        gsl_min_fminimizer_free(m);
+    } else {
+        o.at_bound = 1;
+    }
+    vds_state st;
+    o.status = eval_at(spec, sw, p, &st);
+    o.p = p;
+    vds_sweep_axle_ratios(sw, spec->model.u_fd, p, &o.u1, &o.u2);
+    o.eta_vmp = st.eta_vmp;
+    o.s_dv = st.s_dv;
+    o.s1 = vds_axle_summary(spec, &st, 1).s;
+    o.s2 = vds_axle_summary(spec, &st, 2).s;
+    return o;
+}
+
+int vds_sweep_zero_forces(const vds_vehicle_spec *spec, const vds_sweep *sw, int points,
+                          double tol_p, vds_zero_force *out, int max_out)
+{
+    int found = 0;
+    if (points < 2)
+        points = 2;
+    gsl_root_fsolver *solver = gsl_root_fsolver_alloc(gsl_root_fsolver_brent);
+    if (!solver)
+        return 0;
+    for (int axle = 1; axle <= 2; ++axle) {
+        sweep_fn_ctx c = {spec, sw, axle, VDS_OK};
+        gsl_function F = {axle_force, &c};
+        double p_prev = grid_p(sw, 0, points);
+        double f_prev = axle_force(p_prev, &c);
+        int ok_prev = c.status == VDS_OK;
+        for (int k = 1; k < points; ++k) {
+            const double p = grid_p(sw, k, points);
+            const double f = axle_force(p, &c);
+            const int ok = c.status == VDS_OK;
+            double root = NAN;
+            if (ok && ok_prev && f == 0.0)
+                root = p;
+            else if (ok && ok_prev && f_prev != 0.0 && (f < 0.0) != (f_prev < 0.0) &&
+                     gsl_root_fsolver_set(solver, &F, p_prev, p) == GSL_SUCCESS) {
+                for (int it = 0; it < 200; ++it) {
+                    if (gsl_root_fsolver_iterate(solver) != GSL_SUCCESS)
+                        break;
+                    if (gsl_root_test_interval(gsl_root_fsolver_x_lower(solver),
+                                               gsl_root_fsolver_x_upper(solver), tol_p,
+                                               0.0) == GSL_SUCCESS)
+                        break;
+                }
+                root = gsl_root_fsolver_root(solver);
+            }
+            if (isfinite(root) && found < max_out) {
+                out[found].axle = axle;
+                out[found].p = root;
+                vds_sweep_axle_ratios(sw, spec->model.u_fd, root, &out[found].u1, &out[found].u2);
+                ++found;
+            }
+            p_prev = p;
+            f_prev = f;
+            ok_prev = ok;
+        }
+    }
+    gsl_root_fsolver_free(solver);
+    return found;
+}

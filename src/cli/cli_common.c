@@ -1,0 +1,230 @@
+#include "cli_common.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void cli_args_init(cli_args *a, const char *cmd, int argc, char **argv)
+{
+    memset(a, 0, sizeof *a);
+    a->argc = argc;
+    a->argv = argv;
+    a->i = 0;
+    a->cmd = cmd;
+}
+
+int cli_next(cli_args *a)
+{
+    if (a->i >= a->argc)
+        return 0;
+    const char *arg = a->argv[a->i++];
+    a->value = NULL;
+    a->inline_value = NULL;
+    if (strncmp(arg, "--", 2) != 0 || arg[2] == '\0') {
+        fprintf(stderr, "vds %s: unexpected argument '%s' (options start with --; see vds %s --help)\n",
+                a->cmd, arg, a->cmd);
+        return -1;
+    }
+    const char *eq = strchr(arg, '=');
+    if (eq) {
+        size_t len = (size_t)(eq - arg);
+        if (len >= sizeof a->name_buf)
+            len = sizeof a->name_buf - 1;
+        memcpy(a->name_buf, arg, len);
+        a->name_buf[len] = '\0';
+        a->name = a->name_buf;
+        a->inline_value = eq + 1;
+    } else {
+        a->name = arg;
+    }
+    return 1;
+}
+
+int cli_is(const cli_args *a, const char *name) { return strcmp(a->name, name) == 0; }
+
+const char *cli_value(cli_args *a)
+{
+    if (a->inline_value)
+        return a->value = a->inline_value;
+    if (a->i >= a->argc) {
+        fprintf(stderr, "vds %s: option %s needs a value (see vds %s --help)\n", a->cmd, a->name,
+                a->cmd);
+        return NULL;
+    }
+    return a->value = a->argv[a->i++];
+}
+
+int cli_no_value(cli_args *a)
+{
+    if (a->inline_value) {
+        fprintf(stderr, "vds %s: option %s takes no value (got '%s')\n", a->cmd, a->name,
+                a->inline_value);
+        return 0;
+    }
+    return 1;
+}
+
+int cli_unknown(const cli_args *a)
+{
+    fprintf(stderr, "vds %s: unknown option '%s' (see vds %s --help)\n", a->cmd, a->name, a->cmd);
+    return VDS_EXIT_USAGE;
+}
+
+int cli_parse_double(const char *cmd, const char *opt, const char *text, double lo, double hi,
+                     double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    const double v = strtod(text, &end);
+    if (end == text || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+        fprintf(stderr, "vds %s: option %s: value '%s' is not a finite number\n", cmd, opt, text);
+        return 0;
+    }
+    if (!(v > lo && v <= hi)) {
+        fprintf(stderr, "vds %s: option %s: value %s is out of range; allowed: %.10g < value <= %.10g\n",
+                cmd, opt, text, lo, hi);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+int cli_parse_int(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out)
+{
+    char *end = NULL;
+    errno = 0;
+    const long v = strtol(text, &end, 10);
+    if (end == text || *end != '\0' || errno == ERANGE || v < lo || v > hi) {
+        fprintf(stderr, "vds %s: option %s: value '%s' is not allowed; allowed: a whole number from %ld to %ld\n",
+                cmd, opt, text, lo, hi);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+int cli_parse_list(const char *cmd, const char *opt, const char *text, size_t n, double lo,
+                   double hi, double *out)
+{
+    size_t count = 0;
+    const char *p = text;
+    char item[64];
+    for (;;) {
+        const char *comma = strchr(p, ',');
+        const size_t len = comma ? (size_t)(comma - p) : strlen(p);
+        if (len == 0 || len >= sizeof item) {
+            fprintf(stderr, "vds %s: option %s: '%s' is not a comma-separated list of %zu numbers\n",
+                    cmd, opt, text, n);
+            return 0;
+        }
+        memcpy(item, p, len);
+        item[len] = '\0';
+        if (count < n) {
+            char label[96];
+            snprintf(label, sizeof label, "%s (item %zu)", opt, count + 1);
+            if (!cli_parse_double(cmd, label, item, lo, hi, &out[count]))
+                return 0;
+        }
+        ++count;
+        if (!comma)
+            break;
+        p = comma + 1;
+    }
+    if (count != n) {
+        fprintf(stderr, "vds %s: option %s: %zu values given; the vehicle has %zu wheels, one value each\n",
+                cmd, opt, count, n);
+        return 0;
+    }
+    return 1;
+}
+
+int cli_vehicle_option(cli_args *a, cli_vehicle_opt *v)
+{
+    if (cli_is(a, "--vehicle")) {
+        if (!(v->file = cli_value(a)))
+            return -1;
+        return 1;
+    }
+    if (cli_is(a, "--preset")) {
+        if (!(v->preset = cli_value(a)))
+            return -1;
+        return 1;
+    }
+    return 0;
+}
+
+int cli_load_vehicle(const char *cmd, const cli_vehicle_opt *v, vds_vehicle_spec *spec)
+{
+    if (v->file && v->preset) {
+        fprintf(stderr, "vds %s: give --vehicle or --preset, not both\n", cmd);
+        return VDS_EXIT_USAGE;
+    }
+    if (v->file) {
+        char err[VDS_ERRMSG_LEN];
+        const vds_read_status st = vds_vehicle_read_file(v->file, spec, err);
+        if (st != VDS_READ_OK) {
+            fprintf(stderr, "vds %s: %s\n", cmd, err);
+            return st == VDS_READ_IO ? VDS_EXIT_IO : VDS_EXIT_INPUT;
+        }
+        return VDS_EXIT_OK;
+    }
+    const char *name = v->preset ? v->preset : "paper-4x4";
+    if (vds_vehicle_preset(name, spec) != 0) {
+        fprintf(stderr, "vds %s: option --preset: unknown preset '%s'; allowed: %s\n", cmd, name,
+                vds_vehicle_preset_names());
+        return VDS_EXIT_USAGE;
+    }
+    return VDS_EXIT_OK;
+}
+
+int cli_exit_for_status(vds_status st)
+{
+    if (st == VDS_OK)
+        return VDS_EXIT_OK;
+    if (st > 0)
+        return VDS_EXIT_PHYSICS;
+    if (st == VDS_ERR_NO_CONVERGENCE)
+        return VDS_EXIT_NUMERIC;
+    return VDS_EXIT_INPUT;
+}
+
+int cli_print_json(cJSON *obj)
+{
+    char *text = obj ? cJSON_Print(obj) : NULL;
+    cJSON_Delete(obj);
+    if (!text) {
+        fprintf(stderr, "vds: out of memory while writing JSON\n");
+        return VDS_EXIT_IO;
+    }
+    fputs(text, stdout);
+    fputc('\n', stdout);
+    free(text);
+    return VDS_EXIT_OK;
+}
+
+void cli_json_number(cJSON *obj, const char *key, double v)
+{
+    if (isfinite(v))
+        cJSON_AddNumberToObject(obj, key, v);
+    else
+        cJSON_AddNullToObject(obj, key);
+}
+
+FILE *cli_open_output(const char *cmd, const char *path)
+{
+    FILE *f = fopen(path, "w");
+    if (!f)
+        fprintf(stderr, "vds %s: %s: cannot open for writing: %s\n", cmd, path, strerror(errno));
+    return f;
+}
+
+int cli_close_output(const char *cmd, const char *path, FILE *f)
+{
+    const int bad = ferror(f);
+    if (fclose(f) != 0 || bad) {
+        fprintf(stderr, "vds %s: %s: write failed\n", cmd, path);
+        return VDS_EXIT_IO;
+    }
+    return VDS_EXIT_OK;
+}

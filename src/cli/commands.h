@@ -1,0 +1,8 @@
+/* The commands of the vds program; each returns an exit code (cli_common.h). */
+#ifndef VDS_COMMANDS_H
+#define VDS_COMMANDS_H
+
+int cmd_eval(int argc, char **argv);
+int cmd_sweep(int argc, char **argv);
+
+#endif

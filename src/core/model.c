@@ -1,0 +1,193 @@
+#include "vds/model.h"
+
+#include <math.h>
+#include <string.h>
+
+vds_solve_opts vds_solve_opts_default(void)
+{
+    vds_solve_opts o;
+    o.tol_x = 1e-15;
+    o.max_iter = 200;
+    return o;
+}
+
+static int finite_positive(double v) { return isfinite(v) && v > 0.0; }
+
+vds_status vds_vehicle_check(const vds_vehicle *veh)
+{
+    if (!veh)
+        return VDS_ERR_INVALID;
+    if (veh->n < 2 || veh->n > VDS_MAX_WHEELS)
+        return VDS_ERR_WHEEL_COUNT;
+    if (!finite_positive(veh->u_fd) || !finite_positive(veh->omega0_rad_s) ||
+        !isfinite(veh->F_sum_N))
+        return VDS_ERR_INVALID;
+    for (size_t i = 0; i < veh->n; ++i) {
+        const vds_wheel *w = &veh->wheel[i];
+        if (!finite_positive(w->r0_m) || !finite_positive(w->K_x_N) ||
+            !finite_positive(w->traction.mu_px) || !finite_positive(w->traction.R_z_N) ||
+            !finite_positive(w->traction.k) || !vds_traction_law_name(w->traction.law))
+            return VDS_ERR_INVALID;
+    }
+    return VDS_OK;
+}
+
+double vds_rolling_radius(const vds_vehicle *veh, const double *u)
+{
+    /* Eqs. (9), (24): r_a^0 = sum(K_i r_i^0 / u_i) / sum(K_i) */
+    double num = 0.0, den = 0.0;
+    for (size_t i = 0; i < veh->n; ++i) {
+        num += veh->wheel[i].K_x_N * veh->wheel[i].r0_m / u[i];
+        den += veh->wheel[i].K_x_N;
+    }
+    return num / den;
+}
+
+double vds_rolling_radius_base(const vds_vehicle *veh)
+{
+    /* Eq. (27): r_a*^0 = sum(K_i r_i^0) / (u_fd sum(K_i)) */
+    double num = 0.0, den = 0.0;
+    for (size_t i = 0; i < veh->n; ++i) {
+        num += veh->wheel[i].K_x_N * veh->wheel[i].r0_m;
+        den += veh->wheel[i].K_x_N;
+    }
+    return num / (veh->u_fd * den);
+}
+
+void vds_kinematic_discrepancy(const vds_vehicle *veh, const double *u, double *m_H)
+{
+    /* Eqs. (6), (10), (11): m_Hi = 1 - r_a^0 u_i / r_i^0 */
+    const double r_a0 = vds_rolling_radius(veh, u);
+    for (size_t i = 0; i < veh->n; ++i)
+        m_H[i] = 1.0 - r_a0 * u[i] / veh->wheel[i].r0_m;
+}
+
+double vds_omega0_for_V_a_star(const vds_vehicle *veh, double V_a_star_m_s)
+{
+    return V_a_star_m_s / vds_rolling_radius_base(veh); /* Eq. (21) */
+}
+
+double vds_resistance_total(const vds_resistance *res, double mass_kg, double g_m_s2,
+                            double sum_R_z_N)
+{
+    /* Eq. (2): F_sum = sum R_x + F_d + F_a + D_a + W sin(theta_g) */
+    const double deg = 3.14159265358979323846 / 180.0;
+    return res->rolling_resistance_coefficient * sum_R_z_N + res->drawbar_pull_N +
+           mass_kg * res->acceleration_m_s2 + res->air_drag_N +
+           mass_kg * g_m_s2 * sin(res->grade_deg * deg);
+}
+
+/*
+ * Force balance of Eq. (26) in the unknown x = V_x / V_a = 1 - s_da.
+ * With a_i = 1 - m_Hi = V_a / V_ti, Eq. (16) reads s_i = 1 - a_i x, so
+ * G(x) = sum F_i(1 - a_i x) - F_sum is strictly decreasing in x.
+ */
+static double force_balance(const vds_vehicle *veh, const double *a, double x, double *dG_dx)
+{
+    double G = -veh->F_sum_N, dG = 0.0;
+    for (size_t i = 0; i < veh->n; ++i) {
+        double dF;
+        G += vds_traction_force(&veh->wheel[i].traction, 1.0 - a[i] * x, &dF);
+        dG -= a[i] * dF;
+    }
+    *dG_dx = dG;
+    return G;
+}
+
+vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve_opts *opts,
+                        vds_state *out)
+{
+    memset(out, 0, sizeof *out);
+    vds_status st = vds_vehicle_check(veh);
+    if (st != VDS_OK)
+        return out->status = st;
+    const size_t n = veh->n;
+    out->n = n;
+    for (size_t i = 0; i < n; ++i) {
+        if (!finite_positive(u[i]))
+            return out->status = VDS_ERR_INVALID;
+        out->u[i] = u[i];
+    }
+    const vds_solve_opts o = opts ? *opts : vds_solve_opts_default();
+    if (!(o.tol_x > 0.0) || o.max_iter < 1)
+        return out->status = VDS_ERR_INVALID;
+
+    const double omega0 = veh->omega0_rad_s;
+    out->r_a0_m = vds_rolling_radius(veh, u);
+    out->r_a0_star_m = vds_rolling_radius_base(veh);
+    out->V_a_m_s = omega0 * out->r_a0_m;           /* Eq. (5) */
+    out->V_a_star_m_s = omega0 * out->r_a0_star_m; /* Eq. (21) */
+
+    double a[VDS_MAX_WHEELS];
+    double a_min = HUGE_VAL, capacity_N = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        const vds_wheel *w = &veh->wheel[i];
+        out->m_H[i] = 1.0 - out->r_a0_m * u[i] / w->r0_m; /* Eq. (11) */
+        out->omega_rad_s[i] = omega0 / u[i];              /* Eq. (23) */
+        out->V_t_m_s[i] = out->omega_rad_s[i] * w->r0_m;  /* Eq. (3) */
+        a[i] = out->r_a0_m * u[i] / w->r0_m;              /* 1 - m_Hi */
+        if (a[i] < a_min)
+            a_min = a[i];
+        capacity_N += w->traction.mu_px * w->traction.R_z_N;
+    }
+
+    /* Bracket: G(0) > 0 is needed for V_x > 0 (Eq. 26 at s_da = 1). */
+    double dG;
+    const double G0 = force_balance(veh, a, 0.0, &dG);
+    if (!(G0 > 0.0))
+        return out->status = VDS_IMMOBILIZED;
+    if (veh->F_sum_N <= -capacity_N)
+        return out->status = VDS_NO_EQUILIBRIUM;
+    double x_lo = 0.0, x_hi = 1.0 / a_min; /* every s_i <= 0 at x_hi */
+    double G_hi = force_balance(veh, a, x_hi, &dG);
+    int it = 0;
+    while (G_hi > 0.0) { /* only when F_sum < 0 (downhill): widen the bracket */
+        if (++it > o.max_iter)
+            return out->status = VDS_ERR_NO_CONVERGENCE;
+        x_lo = x_hi;
+        x_hi *= 2.0;
+        G_hi = force_balance(veh, a, x_hi, &dG);
+    }
+    if (G_hi == 0.0)
+        x_lo = x_hi;
+
+    /* Safeguarded Newton on [x_lo, x_hi]: G(x_lo) > 0 >= G(x_hi). */
+    double x = 0.5 * (x_lo + x_hi);
+    double G = force_balance(veh, a, x, &dG);
+    for (;;) {
+        if (G == 0.0)
+            break;
+        if (G > 0.0)
+            x_lo = x;
+        else
+            x_hi = x;
+        if (++it > o.max_iter)
+            return out->status = VDS_ERR_NO_CONVERGENCE;
+        double x_new = x - G / dG;
+        if (!(x_new > x_lo && x_new < x_hi))
+            x_new = 0.5 * (x_lo + x_hi); /* Newton left the bracket: bisect */
+        const double step = fabs(x_new - x);
+        x = x_new;
+        G = force_balance(veh, a, x, &dG);
+        if (step <= o.tol_x || x_hi - x_lo <= o.tol_x)
+            break;
+    }
+    out->iterations = it;
+    out->residual_N = G;
+    out->s_da = 1.0 - x;                    /* Eq. (12) */
+    out->V_x_m_s = out->V_a_m_s * x;        /* Eq. (13) */
+    double sum_Kr_u = 0.0, sum_Kr = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        const vds_wheel *w = &veh->wheel[i];
+        out->s[i] = 1.0 - a[i] * x; /* Eq. (16): m_Hi + (1 - m_Hi) s_da */
+        out->F_x_N[i] = vds_traction_force(&w->traction, out->s[i], NULL); /* Eq. (25) */
+        out->torque_N_m[i] = out->F_x_N[i] * w->r0_m;
+        out->power_W[i] = out->torque_N_m[i] * out->omega_rad_s[i];
+        sum_Kr_u += w->K_x_N * w->r0_m / u[i];
+        sum_Kr += w->K_x_N * w->r0_m;
+    }
+    out->eta_vmp = x * out->r_a0_m / out->r_a0_star_m;           /* Eq. (29) */
+    out->eta_vmp_eq30 = x * veh->u_fd * sum_Kr_u / sum_Kr;      /* Eq. (30) */
+    out->s_dv = 1.0 - out->eta_vmp;                              /* Eq. (22) */
+    return out->status = VDS_OK;
+}

@@ -1,1 +1,17 @@
+pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
+function(vds_test name)
+  add_executable(${name} ${name}.c ${ARGN})
+  target_link_libraries(${name} PRIVATE vds_static PkgConfig::CMOCKA m)
+  target_compile_options(${name} PRIVATE ${VDS_WARNINGS})
+  target_compile_definitions(${name} PRIVATE
+    VDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VDS_BINARY="$<TARGET_FILE:vds>")
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
+endfunction()
+
+vds_test(test_model)
+vds_test(test_paper)
+vds_test(test_vehicle_file)
+vds_test(test_cli)
+add_dependencies(test_cli vds)

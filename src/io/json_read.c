@@ -65,6 +65,16 @@ static const char *type_name(const cJSON *v)
     return "an invalid value";
 }
 
+/* Shortest %g form that reads back as the same double: -0.6, not -0.59999999999999998. */
+static void shortest(char *buf, size_t cap, double x)
+{
+    for (int prec = 1; prec <= 17; ++prec) {
+        snprintf(buf, cap, "%.*g", prec, x);
+        if (strtod(buf, NULL) == x)
+            return;
+    }
+}
+
 int jr_number(jr_ctx *ctx, const cJSON *obj, const char *path, const char *key, int required,
               double dflt, double lo, int lo_open, double hi, int hi_open, double *out)
 {
@@ -86,12 +96,16 @@ int jr_number(jr_ctx *ctx, const cJSON *obj, const char *path, const char *key, 
     const double x = v->valuedouble;
     const int ok = isfinite(x) && (lo_open ? x > lo : x >= lo) && (hi_open ? x < hi : x <= hi);
     if (!ok) {
+        char xs[32], los[32], his[32];
+        shortest(xs, sizeof xs, x);
+        shortest(los, sizeof los, lo);
+        shortest(his, sizeof his, hi);
         if (isinf(hi))
-            jr_fail(ctx, p, "value %.17g is out of range; allowed: %s %.17g", x,
-                    lo_open ? ">" : ">=", lo);
+            jr_fail(ctx, p, "value %s is out of range; allowed: value %s %s", xs,
+                    lo_open ? ">" : ">=", los);
         else
-            jr_fail(ctx, p, "value %.17g is out of range; allowed: %.17g %s value %s %.17g", x,
-                    lo, lo_open ? "<" : "<=", hi_open ? "<" : "<=", hi);
+            jr_fail(ctx, p, "value %s is out of range; allowed: %s %s value %s %s", xs, los,
+                    lo_open ? "<" : "<=", hi_open ? "<" : "<=", his);
         return 0;
     }
     *out = x;

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# Installs the Debian packages vds needs, only those that are missing.
+set -euo pipefail
+packages=(build-essential cmake pkg-config libcjson-dev libgsl-dev libcmocka-dev libnlopt-dev)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "vds: installing missing Debian packages: ${missing[*]}"
+  SUDO=""
+  [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi

@@ -1,0 +1,196 @@
+/* The vds program end to end: JSON keys and values, exit codes, error messages. */
+#define _POSIX_C_SOURCE 200809L
+#include "test_util.h"
+
+#include <cjson/cJSON.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+
+typedef struct {
+    int code;
+    char out[1 << 16];
+    char err[4096];
+} run_result;
+
+/* Runs `vds ARGS`, capturing stdout, stderr (through a temporary file) and the exit code. */
+static void run(const char *args, run_result *r)
+{
+    char errfile[] = "/tmp/vds_test_cli_XXXXXX";
+    const int fd = mkstemp(errfile);
+    assert_true(fd >= 0);
+    char cmd[2048];
+    snprintf(cmd, sizeof cmd, "'%s' %s 2>'%s'", VDS_BINARY, args, errfile);
+    FILE *p = popen(cmd, "r");
+    assert_non_null(p);
+    const size_t n = fread(r->out, 1, sizeof r->out - 1, p);
+    r->out[n] = '\0';
+    const int status = pclose(p);
+    r->code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    FILE *e = fdopen(fd, "r");
+    const size_t m = fread(r->err, 1, sizeof r->err - 1, e);
+    r->err[m] = '\0';
+    fclose(e);
+    remove(errfile);
+}
+
+static double num(const cJSON *o, const char *key)
+{
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
+    if (!cJSON_IsNumber(v))
+        fail_msg("key %s missing or not a number", key);
+    return v->valuedouble;
+}
+
+static void eval_json_has_the_documented_keys(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("eval --preset paper-4x4 --ratios 4.3,4.3,4.3,4.3 --json", &r);
+    assert_int_equal(r.code, 0);
+    cJSON *o = cJSON_Parse(r.out);
+    assert_non_null(o);
+    assert_string_equal(cJSON_GetObjectItem(o, "status")->valuestring, "ok");
+    assert_close(num(o, "eta_vmp"), 0.91714, 1e-5);
+    assert_close(num(o, "s_dv"), 1.0 - num(o, "eta_vmp"), 1e-15);
+    assert_close(num(o, "s_da"), 0.082857, 1e-6);
+    assert_close(num(o, "r_a0"), num(o, "r_a0_star"), 1e-15);
+    assert_close(num(o, "V_a_star"), 4.4705, 1e-12);
+    assert_close(num(o, "V_x"), num(o, "eta_vmp") * 4.4705, 1e-12);
+    const cJSON *w = cJSON_GetObjectItem(o, "wheels");
+    assert_int_equal(cJSON_GetArraySize(w), 4);
+    const cJSON *fl = cJSON_GetArrayItem(w, 0);
+    assert_string_equal(cJSON_GetObjectItem(fl, "name")->valuestring, "FL");
+    assert_close(num(fl, "u"), 4.3, 0.0);
+    assert_close(num(fl, "s"), 0.086267, 1e-6);
+    assert_close(num(fl, "torque"), num(fl, "F_x") * 0.5037457, 1e-9);
+    assert_close(num(fl, "V_t"), 38.302829 * 0.5037457 / 4.3, 1e-5);
+    (void)num(fl, "m_H");
+    cJSON_Delete(o);
+}
+
+static void sweep_json_gives_table2_and_zero_forces(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("sweep --case III --json", &r);
+    assert_int_equal(r.code, 0);
+    cJSON *o = cJSON_Parse(r.out);
+    assert_non_null(o);
+    const cJSON *m = cJSON_GetObjectItem(o, "optimum");
+    assert_close(num(m, "eta_vmp"), 0.87981, 1e-5);
+    assert_close(num(m, "u1"), 4.77390, 1e-4);
+    assert_close(num(m, "u2"), 4.25610, 1e-4);
+    assert_close(num(m, "s1"), 0.026857, 1e-5);
+    assert_close(num(m, "s2"), 0.125907, 1e-5);
+    assert_close(num(m, "s_dv"), 0.12019, 1e-5);
+    assert_true(cJSON_IsArray(cJSON_GetObjectItem(o, "zero_force")));
+    cJSON_Delete(o);
+
+    run("sweep --case I --json", &r);
+    assert_int_equal(r.code, 0);
+    o = cJSON_Parse(r.out);
+    const cJSON *z = cJSON_GetObjectItem(o, "zero_force");
+    assert_int_equal(cJSON_GetArraySize(z), 2);
+    double front = 0, rear = 0;
+    for (int i = 0; i < 2; ++i) {
+        const cJSON *e = cJSON_GetArrayItem(z, i);
+        if (num(e, "axle") == 1)
+            front = num(e, "u");
+        else
+            rear = num(e, "u");
+    }
+    assert_close(front, 5.13901, 1e-4);
+    assert_close(rear, 2.64912, 1e-4);
+    cJSON_Delete(o);
+}
+
+static void sweep_writes_csv(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("sweep --case II --points 11 --csv /tmp/vds_test_sweep.csv", &r);
+    assert_int_equal(r.code, 0);
+    FILE *f = fopen("/tmp/vds_test_sweep.csv", "r");
+    assert_non_null(f);
+    char line[512];
+    int lines = 0;
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_string_equal(line, "p,u1,u2,status,m_H1,m_H2,s1,s2,F1_N,F2_N,s_da,eta_vmp,s_dv\n");
+    while (fgets(line, sizeof line, f)) {
+        assert_non_null(strstr(line, ",ok,"));
+        assert_null(strstr(line, "nan"));
+        ++lines;
+    }
+    fclose(f);
+    remove("/tmp/vds_test_sweep.csv");
+    assert_int_equal(lines, 11);
+}
+
+static void errors_have_messages_and_exit_codes(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("eval --ratios 4.3,4.3,4.3", &r);
+    assert_int_equal(r.code, 1);
+    assert_non_null(strstr(r.err, "3 values given; the vehicle has 4 wheels"));
+    run("eval --ratios 4.3,x,4.3,4.3", &r);
+    assert_int_equal(r.code, 1);
+    assert_non_null(strstr(r.err, "--ratios (item 2): value 'x' is not a finite number"));
+    run("eval --ratios 4.3,-1,4.3,4.3", &r);
+    assert_int_equal(r.code, 1);
+    assert_non_null(strstr(r.err, "out of range"));
+    run("eval --ratios 4.3,4.3,4.3,4.3 --bogus", &r);
+    assert_int_equal(r.code, 1);
+    assert_non_null(strstr(r.err, "unknown option '--bogus'"));
+    run("eval --preset nothing --ratios 1,1,1,1", &r);
+    assert_int_equal(r.code, 1);
+    assert_non_null(strstr(r.err, "allowed: paper-4x4"));
+    run("eval --vehicle /nonexistent.json --ratios 1,1,1,1", &r);
+    assert_int_equal(r.code, 4);
+    run("eval --vehicle " VDS_SOURCE_DIR "/tests/data/bad-mu.json --ratios 1,1", &r);
+    assert_int_equal(r.code, 2);
+    assert_non_null(strstr(r.err, "bad-mu.json: field 'wheels[1].mu_px': value -0.2"));
+    run("sweep --case IV", &r);
+    assert_int_equal(r.code, 1);
+    assert_non_null(strstr(r.err, "allowed: I, II, III"));
+    run("sweep --case I --points 2", &r);
+    assert_int_equal(r.code, 1);
+    run("frobnicate", &r);
+    assert_int_equal(r.code, 1);
+    run("--help", &r);
+    assert_int_equal(r.code, 0);
+    assert_non_null(strstr(r.out, "Exit codes"));
+    run("eval --help", &r);
+    assert_int_equal(r.code, 0);
+    run("sweep --help", &r);
+    assert_int_equal(r.code, 0);
+}
+
+static void immobilized_vehicle_reports_no_numbers(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("eval --vehicle " VDS_SOURCE_DIR "/tests/data/stuck.json --ratios 4,4 --json", &r);
+    assert_int_equal(r.code, 3);
+    assert_non_null(strstr(r.err, "immobilized"));
+    cJSON *o = cJSON_Parse(r.out);
+    assert_non_null(o);
+    assert_string_equal(cJSON_GetObjectItem(o, "status")->valuestring, "immobilized");
+    assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "eta_vmp")));
+    assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "V_x")));
+    assert_null(strstr(r.out, "nan"));
+    cJSON_Delete(o);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(eval_json_has_the_documented_keys),
+        cmocka_unit_test(sweep_json_gives_table2_and_zero_forces),
+        cmocka_unit_test(sweep_writes_csv),
+        cmocka_unit_test(errors_have_messages_and_exit_codes),
+        cmocka_unit_test(immobilized_vehicle_reports_no_numbers),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -1,0 +1,311 @@
+/* The model of Eqs. (3)-(30): analytic cases, identities, invariants and error paths. */
+#include "test_util.h"
+
+#include "vds/model.h"
+#include "vds/vehicle_file.h"
+
+static vds_vehicle equal_wheels(size_t n, double F_sum)
+{
+    vds_vehicle v;
+    v.n = n;
+    v.u_fd = 4.3;
+    v.omega0_rad_s = 37.25;
+    v.F_sum_N = F_sum;
+    for (size_t i = 0; i < n; ++i) {
+        v.wheel[i].r0_m = 0.4875;
+        v.wheel[i].K_x_N = 2.385e5;
+        v.wheel[i].traction.law = VDS_TRACTION_EXPONENTIAL;
+        v.wheel[i].traction.mu_px = 0.615;
+        v.wheel[i].traction.R_z_N = 21345.0;
+        v.wheel[i].traction.k = 5.17;
+    }
+    return v;
+}
+
+/* Random but valid vehicle with n wheels. */
+static vds_vehicle random_vehicle(uint64_t *rng, size_t n)
+{
+    vds_vehicle v;
+    v.n = n;
+    v.u_fd = test_uniform(rng, 2.0, 12.0);
+    v.omega0_rad_s = test_uniform(rng, 5.0, 120.0);
+    double cap = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        vds_wheel *w = &v.wheel[i];
+        w->r0_m = test_uniform(rng, 0.3, 0.7);
+        w->K_x_N = test_uniform(rng, 5e4, 6e5);
+        w->traction.law = VDS_TRACTION_EXPONENTIAL;
+        w->traction.mu_px = test_uniform(rng, 0.1, 1.0);
+        w->traction.R_z_N = test_uniform(rng, 3e3, 4e4);
+        w->traction.k = test_uniform(rng, 1.5, 15.0);
+        cap += w->traction.mu_px * w->traction.R_z_N;
+    }
+    v.F_sum_N = test_uniform(rng, -0.3, 0.8) * cap;
+    return v;
+}
+
+/* Equal wheels, equal ratios: m_H = 0, every s_i = s_da, and Eq. (26) becomes
+ * n mu R_z (1 - e^{-k s}) = F_sum, so s_da = -ln(1 - F_sum / (n mu R_z)) / k. */
+static void equal_wheels_equal_ratios_closed_form(void **state)
+{
+    (void)state;
+    for (size_t n = 2; n <= 8; n += 2) {
+        const vds_vehicle v = equal_wheels(n, 0.2385 * (double)n * 0.615 * 21345.0);
+        double u[VDS_MAX_WHEELS];
+        for (size_t i = 0; i < n; ++i)
+            u[i] = 4.3;
+        vds_state st;
+        assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_OK);
+        const double s_exact = -log(1.0 - 0.2385) / 5.17;
+        assert_close(st.s_da, s_exact, 1e-14);
+        for (size_t i = 0; i < n; ++i) {
+            assert_close(st.m_H[i], 0.0, 1e-15);
+            assert_close(st.s[i], st.s_da, 1e-15);
+            assert_close(st.F_x_N[i], v.F_sum_N / (double)n, 1e-9);
+        }
+        assert_close(st.eta_vmp, 1.0 - s_exact, 1e-14); /* r_a0 = r_a0*: eta = 1 - s_da */
+    }
+}
+
+/* Eq. (8): sum K_i r_i m_Hi / u_i = 0 for any ratios, by construction of r_a^0 (Eq. 9). */
+static void kinematic_discrepancy_satisfies_eq8(void **state)
+{
+    (void)state;
+    uint64_t rng = 0x9E3779B97F4A7C15ULL;
+    for (int t = 0; t < 500; ++t) {
+        const size_t n = 2 + (size_t)(t % 7);
+        const vds_vehicle v = random_vehicle(&rng, n);
+        double u[VDS_MAX_WHEELS], m_H[VDS_MAX_WHEELS];
+        for (size_t i = 0; i < n; ++i)
+            u[i] = test_uniform(&rng, 0.1, 2.0) * v.u_fd;
+        vds_kinematic_discrepancy(&v, u, m_H);
+        double sum = 0.0, scale = 0.0;
+        for (size_t i = 0; i < n; ++i) {
+            sum += v.wheel[i].K_x_N * v.wheel[i].r0_m * m_H[i] / u[i];
+            scale += v.wheel[i].K_x_N * v.wheel[i].r0_m / u[i];
+        }
+        assert_close(sum / scale, 0.0, 1e-14);
+    }
+}
+
+/* Residual of Eq. (26), Eq. (29) = Eq. (30), Eq. (16) and Eq. (13) on random instances. */
+static void solution_satisfies_eq26_and_eq29_equals_eq30(void **state)
+{
+    (void)state;
+    uint64_t rng = 0x2545F4914F6CDD1DULL;
+    int solved = 0;
+    for (int t = 0; t < 5000; ++t) {
+        const size_t n = 2 + (size_t)(t % 7);
+        const vds_vehicle v = random_vehicle(&rng, n);
+        double u[VDS_MAX_WHEELS];
+        for (size_t i = 0; i < n; ++i)
+            u[i] = test_uniform(&rng, 0.1, 2.0) * v.u_fd;
+        vds_state st;
+        const vds_status s = vds_evaluate(&v, u, NULL, &st);
+        if (s != VDS_OK) {
+            assert_int_equal(s, VDS_IMMOBILIZED);
+            continue;
+        }
+        ++solved;
+        double cap = 0.0, sum_F = 0.0;
+        for (size_t i = 0; i < n; ++i) {
+            cap += v.wheel[i].traction.mu_px * v.wheel[i].traction.R_z_N;
+            sum_F += st.F_x_N[i];
+            assert_close(st.s[i], st.m_H[i] + (1.0 - st.m_H[i]) * st.s_da, 1e-13); /* Eq. 16 */
+            assert_close(st.V_x_m_s, st.V_t_m_s[i] * (1.0 - st.s[i]), 1e-12);      /* Eq. 15 */
+        }
+        assert_close(sum_F, v.F_sum_N, 1e-11 * cap);
+        assert_close(st.eta_vmp, st.eta_vmp_eq30, 1e-13);
+        assert_close(st.V_x_m_s, st.V_a_m_s * (1.0 - st.s_da), 1e-13); /* Eq. 13 */
+        assert_close(st.eta_vmp, st.V_x_m_s / st.V_a_star_m_s, 1e-13); /* Eq. 19 */
+        assert_true(st.V_x_m_s > 0.0);
+    }
+    assert_true(solved > 4000);
+}
+
+/* dV_x/d(omega_i) > 0: making any one wheel turn faster (smaller u_i) never slows the vehicle. */
+static void vehicle_speed_increases_with_each_wheel_speed(void **state)
+{
+    (void)state;
+    uint64_t rng = 0xD1B54A32D192ED03ULL;
+    for (int t = 0; t < 2000; ++t) {
+        const size_t n = 2 + (size_t)(t % 7);
+        const vds_vehicle v = random_vehicle(&rng, n);
+        double u[VDS_MAX_WHEELS];
+        for (size_t i = 0; i < n; ++i)
+            u[i] = test_uniform(&rng, 0.3, 2.0) * v.u_fd;
+        vds_state base, faster;
+        if (vds_evaluate(&v, u, NULL, &base) != VDS_OK)
+            continue;
+        const size_t j = (size_t)t % n;
+        u[j] *= 0.97;
+        assert_int_equal(vds_evaluate(&v, u, NULL, &faster), VDS_OK);
+        assert_true(faster.V_x_m_s >= base.V_x_m_s * (1.0 - 1e-14));
+    }
+}
+
+/* Scale invariance (reference note 1): ratios times c leave m_H, s and F unchanged and divide
+ * eta_vmp by c. */
+static void scaling_all_ratios_divides_eta(void **state)
+{
+    (void)state;
+    vds_vehicle_spec spec;
+    assert_int_equal(vds_vehicle_preset("paper-4x4", &spec), 0);
+    const double u[4] = {4.81, 4.81, 4.17, 4.17};
+    const double c = 1.7385;
+    const double uc[4] = {u[0] * c, u[1] * c, u[2] * c, u[3] * c};
+    vds_state a, b;
+    assert_int_equal(vds_evaluate(&spec.model, u, NULL, &a), VDS_OK);
+    assert_int_equal(vds_evaluate(&spec.model, uc, NULL, &b), VDS_OK);
+    for (size_t i = 0; i < 4; ++i) {
+        assert_close(a.m_H[i], b.m_H[i], 1e-14);
+        assert_close(a.s[i], b.s[i], 1e-13);
+        assert_close(a.F_x_N[i], b.F_x_N[i], 1e-8);
+    }
+    assert_close(b.eta_vmp, a.eta_vmp / c, 1e-14);
+}
+
+/* F_sum at or above the force the wheels give at V_x = 0 (all s = 1) is immobilized,
+ * whatever the ratios; just below it the vehicle creeps. */
+static void immobilized_when_resistance_exceeds_capacity(void **state)
+{
+    (void)state;
+    vds_vehicle v = equal_wheels(4, 0.0);
+    const double limit = 4.0 * 0.615 * 21345.0 * (1.0 - exp(-5.17));
+    const double u[4] = {4.3, 4.1, 4.6, 3.9};
+    vds_state st;
+    v.F_sum_N = limit * (1.0 + 1e-12);
+    assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_IMMOBILIZED);
+    assert_int_equal(st.status, VDS_IMMOBILIZED);
+    assert_true(st.V_x_m_s == 0.0 && st.eta_vmp == 0.0);
+    v.F_sum_N = 4.0 * 0.615 * 21345.0 * 1.5;
+    assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_IMMOBILIZED);
+    const double u_eq[4] = {4.3, 4.3, 4.3, 4.3};
+    v.F_sum_N = limit * (1.0 - 1e-6);
+    assert_int_equal(vds_evaluate(&v, u_eq, NULL, &st), VDS_OK);
+    assert_true(st.V_x_m_s > 0.0 && st.V_x_m_s < 1e-3);
+}
+
+/* Downhill (F_sum < 0) the wheels brake: s < 0 for equal wheels; beyond the braking capacity
+ * there is no equilibrium. */
+static void negative_resistance_brakes_and_has_a_limit(void **state)
+{
+    (void)state;
+    vds_vehicle v = equal_wheels(4, -0.3 * 4.0 * 0.615 * 21345.0);
+    const double u[4] = {4.3, 4.3, 4.3, 4.3};
+    vds_state st;
+    assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_OK);
+    assert_close(st.s_da, log(1.0 - 0.3) / 5.17, 1e-13);
+    v.F_sum_N = -4.0 * 0.615 * 21345.0;
+    assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_NO_EQUILIBRIUM);
+}
+
+static void invalid_inputs_are_rejected(void **state)
+{
+    (void)state;
+    vds_vehicle v = equal_wheels(4, 1000.0);
+    double u[4] = {4.3, 4.3, 4.3, 4.3};
+    vds_state st;
+    u[2] = 0.0;
+    assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_ERR_INVALID);
+    u[2] = NAN;
+    assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_ERR_INVALID);
+    u[2] = 4.3;
+    v.wheel[1].traction.mu_px = -0.5;
+    assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_ERR_INVALID);
+    v.wheel[1].traction.mu_px = 0.5;
+    v.F_sum_N = INFINITY;
+    assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_ERR_INVALID);
+    v.F_sum_N = 1000.0;
+    v.n = 1;
+    assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_ERR_WHEEL_COUNT);
+    v.n = VDS_MAX_WHEELS + 1;
+    assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_ERR_WHEEL_COUNT);
+    v.n = 4;
+    vds_solve_opts o = vds_solve_opts_default();
+    o.max_iter = 0;
+    assert_int_equal(vds_evaluate(&v, u, &o, &st), VDS_ERR_INVALID);
+    o.max_iter = 2;
+    assert_int_equal(vds_evaluate(&v, u, &o, &st), VDS_ERR_NO_CONVERGENCE);
+    assert_string_equal(vds_status_name(VDS_IMMOBILIZED), "VDS_IMMOBILIZED");
+    assert_string_equal(vds_status_word(VDS_IMMOBILIZED), "immobilized");
+}
+
+/* The axle-equivalent wheel (Fig. 1: R_z and K_x added, mu, k, r shared) with ratio u_i gives
+ * the same vehicle as its two real wheels each at u_i. */
+static void axle_equivalent_wheels_equal_real_wheels(void **state)
+{
+    (void)state;
+    vds_vehicle_spec s4, s2;
+    char err[VDS_ERRMSG_LEN];
+    assert_int_equal(vds_vehicle_preset("paper-4x4", &s4), 0);
+    assert_int_equal(vds_vehicle_read_file(VDS_SOURCE_DIR "/data/paper-2x-axle.json", &s2, err),
+                     VDS_READ_OK);
+    assert_close(s2.model.omega0_rad_s, s4.model.omega0_rad_s, 1e-12);
+    for (double u1 = 0.43; u1 <= 8.6; u1 += 0.3721) {
+        const double u2 = 9.03 - u1;
+        const double q4[4] = {u1, u1, u2, u2}, q2[2] = {u1, u2};
+        vds_state a, b;
+        assert_int_equal(vds_evaluate(&s4.model, q4, NULL, &a), VDS_OK);
+        assert_int_equal(vds_evaluate(&s2.model, q2, NULL, &b), VDS_OK);
+        assert_close(a.eta_vmp, b.eta_vmp, 1e-13);
+        assert_close(a.s_da, b.s_da, 1e-13);
+        assert_close(a.r_a0_m, b.r_a0_m, 1e-15);
+        assert_close(a.s[0], b.s[0], 1e-13);
+        assert_close(a.s[3], b.s[1], 1e-13);
+        assert_close(a.F_x_N[0] + a.F_x_N[1], b.F_x_N[0], 1e-7);
+        assert_close(a.F_x_N[2] + a.F_x_N[3], b.F_x_N[1], 1e-7);
+        assert_close(a.torque_N_m[0] + a.torque_N_m[1], b.torque_N_m[0], 1e-7);
+    }
+}
+
+/* The traction law and its inverse; Eq. (25) is odd in s. */
+static void traction_law_inverse_and_symmetry(void **state)
+{
+    (void)state;
+    const vds_traction t = {VDS_TRACTION_EXPONENTIAL, 0.615, 21345.0, 5.17};
+    for (double s = -0.95; s <= 0.95; s += 0.0731) {
+        double d1, d2;
+        const double F = vds_traction_force(&t, s, &d1);
+        assert_close(vds_traction_force(&t, -s, &d2), -F, 1e-9);
+        assert_close(d1, d2, 1e-9);
+        assert_close(vds_traction_slip(&t, F), s, 1e-12);
+        const double h = 1e-6; /* derivative against a central difference */
+        if (fabs(s) > 2 * h) {
+            const double fd = (vds_traction_force(&t, s + h, NULL) - vds_traction_force(&t, s - h, NULL)) / (2 * h);
+            assert_close(d1, fd, 1e-5 * d1);
+        }
+        if (s > 0)
+            assert_close(vds_traction_slip_at_slope(&t, d1), s, 1e-12);
+    }
+    assert_true(isinf(vds_traction_slip(&t, 0.615 * 21345.0)));
+    assert_close(vds_traction_slip_at_slope(&t, 1e9), 0.0, 0.0);
+}
+
+/* Eq. (2) from its parts. */
+static void resistance_parts_add_up(void **state)
+{
+    (void)state;
+    const vds_resistance r = {0.045, 2500.0, 0.15, 320.0, 3.0};
+    const double m = 8663.0, g = 9.81, Rz = 84984.03;
+    const double expect = 0.045 * Rz + 2500.0 + m * 0.15 + 320.0 + m * g * sin(3.0 * 3.14159265358979323846 / 180.0);
+    assert_close(vds_resistance_total(&r, m, g, Rz), expect, 1e-9);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(equal_wheels_equal_ratios_closed_form),
+        cmocka_unit_test(kinematic_discrepancy_satisfies_eq8),
+        cmocka_unit_test(solution_satisfies_eq26_and_eq29_equals_eq30),
+        cmocka_unit_test(vehicle_speed_increases_with_each_wheel_speed),
+        cmocka_unit_test(scaling_all_ratios_divides_eta),
+        cmocka_unit_test(immobilized_when_resistance_exceeds_capacity),
+        cmocka_unit_test(negative_resistance_brakes_and_has_a_limit),
+        cmocka_unit_test(invalid_inputs_are_rejected),
+        cmocka_unit_test(axle_equivalent_wheels_equal_real_wheels),
+        cmocka_unit_test(traction_law_inverse_and_symmetry),
+        cmocka_unit_test(resistance_parts_add_up),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

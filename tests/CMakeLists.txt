@@ -15,3 +15,8 @@ vds_test(test_paper)
 vds_test(test_vehicle_file)
 vds_test(test_cli)
 add_dependencies(test_cli vds)
+
+if(NOT VDS_SANITIZE)
+  add_test(NAME install_and_pkg_config
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+endif()

@@ -29,6 +29,42 @@ double vds_traction_force(const vds_traction *t, double s, double *dF_ds)
     return 0.0;
 }
 
+void vds_traction_eval(const vds_traction *t, double s, double *F_N, double *dF_ds,
+                       double *d2F_ds2)
+{
+    double dF;
+    const double F = vds_traction_force(t, s, &dF);
+    if (F_N)
+        *F_N = F;
+    if (dF_ds)
+        *dF_ds = dF;
+    if (d2F_ds2) {
+        switch (t->law) {
+        case VDS_TRACTION_EXPONENTIAL:
+            *d2F_ds2 = s < 0.0 ? t->k * dF : -t->k * dF; /* concave for s > 0, odd law */
+            break;
+        }
+    }
+}
+
+void vds_traction_ratios(const vds_traction *t, double s, double *log_dF, double *F_over_dF,
+                         double *d2F_over_dF)
+{
+    switch (t->law) {
+    case VDS_TRACTION_EXPONENTIAL: {
+        /* F' = mu R_z k e^{-k|s|}, F / F' = sign(s) (e^{k|s|} - 1) / k, F'' / F' = -k sign(s) */
+        const double ks = t->k * fabs(s);
+        *log_dF = log(t->mu_px * t->R_z_N * t->k) - ks;
+        *F_over_dF = (s < 0.0 ? -1.0 : 1.0) * expm1(ks) / t->k;
+        *d2F_over_dF = s < 0.0 ? t->k : -t->k;
+        return;
+    }
+    }
+    *log_dF = 0.0;
+    *F_over_dF = 0.0;
+    *d2F_over_dF = 0.0;
+}
+
 double vds_traction_slip(const vds_traction *t, double F_x_N)
 {
     const double F_max = t->mu_px * t->R_z_N;

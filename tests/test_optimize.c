@@ -1,0 +1,391 @@
+/* The VDS optimizer against the paper (Table 2), its own optimality conditions, NLopt's SLSQP on
+ * random constrained instances, and every feasible fixed-ratio configuration. */
+#include "test_util.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "reference_nlopt.h"
+#include "vds/driveline.h"
+#include "vds/optimize.h"
+#include "vds/vehicle_file.h"
+
+static vds_vehicle random_vehicle(uint64_t *rng, size_t n)
+{
+    vds_vehicle v;
+    memset(&v, 0, sizeof v);
+    v.n = n;
+    v.u_fd = test_uniform(rng, 3.0, 6.0);
+    double cap = 0.0, r_mean = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        vds_wheel *w = &v.wheel[i];
+        w->r0_m = test_uniform(rng, 0.45, 0.55);
+        w->K_x_N = test_uniform(rng, 1e5, 5e5);
+        w->traction.law = VDS_TRACTION_EXPONENTIAL;
+        w->traction.mu_px = test_uniform(rng, 0.2, 0.9);
+        w->traction.R_z_N = test_uniform(rng, 5e3, 3e4);
+        w->traction.k = test_uniform(rng, 2.0, 12.0);
+        cap += w->traction.mu_px * w->traction.R_z_N;
+        r_mean += w->r0_m / (double)n;
+    }
+    v.omega0_rad_s = test_uniform(rng, 4.0, 10.0) * v.u_fd / r_mean;
+    v.F_sum_N = test_uniform(rng, 0.05, 0.7) * cap;
+    return v;
+}
+
+/* Scales u onto the normalization of p (scale invariance: s and F do not change). */
+static void normalize(const vds_vehicle *v, const vds_opt_problem *p, double *u)
+{
+    vds_state st;
+    if (vds_evaluate(v, u, NULL, &st) != VDS_OK)
+        return;
+    const double val = vds_normalization_value(p->norm, &st);
+    double c = 1.0;
+    switch (p->norm) {
+    case VDS_NORM_RATIO_SUM: c = p->ratio_sum / val; break;
+    case VDS_NORM_MEAN_SPEED: c = val / p->inv_ratio_sum; break;
+    case VDS_NORM_POWER: c = val / p->power_W; break;
+    case VDS_NORM_NONE: break;
+    }
+    for (size_t i = 0; i < v->n; ++i)
+        u[i] *= c;
+}
+
+static void table2_from_the_optimizer(void **state)
+{
+    (void)state;
+    vds_vehicle_spec s2, s4;
+    char err[VDS_ERRMSG_LEN];
+    assert_int_equal(vds_vehicle_read_file(VDS_SOURCE_DIR "/data/paper-2x-axle.json", &s2, err),
+                     VDS_READ_OK);
+    assert_int_equal(vds_vehicle_preset("paper-4x4", &s4), 0);
+    vds_opt_problem p;
+    vds_opt_result r;
+    vds_opt_problem_default(&s2.model, VDS_NORM_RATIO_SUM, &p);
+    p.ratio_sum = 2.1 * 4.3;
+    assert_int_equal(vds_optimize(&s2.model, &p, NULL, &r), VDS_OK);
+    assert_close(r.state.eta_vmp, 0.87981, 1e-5);
+    assert_close(r.state.u[0], 4.77390, 1e-5);
+    assert_close(r.state.u[1], 4.25610, 1e-5);
+    assert_close(r.state.s[0], 0.026857, 1e-6);
+    assert_close(r.state.s[1], 0.125907, 1e-6);
+    assert_close(r.state.s_dv, 0.12019, 1e-5);
+    /* the same with four real wheels and the sum over four ratios */
+    vds_opt_problem_default(&s4.model, VDS_NORM_RATIO_SUM, &p);
+    p.ratio_sum = 2.0 * 2.1 * 4.3;
+    vds_opt_result r4;
+    assert_int_equal(vds_optimize(&s4.model, &p, NULL, &r4), VDS_OK);
+    assert_close(r4.state.eta_vmp, r.state.eta_vmp, 1e-12);
+    assert_close(r4.state.u[0], r.state.u[0], 1e-9);
+    assert_close(r4.state.u[3], r.state.u[1], 1e-9);
+    assert_int_equal(r4.active[0], 0);
+}
+
+/* ratio-sum without active bounds: the optimum equalizes F_i'(s_i) / r_i over the wheels. */
+static void ratio_sum_equalizes_slope_over_radius(void **state)
+{
+    (void)state;
+    uint64_t rng = 0x1234567887654321ULL;
+    int checked = 0;
+    for (int t = 0; t < 300; ++t) {
+        const vds_vehicle v = random_vehicle(&rng, 2 + 2 * (size_t)(t % 4));
+        vds_opt_problem p;
+        vds_opt_problem_default(&v, VDS_NORM_RATIO_SUM, &p);
+        vds_opt_result r;
+        if (vds_optimize(&v, &p, NULL, &r) != VDS_OK || r.speed_bounded)
+            continue;
+        double ref = -1.0;
+        for (size_t i = 0; i < v.n; ++i) {
+            if (r.active[i])
+                continue;
+            double dF;
+            vds_traction_force(&v.wheel[i].traction, r.state.s[i], &dF);
+            const double q = dF / v.wheel[i].r0_m;
+            if (ref < 0.0)
+                ref = q;
+            assert_close(q, ref, 1e-9 * ref);
+        }
+        ++checked;
+    }
+    assert_true(checked > 200);
+}
+
+/* At least as good as NLopt's SLSQP (several starts, tight tolerances) on random instances with
+ * every normalization and random constraints, and never violating a constraint. */
+static void random_instances_against_nlopt(void **state)
+{
+    (void)state;
+    uint64_t rng = 0xC0FFEE123456789ULL;
+    int compared = 0, compared_no_skid = 0, infeasible_both = 0, bounded = 0, skid = 0, skid_beaten = 0;
+    double worst = -HUGE_VAL;
+    const int instances = 1400;
+    for (int t = 0; t < instances; ++t) {
+        const size_t n = 2 + 2 * (size_t)(t % 4);
+        const vds_vehicle v = random_vehicle(&rng, n);
+        vds_opt_problem p;
+        vds_opt_problem_default(&v, (vds_normalization)(t % 4), &p);
+        if (p.norm == VDS_NORM_POWER && !(p.power_W > 0.0))
+            continue;
+        const double kind = test_uniform(&rng, 0.0, 1.0);
+        if (kind < 0.5) { /* tight ratio bounds */
+            for (size_t i = 0; i < n; ++i) {
+                p.u_min[i] = test_uniform(&rng, 0.6, 0.97) * v.u_fd;
+                p.u_max[i] = test_uniform(&rng, 1.03, 1.5) * v.u_fd;
+            }
+        }
+        if (test_uniform(&rng, 0.0, 1.0) < 0.3) /* torque limits */
+            for (size_t i = 0; i < n; ++i)
+                p.T_max_N_m[i] = test_uniform(&rng, 0.8, 2.5) * v.F_sum_N / (double)n * v.wheel[i].r0_m;
+        if (test_uniform(&rng, 0.0, 1.0) < 0.2) /* power limits */
+            for (size_t i = 0; i < n; ++i)
+                p.P_max_W[i] = test_uniform(&rng, 0.8, 3.0) * v.F_sum_N / (double)n *
+                               v.omega0_rad_s * v.wheel[i].r0_m / v.u_fd;
+        if (test_uniform(&rng, 0.0, 1.0) < 0.2) /* motor speed limits */
+            for (size_t i = 0; i < n; ++i)
+                p.omega_max_rad_s[i] = v.omega0_rad_s / (test_uniform(&rng, 0.75, 0.98) * v.u_fd);
+        if (n <= 4 && test_uniform(&rng, 0.0, 1.0) < 0.15) {
+            p.no_skid = 0;
+            ++skid;
+        }
+        vds_opt_result r;
+        const vds_status st = vds_optimize(&v, &p, NULL, &r);
+        if (st != VDS_OK && st != VDS_INFEASIBLE && st != VDS_IMMOBILIZED)
+            fail_msg("instance %d (n=%zu, %s, skid %d): status %s", t, n,
+                     vds_normalization_name(p.norm), !p.no_skid, vds_status_name(st));
+
+        double starts[6 * VDS_MAX_WHEELS];
+        int ns = 0;
+        if (st == VDS_OK) {
+            memcpy(starts, r.state.u, n * sizeof(double));
+            ++ns;
+            for (size_t i = 0; i < n; ++i)
+                starts[(size_t)ns * n + i] = r.state.u[i] * test_uniform(&rng, 0.98, 1.02);
+            normalize(&v, &p, starts + (size_t)ns * n);
+            ++ns;
+        }
+        for (int k = 0; k < 3; ++k, ++ns) {
+            for (size_t i = 0; i < n; ++i)
+                starts[(size_t)ns * n + i] = v.u_fd * (k == 0 ? 1.0 : test_uniform(&rng, 0.8, 1.25));
+            normalize(&v, &p, starts + (size_t)ns * n);
+        }
+        const ref_result ref = ref_optimize(&v, &p, starts, ns, 1e-9, 1e-15, 3000);
+        if (st != VDS_OK) {
+            if (ref.ok)
+                fail_msg("instance %d (n=%zu, %s): vds says infeasible, NLopt found eta %.12f "
+                         "(violation %.2g)", t, n, vds_normalization_name(p.norm), ref.eta_vmp,
+                         ref.violation);
+            ++infeasible_both;
+            continue;
+        }
+        const double viol = ref_violation(&v, &p, r.state.u);
+        if (viol > 1e-9)
+            fail_msg("instance %d (n=%zu, %s): vds violates a constraint by %.3g", t, n,
+                     vds_normalization_name(p.norm), viol);
+        if (ref.ok) {
+            ++compared;
+            const double d = ref.eta_vmp - r.state.eta_vmp;
+            if (d > 1e-9 && getenv("VDS_DEBUG")) {
+                vds_state a, b;
+                vds_evaluate(&v, r.state.u, NULL, &a);
+                vds_evaluate(&v, ref.u, NULL, &b);
+                for (size_t i = 0; i < n; ++i)
+                    printf("  wheel %zu: vds u %.6f s %.6f F %.1f | nlopt u %.6f s %.6f F %.1f | "
+                           "u_min %.4f u_max %.4f T %.1f P %.1f\n", i, a.u[i], a.s[i], a.F_x_N[i],
+                           b.u[i], b.s[i], b.F_x_N[i], p.u_min[i], p.u_max[i], p.T_max_N_m[i],
+                           p.P_max_W[i]);
+            }
+            if (!p.no_skid) { /* non-convex: measured, not asserted (docs/optimizer.md) */
+                vds_opt_problem q = p;
+                q.no_skid = 1;
+                vds_opt_result rn;
+                if (vds_optimize(&v, &q, NULL, &rn) == VDS_OK &&
+                    !(r.state.eta_vmp >= rn.state.eta_vmp - 1e-10))
+                    fail_msg("instance %d (n=%zu, %s): allowing skid gives eta %.15f, below the "
+                             "no-skid optimum %.15f (bounded %d/%d)", t, n,
+                             vds_normalization_name(p.norm), r.state.eta_vmp, rn.state.eta_vmp,
+                             r.speed_bounded, rn.speed_bounded);
+                skid_beaten += d > 1e-9;
+                continue;
+            }
+            if (d > worst)
+                worst = d;
+            ++compared_no_skid;
+            if (d > 1e-9)
+                fail_msg("instance %d (n=%zu, %s, skid %s, bounded %d): NLopt eta %.15f (violation %.2g) > vds "
+                         "%.15f by %.3g", t, n, vds_normalization_name(p.norm),
+                         p.no_skid ? "no" : "yes", r.speed_bounded, ref.eta_vmp, ref.violation, r.state.eta_vmp, d);
+        }
+        bounded += r.speed_bounded;
+    }
+    printf("nlopt comparison: %d instances compared, %d infeasible for both, %d with a speed-"
+           "dependent bound active; %d without skid: max(eta_nlopt - eta_vds) = %.3g; %d allowing "
+           "skid, NLopt better on %d of them\n", compared, infeasible_both, bounded,
+           compared_no_skid, worst, skid, skid_beaten);
+    assert_true(compared_no_skid >= 1000);
+    assert_true(bounded >= 100);
+}
+
+/* The optimum beats every fixed-ratio configuration that satisfies the same normalization and
+ * constraints (random configurations, scaled onto the normalization). */
+static void optimum_beats_feasible_fixed_ratios(void **state)
+{
+    (void)state;
+    uint64_t rng = 0xFEEDFACECAFEBEEFULL;
+    int feasible = 0;
+    for (int t = 0; t < 200; ++t) {
+        const size_t n = 2 + 2 * (size_t)(t % 4);
+        const vds_vehicle v = random_vehicle(&rng, n);
+        vds_opt_problem p;
+        vds_opt_problem_default(&v, (vds_normalization)(t % 3), &p);
+        if (!(p.power_W > 0.0))
+            continue;
+        vds_opt_result r;
+        if (vds_optimize(&v, &p, NULL, &r) != VDS_OK)
+            continue;
+        for (int k = 0; k < 200; ++k) {
+            double u[VDS_MAX_WHEELS];
+            for (size_t i = 0; i < n; ++i)
+                u[i] = v.u_fd * test_uniform(&rng, 0.85, 1.15);
+            normalize(&v, &p, u);
+            if (ref_violation(&v, &p, u) > 1e-12)
+                continue;
+            ++feasible;
+            vds_state st;
+            assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_OK);
+            assert_true(st.eta_vmp <= r.state.eta_vmp * (1.0 + 1e-12));
+        }
+    }
+    printf("%d feasible fixed-ratio configurations, none better than the optimum\n", feasible);
+    assert_true(feasible > 1000);
+}
+
+/* U times c: eta divided by c, same slippages (scale invariance carried by the normalization). */
+static void ratio_sum_scales(void **state)
+{
+    (void)state;
+    vds_vehicle_spec s;
+    vds_vehicle_preset("paper-4x4", &s);
+    vds_opt_problem p;
+    vds_opt_problem_default(&s.model, VDS_NORM_RATIO_SUM, &p);
+    vds_opt_result a, b;
+    assert_int_equal(vds_optimize(&s.model, &p, NULL, &a), VDS_OK);
+    p.ratio_sum *= 1.25;
+    assert_int_equal(vds_optimize(&s.model, &p, NULL, &b), VDS_OK);
+    assert_close(b.state.eta_vmp, a.state.eta_vmp / 1.25, 1e-13);
+    for (size_t i = 0; i < 4; ++i)
+        assert_close(b.state.s[i], a.state.s[i], 1e-12);
+}
+
+/* A warm start gives the same answer as a cold one. */
+static void warm_start_same_answer(void **state)
+{
+    (void)state;
+    uint64_t rng = 0xABCDEF0123456789ULL;
+    for (int t = 0; t < 200; ++t) {
+        const vds_vehicle v = random_vehicle(&rng, 4);
+        vds_opt_problem p;
+        vds_opt_problem_default(&v, (vds_normalization)(t % 3), &p);
+        if (!(p.power_W > 0.0))
+            continue;
+        vds_opt_warm warm;
+        memset(&warm, 0, sizeof warm);
+        vds_opt_result cold, hot;
+        if (vds_optimize(&v, &p, &warm, &cold) != VDS_OK)
+            continue;
+        vds_vehicle w = v; /* the next control step: slightly different ground */
+        w.wheel[1].traction.mu_px *= 1.01;
+        vds_opt_result cold2;
+        assert_int_equal(vds_optimize(&w, &p, NULL, &cold2), VDS_OK);
+        assert_int_equal(vds_optimize(&w, &p, &warm, &hot), VDS_OK);
+        assert_close(hot.state.eta_vmp, cold2.state.eta_vmp, 1e-12);
+        for (size_t i = 0; i < 4; ++i)
+            assert_close(hot.state.u[i], cold2.state.u[i], 1e-9);
+    }
+}
+
+static void bad_problems_and_impossible_states(void **state)
+{
+    (void)state;
+    vds_vehicle_spec s;
+    vds_vehicle_preset("paper-4x4", &s);
+    vds_opt_problem p;
+    vds_opt_result r;
+    vds_opt_problem_default(&s.model, VDS_NORM_RATIO_SUM, &p);
+    p.ratio_sum = -1.0;
+    assert_int_equal(vds_optimize(&s.model, &p, NULL, &r), VDS_ERR_INVALID);
+    vds_opt_problem_default(&s.model, VDS_NORM_NONE, &p);
+    for (size_t i = 0; i < 4; ++i)
+        p.u_min[i] = 0.0;
+    assert_int_equal(vds_optimize(&s.model, &p, NULL, &r), VDS_ERR_INVALID); /* unbounded */
+    vds_opt_problem_default(&s.model, VDS_NORM_RATIO_SUM, &p);
+    p.u_max[2] = NAN;
+    assert_int_equal(vds_optimize(&s.model, &p, NULL, &r), VDS_ERR_INVALID);
+    vds_opt_problem_default(&s.model, VDS_NORM_RATIO_SUM, &p);
+    p.ratio_sum = 4.0 * 0.05 * 4.3; /* below 4 u_min */
+    assert_int_equal(vds_optimize(&s.model, &p, NULL, &r), VDS_INFEASIBLE);
+    vds_vehicle stuck = s.model;
+    stuck.F_sum_N = 1e6;
+    vds_opt_problem_default(&stuck, VDS_NORM_RATIO_SUM, &p);
+    assert_int_equal(vds_optimize(&stuck, &p, NULL, &r), VDS_IMMOBILIZED);
+    vds_vehicle down = s.model;
+    down.F_sum_N = -2000.0;
+    vds_opt_problem_default(&s.model, VDS_NORM_RATIO_SUM, &p);
+    assert_int_equal(vds_optimize(&down, &p, NULL, &r), VDS_INFEASIBLE); /* no skid: no braking */
+    p.no_skid = 0;
+    assert_int_equal(vds_optimize(&down, &p, NULL, &r), VDS_OK);
+    double sum_F = 0.0;
+    for (size_t i = 0; i < 4; ++i)
+        sum_F += r.state.F_x_N[i];
+    assert_close(sum_F, -2000.0, 1e-6);
+    assert_string_equal(vds_normalization_name(VDS_NORM_MEAN_SPEED), "mean-speed");
+    vds_normalization nm;
+    assert_int_equal(vds_normalization_parse("power", &nm), 0);
+    assert_int_equal(nm, VDS_NORM_POWER);
+    assert_int_equal(vds_normalization_parse("powe", &nm), -1);
+}
+
+/* Open differentials: equal torques, sum of forces F_sum, mean wheel speed omega_0 / u_fd, and
+ * the model at the same wheel speeds gives the same vehicle speed. */
+static void open_differential_hand_computation(void **state)
+{
+    (void)state;
+    vds_vehicle_spec s;
+    vds_vehicle_preset("paper-4x4", &s);
+    vds_state o;
+    assert_int_equal(vds_open_differential(&s.model, &o), VDS_OK);
+    const double T = 13828.239 / (2.0 / 0.5037457 + 2.0 / 0.5);
+    double mean_omega = 0.0;
+    for (size_t i = 0; i < 4; ++i) {
+        assert_close(o.torque_N_m[i], T, 1e-9);
+        const double F = T / s.model.wheel[i].r0_m;
+        const double M = 0.5 * s.model.wheel[i].traction.R_z_N;
+        assert_close(o.s[i], -log(1.0 - F / M) / 4.79915402, 1e-13);
+        mean_omega += o.omega_rad_s[i] / 4.0;
+    }
+    assert_close(mean_omega, s.model.omega0_rad_s / 4.3, 1e-12);
+    vds_state m;
+    assert_int_equal(vds_evaluate(&s.model, o.u, NULL, &m), VDS_OK);
+    assert_close(m.V_x_m_s, o.V_x_m_s, 1e-12);
+    for (size_t i = 0; i < 4; ++i)
+        assert_close(m.F_x_N[i], o.F_x_N[i], 1e-7);
+    assert_close(o.eta_vmp, o.eta_vmp_eq30, 1e-13);
+    /* the weakest wheel caps them all */
+    vds_vehicle weak = s.model;
+    weak.wheel[0].traction.mu_px = 0.1;
+    assert_int_equal(vds_open_differential(&weak, &o), VDS_IMMOBILIZED);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(table2_from_the_optimizer),
+        cmocka_unit_test(ratio_sum_equalizes_slope_over_radius),
+        cmocka_unit_test(random_instances_against_nlopt),
+        cmocka_unit_test(optimum_beats_feasible_fixed_ratios),
+        cmocka_unit_test(ratio_sum_scales),
+        cmocka_unit_test(warm_start_same_answer),
+        cmocka_unit_test(bad_problems_and_impossible_states),
+        cmocka_unit_test(open_differential_hand_computation),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}

@@ -168,7 +168,7 @@ static void random_instances_against_nlopt(void **state)
                 starts[(size_t)ns * n + i] = v.u_fd * (k == 0 ? 1.0 : test_uniform(&rng, 0.8, 1.25));
             normalize(&v, &p, starts + (size_t)ns * n);
         }
-        const ref_result ref = ref_optimize(&v, &p, starts, ns, 1e-9, 1e-15, 3000);
+        const ref_result ref = ref_optimize(&v, &p, starts, ns, 1e-11, 1e-15, 3000);
         if (st != VDS_OK) {
             if (ref.ok)
                 fail_msg("instance %d (n=%zu, %s): vds says infeasible, NLopt found eta %.12f "

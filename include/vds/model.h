@@ -118,6 +118,13 @@ void vds_kinematic_discrepancy(const vds_vehicle *veh, const double *u, double *
 vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve_opts *opts,
                         vds_state *out);
 
+/**
+ * Fills out for ratios u when the vehicle speed V_x [m/s] is already known (for example from
+ * the optimizer, which solves for the slippages and V_x together): Eqs. (3)-(30) without the
+ * Eq. (26) solve. residual_N reports how far sum F_i is from F_sum. The status is VDS_OK.
+ */
+void vds_state_at_speed(const vds_vehicle *veh, const double *u, double V_x_m_s, vds_state *out);
+
 /** omega_0 [rad/s] that gives the base-driveline theoretical velocity V_a* [m/s] (Eqs. 21, 27). */
 double vds_omega0_for_V_a_star(const vds_vehicle *veh, double V_a_star_m_s);
 

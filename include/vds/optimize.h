@@ -76,6 +76,7 @@ typedef struct {
     int valid;
     double log_lambda;  /**< last multiplier, ln(lambda) */
     double V_x_m_s;     /**< last speed */
+    double s[VDS_MAX_WHEELS]; /**< last slippages */
 } vds_opt_warm;
 
 /** Bits of vds_opt_result.active: the constraints active at a wheel. */

@@ -4,5 +4,6 @@
 
 int cmd_eval(int argc, char **argv);
 int cmd_sweep(int argc, char **argv);
+int cmd_optimize(int argc, char **argv);
 
 #endif

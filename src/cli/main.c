@@ -17,6 +17,7 @@ static const char *const main_help =
     "Commands:\n"
     "  eval      evaluate one set of gear ratios (Eqs. 3-30)\n"
     "  sweep     the paper's Table 1 cases: Figs. 2-6 data, Table 2, zero-force ratios\n"
+    "  optimize  optimal virtual gear ratios (the VDS, Eqs. 23-30)\n"
     "\n"
     "Vehicles: --vehicle FILE (JSON, docs/vehicle-file.md) or --preset NAME;\n"
     "built-in presets: paper-4x4 (the default).\n"
@@ -52,6 +53,8 @@ int main(int argc, char **argv)
         return cmd_eval(argc - 2, argv + 2);
     if (strcmp(cmd, "sweep") == 0)
         return cmd_sweep(argc - 2, argv + 2);
-    fprintf(stderr, "vds: unknown command '%s'; allowed: eval, sweep (see vds --help)\n", cmd);
+    if (strcmp(cmd, "optimize") == 0)
+        return cmd_optimize(argc - 2, argv + 2);
+    fprintf(stderr, "vds: unknown command '%s'; allowed: eval, sweep, optimize (see vds --help)\n", cmd);
     return VDS_EXIT_USAGE;
 }

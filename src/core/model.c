@@ -62,6 +62,40 @@ void vds_kinematic_discrepancy(const vds_vehicle *veh, const double *u, double *
         m_H[i] = 1.0 - r_a0 * u[i] / veh->wheel[i].r0_m;
 }
 
+void vds_state_at_speed(const vds_vehicle *veh, const double *u, double V_x_m_s, vds_state *out)
+{
+    const size_t n = veh->n;
+    const double omega0 = veh->omega0_rad_s;
+    out->n = n;
+    out->r_a0_m = vds_rolling_radius(veh, u);
+    out->r_a0_star_m = vds_rolling_radius_base(veh);
+    out->V_a_m_s = omega0 * out->r_a0_m;           /* Eq. (5) */
+    out->V_a_star_m_s = omega0 * out->r_a0_star_m; /* Eq. (21) */
+    const double x = V_x_m_s / out->V_a_m_s;        /* 1 - s_da */
+    out->s_da = 1.0 - x;                            /* Eq. (12) */
+    out->V_x_m_s = V_x_m_s;                         /* Eq. (13) */
+    double sum_Kr_u = 0.0, sum_Kr = 0.0, sum_F = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        const vds_wheel *w = &veh->wheel[i];
+        out->u[i] = u[i];
+        out->m_H[i] = 1.0 - out->r_a0_m * u[i] / w->r0_m;       /* Eq. (11) */
+        out->omega_rad_s[i] = omega0 / u[i];                    /* Eq. (23) */
+        out->V_t_m_s[i] = out->omega_rad_s[i] * w->r0_m;        /* Eq. (3) */
+        out->s[i] = 1.0 - (1.0 - out->m_H[i]) * x;              /* Eq. (16) */
+        out->F_x_N[i] = vds_traction_force(&w->traction, out->s[i], NULL); /* Eq. (25) */
+        out->torque_N_m[i] = out->F_x_N[i] * w->r0_m;
+        out->power_W[i] = out->torque_N_m[i] * out->omega_rad_s[i];
+        sum_Kr_u += w->K_x_N * w->r0_m / u[i];
+        sum_Kr += w->K_x_N * w->r0_m;
+        sum_F += out->F_x_N[i];
+    }
+    out->residual_N = sum_F - veh->F_sum_N;
+    out->eta_vmp = x * out->r_a0_m / out->r_a0_star_m;      /* Eq. (29) */
+    out->eta_vmp_eq30 = x * veh->u_fd * sum_Kr_u / sum_Kr;  /* Eq. (30) */
+    out->s_dv = 1.0 - out->eta_vmp;                         /* Eq. (22) */
+    out->status = VDS_OK;
+}
+
 double vds_omega0_for_V_a_star(const vds_vehicle *veh, double V_a_star_m_s)
 {
     return V_a_star_m_s / vds_rolling_radius_base(veh); /* Eq. (21) */
@@ -172,22 +206,7 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
         if (step <= o.tol_x || x_hi - x_lo <= o.tol_x)
             break;
     }
+    vds_state_at_speed(veh, u, out->V_a_m_s * x, out);
     out->iterations = it;
-    out->residual_N = G;
-    out->s_da = 1.0 - x;                    /* Eq. (12) */
-    out->V_x_m_s = out->V_a_m_s * x;        /* Eq. (13) */
-    double sum_Kr_u = 0.0, sum_Kr = 0.0;
-    for (size_t i = 0; i < n; ++i) {
-        const vds_wheel *w = &veh->wheel[i];
-        out->s[i] = 1.0 - a[i] * x; /* Eq. (16): m_Hi + (1 - m_Hi) s_da */
-        out->F_x_N[i] = vds_traction_force(&w->traction, out->s[i], NULL); /* Eq. (25) */
-        out->torque_N_m[i] = out->F_x_N[i] * w->r0_m;
-        out->power_W[i] = out->torque_N_m[i] * out->omega_rad_s[i];
-        sum_Kr_u += w->K_x_N * w->r0_m / u[i];
-        sum_Kr += w->K_x_N * w->r0_m;
-    }
-    out->eta_vmp = x * out->r_a0_m / out->r_a0_star_m;           /* Eq. (29) */
-    out->eta_vmp_eq30 = x * veh->u_fd * sum_Kr_u / sum_Kr;      /* Eq. (30) */
-    out->s_dv = 1.0 - out->eta_vmp;                              /* Eq. (22) */
     return out->status = VDS_OK;
 }

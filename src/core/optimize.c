@@ -116,37 +116,63 @@ typedef struct {
     double s[VDS_MAX_WHEELS];          /* slippages of the current solution */
     double mu;                         /* ln lambda of the current solution */
     int have_mu;
+    double log_r[VDS_MAX_WHEELS];      /* ln r_i, once per call */
+    double log_dF0[VDS_MAX_WHEELS];    /* ln dF/ds at s = 0 (exponential law: ln mu R_z k) */
     double scale_N;                    /* sum mu R_z, for force tolerances */
     int iterations;
 } solve_ctx;
 
+/* ln(dF/ds), F/(dF/ds) (only if R is not NULL) and (d2F/ds2)/(dF/ds) of wheel i at s. */
+static double wheel_law(const solve_ctx *c, size_t i, double s, double *R, double *d2)
+{
+    const vds_traction *t = &c->veh->wheel[i].traction;
+    switch (t->law) {
+    case VDS_TRACTION_EXPONENTIAL: {
+        const double ks = t->k * fabs(s);
+        if (R)
+            *R = (s < 0.0 ? -1.0 : 1.0) * expm1(ks) / t->k;
+        *d2 = s < 0.0 ? t->k : -t->k;
+        return c->log_dF0[i] - ks;
+    }
+    }
+    double log_dF, R_;
+    vds_traction_ratios(t, s, &log_dF, &R_, d2);
+    if (R)
+        *R = R_;
+    return log_dF;
+}
+
 /* ln m_i(s) and d ln m_i / ds for the normalization `cost` (s >= 0). */
 static double wheel_lnm(const solve_ctx *c, size_t i, double s, double *dlnm)
 {
-    const vds_wheel *w = &c->veh->wheel[i];
-    double log_dF, R, d2;
-    vds_traction_ratios(&w->traction, s, &log_dF, &R, &d2);
+    double R, d2;
     const double q = 1.0 - s;
     switch (c->cost) {
-    case VDS_NORM_MEAN_SPEED:
+    case VDS_NORM_MEAN_SPEED: {
         /* m = 1 / (r q^2 F') */
+        const double log_dF = wheel_law(c, i, s, NULL, &d2);
         *dlnm = 2.0 / q - d2;
-        return -log(w->r0_m) - 2.0 * log(q) - log_dF;
-    case VDS_NORM_POWER:
+        return -c->log_r[i] - 2.0 * log(q) - log_dF;
+    }
+    case VDS_NORM_POWER: {
         /* m = d(F/q)/dF = 1/q + (F/F') / q^2 */
+        const double log_dF = wheel_law(c, i, s, &R, &d2);
         if (!isfinite(R)) {
             *dlnm = 2.0 / q - d2;
-            return log(w->traction.mu_px * w->traction.R_z_N) - log_dF - 2.0 * log(q);
+            return log(c->veh->wheel[i].traction.mu_px * c->veh->wheel[i].traction.R_z_N) -
+                   log_dF - 2.0 * log(q);
         }
         *dlnm = (2.0 - R * d2 + 2.0 * R / q) / (q + R);
         return log(q + R) - 2.0 * log(q);
+    }
     case VDS_NORM_RATIO_SUM:
     case VDS_NORM_NONE:
         break;
     }
     /* m = r / F' */
+    const double log_dF = wheel_law(c, i, s, NULL, &d2);
     *dlnm = -d2;
-    return log(w->r0_m) - log_dF;
+    return c->log_r[i] - log_dF;
 }
 
 static double phi(const solve_ctx *c, size_t i, double s)
@@ -170,6 +196,14 @@ static double wheel_slip_at(solve_ctx *c, size_t i, double mu, double *ds_dmu)
         return c->s[i] = c->lo[i];
     if (mu >= c->lnm_hi[i])
         return c->s[i] = c->hi[i];
+    const vds_traction *t = &c->veh->wheel[i].traction;
+    if (c->cost != VDS_NORM_MEAN_SPEED && c->cost != VDS_NORM_POWER &&
+        t->law == VDS_TRACTION_EXPONENTIAL && c->lo[i] >= 0.0) {
+        /* ratio-sum, exponential law: ln m = ln r - ln(mu R_z k) + k s, so s in closed form */
+        *ds_dmu = 1.0 / t->k;
+        const double s_cf = (mu - c->log_r[i] + c->log_dF0[i]) / t->k;
+        return c->s[i] = fmin(fmax(s_cf, c->lo[i]), c->hi[i]);
+    }
     double a = c->lo[i], b = c->hi[i];
     double s = c->s[i];
     if (!(s > a && s < b))
@@ -226,7 +260,20 @@ static vds_status inner_solve(solve_ctx *c)
         return VDS_OK;
     }
     double a = mu_a, b = mu_b;
-    double mu = (c->have_mu && c->mu > a && c->mu < b) ? c->mu : 0.5 * (a + b);
+    double mu = c->mu;
+    if (!(c->have_mu && mu > a && mu < b)) {
+        /* cold start: the mean marginal cost of a force split in proportion to capacity */
+        mu = 0.0;
+        for (size_t i = 0; i < c->n; ++i) {
+            const vds_traction *t = &c->veh->wheel[i].traction;
+            const double share = F_sum * t->mu_px * t->R_z_N / c->scale_N;
+            const double s0 = fmin(fmax(vds_traction_slip(t, share), c->lo[i]), c->hi[i]);
+            mu += wheel_lnm(c, i, s0, &d) / (double)c->n;
+            c->s[i] = s0;
+        }
+        if (!(mu > a && mu < b))
+            mu = 0.5 * (a + b);
+    }
     for (int it = 0;; ++it) {
         if (it >= c->p->max_iter)
             return VDS_ERR_NO_CONVERGENCE;
@@ -638,7 +685,8 @@ static void finish(solve_ctx *c, double V, vds_opt_result *res)
     double u[VDS_MAX_WHEELS];
     for (size_t i = 0; i < c->n; ++i)
         u[i] = veh->omega0_rad_s * veh->wheel[i].r0_m * (1.0 - c->s[i]) / V;
-    res->status = vds_evaluate(veh, u, NULL, &res->state);
+    vds_state_at_speed(veh, u, V, &res->state); /* V and the slippages are known: no Eq. (26) solve */
+    res->status = res->state.status;
     res->log_lambda = c->mu;
     res->iterations = c->iterations;
     if (res->status != VDS_OK)
@@ -704,6 +752,8 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
         if (!p->no_skid && F_T < w->traction.mu_px * w->traction.R_z_N)
             c.lo0[i] = vds_traction_slip(&w->traction, -F_T);
         c.u_lo[i] = fmax(p->u_min[i], veh->omega0_rad_s / p->omega_max_rad_s[i]);
+        c.log_r[i] = log(w->r0_m);
+        c.log_dF0[i] = log(w->traction.mu_px * w->traction.R_z_N * w->traction.k);
         capacity_N += vds_traction_force(&w->traction, c.hi0[i], NULL);
         c.s[i] = 0.0;
     }
@@ -714,6 +764,8 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
     if (warm && warm->valid && isfinite(warm->log_lambda)) {
         c.mu = warm->log_lambda;
         c.have_mu = 1;
+        for (size_t i = 0; i < c.n; ++i)
+            c.s[i] = warm->s[i];
     }
 
     double V = 0.0;
@@ -761,6 +813,8 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
         warm->valid = 1;
         warm->log_lambda = c.mu;
         warm->V_x_m_s = res->state.V_x_m_s;
+        for (size_t i = 0; i < c.n; ++i)
+            warm->s[i] = res->state.s[i];
     }
     return res->status;
 }

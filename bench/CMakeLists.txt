@@ -1,0 +1,6 @@
+pkg_check_modules(NLOPT_BENCH IMPORTED_TARGET nlopt)
+if(NLOPT_BENCH_FOUND)
+  add_executable(bench_optimize bench_optimize.c ../tests/reference_nlopt.c)
+  target_link_libraries(bench_optimize PRIVATE vds_static PkgConfig::NLOPT_BENCH m)
+  target_compile_options(bench_optimize PRIVATE ${VDS_WARNINGS} -O2)
+endif()

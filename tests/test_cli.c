@@ -183,6 +183,69 @@ static void immobilized_vehicle_reports_no_numbers(void **state)
     cJSON_Delete(o);
 }
 
+static void optimize_json_reproduces_table2_and_names_the_normalization(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("optimize --vehicle " VDS_SOURCE_DIR "/data/paper-2x-axle.json --norm ratio-sum --sum 9.03 --json", &r);
+    assert_int_equal(r.code, 0);
+    cJSON *o = cJSON_Parse(r.out);
+    assert_non_null(o);
+    assert_string_equal(cJSON_GetObjectItem(o, "status")->valuestring, "ok");
+    assert_string_equal(cJSON_GetObjectItem(o, "normalization")->valuestring, "ratio-sum");
+    assert_close(num(o, "normalization_target"), 9.03, 1e-12);
+    assert_close(num(o, "eta_vmp"), 0.87981, 1e-5);
+    assert_close(num(o, "V_x"), num(o, "eta_vmp") * 4.4705, 1e-9);
+    assert_true(cJSON_IsArray(cJSON_GetObjectItem(o, "active_constraints")));
+    const cJSON *w = cJSON_GetObjectItem(o, "wheels");
+    assert_int_equal(cJSON_GetArraySize(w), 2);
+    const cJSON *front = cJSON_GetArrayItem(w, 0);
+    assert_close(num(front, "u"), 4.77390, 1e-5);
+    assert_close(num(front, "s"), 0.026857, 1e-6);
+    assert_close(num(front, "power"), num(front, "torque") * num(front, "omega"), 1e-6);
+    (void)num(front, "F_x");
+    cJSON_Delete(o);
+
+    run("optimize --norm mean-speed --mu 0.3,0.5,0.6,0.5 --json", &r);
+    assert_int_equal(r.code, 0);
+    o = cJSON_Parse(r.out);
+    double inv = 0.0;
+    w = cJSON_GetObjectItem(o, "wheels");
+    for (int i = 0; i < 4; ++i)
+        inv += 1.0 / num(cJSON_GetArrayItem(w, i), "u");
+    assert_close(inv, 4.0 / 4.3, 1e-12);
+    cJSON_Delete(o);
+
+    run("optimize --norm none --u-min 3 --json", &r); /* every wheel at the lower bound */
+    assert_int_equal(r.code, 0);
+    o = cJSON_Parse(r.out);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(o, "active_constraints")), 4);
+    cJSON_Delete(o);
+}
+
+static void optimize_errors(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("optimize --norm rubber", &r);
+    assert_int_equal(r.code, 1);
+    assert_non_null(strstr(r.err, "allowed: ratio-sum, mean-speed, power, none"));
+    run("optimize --no-skid --allow-skid", &r);
+    assert_int_equal(r.code, 1);
+    run("optimize --mu 0.5,0.5", &r);
+    assert_int_equal(r.code, 1);
+    run("optimize --sum 0.5", &r); /* far below 4 u_min */
+    assert_int_equal(r.code, 3);
+    assert_non_null(strstr(r.err, "infeasible"));
+    run("optimize --norm none --sum 3", &r);
+    assert_int_equal(r.code, 1);
+    run("optimize --vehicle " VDS_SOURCE_DIR "/tests/data/stuck.json --json", &r);
+    assert_int_equal(r.code, 3);
+    assert_null(strstr(r.out, "nan"));
+    run("optimize --help", &r);
+    assert_int_equal(r.code, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -191,6 +254,8 @@ int main(void)
         cmocka_unit_test(sweep_writes_csv),
         cmocka_unit_test(errors_have_messages_and_exit_codes),
         cmocka_unit_test(immobilized_vehicle_reports_no_numbers),
+        cmocka_unit_test(optimize_json_reproduces_table2_and_names_the_normalization),
+        cmocka_unit_test(optimize_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

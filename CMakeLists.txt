@@ -47,18 +47,20 @@ endforeach()
 set_target_properties(vds_core_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 # --- full library: files, analysis (cJSON, GSL) ----------------------------------------------
-set(VDS_SOURCES src/io/json_read.c src/io/vehicle_file.c src/analysis/sweep.c)
+set(VDS_SOURCES src/io/json_read.c src/io/vehicle_file.c src/io/terrain_file.c
+  src/analysis/sweep.c src/sim/terrain.c src/sim/simulate.c)
+find_package(OpenMP REQUIRED COMPONENTS C)
 add_library(vds_obj OBJECT ${VDS_SOURCES})
 target_include_directories(vds_obj PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
-target_link_libraries(vds_obj PUBLIC PkgConfig::CJSON PkgConfig::GSL)
+target_link_libraries(vds_obj PUBLIC PkgConfig::CJSON PkgConfig::GSL OpenMP::OpenMP_C)
 target_compile_options(vds_obj PRIVATE ${VDS_WARNINGS})
 set_target_properties(vds_obj PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(vds_static STATIC $<TARGET_OBJECTS:vds_obj>)
 add_library(vds_shared SHARED $<TARGET_OBJECTS:vds_obj>)
-target_link_libraries(vds_static PUBLIC vds_core_static PkgConfig::CJSON PkgConfig::GSL)
-target_link_libraries(vds_shared PUBLIC vds_core_shared PkgConfig::CJSON PkgConfig::GSL)
+target_link_libraries(vds_static PUBLIC vds_core_static PkgConfig::CJSON PkgConfig::GSL OpenMP::OpenMP_C)
+target_link_libraries(vds_shared PUBLIC vds_core_shared PkgConfig::CJSON PkgConfig::GSL OpenMP::OpenMP_C)
 foreach(t vds_static vds_shared)
   target_include_directories(${t} PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)
@@ -68,7 +70,7 @@ set_target_properties(vds_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION
 
 # --- command line --------------------------------------------------------------------------
 add_executable(vds src/cli/main.c src/cli/cli_common.c src/cli/cmd_eval.c src/cli/cmd_sweep.c
-  src/cli/cmd_optimize.c)
+  src/cli/cmd_optimize.c src/cli/cmd_simulate.c)
 target_link_libraries(vds PRIVATE vds_static)
 target_compile_options(vds PRIVATE ${VDS_WARNINGS})
 target_compile_definitions(vds PRIVATE VDS_VERSION="${PROJECT_VERSION}")

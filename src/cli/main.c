@@ -18,9 +18,11 @@ static const char *const main_help =
     "  eval      evaluate one set of gear ratios (Eqs. 3-30)\n"
     "  sweep     the paper's Table 1 cases: Figs. 2-6 data, Table 2, zero-force ratios\n"
     "  optimize  optimal virtual gear ratios (the VDS, Eqs. 23-30)\n"
+    "  simulate  the 1000 m stochastic course: open differentials, locked, VDS (Tables 3-4)\n"
     "\n"
     "Vehicles: --vehicle FILE (JSON, docs/vehicle-file.md) or --preset NAME;\n"
-    "built-in presets: paper-4x4 (the default).\n"
+    "built-in presets: paper-4x4 (the default). Terrains: --terrain FILE\n"
+    "(docs/terrain-file.md) or --terrain-preset nsl (the default).\n"
     "\n"
     "Exit codes:\n"
     "  0  success\n"
@@ -55,6 +57,8 @@ int main(int argc, char **argv)
         return cmd_sweep(argc - 2, argv + 2);
     if (strcmp(cmd, "optimize") == 0)
         return cmd_optimize(argc - 2, argv + 2);
-    fprintf(stderr, "vds: unknown command '%s'; allowed: eval, sweep, optimize (see vds --help)\n", cmd);
+    if (strcmp(cmd, "simulate") == 0)
+        return cmd_simulate(argc - 2, argv + 2);
+    fprintf(stderr, "vds: unknown command '%s'; allowed: eval, sweep, optimize, simulate (see vds --help)\n", cmd);
     return VDS_EXIT_USAGE;
 }

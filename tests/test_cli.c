@@ -246,6 +246,81 @@ static void optimize_errors(void **state)
     assert_int_equal(r.code, 0);
 }
 
+static void simulate_json_keys_and_determinism(void **state)
+{
+    (void)state;
+    static run_result r, r2;
+    run("simulate --distance 30 --seed 5 --json", &r);
+    assert_int_equal(r.code, 0);
+    cJSON *o = cJSON_Parse(r.out);
+    assert_non_null(o);
+    assert_close(num(o, "seed"), 5, 0);
+    assert_close(num(o, "distance"), 30, 0);
+    assert_string_equal(cJSON_GetObjectItem(o, "normalization")->valuestring, "ratio-sum");
+    const cJSON *dl = cJSON_GetObjectItem(o, "drivelines");
+    static const char *const names[] = {"open", "locked", "vds"};
+    for (int d = 0; d < 3; ++d) {
+        const cJSON *s = cJSON_GetObjectItem(dl, names[d]);
+        assert_non_null(s);
+        assert_true(num(s, "eta_mean") > 0.5 && num(s, "eta_mean") < 1.2);
+        (void)num(s, "eta_std");
+        (void)num(s, "V_mean");
+        (void)num(s, "immobilized_fraction");
+        (void)num(s, "slip_power_loss_mean");
+    }
+    (void)num(o, "gain_percent");
+    (void)num(o, "dF_LR_max");
+    (void)num(o, "alpha_max_deg");
+    cJSON_Delete(o);
+    run("simulate --distance 30 --seed 5 --json", &r2);
+    assert_string_equal(r.out, r2.out); /* same seed, byte-identical */
+
+    run("simulate --distance 20 --runs 4 --threads 1 --json", &r);
+    run("simulate --distance 20 --runs 4 --threads 2 --json", &r2);
+    assert_int_equal(r.code, 0);
+    assert_string_equal(r.out, r2.out); /* whatever the thread count */
+    o = cJSON_Parse(r.out);
+    const cJSON *mc = cJSON_GetObjectItem(o, "monte_carlo");
+    assert_close(num(mc, "runs"), 4, 0);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(mc, "gain_ci95")), 2);
+    cJSON_Delete(o);
+
+    run("simulate --distance 10 --csv /tmp/vds_test_sim.csv --drivelines open,vds", &r);
+    assert_int_equal(r.code, 0);
+    FILE *f = fopen("/tmp/vds_test_sim.csv", "r");
+    assert_non_null(f);
+    char line[8192];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_non_null(strstr(line, "x_m,mu_FL,r_FL"));
+    assert_non_null(strstr(line, "vds_F_RR"));
+    assert_null(strstr(line, "locked_"));
+    int rows = 0;
+    while (fgets(line, sizeof line, f))
+        ++rows;
+    fclose(f);
+    remove("/tmp/vds_test_sim.csv");
+    assert_int_equal(rows, 501);
+}
+
+static void simulate_errors(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("simulate --drivelines open,diesel", &r);
+    assert_int_equal(r.code, 1);
+    assert_non_null(strstr(r.err, "'diesel' is not allowed"));
+    run("simulate --distance -5", &r);
+    assert_int_equal(r.code, 1);
+    run("simulate --norm none", &r);
+    assert_int_equal(r.code, 1);
+    run("simulate --terrain-preset sand", &r);
+    assert_int_equal(r.code, 1);
+    run("simulate --terrain /nonexistent.json", &r);
+    assert_int_equal(r.code, 4);
+    run("simulate --help", &r);
+    assert_int_equal(r.code, 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -256,6 +331,8 @@ int main(void)
         cmocka_unit_test(immobilized_vehicle_reports_no_numbers),
         cmocka_unit_test(optimize_json_reproduces_table2_and_names_the_normalization),
         cmocka_unit_test(optimize_errors),
+        cmocka_unit_test(simulate_json_keys_and_determinism),
+        cmocka_unit_test(simulate_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

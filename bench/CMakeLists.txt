@@ -4,3 +4,7 @@ if(NLOPT_BENCH_FOUND)
   target_link_libraries(bench_optimize PRIVATE vds_static PkgConfig::NLOPT_BENCH m)
   target_compile_options(bench_optimize PRIVATE ${VDS_WARNINGS} -O2)
 endif()
+
+add_executable(bench_simulate bench_simulate.c)
+target_link_libraries(bench_simulate PRIVATE vds_static m)
+target_compile_options(bench_simulate PRIVATE ${VDS_WARNINGS} -O2)

@@ -185,8 +185,17 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
     if (G_hi == 0.0)
         x_lo = x_hi;
 
-    /* Safeguarded Newton on [x_lo, x_hi]: G(x_lo) > 0 >= G(x_hi). */
-    double x = 0.5 * (x_lo + x_hi);
+    /* Safeguarded Newton on [x_lo, x_hi]: G(x_lo) > 0 >= G(x_hi). First guess: Eq. (26)
+     * linearized at s_i = 0 with equal slips, s_da = F_sum / sum dF_i/ds(0). */
+    double slope0 = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        double d0;
+        vds_traction_force(&veh->wheel[i].traction, 0.0, &d0);
+        slope0 += d0;
+    }
+    double x = 1.0 - veh->F_sum_N / slope0;
+    if (!(x > x_lo && x < x_hi))
+        x = 0.5 * (x_lo + x_hi);
     double G = force_balance(veh, a, x, &dG);
     for (;;) {
         if (G == 0.0)
@@ -198,6 +207,8 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
         if (++it > o.max_iter)
             return out->status = VDS_ERR_NO_CONVERGENCE;
         double x_new = x - G / dG;
+        if (fabs(x_new - x) <= o.tol_x)
+            break; /* converged: the step is below the tolerance (or one ulp) */
         if (!(x_new > x_lo && x_new < x_hi))
             x_new = 0.5 * (x_lo + x_hi); /* Newton left the bracket: bisect */
         const double step = fabs(x_new - x);

@@ -220,10 +220,10 @@ static double wheel_slip_at(solve_ctx *c, size_t i, double mu, double *ds_dmu)
         else
             a = s;
         double sn = s - g / d;
+        if (fabs(sn - s) <= c->p->tol_rel * (1.0 + fabs(s)))
+            break; /* converged below the tolerance (or one ulp) */
         if (!(sn > a && sn < b))
             sn = 0.5 * (a + b);
-        if (sn == s)
-            break;
         s = sn;
     }
     *ds_dmu = 1.0 / d;
@@ -293,9 +293,11 @@ static vds_status inner_solve(solve_ctx *c)
         else
             b = mu;
         double mn = dG > 0.0 ? mu - G / dG : 0.5 * (a + b);
+        if (dG > 0.0 && fabs(mn - mu) <= c->p->tol_rel * (1.0 + fabs(mu)))
+            break; /* converged below the tolerance (or one ulp) */
         if (!(mn > a && mn < b))
             mn = 0.5 * (a + b);
-        if (mn == mu || b - a <= c->p->tol_rel * (1.0 + fabs(mu)))
+        if (b - a <= c->p->tol_rel * (1.0 + fabs(mu)))
             break;
         mu = mn;
     }

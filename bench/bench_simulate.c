@@ -54,7 +54,7 @@ int main(void)
         vds_sim_config c = vds_sim_config_default();
         vds_mc_summary mc;
         const double t0 = now_s();
-        vds_monte_carlo(&veh, &ter, &c, 8, threads, NULL, &mc);
+        vds_monte_carlo(&veh, &ter, &c, 8, threads, NULL, &mc, NULL, NULL);
         const double t = now_s() - t0;
         printf("Monte Carlo, 8 runs of 1000 m, %d thread(s): %.3f s (gain %+.3f %%)\n", threads, t,
                mc.gain_mean);

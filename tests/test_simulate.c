@@ -246,8 +246,8 @@ static void monte_carlo_independent_of_thread_count(void **state)
     const size_t runs = 6;
     vds_sim_result a[6], b[6];
     vds_mc_summary ma, mb;
-    assert_int_equal(vds_monte_carlo(&veh, &spec, &c, runs, 1, a, &ma), 0);
-    assert_int_equal(vds_monte_carlo(&veh, &spec, &c, runs, 2, b, &mb), 0);
+    assert_int_equal(vds_monte_carlo(&veh, &spec, &c, runs, 1, a, &ma, NULL, NULL), 0);
+    assert_int_equal(vds_monte_carlo(&veh, &spec, &c, runs, 2, b, &mb, NULL, NULL), 0);
     assert_memory_equal(&ma, &mb, sizeof ma);
     for (size_t k = 0; k < runs; ++k) {
         assert_memory_equal(a[k].stats, b[k].stats, sizeof a[k].stats);

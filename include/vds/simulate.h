@@ -77,7 +77,7 @@ typedef struct {
     double eta_open_paired, eta_vds_paired; /**< the two means behind gain_percent */
     /* per-step series when keep_series: [d][j] and [d][wheel * n_points + j] */
     unsigned char *status[VDS_N_DRIVELINES];
-    double *eta[VDS_N_DRIVELINES], *V[VDS_N_DRIVELINES];
+    double *eta[VDS_N_DRIVELINES], *V[VDS_N_DRIVELINES], *s_da[VDS_N_DRIVELINES];
     double *u[VDS_N_DRIVELINES], *s[VDS_N_DRIVELINES], *F[VDS_N_DRIVELINES];
     double *T[VDS_N_DRIVELINES], *omega[VDS_N_DRIVELINES];
     vds_terrain terrain;      /**< kept with the series */
@@ -96,14 +96,17 @@ typedef struct {
     double immobilized_fraction[VDS_N_DRIVELINES];
 } vds_mc_summary;
 
+/** Called after each finished run with the number done so far (one thread at a time). */
+typedef void (*vds_progress_fn)(size_t done, size_t total, void *ctx);
+
 /**
  * Runs the courses in parallel (OpenMP, `threads` threads; 0 = the OpenMP default). Each run's
  * stats go to per_run[k] (runs entries, may be NULL); the summary is aggregated in seed order,
- * so it is identical for any thread count. Returns 0, or -1 if a run failed.
+ * so it is identical for any thread count. progress may be NULL. Returns 0, or -1 if a run failed.
  */
 int vds_monte_carlo(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                     const vds_sim_config *cfg, size_t runs, int threads, vds_sim_result *per_run,
-                    vds_mc_summary *out);
+                    vds_mc_summary *out, vds_progress_fn progress, void *progress_ctx);
 
 #ifdef __cplusplus
 }

@@ -8,6 +8,7 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "outputs.h"
 #include "vds/simulate.h"
 #include "vds/terrain_file.h"
 
@@ -15,7 +16,7 @@ static const char *const simulate_help =
     "usage: vds simulate [--vehicle FILE | --preset NAME] [--terrain FILE | --terrain-preset nsl]\n"
     "                    [--distance M] [--step M] [--seed S] [--drivelines open,locked,vds]\n"
     "                    [--norm ratio-sum|mean-speed|power] [--sum VALUE] [--allow-skid]\n"
-    "                    [--runs N] [--threads T] [--csv FILE] [--json]\n"
+    "                    [--runs N] [--threads T] [--csv FILE] [--json] [--quiet]\n"
     "\n"
     "Drives the vehicle over a stochastic course (quasi-static, stepping along distance; every\n"
     "driveline on the same terrain) and compares open differentials, locked ratios (u_fd) and\n"
@@ -39,6 +40,7 @@ static const char *const simulate_help =
     "                        depend on it\n"
     "  --csv FILE            one run: the series per step; several runs: one row per run\n"
     "  --json                print one JSON object (docs/json-output.md)\n"
+    "  --quiet               no progress on the terminal (there is none when stderr is not one)\n"
     "  --help                this text\n"
     "\n"
     "Exit codes: 0 ok, 1 usage, 2 invalid input, 4 I/O.\n";
@@ -69,73 +71,6 @@ static int parse_drivelines(const char *text, unsigned *mask)
         return 0;
     }
     return 1;
-}
-
-static void stats_json(cJSON *o, const vds_sim_stats *s, int n_axles)
-{
-    cJSON_AddNumberToObject(o, "steps", (double)s->steps);
-    cli_json_number(o, "immobilized_fraction", s->immobilized_fraction);
-    cli_json_number(o, "eta_mean", s->eta_mean);
-    cli_json_number(o, "eta_std", s->eta_std);
-    cli_json_number(o, "eta_min", s->eta_min);
-    cli_json_number(o, "eta_max", s->eta_max);
-    cli_json_number(o, "V_mean", s->V_mean);
-    cli_json_number(o, "V_std", s->V_std);
-    cli_json_number(o, "V_min", s->V_min);
-    cli_json_number(o, "V_max", s->V_max);
-    cli_json_number(o, "V_time_mean", s->V_time_mean);
-    cli_json_number(o, "slip_power_loss_mean", s->slip_power_loss_mean_W);
-    cli_json_number(o, "tractive_efficiency_mean", s->tractive_efficiency_mean);
-    cJSON *a = cJSON_AddArrayToObject(o, "dF_LR_max_per_axle");
-    for (int k = 0; k < n_axles; ++k)
-        cJSON_AddItemToArray(a, cJSON_CreateNumber(s->dF_LR_max_N[k]));
-    cli_json_number(o, "dF_LR_max", s->dF_LR_max_all_N);
-    cli_json_number(o, "alpha_max_deg", s->alpha_max_deg);
-}
-
-static cJSON *result_json(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
-                          const vds_sim_result *r, const vds_mc_summary *mc)
-{
-    const vds_sim_config *c = &r->config;
-    cJSON *o = cJSON_CreateObject();
-    cJSON_AddStringToObject(o, "vehicle", veh->name);
-    cJSON_AddStringToObject(o, "terrain", ter->name);
-    cJSON_AddNumberToObject(o, "seed", (double)c->seed);
-    cli_json_number(o, "distance", c->distance_m);
-    cli_json_number(o, "step", c->dx_m);
-    cJSON_AddNumberToObject(o, "steps", (double)r->n_points);
-    cJSON_AddStringToObject(o, "normalization", vds_normalization_name(c->norm));
-    cJSON_AddBoolToObject(o, "no_skid", c->no_skid);
-    cli_json_number(o, "V_a_star", veh->model.omega0_rad_s * vds_rolling_radius_base(&veh->model));
-    cJSON *dl = cJSON_AddObjectToObject(o, "drivelines");
-    for (int d = 0; d < VDS_N_DRIVELINES; ++d)
-        if ((c->drivelines >> d) & 1u)
-            stats_json(cJSON_AddObjectToObject(dl, vds_driveline_name(d)), &r->stats[d], r->n_axles);
-    cli_json_number(o, "gain_percent", r->gain_percent);
-    cli_json_number(o, "gain_V_percent", r->gain_V_percent);
-    cJSON_AddNumberToObject(o, "paired_steps", (double)r->paired_steps);
-    const int has_vds = (c->drivelines >> VDS_DRIVELINE_VDS) & 1u;
-    cli_json_number(o, "dF_LR_max", has_vds ? r->stats[VDS_DRIVELINE_VDS].dF_LR_max_all_N : NAN);
-    cli_json_number(o, "alpha_max_deg", has_vds ? r->stats[VDS_DRIVELINE_VDS].alpha_max_deg : NAN);
-    if (mc) {
-        cJSON *m = cJSON_AddObjectToObject(o, "monte_carlo");
-        cJSON_AddNumberToObject(m, "runs", (double)mc->runs);
-        cJSON_AddNumberToObject(m, "seed_first", (double)c->seed);
-        cli_json_number(m, "gain_mean", mc->gain_mean);
-        cli_json_number(m, "gain_std", mc->gain_std);
-        cJSON *ci = cJSON_AddArrayToObject(m, "gain_ci95");
-        cJSON_AddItemToArray(ci, cJSON_CreateNumber(isfinite(mc->gain_ci95_lo) ? mc->gain_ci95_lo : 0));
-        cJSON_AddItemToArray(ci, cJSON_CreateNumber(isfinite(mc->gain_ci95_hi) ? mc->gain_ci95_hi : 0));
-        if (!isfinite(mc->gain_ci95_lo)) {
-            cJSON_DeleteItemFromObject(m, "gain_ci95");
-            cJSON_AddNullToObject(m, "gain_ci95");
-        }
-        cJSON *em = cJSON_AddObjectToObject(m, "eta_mean");
-        for (int d = 0; d < VDS_N_DRIVELINES; ++d)
-            if ((c->drivelines >> d) & 1u)
-                cli_json_number(em, vds_driveline_name(d), mc->eta_mean[d]);
-    }
-    return o;
 }
 
 static void print_text(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
@@ -169,83 +104,6 @@ static void print_text(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                mc->runs, mc->gain_mean, mc->gain_ci95_lo, mc->gain_ci95_hi);
 }
 
-static int write_series_csv(const char *path, const vds_vehicle_spec *veh, const vds_sim_result *r)
-{
-    FILE *f = cli_open_output("simulate", path);
-    if (!f)
-        return VDS_EXIT_IO;
-    const size_t n = r->n_points, nw = r->n_wheels;
-    static const char *const q[] = {"u", "s", "F", "T", "omega"};
-    fprintf(f, "x_m");
-    for (size_t i = 0; i < nw; ++i)
-        fprintf(f, ",mu_%s,r_%s", veh->info[i].name, veh->info[i].name);
-    for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
-        if (!r->eta[d])
-            continue;
-        const char *dn = vds_driveline_name(d);
-        fprintf(f, ",%s_status,%s_eta,%s_V_x", dn, dn, dn);
-        for (size_t k = 0; k < 5; ++k)
-            for (size_t i = 0; i < nw; ++i)
-                fprintf(f, ",%s_%s_%s", dn, q[k], veh->info[i].name);
-    }
-    fputc('\n', f);
-    for (size_t j = 0; j < n; ++j) {
-        fprintf(f, "%.6f", (double)j * r->config.dx_m);
-        for (size_t i = 0; i < nw; ++i)
-            fprintf(f, ",%.8g,%.8g", r->terrain.mu_px[i * n + j],
-                    veh->model.wheel[i].r0_m * r->terrain.r_factor[i * n + j]);
-        for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
-            if (!r->eta[d])
-                continue;
-            const int ok = r->status[d][j] == 0;
-            fprintf(f, ",%s", ok ? "ok" : r->status[d][j] == VDS_IMMOBILIZED ? "immobilized"
-                                                                              : "infeasible");
-            if (ok)
-                fprintf(f, ",%.8g,%.8g", r->eta[d][j], r->V[d][j]);
-            else
-                fprintf(f, ",,");
-            const double *cols[5] = {r->u[d], r->s[d], r->F[d], r->T[d], r->omega[d]};
-            for (size_t k = 0; k < 5; ++k)
-                for (size_t i = 0; i < nw; ++i) {
-                    if (ok)
-                        fprintf(f, ",%.8g", cols[k][i * n + j]);
-                    else
-                        fputc(',', f);
-                }
-        }
-        fputc('\n', f);
-    }
-    return cli_close_output("simulate", path, f);
-}
-
-static int write_runs_csv(const char *path, const vds_sim_result *runs, size_t nr)
-{
-    FILE *f = cli_open_output("simulate", path);
-    if (!f)
-        return VDS_EXIT_IO;
-    fprintf(f, "seed,open_eta_mean,locked_eta_mean,vds_eta_mean,open_immobilized_fraction,"
-               "gain_percent\n");
-    for (size_t k = 0; k < nr; ++k) {
-        const vds_sim_result *r = &runs[k];
-        fprintf(f, "%lu", r->config.seed);
-        for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
-            if (isfinite(r->stats[d].eta_mean))
-                fprintf(f, ",%.10g", r->stats[d].eta_mean);
-            else
-                fputc(',', f);
-        }
-        if (isfinite(r->stats[0].immobilized_fraction))
-            fprintf(f, ",%.10g", r->stats[0].immobilized_fraction);
-        else
-            fputc(',', f);
-        if (isfinite(r->gain_percent))
-            fprintf(f, ",%.10g\n", r->gain_percent);
-        else
-            fprintf(f, ",\n");
-    }
-    return cli_close_output("simulate", path, f);
-}
-
 int cmd_simulate(int argc, char **argv)
 {
     cli_args a;
@@ -254,7 +112,7 @@ int cmd_simulate(int argc, char **argv)
     const char *norm_text = "ratio-sum";
     vds_sim_config cfg = vds_sim_config_default();
     long runs = 1, threads = 0, seed = 1;
-    int json = 0, r;
+    int json = 0, r, quiet = 0;
     cli_args_init(&a, "simulate", argc, argv);
     while ((r = cli_next(&a)) > 0) {
         const int v = cli_vehicle_option(&a, &vo);
@@ -266,11 +124,13 @@ int cmd_simulate(int argc, char **argv)
         if (cli_is(&a, "--help")) {
             fputs(simulate_help, stdout);
             return VDS_EXIT_OK;
-        } else if (cli_is(&a, "--json") || cli_is(&a, "--allow-skid")) {
+        } else if (cli_is(&a, "--json") || cli_is(&a, "--allow-skid") || cli_is(&a, "--quiet")) {
             if (!cli_no_value(&a))
                 return VDS_EXIT_USAGE;
             if (cli_is(&a, "--json"))
                 json = 1;
+            else if (cli_is(&a, "--quiet"))
+                quiet = 1;
             else
                 cfg.no_skid = 0;
             continue;
@@ -355,6 +215,7 @@ int cmd_simulate(int argc, char **argv)
         return VDS_EXIT_USAGE;
     }
     gsl_set_error_handler_off();
+    out_progress prog = out_progress_start("simulate: Monte Carlo", quiet);
     vds_sim_result first;
     vds_mc_summary mc;
     vds_sim_result *all = NULL;
@@ -364,25 +225,26 @@ int cmd_simulate(int argc, char **argv)
             fprintf(stderr, "vds simulate: out of memory or invalid course\n");
             return VDS_EXIT_IO;
         }
-        if (csv && (code = write_series_csv(csv, &veh, &first)) != VDS_EXIT_OK) {
+        if (csv && (code = out_series_csv(csv, &veh, &first, 0, first.n_points, 1)) != VDS_EXIT_OK) {
             vds_sim_result_free(&first);
             return code;
         }
     } else {
         all = calloc((size_t)runs, sizeof *all);
-        if (!all || vds_monte_carlo(&veh, &ter, &cfg, (size_t)runs, (int)threads, all, &mc) != 0) {
+        if (!all || vds_monte_carlo(&veh, &ter, &cfg, (size_t)runs, (int)threads, all, &mc, out_progress_fn(&prog), &prog) != 0) {
             free(all);
             fprintf(stderr, "vds simulate: out of memory or invalid course\n");
             return VDS_EXIT_IO;
         }
+        out_progress_end(&prog);
         first = all[0];
-        if (csv && (code = write_runs_csv(csv, all, (size_t)runs)) != VDS_EXIT_OK) {
+        if (csv && (code = out_runs_csv(csv, all, (size_t)runs)) != VDS_EXIT_OK) {
             free(all);
             return code;
         }
     }
     if (json)
-        code = cli_print_json(result_json(&veh, &ter, &first, runs > 1 ? &mc : NULL));
+        code = cli_print_json(out_sim_json(&veh, &ter, &first, runs > 1 ? &mc : NULL));
     else
         print_text(&veh, &ter, &first, runs > 1 ? &mc : NULL);
     if (all)

@@ -5,6 +5,7 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "outputs.h"
 #include "vds/sweep.h"
 
 static const char *const sweep_help =
@@ -29,38 +30,6 @@ static const char *const sweep_help =
     "  --help           this text\n"
     "\n"
     "Exit codes: 0 ok, 1 usage, 2 invalid input, 3 immobilized everywhere, 4 I/O.\n";
-
-static const char *case_name(vds_sweep_case c)
-{
-    return c == VDS_CASE_I ? "I" : c == VDS_CASE_II ? "II" : "III";
-}
-
-static int write_csv(const char *path, const vds_vehicle_spec *spec, const vds_sweep *sw,
-                     int points)
-{
-    FILE *f = cli_open_output("sweep", path);
-    if (!f)
-        return VDS_EXIT_IO;
-    fprintf(f, "p,u1,u2,status,m_H1,m_H2,s1,s2,F1_N,F2_N,s_da,eta_vmp,s_dv\n");
-    for (int k = 0; k < points; ++k) {
-        const double p = sw->p_min + (sw->p_max - sw->p_min) * (double)k / (double)(points - 1);
-        double u[VDS_MAX_WHEELS], u1, u2;
-        vds_sweep_ratios(sw, spec, p, u);
-        vds_sweep_axle_ratios(sw, spec->model.u_fd, p, &u1, &u2);
-        vds_state st;
-        const vds_status s = vds_evaluate(&spec->model, u, NULL, &st);
-        const vds_axle_values a1 = vds_axle_summary(spec, &st, 1);
-        const vds_axle_values a2 = vds_axle_summary(spec, &st, 2);
-        if (s == VDS_OK)
-            fprintf(f, "%.10g,%.10g,%.10g,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n",
-                    p, u1, u2, vds_status_word(s), a1.m_H, a2.m_H, a1.s, a2.s, a1.F_x_N, a2.F_x_N,
-                    st.s_da, st.eta_vmp, st.s_dv);
-        else
-            fprintf(f, "%.10g,%.10g,%.10g,%s,%.10g,%.10g,,,,,,,\n", p, u1, u2, vds_status_word(s),
-                    a1.m_H, a2.m_H);
-    }
-    return cli_close_output("sweep", path, f);
-}
 
 int cmd_sweep(int argc, char **argv)
 {
@@ -125,7 +94,7 @@ int cmd_sweep(int argc, char **argv)
     gsl_set_error_handler_off();
     const vds_sweep sw = vds_sweep_paper(&spec, which);
     const int np = (int)points;
-    if (csv && (code = write_csv(csv, &spec, &sw, np)) != VDS_EXIT_OK)
+    if (csv && (code = out_sweep_csv(csv, &spec, &sw, np)) != VDS_EXIT_OK)
         return code;
     const double tol = 1e-10;
     const vds_sweep_optimum opt = vds_sweep_maximize(&spec, &sw, np, tol);
@@ -133,41 +102,12 @@ int cmd_sweep(int argc, char **argv)
     const int nz = vds_sweep_zero_forces(&spec, &sw, np, tol, zf, 64);
 
     if (json) {
-        cJSON *o = cJSON_CreateObject();
-        cJSON_AddStringToObject(o, "case", case_name(which));
-        cJSON_AddStringToObject(o, "vehicle", spec.name);
-        cJSON_AddNumberToObject(o, "points", (double)np);
-        cli_json_number(o, "p_min", sw.p_min);
-        cli_json_number(o, "p_max", sw.p_max);
-        if (which == VDS_CASE_III)
-            cli_json_number(o, "ratio_sum", sw.ratio_sum);
-        cJSON_AddStringToObject(o, "status", vds_status_word(opt.status));
-        if (opt.status == VDS_OK) {
-            cJSON *m = cJSON_AddObjectToObject(o, "optimum");
-            cli_json_number(m, "u1", opt.u1);
-            cli_json_number(m, "u2", opt.u2);
-            cli_json_number(m, "eta_vmp", opt.eta_vmp);
-            cli_json_number(m, "s_dv", opt.s_dv);
-            cli_json_number(m, "s1", opt.s1);
-            cli_json_number(m, "s2", opt.s2);
-            cJSON_AddBoolToObject(m, "at_bound", opt.at_bound);
-        } else {
-            cJSON_AddNullToObject(o, "optimum");
-        }
-        cJSON *z = cJSON_AddArrayToObject(o, "zero_force");
-        for (int i = 0; i < nz; ++i) {
-            cJSON *e = cJSON_CreateObject();
-            cJSON_AddNumberToObject(e, "axle", zf[i].axle);
-            cli_json_number(e, "u", zf[i].p);
-            cli_json_number(e, "u1", zf[i].u1);
-            cli_json_number(e, "u2", zf[i].u2);
-            cJSON_AddItemToArray(z, e);
-        }
+        cJSON *o = out_sweep_json(&spec, &sw, np, &opt, zf, nz);
         if (csv)
             cJSON_AddStringToObject(o, "csv", csv);
         code = cli_print_json(o);
     } else {
-        printf("Case %s on vehicle %s: %s from %.4f to %.4f, %d points%s\n", case_name(which),
+        printf("Case %s on vehicle %s: %s from %.4f to %.4f, %d points%s\n", out_case_name(which),
                spec.name, which == VDS_CASE_II ? "u2" : "u1", sw.p_min, sw.p_max, np,
                which == VDS_CASE_III ? " (u1 + u2 = 2.1 u_fd)" : "");
         if (opt.status == VDS_OK) {

@@ -96,12 +96,13 @@ static int alloc_series(vds_sim_result *r)
         r->status[d] = calloc(n, 1);
         r->eta[d] = calloc(n, sizeof(double));
         r->V[d] = calloc(n, sizeof(double));
+        r->s_da[d] = calloc(n, sizeof(double));
         r->u[d] = calloc(n * nw, sizeof(double));
         r->s[d] = calloc(n * nw, sizeof(double));
         r->F[d] = calloc(n * nw, sizeof(double));
         r->T[d] = calloc(n * nw, sizeof(double));
         r->omega[d] = calloc(n * nw, sizeof(double));
-        if (!r->status[d] || !r->eta[d] || !r->V[d] || !r->u[d] || !r->s[d] || !r->F[d] ||
+        if (!r->status[d] || !r->eta[d] || !r->V[d] || !r->s_da[d] || !r->u[d] || !r->s[d] || !r->F[d] ||
             !r->T[d] || !r->omega[d])
             return -1;
     }
@@ -114,13 +115,14 @@ void vds_sim_result_free(vds_sim_result *r)
         free(r->status[d]);
         free(r->eta[d]);
         free(r->V[d]);
+        free(r->s_da[d]);
         free(r->u[d]);
         free(r->s[d]);
         free(r->F[d]);
         free(r->T[d]);
         free(r->omega[d]);
         r->status[d] = NULL;
-        r->eta[d] = r->V[d] = r->u[d] = r->s[d] = r->F[d] = r->T[d] = r->omega[d] = NULL;
+        r->eta[d] = r->V[d] = r->s_da[d] = r->u[d] = r->s[d] = r->F[d] = r->T[d] = r->omega[d] = NULL;
     }
     vds_terrain_free(&r->terrain);
 }
@@ -211,6 +213,7 @@ int vds_simulate(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                 res->status[d][j] = (unsigned char)(ok ? 0 : (status[d] > 0 ? status[d] : 9));
                 res->eta[d][j] = eta;
                 res->V[d][j] = ok ? s->V_x_m_s : 0.0;
+                res->s_da[d][j] = ok ? s->s_da : 0.0;
                 for (size_t i = 0; i < nw; ++i) {
                     res->u[d][i * n + j] = ok ? s->u[i] : 0.0;
                     res->s[d][i * n + j] = ok ? s->s[i] : 0.0;
@@ -291,7 +294,7 @@ int vds_simulate(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
 
 int vds_monte_carlo(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                     const vds_sim_config *cfg, size_t runs, int threads, vds_sim_result *per_run,
-                    vds_mc_summary *out)
+                    vds_mc_summary *out, vds_progress_fn progress, void *progress_ctx)
 {
     memset(out, 0, sizeof *out);
     out->runs = runs;
@@ -301,6 +304,7 @@ int vds_monte_carlo(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
     if (!res)
         return -1;
     int failed = 0;
+    size_t done = 0;
     const long long nr = (long long)runs;
 #ifdef _OPENMP
     const int nt = threads > 0 ? threads : omp_get_max_threads();
@@ -313,6 +317,14 @@ int vds_monte_carlo(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
         c.seed = cfg->seed + (unsigned long)k;
         c.keep_series = 0;
         failed |= vds_simulate(veh, ter, &c, &res[k]) != 0;
+#ifdef _OPENMP
+#pragma omp critical(vds_progress)
+#endif
+        {
+            ++done;
+            if (progress)
+                progress(done, runs, progress_ctx);
+        }
     }
     if (!failed) {
         /* aggregation in seed order: the same numbers for any thread count */

@@ -70,7 +70,7 @@ set_target_properties(vds_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION
 
 # --- command line --------------------------------------------------------------------------
 add_executable(vds src/cli/main.c src/cli/cli_common.c src/cli/outputs.c src/cli/cmd_eval.c src/cli/cmd_sweep.c
-  src/cli/cmd_optimize.c src/cli/cmd_simulate.c)
+  src/cli/cmd_optimize.c src/cli/cmd_simulate.c src/cli/cmd_report.c src/cli/report_figures.c)
 target_link_libraries(vds PRIVATE vds_static)
 target_compile_options(vds PRIVATE ${VDS_WARNINGS})
 target_compile_definitions(vds PRIVATE VDS_VERSION="${PROJECT_VERSION}")

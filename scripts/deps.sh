@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages vds needs, only those that are missing.
 set -euo pipefail
-packages=(build-essential cmake pkg-config libcjson-dev libgsl-dev libcmocka-dev libnlopt-dev)
+packages=(build-essential cmake pkg-config libcjson-dev libgsl-dev libcmocka-dev libnlopt-dev gnuplot-nox)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,13 +1,7 @@
 #!/usr/bin/env bash
-# Builds vds and runs the paper's study on the built-in defaults (preset paper-4x4).
+# Builds vds and reproduces the paper's whole study on the built-in defaults (paper-4x4 on nsl):
+# data, figures, report.md and report.html in out/report.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/build.sh build
-mkdir -p out
-for c in I II III; do
-  echo "== vds sweep --case $c"
-  ./build/vds sweep --case "$c" --csv "out/sweep-case-$c.csv"
-  echo
-done
-echo "== vds eval with every ratio at u_fd (the base driveline)"
-./build/vds eval --ratios 4.3,4.3,4.3,4.3
+./build/vds report --out out/report

@@ -321,6 +321,140 @@ static void simulate_errors(void **state)
     assert_int_equal(r.code, 0);
 }
 
+static cJSON *read_json_file(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    static char buf[1 << 20];
+    const size_t n = fread(buf, 1, sizeof buf - 1, f);
+    fclose(f);
+    buf[n] = '\0';
+    return cJSON_Parse(buf);
+}
+
+static int file_exists(const char *dir, const char *name)
+{
+    char path[512];
+    snprintf(path, sizeof path, "%s/%s", dir, name);
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return 0;
+    fseek(f, 0, SEEK_END);
+    const long size = ftell(f);
+    fclose(f);
+    return size > 0;
+}
+
+/* vds report end to end on a short course: every listed file, and the numbers are those of
+ * vds sweep --json and vds simulate --json for the same inputs. */
+static void report_writes_every_file_and_matches_the_commands(void **state)
+{
+    (void)state;
+    static run_result r, s;
+    const char *dir = "/tmp/vds_test_report";
+    run("report --out /tmp/vds_test_report --distance 20 --runs 3 --points 101", &r);
+    if (r.code != 0)
+        fail_msg("vds report exited %d: %s", r.code, r.err);
+    assert_string_equal(r.err, ""); /* no progress: stderr is not a terminal */
+    static const char *const files[] = {
+        "report.md", "report.html", "report.json", "sweep-case-I.csv", "sweep-case-II.csv",
+        "sweep-case-III.csv", "course-1s.csv", "course-all.csv", "monte-carlo-runs.csv"};
+    for (size_t k = 0; k < sizeof files / sizeof files[0]; ++k)
+        if (!file_exists(dir, files[k]))
+            fail_msg("missing %s", files[k]);
+    static const char *const figs[] = {
+        "fig02_kinematic_discrepancy", "fig03_tire_slippage", "fig04_circumferential_force",
+        "fig05_mobility_index", "fig06_velocity_loss_slippage", "fig08_peak_friction_1s",
+        "fig08_peak_friction_course", "fig09_rolling_radius_1s", "fig09_rolling_radius_course",
+        "fig10_open_forces_slippage_1s", "fig10_open_forces_slippage_course",
+        "fig11_vds_forces_slippage_1s", "fig11_vds_forces_slippage_course",
+        "fig12_mobility_index_1s", "fig12_mobility_index_course", "fig13_velocity_1s",
+        "fig13_velocity_course"};
+    for (size_t k = 0; k < sizeof figs / sizeof figs[0]; ++k) {
+        static const char *const ext[] = {".gp", ".png", ".svg"};
+        for (int e = 0; e < 3; ++e) {
+            char name[128];
+            snprintf(name, sizeof name, "%s%s", figs[k], ext[e]);
+            if (!file_exists(dir, name))
+                fail_msg("missing %s", name);
+        }
+    }
+    cJSON *rep = read_json_file("/tmp/vds_test_report/report.json");
+    assert_non_null(rep);
+    static const char *const cases[] = {"I", "II", "III"};
+    for (int c = 0; c < 3; ++c) {
+        char args[128];
+        snprintf(args, sizeof args, "sweep --case %s --points 101 --json", cases[c]);
+        run(args, &s);
+        assert_int_equal(s.code, 0);
+        cJSON *sw = cJSON_Parse(s.out);
+        const cJSON *in_report = cJSON_GetObjectItem(cJSON_GetObjectItem(rep, "sweeps"), cases[c]);
+        assert_true(cJSON_Compare(sw, in_report, 1));
+        cJSON_Delete(sw);
+    }
+    run("simulate --distance 20 --json", &s);
+    assert_int_equal(s.code, 0);
+    cJSON *sim = cJSON_Parse(s.out);
+    assert_true(cJSON_Compare(sim, cJSON_GetObjectItem(rep, "simulation"), 1));
+    run("simulate --distance 20 --runs 3 --json", &s);
+    cJSON *mc = cJSON_Parse(s.out);
+    assert_true(cJSON_Compare(cJSON_GetObjectItem(mc, "monte_carlo"), cJSON_GetObjectItem(rep, "monte_carlo"), 1));
+    cJSON_Delete(mc);
+    run("simulate --distance 20 --norm mean-speed --drivelines open,vds --json", &s);
+    mc = cJSON_Parse(s.out);
+    assert_true(cJSON_Compare(cJSON_GetObjectItem(mc, "drivelines"),
+                              cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(rep, "normalizations"), "mean-speed"), "drivelines"), 1));
+    cJSON_Delete(mc);
+
+    /* the tables show those numbers */
+    FILE *f = fopen("/tmp/vds_test_report/report.md", "r");
+    static char md[1 << 18];
+    const size_t n = fread(md, 1, sizeof md - 1, f);
+    md[n] = '\0';
+    fclose(f);
+    const cJSON *opt = cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(rep, "sweeps"), "III"), "optimum");
+    char expect[64];
+    snprintf(expect, sizeof expect, "| eta_vmp^max | 0.880 | %.5f |", num(opt, "eta_vmp"));
+    assert_non_null(strstr(md, expect));
+    snprintf(expect, sizeof expect, "| u_1^mo | 4.774 | %.5f |", num(opt, "u1"));
+    assert_non_null(strstr(md, expect));
+    const cJSON *open = cJSON_GetObjectItem(cJSON_GetObjectItem(sim, "drivelines"), "open");
+    snprintf(expect, sizeof expect, "| 0.8972 | %.6f |", num(open, "eta_mean"));
+    assert_non_null(strstr(md, expect));
+    snprintf(expect, sizeof expect, "| 16.61 | %.4f |", num(sim, "gain_percent"));
+    assert_non_null(strstr(md, expect));
+    cJSON_Delete(sim);
+    cJSON_Delete(rep);
+    /* the HTML is self-contained: figures inline */
+    f = fopen("/tmp/vds_test_report/report.html", "r");
+    static char html[1 << 21];
+    const size_t m = fread(html, 1, sizeof html - 1, f);
+    html[m] = '\0';
+    fclose(f);
+    assert_non_null(strstr(html, "<svg"));
+    assert_null(strstr(html, "<img"));
+    assert_null(strstr(html, "nan"));
+    assert_int_equal(system("rm -rf /tmp/vds_test_report"), 0);
+}
+
+static void report_without_figures_and_errors(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("report --out /tmp/vds_test_report2 --distance 5 --runs 1 --no-figures --quiet", &r);
+    assert_int_equal(r.code, 0);
+    assert_true(file_exists("/tmp/vds_test_report2", "fig05_mobility_index.gp"));
+    assert_false(file_exists("/tmp/vds_test_report2", "fig05_mobility_index.png"));
+    assert_true(file_exists("/tmp/vds_test_report2", "report.html"));
+    assert_int_equal(system("rm -rf /tmp/vds_test_report2"), 0);
+    run("report --out /proc/vds-cannot-write", &r);
+    assert_int_equal(r.code, 4);
+    assert_non_null(strstr(r.err, "cannot create the folder"));
+    run("report --runs 0", &r);
+    assert_int_equal(r.code, 1);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -333,6 +467,8 @@ int main(void)
         cmocka_unit_test(optimize_errors),
         cmocka_unit_test(simulate_json_keys_and_determinism),
         cmocka_unit_test(simulate_errors),
+        cmocka_unit_test(report_writes_every_file_and_matches_the_commands),
+        cmocka_unit_test(report_without_figures_and_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

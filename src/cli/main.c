@@ -19,6 +19,7 @@ static const char *const main_help =
     "  sweep     the paper's Table 1 cases: Figs. 2-6 data, Table 2, zero-force ratios\n"
     "  optimize  optimal virtual gear ratios (the VDS, Eqs. 23-30)\n"
     "  simulate  the 1000 m stochastic course: open differentials, locked, VDS (Tables 3-4)\n"
+    "  report    the whole paper in one folder: CSV, figures (gnuplot), report.md/.html\n"
     "\n"
     "Vehicles: --vehicle FILE (JSON, docs/vehicle-file.md) or --preset NAME;\n"
     "built-in presets: paper-4x4 (the default). Terrains: --terrain FILE\n"
@@ -59,6 +60,8 @@ int main(int argc, char **argv)
         return cmd_optimize(argc - 2, argv + 2);
     if (strcmp(cmd, "simulate") == 0)
         return cmd_simulate(argc - 2, argv + 2);
-    fprintf(stderr, "vds: unknown command '%s'; allowed: eval, sweep, optimize, simulate (see vds --help)\n", cmd);
+    if (strcmp(cmd, "report") == 0)
+        return cmd_report(argc - 2, argv + 2);
+    fprintf(stderr, "vds: unknown command '%s'; allowed: eval, sweep, optimize, simulate, report (see vds --help)\n", cmd);
     return VDS_EXIT_USAGE;
 }

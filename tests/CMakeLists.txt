@@ -17,6 +17,7 @@ pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 vds_test(test_optimize reference_nlopt.c)
 target_link_libraries(test_optimize PRIVATE PkgConfig::NLOPT)
 vds_test(test_simulate)
+vds_test(test_properties)
 vds_test(test_cli)
 add_dependencies(test_cli vds)
 

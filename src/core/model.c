@@ -197,6 +197,7 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
     if (!(x > x_lo && x < x_hi))
         x = 0.5 * (x_lo + x_hi);
     double G = force_balance(veh, a, x, &dG);
+    double step_old = x_hi - x_lo, step = step_old;
     for (;;) {
         if (G == 0.0)
             break;
@@ -206,15 +207,19 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
             x_hi = x;
         if (++it > o.max_iter)
             return out->status = VDS_ERR_NO_CONVERGENCE;
+        const double tol = o.tol_x * fmax(1.0, fabs(x));
         double x_new = x - G / dG;
-        if (fabs(x_new - x) <= o.tol_x)
+        if (fabs(x_new - x) <= tol)
             break; /* converged: the step is below the tolerance (or one ulp) */
-        if (!(x_new > x_lo && x_new < x_hi))
-            x_new = 0.5 * (x_lo + x_hi); /* Newton left the bracket: bisect */
-        const double step = fabs(x_new - x);
+        /* bisect when Newton leaves the bracket or does not halve the step before last: the
+         * force sum has an inflection at s = 0, where plain Newton can cycle */
+        if (!(x_new > x_lo && x_new < x_hi) || 2.0 * fabs(x_new - x) > fabs(step_old))
+            x_new = 0.5 * (x_lo + x_hi);
+        step_old = step;
+        step = fabs(x_new - x);
         x = x_new;
         G = force_balance(veh, a, x, &dG);
-        if (step <= o.tol_x || x_hi - x_lo <= o.tol_x)
+        if (step <= tol || x_hi - x_lo <= tol)
             break;
     }
     vds_state_at_speed(veh, u, out->V_a_m_s * x, out);

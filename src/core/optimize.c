@@ -209,7 +209,7 @@ static double wheel_slip_at(solve_ctx *c, size_t i, double mu, double *ds_dmu)
     if (!(s > a && s < b))
         s = 0.5 * (a + b);
     const double tol = 4.0 * c->p->tol_rel * (1.0 + fabs(mu));
-    double d = 1.0;
+    double d = 1.0, step = b - a, step_old = step;
     for (int it = 0; it < c->p->max_iter; ++it) {
         const double g = wheel_lnm(c, i, s, &d) - mu;
         ++c->iterations;
@@ -222,8 +222,10 @@ static double wheel_slip_at(solve_ctx *c, size_t i, double mu, double *ds_dmu)
         double sn = s - g / d;
         if (fabs(sn - s) <= c->p->tol_rel * (1.0 + fabs(s)))
             break; /* converged below the tolerance (or one ulp) */
-        if (!(sn > a && sn < b))
-            sn = 0.5 * (a + b);
+        if (!(sn > a && sn < b) || 2.0 * fabs(sn - s) > fabs(step_old))
+            sn = 0.5 * (a + b); /* outside the bracket, or not converging fast: bisect */
+        step_old = step;
+        step = fabs(sn - s);
         s = sn;
     }
     *ds_dmu = 1.0 / d;
@@ -260,7 +262,7 @@ static vds_status inner_solve(solve_ctx *c)
         return VDS_OK;
     }
     double a = mu_a, b = mu_b;
-    double mu = c->mu;
+    double mu = c->mu, step = b - a, step_old = step;
     if (!(c->have_mu && mu > a && mu < b)) {
         /* cold start: the mean marginal cost of a force split in proportion to capacity */
         mu = 0.0;
@@ -295,10 +297,12 @@ static vds_status inner_solve(solve_ctx *c)
         double mn = dG > 0.0 ? mu - G / dG : 0.5 * (a + b);
         if (dG > 0.0 && fabs(mn - mu) <= c->p->tol_rel * (1.0 + fabs(mu)))
             break; /* converged below the tolerance (or one ulp) */
-        if (!(mn > a && mn < b))
-            mn = 0.5 * (a + b);
+        if (!(mn > a && mn < b) || 2.0 * fabs(mn - mu) > fabs(step_old))
+            mn = 0.5 * (a + b); /* outside the bracket, or not converging fast: bisect */
         if (b - a <= c->p->tol_rel * (1.0 + fabs(mu)))
             break;
+        step_old = step;
+        step = fabs(mn - mu);
         mu = mn;
     }
     c->mu = mu;

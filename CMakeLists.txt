@@ -12,10 +12,15 @@ option(VDS_WERROR "Treat warnings as errors" ON)
 option(VDS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(VDS_BUILD_TESTS "Build the tests" ON)
 option(VDS_BUILD_BENCH "Build the benchmarks" ON)
+option(VDS_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
 
 set(VDS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
 if(VDS_WERROR)
   list(APPEND VDS_WARNINGS -Werror)
+endif()
+if(VDS_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
 endif()
 if(VDS_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
@@ -69,11 +74,16 @@ endforeach()
 set_target_properties(vds_shared PROPERTIES VERSION ${PROJECT_VERSION} SOVERSION 0)
 
 # --- command line --------------------------------------------------------------------------
-add_executable(vds src/cli/main.c src/cli/cli_common.c src/cli/outputs.c src/cli/cmd_eval.c src/cli/cmd_sweep.c
-  src/cli/cmd_optimize.c src/cli/cmd_simulate.c src/cli/cmd_report.c src/cli/report_figures.c)
-target_link_libraries(vds PRIVATE vds_static)
+set(VDS_CLI_SOURCES src/cli/dispatch.c src/cli/cli_common.c src/cli/outputs.c src/cli/cmd_eval.c
+  src/cli/cmd_sweep.c src/cli/cmd_optimize.c src/cli/cmd_simulate.c src/cli/cmd_report.c
+  src/cli/report_figures.c)
+add_library(vds_cli STATIC ${VDS_CLI_SOURCES})
+target_link_libraries(vds_cli PUBLIC vds_static)
+target_compile_options(vds_cli PRIVATE ${VDS_WARNINGS})
+target_compile_definitions(vds_cli PRIVATE VDS_VERSION="${PROJECT_VERSION}")
+add_executable(vds src/cli/main.c)
+target_link_libraries(vds PRIVATE vds_cli)
 target_compile_options(vds PRIVATE ${VDS_WARNINGS})
-target_compile_definitions(vds PRIVATE VDS_VERSION="${PROJECT_VERSION}")
 
 # --- install -------------------------------------------------------------------------------
 install(TARGETS vds vds_static vds_shared vds_core_static vds_core_shared
@@ -90,6 +100,9 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/vds-core.pc ${CMAKE_CURRENT_BINARY_DIR
 if(VDS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(VDS_FUZZ)
+  add_subdirectory(fuzz)
 endif()
 if(VDS_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)

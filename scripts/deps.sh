@@ -1,7 +1,12 @@
 #!/usr/bin/env bash
 # Installs the Debian packages vds needs, only those that are missing.
+# Usage: deps.sh [ci]
 set -euo pipefail
 packages=(build-essential cmake pkg-config libcjson-dev libgsl-dev libcmocka-dev libnlopt-dev gnuplot-nox)
+# `deps.sh ci`: also what the hardening jobs need (fuzzing with clang's libFuzzer, valgrind)
+if [ "${1:-}" = "ci" ]; then
+  packages+=(clang libclang-rt-14-dev valgrind)
+fi
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -1,4 +1,7 @@
+#define _POSIX_C_SOURCE 200809L
 #include "json_read.h"
+
+#include <sys/stat.h>
 
 #include <math.h>
 #include <stdarg.h>
@@ -144,6 +147,11 @@ char *jr_slurp(const char *path)
     FILE *f = fopen(path, "rb");
     if (!f)
         return NULL;
+    struct stat sb;
+    if (fstat(fileno(f), &sb) != 0 || !S_ISREG(sb.st_mode)) { /* no FIFOs, devices, folders */
+        fclose(f);
+        return NULL;
+    }
     size_t cap = 4096, len = 0;
     char *buf = malloc(cap);
     while (buf) {

@@ -1,0 +1,68 @@
+/* The vds command line: the command table and the top-level --help (main.c calls it; the CLI
+ * fuzzer calls it too). */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli_common.h"
+#include "commands.h"
+
+#ifndef VDS_VERSION
+#define VDS_VERSION "unknown"
+#endif
+
+static const char *const main_help =
+    "usage: vds COMMAND [options]      (vds COMMAND --help for each command)\n"
+    "\n"
+    "Virtual Driveline System for electric vehicles with one motor per wheel.\n"
+    "\n"
+    "Commands:\n"
+    "  eval      evaluate one set of gear ratios (Eqs. 3-30)\n"
+    "  sweep     the paper's Table 1 cases: Figs. 2-6 data, Table 2, zero-force ratios\n"
+    "  optimize  optimal virtual gear ratios (the VDS, Eqs. 23-30)\n"
+    "  simulate  the 1000 m stochastic course: open differentials, locked, VDS (Tables 3-4)\n"
+    "  report    the whole paper in one folder: CSV, figures (gnuplot), report.md/.html\n"
+    "\n"
+    "Vehicles: --vehicle FILE (JSON, docs/vehicle-file.md) or --preset NAME;\n"
+    "built-in presets: paper-4x4 (the default). Terrains: --terrain FILE\n"
+    "(docs/terrain-file.md) or --terrain-preset nsl (the default).\n"
+    "\n"
+    "Exit codes:\n"
+    "  0  success\n"
+    "  1  bad command line (unknown option, malformed or out-of-range value)\n"
+    "  2  invalid input file (syntax, unknown key, missing field, value out of range)\n"
+    "  3  physically impossible: the vehicle cannot move (immobilized), no equilibrium,\n"
+    "     or no ratios satisfy the constraints\n"
+    "  4  a file cannot be read or written\n"
+    "  5  a solver did not converge (please report it)\n"
+    "\n"
+    "  --help      this text\n"
+    "  --version   print the version\n";
+
+int vds_cli_main(int argc, char **argv)
+{
+    if (argc < 2) {
+        fputs(main_help, stderr);
+        return VDS_EXIT_USAGE;
+    }
+    const char *cmd = argv[1];
+    if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
+        fputs(main_help, stdout);
+        return VDS_EXIT_OK;
+    }
+    if (strcmp(cmd, "--version") == 0) {
+        printf("vds %s\n", VDS_VERSION);
+        return VDS_EXIT_OK;
+    }
+    if (strcmp(cmd, "eval") == 0)
+        return cmd_eval(argc - 2, argv + 2);
+    if (strcmp(cmd, "sweep") == 0)
+        return cmd_sweep(argc - 2, argv + 2);
+    if (strcmp(cmd, "optimize") == 0)
+        return cmd_optimize(argc - 2, argv + 2);
+    if (strcmp(cmd, "simulate") == 0)
+        return cmd_simulate(argc - 2, argv + 2);
+    if (strcmp(cmd, "report") == 0)
+        return cmd_report(argc - 2, argv + 2);
+    fprintf(stderr, "vds: unknown command '%s'; allowed: eval, sweep, optimize, simulate, report (see vds --help)\n", cmd);
+    return VDS_EXIT_USAGE;
+}

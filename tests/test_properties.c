@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "vds/controller.h"
+#include "vds/driveline.h"
 #include "vds/optimize.h"
 #include "vds/vehicle_file.h"
 
@@ -178,11 +179,29 @@ static void controller_holds_last_valid_output_on_bad_input(void **state)
     assert_int_equal(vds_controller_update(&c, &stuck, &out), VDS_IMMOBILIZED);
     assert_true(out.held);
     assert_memory_equal(out.u, good.u, sizeof out.u);
-    /* and the next good step updates again */
+    /* and the next good step updates again: the same as a direct optimization of its inputs.
+     * (With equal k and the open differentials' power as the reference, the optimal ratios are
+     * u_i = u_fd r_i mean(1/r_j) whatever mu is, so a change of mu moves eta, not u.) */
     in.mu_px[0] = 0.45;
+    in.r0_m[2] *= 1.004;
     assert_int_equal(vds_controller_update(&c, &in, &out), VDS_OK);
     assert_false(out.held);
-    assert_true(out.u[0] != good.u[0]);
+    vds_vehicle v = spec.model;
+    for (size_t i = 0; i < 4; ++i) {
+        v.wheel[i].traction.mu_px = in.mu_px[i];
+        v.wheel[i].r0_m = in.r0_m[i];
+    }
+    vds_state open;
+    assert_int_equal(vds_open_differential(&v, &open), VDS_OK);
+    p.power_W = 0.0;
+    for (size_t i = 0; i < 4; ++i)
+        p.power_W += open.power_W[i];
+    vds_opt_result direct;
+    assert_int_equal(vds_optimize(&v, &p, NULL, &direct), VDS_OK);
+    assert_close(out.eta_vmp, direct.state.eta_vmp, 1e-12);
+    for (size_t i = 0; i < 4; ++i)
+        assert_close(out.u[i], direct.state.u[i], 1e-9);
+    assert_true(out.eta_vmp != good.eta_vmp && out.u[2] != good.u[2]);
     assert_int_equal(vds_controller_init(&c, &spec.model, NULL), VDS_ERR_INVALID);
 }
 

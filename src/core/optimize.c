@@ -232,6 +232,50 @@ static double wheel_slip_at(solve_ctx *c, size_t i, double mu, double *ds_dmu)
     return c->s[i] = s;
 }
 
+/*
+ * Joint Newton on (s_1..s_n, mu) from the current point, for a warm start with every wheel
+ * strictly inside its bounds: ln m_i(s_i) = mu and sum F_i(s_i) = F_sum, linearized together
+ * (one evaluation per wheel per step instead of a solve per wheel). Accepted only if it
+ * converges with every wheel strictly inside its bounds; otherwise returns 0 and the
+ * safeguarded method runs. It reaches the same KKT point, so the result does not change.
+ */
+static int joint_newton(solve_ctx *c)
+{
+    const double F_sum = c->veh->F_sum_N, ftol = 1e-13 * c->scale_N;
+    double s[VDS_MAX_WHEELS], mu = c->mu;
+    for (size_t i = 0; i < c->n; ++i) {
+        s[i] = c->s[i];
+        if (!(s[i] > c->lo[i] && s[i] < c->hi[i]))
+            return 0;
+    }
+    for (int it = 0; it < 8; ++it) {
+        double G = -F_sum, A = 0.0, B = 0.0, g[VDS_MAX_WHEELS], d[VDS_MAX_WHEELS], dF[VDS_MAX_WHEELS];
+        double worst = 0.0;
+        for (size_t i = 0; i < c->n; ++i) {
+            g[i] = wheel_lnm(c, i, s[i], &d[i]) - mu;
+            G += vds_traction_force(&c->veh->wheel[i].traction, s[i], &dF[i]);
+            A += dF[i] / d[i];          /* d(sum F)/d(mu) along the linearized slips */
+            B += dF[i] * g[i] / d[i];
+            worst = fmax(worst, fabs(g[i]));
+        }
+        ++c->iterations;
+        if (fabs(G) <= ftol && worst <= 4.0 * c->p->tol_rel * (1.0 + fabs(mu))) {
+            memcpy(c->s, s, c->n * sizeof s[0]);
+            c->mu = mu;
+            return 1;
+        }
+        /* delta s_i = (delta mu - g_i) / d_i,  sum F'_i delta s_i = -G */
+        const double dmu = (B - G) / A;
+        mu += dmu;
+        for (size_t i = 0; i < c->n; ++i) {
+            s[i] += (dmu - g[i]) / d[i];
+            if (!(s[i] > c->lo[i] && s[i] < c->hi[i]))
+                return 0;
+        }
+    }
+    return 0;
+}
+
 /* Minimizes sum phi_i(s_i) subject to sum F_i(s_i) = F_sum and lo <= s <= hi, s >= 0 where
  * phi is convex; leaves the slippages in c->s and ln(lambda) in c->mu. */
 static vds_status inner_solve(solve_ctx *c)
@@ -261,6 +305,8 @@ static vds_status inner_solve(solve_ctx *c)
         c->mu = low ? mu_a : mu_b;
         return VDS_OK;
     }
+    if (c->have_mu && c->mu > mu_a && c->mu < mu_b && joint_newton(c))
+        return VDS_OK;
     double a = mu_a, b = mu_b;
     double mu = c->mu, step = b - a, step_old = step;
     if (!(c->have_mu && mu > a && mu < b)) {
@@ -394,49 +440,77 @@ static void bounds_at_speed(solve_ctx *c, double V, unsigned skid_set, double *L
     }
 }
 
-/* Feasibility conditions at V that hold above a threshold speed (lower-type): the V-dependent
- * lower bound below the upper bound, skidding wheels really skidding, and sum F(lo) <= F_sum. */
-static int box_ok_low(solve_ctx *c, double V, unsigned skid_set)
+/* Margins of the box feasibility at V, >= 0 where it holds; each is the smallest of monotone
+ * quantities (slip gaps [-] and force gaps relative to the capacity), so it is continuous and
+ * monotone in V, and its zero is found by regula falsi.
+ * Lower-type (holds above a threshold speed): the V-dependent lower bound below the upper
+ * bound, skidding wheels really skidding, and sum F(lo) <= F_sum. */
+static double box_margin_low(solve_ctx *c, double V, unsigned skid_set)
 {
-    double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS], F_lo = 0.0;
+    double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS], F_lo = 0.0, m = HUGE_VAL;
     bounds_at_speed(c, V, skid_set, L0, Lv);
     for (size_t i = 0; i < c->n; ++i) {
-        if (Lv[i] > c->hi[i] || (((skid_set >> i) & 1u) && !(c->lo[i] < 0.0)))
-            return 0;
+        m = fmin(m, c->hi[i] - Lv[i]);
+        if ((skid_set >> i) & 1u)
+            m = fmin(m, -c->lo[i] - 1e-300); /* lo < 0 */
         F_lo += vds_traction_force(&c->veh->wheel[i].traction, c->lo[i], NULL);
     }
-    return F_lo <= c->veh->F_sum_N;
+    return fmin(m, (c->veh->F_sum_N - F_lo) / c->scale_N);
 }
 
-/* Conditions that hold below a threshold (upper-type): the V-free lower bound below the upper
- * bound, and sum F(hi) >= F_sum (skidding wheels at their lower bound). */
-static int box_ok_high(solve_ctx *c, double V, unsigned skid_set)
+/* Upper-type (holds below a threshold): the V-free lower bound below the upper bound, and
+ * sum F(hi) >= F_sum (skidding wheels at their lower bound). */
+static double box_margin_high(solve_ctx *c, double V, unsigned skid_set)
 {
-    double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS], F_hi = 0.0;
+    double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS], F_hi = 0.0, m = HUGE_VAL;
     bounds_at_speed(c, V, skid_set, L0, Lv);
     for (size_t i = 0; i < c->n; ++i) {
-        if (L0[i] > c->hi[i])
-            return 0;
+        m = fmin(m, c->hi[i] - L0[i]);
         const double s = ((skid_set >> i) & 1u) ? c->lo[i] : c->hi[i];
         F_hi += vds_traction_force(&c->veh->wheel[i].traction, s, NULL);
     }
-    return F_hi >= c->veh->F_sum_N;
+    return fmin(m, (F_hi - c->veh->F_sum_N) / c->scale_N);
 }
 
-/* Bisection in ln V for the switch of a monotone predicate between V_a and V_b; returns the
- * end of the switch where the predicate holds. */
-static double bisect_speed(solve_ctx *c, int (*pred)(solve_ctx *, double, unsigned),
+static int box_ok_low(solve_ctx *c, double V, unsigned skid_set)
+{
+    return box_margin_low(c, V, skid_set) >= 0.0;
+}
+
+static int box_ok_high(solve_ctx *c, double V, unsigned skid_set)
+{
+    return box_margin_high(c, V, skid_set) >= 0.0;
+}
+
+/* The switch of a monotone margin between V_a and V_b (margins of opposite signs), by Illinois
+ * regula falsi in ln V with a bisection every fourth step; returns the end where it holds. */
+static double bisect_speed(solve_ctx *c, double (*margin)(solve_ctx *, double, unsigned),
                            unsigned skid_set, double V_a, double V_b)
 {
-    const int pa = pred(c, V_a, skid_set);
-    for (int it = 0; it < c->p->max_iter && V_b - V_a > 1e-15 * V_b; ++it) {
-        const double V = sqrt(V_a * V_b);
-        if (pred(c, V, skid_set) == pa)
-            V_a = V;
-        else
-            V_b = V;
+    double ta = log(V_a), tb = log(V_b);
+    double fa = margin(c, V_a, skid_set), fb = margin(c, V_b, skid_set);
+    const int a_holds = fa >= 0.0;
+    int side = 0;
+    for (int it = 0; it < c->p->max_iter && tb - ta > 1e-15 * fmax(1.0, fabs(tb)); ++it) {
+        double t = (ta * fb - tb * fa) / (fb - fa);
+        if (!(t > ta && t < tb) || it % 4 == 3 || !isfinite(fa) || !isfinite(fb))
+            t = 0.5 * (ta + tb);
+        const double f = margin(c, exp(t), skid_set);
+        if ((f >= 0.0) == a_holds) {
+            ta = t;
+            fa = f;
+            if (side == -1)
+                fb *= 0.5;
+            side = -1;
+        } else {
+            tb = t;
+            fb = f;
+            if (side == 1)
+                fa *= 0.5;
+            side = 1;
+        }
     }
-    return pa ? V_a : V_b;
+    return a_holds ? exp(ta) : exp(tb);
 }
 
 /* Inner solve at speed V with the bounds of that speed; psi(V) in *gap. */
@@ -542,12 +616,12 @@ static vds_status outer_solve(solve_ctx *c, unsigned skid_set, double V_top, dou
         return VDS_INFEASIBLE;
     double V_high = box_ok_high(c, V_big, skid_set)
                         ? V_big
-                        : bisect_speed(c, box_ok_high, skid_set, V_small, V_big);
+                        : bisect_speed(c, box_margin_high, skid_set, V_small, V_big);
     if (!box_ok_low(c, V_high, skid_set))
         return VDS_INFEASIBLE;
     double V_low = box_ok_low(c, V_small, skid_set)
                        ? V_small
-                       : bisect_speed(c, box_ok_low, skid_set, V_small, V_high);
+                       : bisect_speed(c, box_margin_low, skid_set, V_small, V_high);
     if (V_low > V_high)
         return VDS_INFEASIBLE;
     double gap;
@@ -775,6 +849,27 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
     }
 
     double V = 0.0;
+    if (p->norm == VDS_NORM_NONE) {
+        /* V_x rises with every wheel's speed (dV_x/domega_i > 0), so with bounds only the
+         * fastest ratios u_i = u_lo,i are optimal whenever they meet the other constraints */
+        double u_fast[VDS_MAX_WHEELS];
+        for (size_t i = 0; i < c.n; ++i)
+            u_fast[i] = c.u_lo[i];
+        vds_state fast;
+        if (vds_evaluate(veh, u_fast, NULL, &fast) == VDS_OK) {
+            int ok = 1;
+            for (size_t i = 0; i < c.n; ++i) {
+                ok &= !p->no_skid || fast.F_x_N[i] >= 0.0;
+                ok &= fabs(fast.torque_N_m[i]) <= p->T_max_N_m[i];
+                ok &= fast.power_W[i] <= p->P_max_W[i];
+                c.s[i] = fast.s[i];
+            }
+            if (ok) {
+                finish(&c, fast.V_x_m_s, res);
+                return res->status;
+            }
+        }
+    }
     if (p->no_skid && p->norm != VDS_NORM_NONE) {
         /* fast path: bounds that do not depend on V, then V from the normalization */
         for (size_t i = 0; i < c.n; ++i) {

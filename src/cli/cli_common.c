@@ -1,5 +1,7 @@
 #include "cli_common.h"
 
+#include "vds/terrain_file.h"
+
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
@@ -152,6 +154,73 @@ int cli_vehicle_option(cli_args *a, cli_vehicle_opt *v)
         return 1;
     }
     return 0;
+}
+
+int cli_common_option(cli_args *a, cli_vehicle_opt *v, const char *help)
+{
+    const int r = cli_vehicle_option(a, v);
+    if (r != 0)
+        return r;
+    if (cli_is(a, "--help")) {
+        fputs(help, stdout);
+        return 2;
+    }
+    return 0;
+}
+
+cli_course_opt cli_course_defaults(long runs)
+{
+    cli_course_opt c = {NULL, NULL, 1000.0, 0.02, 1, runs, 0};
+    return c;
+}
+
+int cli_course_option(cli_args *a, const char *val, cli_course_opt *c)
+{
+    const char *cmd = a->cmd;
+    if (cli_is(a, "--terrain"))
+        c->terrain_file = val;
+    else if (cli_is(a, "--terrain-preset"))
+        c->terrain_preset = val;
+    else if (cli_is(a, "--distance"))
+        return cli_parse_double(cmd, "--distance", val, 0.0, 1e6, &c->distance_m) ? 1 : -1;
+    else if (cli_is(a, "--step"))
+        return cli_parse_double(cmd, "--step", val, 0.0, 10.0, &c->dx_m) ? 1 : -1;
+    else if (cli_is(a, "--seed"))
+        return cli_parse_int(cmd, "--seed", val, 0, 4294967295L, &c->seed) ? 1 : -1;
+    else if (cli_is(a, "--runs"))
+        return cli_parse_int(cmd, "--runs", val, 1, 100000, &c->runs) ? 1 : -1;
+    else if (cli_is(a, "--threads"))
+        return cli_parse_int(cmd, "--threads", val, 1, 1024, &c->threads) ? 1 : -1;
+    else
+        return 0;
+    return 1;
+}
+
+int cli_load_course(const char *cmd, const cli_course_opt *c, const vds_vehicle_spec *veh,
+                    vds_terrain_spec *ter)
+{
+    if (c->distance_m / c->dx_m > 2e7) {
+        fprintf(stderr, "vds %s: --distance / --step = %.3g steps; allowed: at most 2e7\n", cmd,
+                c->distance_m / c->dx_m);
+        return VDS_EXIT_USAGE;
+    }
+    if (c->terrain_file && c->terrain_preset) {
+        fprintf(stderr, "vds %s: give --terrain or --terrain-preset, not both\n", cmd);
+        return VDS_EXIT_USAGE;
+    }
+    if (c->terrain_file) {
+        char err[VDS_ERRMSG_LEN];
+        const vds_read_status st = vds_terrain_read_file(c->terrain_file, veh, ter, err);
+        if (st != VDS_READ_OK) {
+            fprintf(stderr, "vds %s: %s\n", cmd, err);
+            return st == VDS_READ_IO ? VDS_EXIT_IO : VDS_EXIT_INPUT;
+        }
+    } else if (vds_terrain_preset(c->terrain_preset ? c->terrain_preset : "nsl", ter) != 0) {
+        fprintf(stderr, "vds %s: option --terrain-preset: unknown preset '%s'; allowed: %s\n", cmd,
+                c->terrain_preset, vds_terrain_preset_names());
+        return VDS_EXIT_USAGE;
+    }
+    return VDS_EXIT_OK;
 }
 
 int cli_load_vehicle(const char *cmd, const cli_vehicle_opt *v, vds_vehicle_spec *spec)

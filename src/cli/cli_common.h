@@ -5,6 +5,7 @@
 #include <cjson/cJSON.h>
 #include <stdio.h>
 
+#include "vds/terrain.h"
 #include "vds/vehicle_file.h"
 
 /* Exit codes of the vds program (README "Exit codes", vds --help). */
@@ -56,6 +57,26 @@ typedef struct {
 } cli_vehicle_opt;
 /* Handles --vehicle/--preset; 1 if the current option was one of them, -1 on error. */
 int cli_vehicle_option(cli_args *a, cli_vehicle_opt *v);
+/* The options every command starts with: --vehicle, --preset and --help (printing `help`).
+ * Returns 0 if the current option is none of them, 1 if it was handled, 2 if help was printed
+ * (the command returns VDS_EXIT_OK), -1 on error (VDS_EXIT_USAGE). */
+int cli_common_option(cli_args *a, cli_vehicle_opt *v, const char *help);
+
+/* Options of a course (vds simulate, vds report). */
+typedef struct {
+    const char *terrain_file, *terrain_preset;
+    double distance_m, dx_m;
+    long seed, runs, threads;
+} cli_course_opt;
+/* Defaults: nsl, 1000 m, 0.02 m, seed 1, `runs` runs, all threads. */
+cli_course_opt cli_course_defaults(long runs);
+/* Handles --terrain, --terrain-preset, --distance, --step, --seed, --runs, --threads with the
+ * value `val`: 1 if it was one of them, 0 if not, -1 on a bad value. */
+int cli_course_option(cli_args *a, const char *val, cli_course_opt *c);
+/* Checks the course and loads its terrain for the vehicle; returns an exit code. */
+int cli_load_course(const char *cmd, const cli_course_opt *c, const vds_vehicle_spec *veh,
+                    vds_terrain_spec *ter);
+
 /* Loads the vehicle; returns an exit code. */
 int cli_load_vehicle(const char *cmd, const cli_vehicle_opt *v, vds_vehicle_spec *spec);
 

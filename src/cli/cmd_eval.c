@@ -93,15 +93,14 @@ int cmd_eval(int argc, char **argv)
     int json = 0, r;
     cli_args_init(&a, "eval", argc, argv);
     while ((r = cli_next(&a)) > 0) {
-        const int v = cli_vehicle_option(&a, &vo);
+        const int v = cli_common_option(&a, &vo, eval_help);
         if (v < 0)
             return VDS_EXIT_USAGE;
+        if (v == 2)
+            return VDS_EXIT_OK;
         if (v > 0)
             continue;
-        if (cli_is(&a, "--help")) {
-            fputs(eval_help, stdout);
-            return VDS_EXIT_OK;
-        } else if (cli_is(&a, "--ratios")) {
+        if (cli_is(&a, "--ratios")) {
             if (!(ratios = cli_value(&a)))
                 return VDS_EXIT_USAGE;
         } else if (cli_is(&a, "--json")) {

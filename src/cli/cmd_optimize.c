@@ -127,16 +127,15 @@ int cmd_optimize(int argc, char **argv)
     int json = 0, r, skid_flag = 0, no_skid = 1;
     cli_args_init(&a, "optimize", argc, argv);
     while ((r = cli_next(&a)) > 0) {
-        const int v = cli_vehicle_option(&a, &vo);
+        const int v = cli_common_option(&a, &vo, optimize_help);
         if (v < 0)
             return VDS_EXIT_USAGE;
+        if (v == 2)
+            return VDS_EXIT_OK;
         if (v > 0)
             continue;
         const char **slot = NULL;
-        if (cli_is(&a, "--help")) {
-            fputs(optimize_help, stdout);
-            return VDS_EXIT_OK;
-        } else if (cli_is(&a, "--mu")) {
+        if (cli_is(&a, "--mu")) {
             slot = &mu;
         } else if (cli_is(&a, "--radius")) {
             slot = &radius;

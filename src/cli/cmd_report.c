@@ -14,7 +14,6 @@
 #include "outputs.h"
 #include "report_figures.h"
 #include "vds/simulate.h"
-#include "vds/terrain_file.h"
 
 static const char *const report_help =
     "usage: vds report [--out DIR] [--vehicle FILE | --preset NAME]\n"
@@ -192,21 +191,20 @@ int cmd_report(int argc, char **argv)
 {
     cli_args a;
     cli_vehicle_opt vo = {NULL, NULL};
-    const char *out = "out/report", *terrain_file = NULL, *terrain_preset = NULL;
+    const char *out = "out/report";
     vds_sim_config cfg = vds_sim_config_default();
-    long runs = 20, threads = 0, seed = 1, points = 381;
+    cli_course_opt co = cli_course_defaults(20);
+    long points = 381;
     int quiet = 0, figures = 1, r;
     cli_args_init(&a, "report", argc, argv);
     while ((r = cli_next(&a)) > 0) {
-        const int v = cli_vehicle_option(&a, &vo);
+        const int v = cli_common_option(&a, &vo, report_help);
         if (v < 0)
             return VDS_EXIT_USAGE;
+        if (v == 2)
+            return VDS_EXIT_OK;
         if (v > 0)
             continue;
-        if (cli_is(&a, "--help")) {
-            fputs(report_help, stdout);
-            return VDS_EXIT_OK;
-        }
         if (cli_is(&a, "--quiet") || cli_is(&a, "--no-figures")) {
             if (!cli_no_value(&a))
                 return VDS_EXIT_USAGE;
@@ -219,28 +217,14 @@ int cmd_report(int argc, char **argv)
         const char *val = cli_value(&a);
         if (!val)
             return VDS_EXIT_USAGE;
+        const int course = cli_course_option(&a, val, &co);
+        if (course < 0)
+            return VDS_EXIT_USAGE;
+        if (course > 0)
+            continue;
         if (cli_is(&a, "--out"))
             out = val;
-        else if (cli_is(&a, "--terrain"))
-            terrain_file = val;
-        else if (cli_is(&a, "--terrain-preset"))
-            terrain_preset = val;
-        else if (cli_is(&a, "--distance")) {
-            if (!cli_parse_double("report", "--distance", val, 0.0, 1e6, &cfg.distance_m))
-                return VDS_EXIT_USAGE;
-        } else if (cli_is(&a, "--step")) {
-            if (!cli_parse_double("report", "--step", val, 0.0, 10.0, &cfg.dx_m))
-                return VDS_EXIT_USAGE;
-        } else if (cli_is(&a, "--seed")) {
-            if (!cli_parse_int("report", "--seed", val, 0, 4294967295L, &seed))
-                return VDS_EXIT_USAGE;
-        } else if (cli_is(&a, "--runs")) {
-            if (!cli_parse_int("report", "--runs", val, 1, 100000, &runs))
-                return VDS_EXIT_USAGE;
-        } else if (cli_is(&a, "--threads")) {
-            if (!cli_parse_int("report", "--threads", val, 1, 1024, &threads))
-                return VDS_EXIT_USAGE;
-        } else if (cli_is(&a, "--points")) {
+        else if (cli_is(&a, "--points")) {
             if (!cli_parse_int("report", "--points", val, 3, 1000000, &points))
                 return VDS_EXIT_USAGE;
         } else {
@@ -249,16 +233,10 @@ int cmd_report(int argc, char **argv)
     }
     if (r < 0)
         return VDS_EXIT_USAGE;
-    if (cfg.distance_m / cfg.dx_m > 2e7) {
-        fprintf(stderr, "vds report: --distance / --step = %.3g steps; allowed: at most 2e7\n",
-                cfg.distance_m / cfg.dx_m);
-        return VDS_EXIT_USAGE;
-    }
-    if (terrain_file && terrain_preset) {
-        fprintf(stderr, "vds report: give --terrain or --terrain-preset, not both\n");
-        return VDS_EXIT_USAGE;
-    }
-    cfg.seed = (unsigned long)seed;
+    cfg.seed = (unsigned long)co.seed;
+    cfg.distance_m = co.distance_m;
+    cfg.dx_m = co.dx_m;
+    const long runs = co.runs, threads = co.threads;
     vds_vehicle_spec veh;
     int code = cli_load_vehicle("report", &vo, &veh);
     if (code != VDS_EXIT_OK)
@@ -268,18 +246,8 @@ int cmd_report(int argc, char **argv)
         return VDS_EXIT_INPUT;
     }
     vds_terrain_spec ter;
-    if (terrain_file) {
-        char err[VDS_ERRMSG_LEN];
-        const vds_read_status st = vds_terrain_read_file(terrain_file, &veh, &ter, err);
-        if (st != VDS_READ_OK) {
-            fprintf(stderr, "vds report: %s\n", err);
-            return st == VDS_READ_IO ? VDS_EXIT_IO : VDS_EXIT_INPUT;
-        }
-    } else if (vds_terrain_preset(terrain_preset ? terrain_preset : "nsl", &ter) != 0) {
-        fprintf(stderr, "vds report: option --terrain-preset: unknown preset '%s'; allowed: %s\n",
-                terrain_preset, vds_terrain_preset_names());
-        return VDS_EXIT_USAGE;
-    }
+    if ((code = cli_load_course("report", &co, &veh, &ter)) != VDS_EXIT_OK)
+        return code;
     if (mkdir_p(out) != 0) {
         fprintf(stderr, "vds report: %s: cannot create the folder: %s\n", out, strerror(errno));
         return VDS_EXIT_IO;

@@ -10,7 +10,6 @@
 #include "commands.h"
 #include "outputs.h"
 #include "vds/simulate.h"
-#include "vds/terrain_file.h"
 
 static const char *const simulate_help =
     "usage: vds simulate [--vehicle FILE | --preset NAME] [--terrain FILE | --terrain-preset nsl]\n"
@@ -108,23 +107,21 @@ int cmd_simulate(int argc, char **argv)
 {
     cli_args a;
     cli_vehicle_opt vo = {NULL, NULL};
-    const char *terrain_file = NULL, *terrain_preset = NULL, *csv = NULL;
-    const char *norm_text = "ratio-sum";
+    const char *csv = NULL, *norm_text = "ratio-sum";
     vds_sim_config cfg = vds_sim_config_default();
-    long runs = 1, threads = 0, seed = 1;
+    cli_course_opt co = cli_course_defaults(1);
     int json = 0, r, quiet = 0;
     cli_args_init(&a, "simulate", argc, argv);
     while ((r = cli_next(&a)) > 0) {
-        const int v = cli_vehicle_option(&a, &vo);
+        const int v = cli_common_option(&a, &vo, simulate_help);
         if (v < 0)
             return VDS_EXIT_USAGE;
+        if (v == 2)
+            return VDS_EXIT_OK;
         if (v > 0)
             continue;
         const char *val = NULL;
-        if (cli_is(&a, "--help")) {
-            fputs(simulate_help, stdout);
-            return VDS_EXIT_OK;
-        } else if (cli_is(&a, "--json") || cli_is(&a, "--allow-skid") || cli_is(&a, "--quiet")) {
+        if (cli_is(&a, "--json") || cli_is(&a, "--allow-skid") || cli_is(&a, "--quiet")) {
             if (!cli_no_value(&a))
                 return VDS_EXIT_USAGE;
             if (cli_is(&a, "--json"))
@@ -137,31 +134,17 @@ int cmd_simulate(int argc, char **argv)
         }
         if (!(val = cli_value(&a)))
             return VDS_EXIT_USAGE;
-        if (cli_is(&a, "--terrain"))
-            terrain_file = val;
-        else if (cli_is(&a, "--terrain-preset"))
-            terrain_preset = val;
-        else if (cli_is(&a, "--csv"))
+        const int course = cli_course_option(&a, val, &co);
+        if (course < 0)
+            return VDS_EXIT_USAGE;
+        if (course > 0)
+            continue;
+        if (cli_is(&a, "--csv"))
             csv = val;
         else if (cli_is(&a, "--norm"))
             norm_text = val;
-        else if (cli_is(&a, "--distance")) {
-            if (!cli_parse_double("simulate", "--distance", val, 0.0, 1e6, &cfg.distance_m))
-                return VDS_EXIT_USAGE;
-        } else if (cli_is(&a, "--step")) {
-            if (!cli_parse_double("simulate", "--step", val, 0.0, 10.0, &cfg.dx_m))
-                return VDS_EXIT_USAGE;
-        } else if (cli_is(&a, "--sum")) {
+        else if (cli_is(&a, "--sum")) {
             if (!cli_parse_double("simulate", "--sum", val, 0.0, 1e12, &cfg.norm_target))
-                return VDS_EXIT_USAGE;
-        } else if (cli_is(&a, "--seed")) {
-            if (!cli_parse_int("simulate", "--seed", val, 0, 4294967295L, &seed))
-                return VDS_EXIT_USAGE;
-        } else if (cli_is(&a, "--runs")) {
-            if (!cli_parse_int("simulate", "--runs", val, 1, 100000, &runs))
-                return VDS_EXIT_USAGE;
-        } else if (cli_is(&a, "--threads")) {
-            if (!cli_parse_int("simulate", "--threads", val, 1, 1024, &threads))
                 return VDS_EXIT_USAGE;
         } else if (cli_is(&a, "--drivelines")) {
             if (!parse_drivelines(val, &cfg.drivelines))
@@ -172,7 +155,10 @@ int cmd_simulate(int argc, char **argv)
     }
     if (r < 0)
         return VDS_EXIT_USAGE;
-    cfg.seed = (unsigned long)seed;
+    cfg.seed = (unsigned long)co.seed;
+    cfg.distance_m = co.distance_m;
+    cfg.dx_m = co.dx_m;
+    const long runs = co.runs, threads = co.threads;
     if (vds_normalization_parse(norm_text, &cfg.norm) != 0 || cfg.norm == VDS_NORM_NONE) {
         fprintf(stderr, "vds simulate: option --norm: value '%s' is not allowed; allowed: "
                         "ratio-sum, mean-speed, power\n", norm_text);
@@ -181,15 +167,6 @@ int cmd_simulate(int argc, char **argv)
     if (isfinite(cfg.norm_target) && cfg.norm == VDS_NORM_POWER) {
         fprintf(stderr, "vds simulate: option --sum: the power normalization uses the open "
                         "driveline's power at each instant; --sum is for ratio-sum and mean-speed\n");
-        return VDS_EXIT_USAGE;
-    }
-    if (cfg.distance_m / cfg.dx_m > 2e7) {
-        fprintf(stderr, "vds simulate: --distance / --step = %.3g steps; allowed: at most 2e7\n",
-                cfg.distance_m / cfg.dx_m);
-        return VDS_EXIT_USAGE;
-    }
-    if (terrain_file && terrain_preset) {
-        fprintf(stderr, "vds simulate: give --terrain or --terrain-preset, not both\n");
         return VDS_EXIT_USAGE;
     }
     vds_vehicle_spec veh;
@@ -202,18 +179,8 @@ int cmd_simulate(int argc, char **argv)
         return VDS_EXIT_USAGE;
     }
     vds_terrain_spec ter;
-    if (terrain_file) {
-        char err[VDS_ERRMSG_LEN];
-        const vds_read_status st = vds_terrain_read_file(terrain_file, &veh, &ter, err);
-        if (st != VDS_READ_OK) {
-            fprintf(stderr, "vds simulate: %s\n", err);
-            return st == VDS_READ_IO ? VDS_EXIT_IO : VDS_EXIT_INPUT;
-        }
-    } else if (vds_terrain_preset(terrain_preset ? terrain_preset : "nsl", &ter) != 0) {
-        fprintf(stderr, "vds simulate: option --terrain-preset: unknown preset '%s'; allowed: %s\n",
-                terrain_preset, vds_terrain_preset_names());
-        return VDS_EXIT_USAGE;
-    }
+    if ((code = cli_load_course("simulate", &co, &veh, &ter)) != VDS_EXIT_OK)
+        return code;
     gsl_set_error_handler_off();
     out_progress prog = out_progress_start("simulate: Monte Carlo", quiet);
     vds_sim_result first;

@@ -40,16 +40,15 @@ int cmd_sweep(int argc, char **argv)
     int json = 0, r;
     cli_args_init(&a, "sweep", argc, argv);
     while ((r = cli_next(&a)) > 0) {
-        const int v = cli_vehicle_option(&a, &vo);
+        const int v = cli_common_option(&a, &vo, sweep_help);
         if (v < 0)
             return VDS_EXIT_USAGE;
+        if (v == 2)
+            return VDS_EXIT_OK;
         if (v > 0)
             continue;
         const char *val;
-        if (cli_is(&a, "--help")) {
-            fputs(sweep_help, stdout);
-            return VDS_EXIT_OK;
-        } else if (cli_is(&a, "--case")) {
+        if (cli_is(&a, "--case")) {
             if (!(case_text = cli_value(&a)))
                 return VDS_EXIT_USAGE;
         } else if (cli_is(&a, "--points")) {

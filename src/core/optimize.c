@@ -482,35 +482,56 @@ static int box_ok_high(solve_ctx *c, double V, unsigned skid_set)
     return box_margin_high(c, V, skid_set) >= 0.0;
 }
 
-/* The switch of a monotone margin between V_a and V_b (margins of opposite signs), by Illinois
- * regula falsi in ln V with a bisection every fourth step; returns the end where it holds. */
+/* Illinois regula falsi on a bracket [a, b] whose ends have opposite outcomes, with a
+ * bisection every fourth step: the caller evaluates at illinois_next() and reports with
+ * illinois_take() which end the point replaces. */
+typedef struct {
+    double a, b, fa, fb;
+    int side, it;
+} illinois;
+
+static double illinois_next(const illinois *r)
+{
+    double t = 0.5 * (r->a + r->b);
+    if (isfinite(r->fa) && isfinite(r->fb) && r->it % 4 != 3) {
+        const double ts = (r->a * r->fb - r->b * r->fa) / (r->fb - r->fa);
+        if (ts > r->a && ts < r->b)
+            t = ts;
+    }
+    return t;
+}
+
+static void illinois_take(illinois *r, double t, double f, int replaces_a)
+{
+    if (replaces_a) {
+        r->a = t;
+        r->fa = f;
+        if (r->side == -1 && isfinite(r->fb))
+            r->fb *= 0.5; /* the same end twice: halve the other's weight */
+        r->side = -1;
+    } else {
+        r->b = t;
+        r->fb = f;
+        if (r->side == 1 && isfinite(r->fa))
+            r->fa *= 0.5;
+        r->side = 1;
+    }
+    ++r->it;
+}
+
+/* The switch of a monotone margin between V_a and V_b (margins of opposite signs), in ln V;
+ * returns the end where it holds. */
 static double bisect_speed(solve_ctx *c, double (*margin)(solve_ctx *, double, unsigned),
                            unsigned skid_set, double V_a, double V_b)
 {
-    double ta = log(V_a), tb = log(V_b);
-    double fa = margin(c, V_a, skid_set), fb = margin(c, V_b, skid_set);
-    const int a_holds = fa >= 0.0;
-    int side = 0;
-    for (int it = 0; it < c->p->max_iter && tb - ta > 1e-15 * fmax(1.0, fabs(tb)); ++it) {
-        double t = (ta * fb - tb * fa) / (fb - fa);
-        if (!(t > ta && t < tb) || it % 4 == 3 || !isfinite(fa) || !isfinite(fb))
-            t = 0.5 * (ta + tb);
+    illinois r = {log(V_a), log(V_b), margin(c, V_a, skid_set), margin(c, V_b, skid_set), 0, 0};
+    const int a_holds = r.fa >= 0.0;
+    while (r.it < c->p->max_iter && r.b - r.a > 1e-15 * fmax(1.0, fabs(r.b))) {
+        const double t = illinois_next(&r);
         const double f = margin(c, exp(t), skid_set);
-        if ((f >= 0.0) == a_holds) {
-            ta = t;
-            fa = f;
-            if (side == -1)
-                fb *= 0.5;
-            side = -1;
-        } else {
-            tb = t;
-            fb = f;
-            if (side == 1)
-                fa *= 0.5;
-            side = 1;
-        }
+        illinois_take(&r, t, f, (f >= 0.0) == a_holds);
     }
-    return a_holds ? exp(ta) : exp(tb);
+    return a_holds ? exp(r.a) : exp(r.b);
 }
 
 /* Inner solve at speed V with the bounds of that speed; psi(V) in *gap. */
@@ -692,30 +713,17 @@ static vds_status outer_solve(solve_ctx *c, unsigned skid_set, double V_top, dou
             f_hi = HUGE_VAL;
         }
     }
-    int side = 0;
-    for (int it = 0; it < c->p->max_iter && hi - lo > c->p->tol_rel * hi; ++it) {
-        double V = isfinite(f_hi) ? (lo * f_hi - hi * f_lo) / (f_hi - f_lo) : 0.5 * (lo + hi);
-        if (!(V > lo && V < hi) || it % 4 == 3)
-            V = 0.5 * (lo + hi);
+    illinois r = {lo, hi, f_lo, f_hi, 0, 0};
+    while (r.it < c->p->max_iter && r.b - r.a > c->p->tol_rel * r.b) {
+        const double V = illinois_next(&r);
         double f;
         if (solve_at_speed(c, V, skid_set, &f) != VDS_OK)
             f = HUGE_VAL;
-        if (f <= 0.0) {
-            lo = V;
-            f_lo = f;
-            if (side == -1 && isfinite(f_hi))
-                f_hi *= 0.5;
-            side = -1;
-        } else {
-            hi = V;
-            f_hi = f;
-            if (side == 1)
-                f_lo *= 0.5;
-            side = 1;
-        }
+        illinois_take(&r, V, f, f <= 0.0);
         if (f == 0.0)
             break;
     }
+    lo = r.a;
     st = solve_at_speed(c, lo, skid_set, &gap);
     *V_out = lo;
     return st;

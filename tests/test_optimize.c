@@ -10,27 +10,12 @@
 #include "vds/optimize.h"
 #include "vds/vehicle_file.h"
 
+static const test_ranges ranges = {{3.0, 6.0},   {0.45, 0.55}, {1e5, 5e5}, {0.2, 0.9},
+                                   {5e3, 3e4},   {2.0, 12.0},  {4.0, 10.0}, {0.05, 0.7}};
+
 static vds_vehicle random_vehicle(uint64_t *rng, size_t n)
 {
-    vds_vehicle v;
-    memset(&v, 0, sizeof v);
-    v.n = n;
-    v.u_fd = test_uniform(rng, 3.0, 6.0);
-    double cap = 0.0, r_mean = 0.0;
-    for (size_t i = 0; i < n; ++i) {
-        vds_wheel *w = &v.wheel[i];
-        w->r0_m = test_uniform(rng, 0.45, 0.55);
-        w->K_x_N = test_uniform(rng, 1e5, 5e5);
-        w->traction.law = VDS_TRACTION_EXPONENTIAL;
-        w->traction.mu_px = test_uniform(rng, 0.2, 0.9);
-        w->traction.R_z_N = test_uniform(rng, 5e3, 3e4);
-        w->traction.k = test_uniform(rng, 2.0, 12.0);
-        cap += w->traction.mu_px * w->traction.R_z_N;
-        r_mean += w->r0_m / (double)n;
-    }
-    v.omega0_rad_s = test_uniform(rng, 4.0, 10.0) * v.u_fd / r_mean;
-    v.F_sum_N = test_uniform(rng, 0.05, 0.7) * cap;
-    return v;
+    return test_random_vehicle(rng, n, &ranges);
 }
 
 /* Scales u onto the normalization of p (scale invariance: s and F do not change). */

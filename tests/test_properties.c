@@ -9,27 +9,12 @@
 #include "vds/optimize.h"
 #include "vds/vehicle_file.h"
 
+static const test_ranges ranges = {{1.5, 15.0}, {0.2, 0.9},  {1e4, 1e6}, {0.05, 1.2},
+                                   {1e3, 6e4},   {1.0, 30.0}, {0.5, 30.0}, {0.0, 0.9}};
+
 static vds_vehicle random_vehicle(uint64_t *rng, size_t n)
 {
-    vds_vehicle v;
-    memset(&v, 0, sizeof v);
-    v.n = n;
-    v.u_fd = test_uniform(rng, 1.5, 15.0);
-    double cap = 0.0, r_mean = 0.0;
-    for (size_t i = 0; i < n; ++i) {
-        vds_wheel *w = &v.wheel[i];
-        w->r0_m = test_uniform(rng, 0.2, 0.9);
-        w->K_x_N = test_uniform(rng, 1e4, 1e6);
-        w->traction.law = VDS_TRACTION_EXPONENTIAL;
-        w->traction.mu_px = test_uniform(rng, 0.05, 1.2);
-        w->traction.R_z_N = test_uniform(rng, 1e3, 6e4);
-        w->traction.k = test_uniform(rng, 1.0, 30.0);
-        cap += w->traction.mu_px * w->traction.R_z_N;
-        r_mean += w->r0_m / (double)n;
-    }
-    v.omega0_rad_s = test_uniform(rng, 0.5, 30.0) * v.u_fd / r_mean;
-    v.F_sum_N = test_uniform(rng, 0.0, 0.9) * cap;
-    return v;
+    return test_random_vehicle(rng, n, &ranges);
 }
 
 static void properties_over_100000_random_sets(void **state)

@@ -8,7 +8,10 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 #include <cmocka.h>
+
+#include "vds/model.h"
 
 /* |a - b| <= tol, with both values in the failure message. */
 #define assert_close(a, b, tol)                                                              \
@@ -29,6 +32,36 @@ static inline double test_uniform(uint64_t *state, double lo, double hi)
     *state = x;
     const uint64_t r = x * 2685821657736338717ULL;
     return lo + (hi - lo) * ((double)(r >> 11) * (1.0 / 9007199254740992.0));
+}
+
+/* Ranges [lo, hi) of a random vehicle's parameters. omega_0 is drawn through the theoretical
+ * speed V = omega_0 r_mean / u_fd, F_sum as a fraction of sum mu R_z. */
+typedef struct {
+    double u_fd[2], r0_m[2], K_x_N[2], mu_px[2], R_z_N[2], k[2], V_m_s[2], F_fraction[2];
+} test_ranges;
+
+/* A random vehicle with n wheels and the exponential law (the draws in a fixed order). */
+static inline vds_vehicle test_random_vehicle(uint64_t *rng, size_t n, const test_ranges *g)
+{
+    vds_vehicle v;
+    memset(&v, 0, sizeof v);
+    v.n = n;
+    v.u_fd = test_uniform(rng, g->u_fd[0], g->u_fd[1]);
+    double cap = 0.0, r_mean = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        vds_wheel *w = &v.wheel[i];
+        w->r0_m = test_uniform(rng, g->r0_m[0], g->r0_m[1]);
+        w->K_x_N = test_uniform(rng, g->K_x_N[0], g->K_x_N[1]);
+        w->traction.law = VDS_TRACTION_EXPONENTIAL;
+        w->traction.mu_px = test_uniform(rng, g->mu_px[0], g->mu_px[1]);
+        w->traction.R_z_N = test_uniform(rng, g->R_z_N[0], g->R_z_N[1]);
+        w->traction.k = test_uniform(rng, g->k[0], g->k[1]);
+        cap += w->traction.mu_px * w->traction.R_z_N;
+        r_mean += w->r0_m / (double)n;
+    }
+    v.omega0_rad_s = test_uniform(rng, g->V_m_s[0], g->V_m_s[1]) * v.u_fd / r_mean;
+    v.F_sum_N = test_uniform(rng, g->F_fraction[0], g->F_fraction[1]) * cap;
+    return v;
 }
 
 #endif

@@ -25,3 +25,8 @@ if(NOT VDS_SANITIZE)
   add_test(NAME install_and_pkg_config
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 endif()
+
+if(NOT VDS_SANITIZE)
+  add_test(NAME core_is_libm_only
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core_is_libm_only.sh $<TARGET_FILE:vds_core_static>)
+endif()

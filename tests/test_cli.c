@@ -455,6 +455,62 @@ static void report_without_figures_and_errors(void **state)
     assert_int_equal(r.code, 1);
 }
 
+/* A vehicle with six driven wheels on three axles, motor limits and Eq. (2) parts: every command
+ * works on it, and the optimizer honours the normalization and the motor limits. */
+static void six_wheel_vehicle_through_every_command(void **state)
+{
+    (void)state;
+    static run_result r;
+    const char *veh = "--vehicle " VDS_SOURCE_DIR "/data/example-6x6.json";
+    char args[512];
+    snprintf(args, sizeof args, "eval %s --ratios 5.1,5.1,5.1,5.1,5.1,5.1 --json", veh);
+    run(args, &r);
+    assert_int_equal(r.code, 0);
+    cJSON *o = cJSON_Parse(r.out);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(o, "wheels")), 6);
+    /* Eq. (2): 0.12 sum R_z + m g sin(3 deg) */
+    assert_close(num(o, "F_sum"), 0.12 * 142200.0 + 14500.0 * 9.81 * sin(3.0 * 3.14159265358979323846 / 180.0), 1e-6);
+    cJSON_Delete(o);
+    for (int k = 0; k < 3; ++k) {
+        static const char *const norms[] = {"ratio-sum", "mean-speed", "power"};
+        snprintf(args, sizeof args, "optimize %s --norm %s --json", veh, norms[k]);
+        run(args, &r);
+        assert_int_equal(r.code, 0);
+        o = cJSON_Parse(r.out);
+        const cJSON *w = cJSON_GetObjectItem(o, "wheels");
+        double sum_u = 0.0, sum_inv = 0.0, sum_P = 0.0;
+        for (int i = 0; i < 6; ++i) {
+            const cJSON *e = cJSON_GetArrayItem(w, i);
+            sum_u += num(e, "u");
+            sum_inv += 1.0 / num(e, "u");
+            sum_P += num(e, "power");
+            assert_true(num(e, "torque") <= 9000.0 * (1 + 1e-12));
+            assert_true(num(e, "omega") <= 60.0 * (1 + 1e-12));
+            assert_true(num(e, "power") <= 90000.0 * (1 + 1e-12));
+            assert_true(num(e, "F_x") >= 0.0);
+        }
+        const double target = num(o, "normalization_target");
+        assert_close(k == 0 ? sum_u : k == 1 ? sum_inv : sum_P, target, 1e-9 * target);
+        cJSON_Delete(o);
+    }
+    snprintf(args, sizeof args, "sweep %s --case III --json", veh);
+    run(args, &r);
+    assert_int_equal(r.code, 0);
+    snprintf(args, sizeof args, "simulate %s --distance 20 --terrain %s/data/mud-patch.json --json",
+             veh, VDS_SOURCE_DIR);
+    run(args, &r);
+    assert_int_equal(r.code, 0);
+    o = cJSON_Parse(r.out);
+    const cJSON *open = cJSON_GetObjectItem(cJSON_GetObjectItem(o, "drivelines"), "open");
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(open, "dF_LR_max_per_axle")), 3);
+    cJSON_Delete(o);
+    snprintf(args, sizeof args, "report %s --out /tmp/vds_test_report6 --distance 10 --runs 2 --quiet", veh);
+    run(args, &r);
+    assert_int_equal(r.code, 0);
+    assert_true(file_exists("/tmp/vds_test_report6", "fig11_vds_forces_slippage_1s.png"));
+    assert_int_equal(system("rm -rf /tmp/vds_test_report6"), 0);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -469,6 +525,7 @@ int main(void)
         cmocka_unit_test(simulate_errors),
         cmocka_unit_test(report_writes_every_file_and_matches_the_commands),
         cmocka_unit_test(report_without_figures_and_errors),
+        cmocka_unit_test(six_wheel_vehicle_through_every_command),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -511,6 +511,37 @@ static void six_wheel_vehicle_through_every_command(void **state)
     assert_int_equal(system("rm -rf /tmp/vds_test_report6"), 0);
 }
 
+/* Seed ranges run separately (as an array job on a cluster would) and concatenated give the same
+ * per-run rows as one run over all seeds. */
+static void monte_carlo_splits_across_invocations(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("simulate --distance 8 --runs 4 --seed 21 --csv /tmp/vds_mc_all.csv", &r);
+    assert_int_equal(r.code, 0);
+    run("simulate --distance 8 --runs 2 --seed 21 --threads 1 --csv /tmp/vds_mc_a.csv", &r);
+    assert_int_equal(r.code, 0);
+    run("simulate --distance 8 --runs 2 --seed 23 --threads 2 --csv /tmp/vds_mc_b.csv", &r);
+    assert_int_equal(r.code, 0);
+    static char all[8192], a[4096], b[4096];
+    FILE *f = fopen("/tmp/vds_mc_all.csv", "r");
+    all[fread(all, 1, sizeof all - 1, f)] = '\0';
+    fclose(f);
+    f = fopen("/tmp/vds_mc_a.csv", "r");
+    a[fread(a, 1, sizeof a - 1, f)] = '\0';
+    fclose(f);
+    f = fopen("/tmp/vds_mc_b.csv", "r");
+    b[fread(b, 1, sizeof b - 1, f)] = '\0';
+    fclose(f);
+    const char *b_rows = strchr(b, '\n') + 1; /* without its header */
+    char joined[8192];
+    snprintf(joined, sizeof joined, "%s%s", a, b_rows);
+    assert_string_equal(joined, all);
+    remove("/tmp/vds_mc_all.csv");
+    remove("/tmp/vds_mc_a.csv");
+    remove("/tmp/vds_mc_b.csv");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -526,6 +557,7 @@ int main(void)
         cmocka_unit_test(report_writes_every_file_and_matches_the_commands),
         cmocka_unit_test(report_without_figures_and_errors),
         cmocka_unit_test(six_wheel_vehicle_through_every_command),
+        cmocka_unit_test(monte_carlo_splits_across_invocations),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -196,6 +196,13 @@ int cli_course_option(cli_args *a, const char *val, cli_course_opt *c)
     return 1;
 }
 
+void cli_course_to_config(const cli_course_opt *c, vds_sim_config *cfg)
+{
+    cfg->seed = (unsigned long)c->seed;
+    cfg->distance_m = c->distance_m;
+    cfg->dx_m = c->dx_m;
+}
+
 int cli_load_course(const char *cmd, const cli_course_opt *c, const vds_vehicle_spec *veh,
                     vds_terrain_spec *ter)
 {

@@ -5,6 +5,7 @@
 #include <cjson/cJSON.h>
 #include <stdio.h>
 
+#include "vds/simulate.h"
 #include "vds/terrain.h"
 #include "vds/vehicle_file.h"
 
@@ -73,6 +74,8 @@ cli_course_opt cli_course_defaults(long runs);
 /* Handles --terrain, --terrain-preset, --distance, --step, --seed, --runs, --threads with the
  * value `val`: 1 if it was one of them, 0 if not, -1 on a bad value. */
 int cli_course_option(cli_args *a, const char *val, cli_course_opt *c);
+/* Copies distance, step and seed into a simulation configuration. */
+void cli_course_to_config(const cli_course_opt *c, vds_sim_config *cfg);
 /* Checks the course and loads its terrain for the vehicle; returns an exit code. */
 int cli_load_course(const char *cmd, const cli_course_opt *c, const vds_vehicle_spec *veh,
                     vds_terrain_spec *ter);

@@ -233,9 +233,7 @@ int cmd_report(int argc, char **argv)
     }
     if (r < 0)
         return VDS_EXIT_USAGE;
-    cfg.seed = (unsigned long)co.seed;
-    cfg.distance_m = co.distance_m;
-    cfg.dx_m = co.dx_m;
+    cli_course_to_config(&co, &cfg);
     const long runs = co.runs, threads = co.threads;
     vds_vehicle_spec veh;
     int code = cli_load_vehicle("report", &vo, &veh);

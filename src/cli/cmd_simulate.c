@@ -155,9 +155,7 @@ int cmd_simulate(int argc, char **argv)
     }
     if (r < 0)
         return VDS_EXIT_USAGE;
-    cfg.seed = (unsigned long)co.seed;
-    cfg.distance_m = co.distance_m;
-    cfg.dx_m = co.dx_m;
+    cli_course_to_config(&co, &cfg);
     const long runs = co.runs, threads = co.threads;
     if (vds_normalization_parse(norm_text, &cfg.norm) != 0 || cfg.norm == VDS_NORM_NONE) {
         fprintf(stderr, "vds simulate: option --norm: value '%s' is not allowed; allowed: "

@@ -55,7 +55,7 @@ typedef struct {
 
 /** Stopping rules of the Eq. (26) solve. */
 typedef struct {
-    double tol_x;    /**< absolute tolerance on V_x / V_a [-]; default 1e-15 */
+    double tol_x;    /**< tolerance on x = V_x / V_a [-], relative for |x| > 1; default 1e-15 */
     int max_iter;    /**< iteration cap of the bracketed Newton; default 200 */
 } vds_solve_opts;
 
@@ -103,7 +103,8 @@ void vds_kinematic_discrepancy(const vds_vehicle *veh, const double *u, double *
  * Solves Eq. (26) for the vehicle's actual speed and fills every field of out.
  *
  * The unknown is x = V_x / V_a = 1 - s_da: the force sum is strictly decreasing
- * in x, so a bracket [0, x_hi] and a safeguarded Newton step converge always.
+ * in x, so a bracket [0, x_hi] and a safeguarded Newton step (bisection whenever a step
+ * leaves the bracket or does not halve the step before last) converge always.
  * x = 0 (V_x = 0, every wheel at s = 1) bounds the forward motion: when F_sum is
  * at or above the force sum there the status is VDS_IMMOBILIZED and no speed
  * is reported (the fields other than status, n, u, r_a0_m, r_a0_star_m, m_H,

@@ -98,7 +98,7 @@ typedef struct {
     vds_state state;                  /**< the model (Eqs. 3-30) at the optimal ratios */
     unsigned active[VDS_MAX_WHEELS];  /**< VDS_ACTIVE_* bits per wheel */
     double log_lambda;                /**< ln of the multiplier of sum F_i = F_sum */
-    int speed_bounded;                /**< 1: a bound depending on V_x was active (outer solve) */
+    int speed_bounded;                /**< 1: a bound depending on V_x (ratio, motor speed, power) is active */
     int iterations;                   /**< inner Newton iterations, all solves together */
 } vds_opt_result;
 

@@ -873,6 +873,7 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
                 c.s[i] = fast.s[i];
             }
             if (ok) {
+                res->speed_bounded = 1; /* the answer sits on the ratio / motor-speed bounds */
                 finish(&c, fast.V_x_m_s, res);
                 return res->status;
             }

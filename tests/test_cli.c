@@ -34,6 +34,37 @@ static void run(const char *args, run_result *r)
     remove(errfile);
 }
 
+/* This run's private folder (mkdtemp in main), so that concurrent test runs never share files. */
+static char tmp_dir[64];
+
+/* A path in tmp_dir; a ring of buffers, so a few can be used in one expression. */
+static const char *tmp(const char *name)
+{
+    static char ring[8][256];
+    static int k = 0;
+    k = (k + 1) % 8;
+    snprintf(ring[k], sizeof ring[k], "%s/%s", tmp_dir, name);
+    return ring[k];
+}
+
+/* run() with printf-style arguments. */
+static void runf(run_result *r, const char *fmt, ...)
+{
+    char args[2048];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(args, sizeof args, fmt, ap);
+    va_end(ap);
+    run(args, r);
+}
+
+static void remove_tree(const char *dir)
+{
+    char cmd[512];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    assert_int_equal(system(cmd), 0);
+}
+
 static double num(const cJSON *o, const char *key)
 {
     const cJSON *v = cJSON_GetObjectItemCaseSensitive(o, key);
@@ -109,9 +140,9 @@ static void sweep_writes_csv(void **state)
 {
     (void)state;
     static run_result r;
-    run("sweep --case II --points 11 --csv /tmp/vds_test_sweep.csv", &r);
+    runf(&r, "sweep --case II --points 11 --csv %s", tmp("sweep.csv"));
     assert_int_equal(r.code, 0);
-    FILE *f = fopen("/tmp/vds_test_sweep.csv", "r");
+    FILE *f = fopen(tmp("sweep.csv"), "r");
     assert_non_null(f);
     char line[512];
     int lines = 0;
@@ -123,7 +154,7 @@ static void sweep_writes_csv(void **state)
         ++lines;
     }
     fclose(f);
-    remove("/tmp/vds_test_sweep.csv");
+    remove(tmp("sweep.csv"));
     assert_int_equal(lines, 11);
 }
 
@@ -285,9 +316,9 @@ static void simulate_json_keys_and_determinism(void **state)
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(mc, "gain_ci95")), 2);
     cJSON_Delete(o);
 
-    run("simulate --distance 10 --csv /tmp/vds_test_sim.csv --drivelines open,vds", &r);
+    runf(&r, "simulate --distance 10 --csv %s --drivelines open,vds", tmp("sim.csv"));
     assert_int_equal(r.code, 0);
-    FILE *f = fopen("/tmp/vds_test_sim.csv", "r");
+    FILE *f = fopen(tmp("sim.csv"), "r");
     assert_non_null(f);
     char line[8192];
     assert_non_null(fgets(line, sizeof line, f));
@@ -298,7 +329,7 @@ static void simulate_json_keys_and_determinism(void **state)
     while (fgets(line, sizeof line, f))
         ++rows;
     fclose(f);
-    remove("/tmp/vds_test_sim.csv");
+    remove(tmp("sim.csv"));
     assert_int_equal(rows, 501);
 }
 
@@ -352,8 +383,9 @@ static void report_writes_every_file_and_matches_the_commands(void **state)
 {
     (void)state;
     static run_result r, s;
-    const char *dir = "/tmp/vds_test_report";
-    run("report --out /tmp/vds_test_report --distance 20 --runs 3 --points 101", &r);
+    char dir[256];
+    snprintf(dir, sizeof dir, "%s", tmp("report"));
+    runf(&r, "report --out %s --distance 20 --runs 3 --points 101", dir);
     if (r.code != 0)
         fail_msg("vds report exited %d: %s", r.code, r.err);
     assert_string_equal(r.err, ""); /* no progress: stderr is not a terminal */
@@ -380,7 +412,7 @@ static void report_writes_every_file_and_matches_the_commands(void **state)
                 fail_msg("missing %s", name);
         }
     }
-    cJSON *rep = read_json_file("/tmp/vds_test_report/report.json");
+    cJSON *rep = read_json_file(tmp("report/report.json"));
     assert_non_null(rep);
     static const char *const cases[] = {"I", "II", "III"};
     for (int c = 0; c < 3; ++c) {
@@ -408,7 +440,7 @@ static void report_writes_every_file_and_matches_the_commands(void **state)
     cJSON_Delete(mc);
 
     /* the tables show those numbers */
-    FILE *f = fopen("/tmp/vds_test_report/report.md", "r");
+    FILE *f = fopen(tmp("report/report.md"), "r");
     static char md[1 << 18];
     const size_t n = fread(md, 1, sizeof md - 1, f);
     md[n] = '\0';
@@ -427,7 +459,7 @@ static void report_writes_every_file_and_matches_the_commands(void **state)
     cJSON_Delete(sim);
     cJSON_Delete(rep);
     /* the HTML is self-contained: figures inline */
-    f = fopen("/tmp/vds_test_report/report.html", "r");
+    f = fopen(tmp("report/report.html"), "r");
     static char html[1 << 21];
     const size_t m = fread(html, 1, sizeof html - 1, f);
     html[m] = '\0';
@@ -435,19 +467,21 @@ static void report_writes_every_file_and_matches_the_commands(void **state)
     assert_non_null(strstr(html, "<svg"));
     assert_null(strstr(html, "<img"));
     assert_null(strstr(html, "nan"));
-    assert_int_equal(system("rm -rf /tmp/vds_test_report"), 0);
+    remove_tree(dir);
 }
 
 static void report_without_figures_and_errors(void **state)
 {
     (void)state;
     static run_result r;
-    run("report --out /tmp/vds_test_report2 --distance 5 --runs 1 --no-figures --quiet", &r);
+    char dir[256];
+    snprintf(dir, sizeof dir, "%s", tmp("report2"));
+    runf(&r, "report --out %s --distance 5 --runs 1 --no-figures --quiet", dir);
     assert_int_equal(r.code, 0);
-    assert_true(file_exists("/tmp/vds_test_report2", "fig05_mobility_index.gp"));
-    assert_false(file_exists("/tmp/vds_test_report2", "fig05_mobility_index.png"));
-    assert_true(file_exists("/tmp/vds_test_report2", "report.html"));
-    assert_int_equal(system("rm -rf /tmp/vds_test_report2"), 0);
+    assert_true(file_exists(dir, "fig05_mobility_index.gp"));
+    assert_false(file_exists(dir, "fig05_mobility_index.png"));
+    assert_true(file_exists(dir, "report.html"));
+    remove_tree(dir);
     run("report --out /proc/vds-cannot-write", &r);
     assert_int_equal(r.code, 4);
     assert_non_null(strstr(r.err, "cannot create the folder"));
@@ -504,11 +538,12 @@ static void six_wheel_vehicle_through_every_command(void **state)
     const cJSON *open = cJSON_GetObjectItem(cJSON_GetObjectItem(o, "drivelines"), "open");
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(open, "dF_LR_max_per_axle")), 3);
     cJSON_Delete(o);
-    snprintf(args, sizeof args, "report %s --out /tmp/vds_test_report6 --distance 10 --runs 2 --quiet", veh);
-    run(args, &r);
+    char dir[256];
+    snprintf(dir, sizeof dir, "%s", tmp("report6"));
+    runf(&r, "report %s --out %s --distance 10 --runs 2 --quiet", veh, dir);
     assert_int_equal(r.code, 0);
-    assert_true(file_exists("/tmp/vds_test_report6", "fig11_vds_forces_slippage_1s.png"));
-    assert_int_equal(system("rm -rf /tmp/vds_test_report6"), 0);
+    assert_true(file_exists(dir, "fig11_vds_forces_slippage_1s.png"));
+    remove_tree(dir);
 }
 
 /* Seed ranges run separately (as an array job on a cluster would) and concatenated give the same
@@ -517,29 +552,29 @@ static void monte_carlo_splits_across_invocations(void **state)
 {
     (void)state;
     static run_result r;
-    run("simulate --distance 8 --runs 4 --seed 21 --csv /tmp/vds_mc_all.csv", &r);
+    runf(&r, "simulate --distance 8 --runs 4 --seed 21 --csv %s", tmp("mc_all.csv"));
     assert_int_equal(r.code, 0);
-    run("simulate --distance 8 --runs 2 --seed 21 --threads 1 --csv /tmp/vds_mc_a.csv", &r);
+    runf(&r, "simulate --distance 8 --runs 2 --seed 21 --threads 1 --csv %s", tmp("mc_a.csv"));
     assert_int_equal(r.code, 0);
-    run("simulate --distance 8 --runs 2 --seed 23 --threads 2 --csv /tmp/vds_mc_b.csv", &r);
+    runf(&r, "simulate --distance 8 --runs 2 --seed 23 --threads 2 --csv %s", tmp("mc_b.csv"));
     assert_int_equal(r.code, 0);
     static char all[8192], a[4096], b[4096];
-    FILE *f = fopen("/tmp/vds_mc_all.csv", "r");
+    FILE *f = fopen(tmp("mc_all.csv"), "r");
     all[fread(all, 1, sizeof all - 1, f)] = '\0';
     fclose(f);
-    f = fopen("/tmp/vds_mc_a.csv", "r");
+    f = fopen(tmp("mc_a.csv"), "r");
     a[fread(a, 1, sizeof a - 1, f)] = '\0';
     fclose(f);
-    f = fopen("/tmp/vds_mc_b.csv", "r");
+    f = fopen(tmp("mc_b.csv"), "r");
     b[fread(b, 1, sizeof b - 1, f)] = '\0';
     fclose(f);
     const char *b_rows = strchr(b, '\n') + 1; /* without its header */
     char joined[8192];
     snprintf(joined, sizeof joined, "%s%s", a, b_rows);
     assert_string_equal(joined, all);
-    remove("/tmp/vds_mc_all.csv");
-    remove("/tmp/vds_mc_a.csv");
-    remove("/tmp/vds_mc_b.csv");
+    remove(tmp("mc_all.csv"));
+    remove(tmp("mc_a.csv"));
+    remove(tmp("mc_b.csv"));
 }
 
 int main(void)
@@ -559,5 +594,15 @@ int main(void)
         cmocka_unit_test(six_wheel_vehicle_through_every_command),
         cmocka_unit_test(monte_carlo_splits_across_invocations),
     };
-    return cmocka_run_group_tests(tests, NULL, NULL);
+    snprintf(tmp_dir, sizeof tmp_dir, "/tmp/vds_test_cli_XXXXXX");
+    if (!mkdtemp(tmp_dir)) {
+        perror("mkdtemp");
+        return 1;
+    }
+    const int failed = cmocka_run_group_tests(tests, NULL, NULL);
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp_dir);
+    if (system(cmd) != 0)
+        return 1;
+    return failed;
 }

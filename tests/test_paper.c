@@ -127,11 +127,8 @@ static void cases_1_and_2_eta_falls_with_the_swept_ratio(void **state)
         const vds_sweep sw = vds_sweep_paper(&spec, (vds_sweep_case)c);
         double prev = HUGE_VAL;
         for (int k = 0; k < 381; ++k) {
-            const double p = sw.p_min + (sw.p_max - sw.p_min) * k / 380.0;
-            double u[4];
-            vds_sweep_ratios(&sw, &spec, p, u);
             vds_state st;
-            assert_int_equal(vds_evaluate(&spec.model, u, NULL, &st), VDS_OK);
+            assert_int_equal(vds_sweep_evaluate(&spec, &sw, vds_sweep_grid_point(&sw, k, 381), &st), VDS_OK);
             assert_true(st.eta_vmp < prev);
             prev = st.eta_vmp;
         }

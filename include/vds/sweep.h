@@ -46,6 +46,13 @@ void vds_sweep_axle_ratios(const vds_sweep *sw, double u_fd, double p, double *u
 /** Per-wheel ratios at swept parameter p (n values into u). */
 void vds_sweep_ratios(const vds_sweep *sw, const vds_vehicle_spec *spec, double p, double *u);
 
+/** The k-th of `points` equally spaced values of p from p_min to p_max. */
+double vds_sweep_grid_point(const vds_sweep *sw, int k, int points);
+
+/** The model (vds_evaluate) at swept parameter p. */
+vds_status vds_sweep_evaluate(const vds_vehicle_spec *spec, const vds_sweep *sw, double p,
+                              vds_state *st);
+
 /** Axle summary of a state: mean m_H and s of the axle's wheels, sum of their forces. */
 typedef struct {
     double m_H, s, F_x_N;

@@ -64,8 +64,8 @@ typedef struct {
     vds_status status;
 } sweep_fn_ctx;
 
-static vds_status eval_at(const vds_vehicle_spec *spec, const vds_sweep *sw, double p,
-                          vds_state *st)
+vds_status vds_sweep_evaluate(const vds_vehicle_spec *spec, const vds_sweep *sw, double p,
+                              vds_state *st)
 {
     double u[VDS_MAX_WHEELS];
     vds_sweep_ratios(sw, spec, p, u);
@@ -77,7 +77,7 @@ static double neg_eta(double p, void *params)
 {
     sweep_fn_ctx *c = params;
     vds_state st;
-    c->status = eval_at(c->spec, c->sw, p, &st);
+    c->status = vds_sweep_evaluate(c->spec, c->sw, p, &st);
     return c->status == VDS_OK ? -st.eta_vmp : 0.0;
 }
 
@@ -85,11 +85,11 @@ static double axle_force(double p, void *params)
 {
     sweep_fn_ctx *c = params;
     vds_state st;
-    c->status = eval_at(c->spec, c->sw, p, &st);
+    c->status = vds_sweep_evaluate(c->spec, c->sw, p, &st);
     return vds_axle_summary(c->spec, &st, c->axle).F_x_N;
 }
 
-static double grid_p(const vds_sweep *sw, int k, int points)
+double vds_sweep_grid_point(const vds_sweep *sw, int k, int points)
 {
     return sw->p_min + (sw->p_max - sw->p_min) * (double)k / (double)(points - 1);
 }
@@ -105,7 +105,7 @@ vds_sweep_optimum vds_sweep_maximize(const vds_vehicle_spec *spec, const vds_swe
     double best_f = HUGE_VAL;
     vds_status any = VDS_IMMOBILIZED;
     for (int k = 0; k < points; ++k) {
-        const double f = neg_eta(grid_p(sw, k, points), &c);
+        const double f = neg_eta(vds_sweep_grid_point(sw, k, points), &c);
         if (c.status == VDS_OK && f < best_f) {
             best_f = f;
             best = k;
@@ -117,11 +117,11 @@ vds_sweep_optimum vds_sweep_maximize(const vds_vehicle_spec *spec, const vds_swe
         o.status = any;
         return o;
     }
-    double p = grid_p(sw, best, points);
+    double p = vds_sweep_grid_point(sw, best, points);
     if (best > 0 && best < points - 1) {
         gsl_min_fminimizer *m = gsl_min_fminimizer_alloc(gsl_min_fminimizer_brent);
         gsl_function F = {neg_eta, &c};
-        double lo = grid_p(sw, best - 1, points), hi = grid_p(sw, best + 1, points);
+        double lo = vds_sweep_grid_point(sw, best - 1, points), hi = vds_sweep_grid_point(sw, best + 1, points);
         if (m && gsl_min_fminimizer_set_with_values(m, &F, p, best_f, lo, neg_eta(lo, &c), hi,
                                                     neg_eta(hi, &c)) == GSL_SUCCESS) {
             for (int it = 0; it < 200; ++it) {
@@ -139,7 +139,7 @@ vds_sweep_optimum vds_sweep_maximize(const vds_vehicle_spec *spec, const vds_swe
         o.at_bound = 1;
     }
     vds_state st;
-    o.status = eval_at(spec, sw, p, &st);
+    o.status = vds_sweep_evaluate(spec, sw, p, &st);
     o.p = p;
     vds_sweep_axle_ratios(sw, spec->model.u_fd, p, &o.u1, &o.u2);
     o.eta_vmp = st.eta_vmp;
@@ -161,11 +161,11 @@ int vds_sweep_zero_forces(const vds_vehicle_spec *spec, const vds_sweep *sw, int
     for (int axle = 1; axle <= 2; ++axle) {
         sweep_fn_ctx c = {spec, sw, axle, VDS_OK};
         gsl_function F = {axle_force, &c};
-        double p_prev = grid_p(sw, 0, points);
+        double p_prev = vds_sweep_grid_point(sw, 0, points);
         double f_prev = axle_force(p_prev, &c);
         int ok_prev = c.status == VDS_OK;
         for (int k = 1; k < points; ++k) {
-            const double p = grid_p(sw, k, points);
+            const double p = vds_sweep_grid_point(sw, k, points);
             const double f = axle_force(p, &c);
             const int ok = c.status == VDS_OK;
             double root = NAN;

@@ -76,10 +76,8 @@ static void join(char *out, size_t cap, const char *dir, const char *file)
 /* eta at the swept parameter p of a sweep. */
 static double eta_at(const vds_vehicle_spec *spec, const vds_sweep *sw, double p)
 {
-    double u[VDS_MAX_WHEELS];
-    vds_sweep_ratios(sw, spec, p, u);
     vds_state st;
-    return vds_evaluate(&spec->model, u, NULL, &st) == VDS_OK ? st.eta_vmp : NAN;
+    return vds_sweep_evaluate(spec, sw, p, &st) == VDS_OK ? st.eta_vmp : NAN;
 }
 
 static double zero_at(const vds_zero_force *z, int nz, int axle, int nth)

@@ -20,12 +20,11 @@ int out_sweep_csv(const char *path, const vds_vehicle_spec *spec, const vds_swee
         return VDS_EXIT_IO;
     fprintf(f, "p,u1,u2,status,m_H1,m_H2,s1,s2,F1_N,F2_N,s_da,eta_vmp,s_dv\n");
     for (int k = 0; k < points; ++k) {
-        const double p = sw->p_min + (sw->p_max - sw->p_min) * (double)k / (double)(points - 1);
-        double u[VDS_MAX_WHEELS], u1, u2;
-        vds_sweep_ratios(sw, spec, p, u);
+        const double p = vds_sweep_grid_point(sw, k, points);
+        double u1, u2;
         vds_sweep_axle_ratios(sw, spec->model.u_fd, p, &u1, &u2);
         vds_state st;
-        const vds_status s = vds_evaluate(&spec->model, u, NULL, &st);
+        const vds_status s = vds_sweep_evaluate(spec, sw, p, &st);
         const vds_axle_values a1 = vds_axle_summary(spec, &st, 1);
         const vds_axle_values a2 = vds_axle_summary(spec, &st, 2);
         if (s == VDS_OK)

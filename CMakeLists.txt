@@ -34,7 +34,8 @@ pkg_check_modules(GSL REQUIRED IMPORTED_TARGET gsl)
 
 # --- real-time core: libm only -------------------------------------------------------------
 set(VDS_CORE_SOURCES src/core/status.c src/core/traction.c src/core/model.c
-  src/core/driveline.c src/core/optimize.c src/core/controller.c)
+  src/core/driveline.c src/core/optimize.c src/core/optimize_skid.c
+  src/core/controller.c)
 add_library(vds_core_obj OBJECT ${VDS_CORE_SOURCES})
 target_include_directories(vds_core_obj PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:include>)

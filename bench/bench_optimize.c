@@ -98,35 +98,41 @@ int main(int argc, char **argv)
     const vds_normalization norms[] = {VDS_NORM_RATIO_SUM, VDS_NORM_MEAN_SPEED, VDS_NORM_POWER,
                                        VDS_NORM_NONE};
     volatile double sink = 0.0;
-    for (int vi = 0; vi < 2; ++vi) {
+    for (int row = 0; row < 4; ++row) {
+        /* rows 2, 3: --allow-skid, the exact global (offline) path, on fewer steps */
+        const int vi = row % 2, skid = row / 2;
         const vds_vehicle *base = vi == 0 ? &v4 : &v8;
+        const size_t n_steps = skid && steps > 300 ? 300 : steps;
         make_course(base, steps, course);
+        if (row == 2)
+            printf("--allow-skid (exact global solve), %zu steps per row\n", n_steps);
         for (size_t ni = 0; ni < 4; ++ni) {
             vds_opt_problem p;
             vds_opt_problem_default(base, norms[ni], &p);
+            p.no_skid = !skid;
             vds_opt_result r;
             /* cold */
-            for (size_t k = 0; k < steps; ++k) {
+            for (size_t k = 0; k < n_steps; ++k) {
                 const double t0 = now_ns();
                 vds_optimize(&course[k], &p, NULL, &r);
                 t[k] = now_ns() - t0;
                 sink += r.state.eta_vmp;
             }
-            const double cold_med = quantile(t, steps, 0.5), cold_p99 = quantile(t, steps, 0.99);
+            const double cold_med = quantile(t, n_steps, 0.5), cold_p99 = quantile(t, n_steps, 0.99);
             /* warm */
             vds_opt_warm warm;
             memset(&warm, 0, sizeof warm);
-            for (size_t k = 0; k < steps; ++k) {
+            for (size_t k = 0; k < n_steps; ++k) {
                 const double t0 = now_ns();
                 vds_optimize(&course[k], &p, &warm, &r);
                 t[k] = now_ns() - t0;
                 sink += r.state.eta_vmp;
             }
-            const double warm_med = quantile(t, steps, 0.5), warm_p99 = quantile(t, steps, 0.99);
+            const double warm_med = quantile(t, n_steps, 0.5), warm_p99 = quantile(t, n_steps, 0.99);
             /* NLopt on the first nlopt_steps instances */
             double gap = -HUGE_VAL;
             size_t m = 0;
-            for (size_t k = 0; k < nlopt_steps && k < steps; ++k) {
+            for (size_t k = 0; k < nlopt_steps && k < n_steps; ++k) {
                 vds_optimize(&course[k], &p, NULL, &r);
                 double start[VDS_MAX_WHEELS];
                 for (size_t i = 0; i < base->n; ++i)

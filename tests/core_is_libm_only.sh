@@ -3,7 +3,7 @@
 # and has no mutable global state (no .data or .bss symbols).
 set -euo pipefail
 lib=$1
-allowed=' acos asin atan atan2 cos cosh exp exp2 expm1 fabs floor fmax fmin hypot log log10 log1p log2 pow sin sinh sqrt tan tanh memcpy memmove memset '
+allowed=' acos asin asinh atan atan2 cos cosh exp exp2 expm1 fabs floor fmax fmin hypot log log10 log1p log2 pow sin sinh sqrt tan tanh memcpy memmove memset '
 bad=0
 for sym in $(nm -u "$lib" | awk '{print $2}' | sort -u); do
   case "$sym" in vds_*) continue ;; esac

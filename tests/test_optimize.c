@@ -102,11 +102,23 @@ static void random_instances_against_nlopt(void **state)
     (void)state;
     uint64_t rng = 0xC0FFEE123456789ULL;
     int compared = 0, compared_no_skid = 0, infeasible_both = 0, bounded = 0, skid = 0, skid_beaten = 0;
-    double worst = -HUGE_VAL;
-    const int instances = 1400;
+    int skid_gain = 0, skid_hard = 0, soft = 0, soft_over = 0;
+    double soft_worst = -HUGE_VAL;
+    double worst = -HUGE_VAL, skid_worst = -HUGE_VAL;
+    const int instances = 2600;
     for (int t = 0; t < instances; ++t) {
         const size_t n = 2 + 2 * (size_t)(t % 4);
-        const vds_vehicle v = random_vehicle(&rng, n);
+        vds_vehicle v = random_vehicle(&rng, n);
+        if (t >= 2000) { /* soft laws, k < 2: more pieces for mean-speed and power with skid */
+            double cap_old = 0.0, cap_new = 0.0;
+            for (size_t i = 0; i < n; ++i) {
+                vds_traction *tr = &v.wheel[i].traction;
+                cap_old += vds_traction_force(tr, 1.0, NULL);
+                tr->k = test_uniform(&rng, 0.5, 2.0);
+                cap_new += vds_traction_force(tr, 1.0, NULL);
+            }
+            v.F_sum_N *= cap_new / cap_old; /* the same share of the capacity */
+        }
         vds_opt_problem p;
         vds_opt_problem_default(&v, (vds_normalization)(t % 4), &p);
         if (p.norm == VDS_NORM_POWER && !(p.power_W > 0.0))
@@ -128,9 +140,10 @@ static void random_instances_against_nlopt(void **state)
         if (test_uniform(&rng, 0.0, 1.0) < 0.2) /* motor speed limits */
             for (size_t i = 0; i < n; ++i)
                 p.omega_max_rad_s[i] = v.omega0_rad_s / (test_uniform(&rng, 0.75, 0.98) * v.u_fd);
-        if (n <= 4 && test_uniform(&rng, 0.0, 1.0) < 0.15) {
+        if (test_uniform(&rng, 0.0, 1.0) < 0.3) {
             p.no_skid = 0;
             ++skid;
+            skid_hard += t < 2000;
         }
         vds_opt_result r;
         const vds_status st = vds_optimize(&v, &p, NULL, &r);
@@ -163,6 +176,22 @@ static void random_instances_against_nlopt(void **state)
             continue;
         }
         const double viol = ref_violation(&v, &p, r.state.u);
+        if (viol > 1e-9 && getenv("VDS_DEBUG"))
+            for (size_t i = 0; i < n; ++i)
+                printf("  wheel %zu: u %.6f s %.6f F %.1f P %.1f | u_min %.4f u_max %.4f T %.1f "
+                       "P %.1f omega %.3f / %.3f\n", i, r.state.u[i], r.state.s[i],
+                       r.state.F_x_N[i], r.state.power_W[i], p.u_min[i], p.u_max[i],
+                       p.T_max_N_m[i], p.P_max_W[i], v.omega0_rad_s / r.state.u[i],
+                       p.omega_max_rad_s[i]);
+        if (viol > 1e-9 && getenv("VDS_DEBUG")) {
+            vds_state e;
+            vds_evaluate(&v, r.state.u, NULL, &e);
+            printf("  normalization %.3g (U %.9g); V_x %.12g, re-evaluated %.12g; u0/u_min-1 %.3g u1/u_min-1 %.3g\n",
+                   vds_normalization_value(p.norm, &r.state) / p.ratio_sum - 1.0, p.ratio_sum,
+                   r.state.V_x_m_s, e.V_x_m_s, r.state.u[0] / p.u_min[0] - 1.0,
+                   r.state.u[1] / p.u_min[1] - 1.0);
+        }
+        fflush(stdout);
         if (viol > 1e-9)
             fail_msg("instance %d (n=%zu, %s): vds violates a constraint by %.3g", t, n,
                      vds_normalization_name(p.norm), viol);
@@ -178,8 +207,9 @@ static void random_instances_against_nlopt(void **state)
                            "u_min %.4f u_max %.4f T %.1f P %.1f\n", i, a.u[i], a.s[i], a.F_x_N[i],
                            b.u[i], b.s[i], b.F_x_N[i], p.u_min[i], p.u_max[i], p.T_max_N_m[i],
                            p.P_max_W[i]);
+                fflush(stdout);
             }
-            if (!p.no_skid) { /* non-convex: measured, not asserted (docs/optimizer.md) */
+            if (!p.no_skid) { /* non-convex: also never below the no-skid optimum */
                 vds_opt_problem q = p;
                 q.no_skid = 1;
                 vds_opt_result rn;
@@ -189,13 +219,20 @@ static void random_instances_against_nlopt(void **state)
                              "no-skid optimum %.15f (bounded %d/%d)", t, n,
                              vds_normalization_name(p.norm), r.state.eta_vmp, rn.state.eta_vmp,
                              r.speed_bounded, rn.speed_bounded);
-                skid_beaten += d > 1e-9;
-                continue;
+                if (t < 2000) {
+                    skid_beaten += d > 1e-9;
+                    skid_worst = fmax(skid_worst, d);
+                    skid_gain += r.state.eta_vmp > rn.state.eta_vmp + 1e-9;
+                }
+            } else if (t < 2000) {
+                worst = fmax(worst, d);
+                ++compared_no_skid;
             }
-            if (d > worst)
-                worst = d;
-            ++compared_no_skid;
-            if (d > 1e-9)
+            if (t >= 2000) { /* soft laws: measured, reported in docs/optimizer.md */
+                soft_worst = fmax(soft_worst, d);
+                soft_over += d > 1e-9;
+                ++soft;
+            } else if (d > 1e-9)
                 fail_msg("instance %d (n=%zu, %s, skid %s, bounded %d): NLopt eta %.15f (violation %.2g) > vds "
                          "%.15f by %.3g", t, n, vds_normalization_name(p.norm),
                          p.no_skid ? "no" : "yes", r.speed_bounded, ref.eta_vmp, ref.violation, r.state.eta_vmp, d);
@@ -204,9 +241,13 @@ static void random_instances_against_nlopt(void **state)
     }
     printf("nlopt comparison: %d instances compared, %d infeasible for both, %d with a speed-"
            "dependent bound active; %d without skid: max(eta_nlopt - eta_vds) = %.3g; %d allowing "
-           "skid, NLopt better on %d of them\n", compared, infeasible_both, bounded,
-           compared_no_skid, worst, skid, skid_beaten);
+           "skid (%d where skidding beats the no-skid optimum): max(eta_nlopt - eta_vds) = %.3g\n",
+           compared, infeasible_both, bounded, compared_no_skid, worst, skid_hard, skid_gain, skid_worst);
+    printf("soft laws (k in [0.5, 2]): %d compared, max(eta_nlopt - eta_vds) = %.3g, above 1e-9 on "
+           "%d\n", soft, soft_worst, soft_over);
+    assert_true(soft >= 300 && soft_worst <= 1e-6);
     assert_true(compared_no_skid >= 1000);
+    assert_true(skid_hard >= 300 && skid_beaten == 0 && skid_gain >= 50);
     assert_true(bounded >= 100);
 }
 
@@ -322,6 +363,9 @@ static void bad_problems_and_impossible_states(void **state)
     for (size_t i = 0; i < 4; ++i)
         sum_F += r.state.F_x_N[i];
     assert_close(sum_F, -2000.0, 1e-6);
+    for (size_t i = 0; i < 4; ++i)
+        p.u_max[i] = HUGE_VAL; /* skidding without a lowest slip (no u_max, no torque limit) */
+    assert_int_equal(vds_optimize(&down, &p, NULL, &r), VDS_ERR_INVALID);
     assert_string_equal(vds_normalization_name(VDS_NORM_MEAN_SPEED), "mean-speed");
     vds_normalization nm;
     assert_int_equal(vds_normalization_parse("power", &nm), 0);

@@ -23,6 +23,9 @@
  * and power) are checked at the solution; when one is violated, V_x itself becomes an outer
  * unknown: the largest V_x at which the inner problem is feasible, found by bracketing and
  * bisection. Everything is exact up to the tolerances, in bounded time, without allocation.
+ * With skid allowed (no_skid = 0) the problem is non-convex and is solved globally by an
+ * enumeration of piece structures with a branch and bound (optimize_skid.c): exact, but
+ * 0.1-15 ms per call (not the control-loop path); it needs a finite u_max or a torque limit.
  *
  * Real-time core: libm only, caller-owned structs, no allocation, no global state.
  */

@@ -17,6 +17,7 @@
 #include <string.h>
 
 #include "vds/driveline.h"
+#include "optimize_internal.h"
 
 const char *vds_normalization_name(vds_normalization norm)
 {
@@ -101,29 +102,8 @@ double vds_normalization_value(vds_normalization norm, const vds_state *st)
 
 /* ---- one solve ------------------------------------------------------------------------- */
 
-typedef struct {
-    const vds_vehicle *veh;
-    const vds_opt_problem *p;
-    vds_normalization cost;            /* the phi in use (ratio-sum for "none") */
-    size_t n;
-    double lo0[VDS_MAX_WHEELS];        /* slip bounds independent of V */
-    double hi0[VDS_MAX_WHEELS];
-    double u_lo[VDS_MAX_WHEELS];       /* effective ratio bounds: u_min and omega_max */
-    double lo[VDS_MAX_WHEELS];         /* slip bounds of the current solve */
-    double hi[VDS_MAX_WHEELS];
-    double lnm_lo[VDS_MAX_WHEELS];     /* ln m_i at lo, hi */
-    double lnm_hi[VDS_MAX_WHEELS];
-    double s[VDS_MAX_WHEELS];          /* slippages of the current solution */
-    double mu;                         /* ln lambda of the current solution */
-    int have_mu;
-    double log_r[VDS_MAX_WHEELS];      /* ln r_i, once per call */
-    double log_dF0[VDS_MAX_WHEELS];    /* ln dF/ds at s = 0 (exponential law: ln mu R_z k) */
-    double scale_N;                    /* sum mu R_z, for force tolerances */
-    int iterations;
-} solve_ctx;
 
-/* ln(dF/ds), F/(dF/ds) (only if R is not NULL) and (d2F/ds2)/(dF/ds) of wheel i at s. */
-static double wheel_law(const solve_ctx *c, size_t i, double s, double *R, double *d2)
+double vds_opt_wheel_law(const solve_ctx *c, size_t i, double s, double *R, double *d2)
 {
     const vds_traction *t = &c->veh->wheel[i].traction;
     switch (t->law) {
@@ -150,13 +130,13 @@ static double wheel_lnm(const solve_ctx *c, size_t i, double s, double *dlnm)
     switch (c->cost) {
     case VDS_NORM_MEAN_SPEED: {
         /* m = 1 / (r q^2 F') */
-        const double log_dF = wheel_law(c, i, s, NULL, &d2);
+        const double log_dF = vds_opt_wheel_law(c, i, s, NULL, &d2);
         *dlnm = 2.0 / q - d2;
         return -c->log_r[i] - 2.0 * log(q) - log_dF;
     }
     case VDS_NORM_POWER: {
         /* m = d(F/q)/dF = 1/q + (F/F') / q^2 */
-        const double log_dF = wheel_law(c, i, s, &R, &d2);
+        const double log_dF = vds_opt_wheel_law(c, i, s, &R, &d2);
         if (!isfinite(R)) {
             *dlnm = 2.0 / q - d2;
             return log(c->veh->wheel[i].traction.mu_px * c->veh->wheel[i].traction.R_z_N) -
@@ -170,12 +150,12 @@ static double wheel_lnm(const solve_ctx *c, size_t i, double s, double *dlnm)
         break;
     }
     /* m = r / F' */
-    const double log_dF = wheel_law(c, i, s, NULL, &d2);
+    const double log_dF = vds_opt_wheel_law(c, i, s, NULL, &d2);
     *dlnm = -d2;
     return c->log_r[i] - log_dF;
 }
 
-static double phi(const solve_ctx *c, size_t i, double s)
+double vds_opt_phi(const solve_ctx *c, size_t i, double s)
 {
     const vds_wheel *w = &c->veh->wheel[i];
     switch (c->cost) {
@@ -361,7 +341,7 @@ static double speed_from_normalization(const solve_ctx *c)
 {
     double Phi = 0.0;
     for (size_t i = 0; i < c->n; ++i)
-        Phi += phi(c, i, c->s[i]);
+        Phi += vds_opt_phi(c, i, c->s[i]);
     const double w0 = c->veh->omega0_rad_s;
     switch (c->p->norm) {
     case VDS_NORM_RATIO_SUM: return -w0 * Phi / c->p->ratio_sum;
@@ -373,11 +353,11 @@ static double speed_from_normalization(const solve_ctx *c)
 }
 
 /* psi(V) = min sum phi - c(V); <= 0 where V can satisfy the normalization (see header). */
-static double normalization_gap(const solve_ctx *c, double V)
+double vds_opt_normalization_gap(const solve_ctx *c, double V)
 {
     double Phi = 0.0;
     for (size_t i = 0; i < c->n; ++i)
-        Phi += phi(c, i, c->s[i]);
+        Phi += vds_opt_phi(c, i, c->s[i]);
     const double w0 = c->veh->omega0_rad_s;
     switch (c->p->norm) {
     case VDS_NORM_RATIO_SUM: return (Phi + c->p->ratio_sum * V / w0) / c->p->ratio_sum;
@@ -425,7 +405,7 @@ static double slip_at_power(const solve_ctx *c, size_t i, double V, double s_cap
  *   upper  hi_i = min(hi0_i, 1 - u_lo x, s_P(V)), u_lo from u_min and omega_max, s_P the power cap.
  * A wheel of skid_set skids at its lower bound: lo_i = hi_i = max(lo0_i, Lv_i) < 0.
  */
-static void bounds_at_speed(solve_ctx *c, double V, unsigned skid_set, double *L0, double *Lv)
+void vds_opt_bounds_at_speed(solve_ctx *c, double V, unsigned skid_set, double *L0, double *Lv)
 {
     for (size_t i = 0; i < c->n; ++i) {
         const double x = V / (c->veh->omega0_rad_s * c->veh->wheel[i].r0_m);
@@ -448,7 +428,7 @@ static void bounds_at_speed(solve_ctx *c, double V, unsigned skid_set, double *L
 static double box_margin_low(solve_ctx *c, double V, unsigned skid_set)
 {
     double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS], F_lo = 0.0, m = HUGE_VAL;
-    bounds_at_speed(c, V, skid_set, L0, Lv);
+    vds_opt_bounds_at_speed(c, V, skid_set, L0, Lv);
     for (size_t i = 0; i < c->n; ++i) {
         m = fmin(m, c->hi[i] - Lv[i]);
         if ((skid_set >> i) & 1u)
@@ -463,7 +443,7 @@ static double box_margin_low(solve_ctx *c, double V, unsigned skid_set)
 static double box_margin_high(solve_ctx *c, double V, unsigned skid_set)
 {
     double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS], F_hi = 0.0, m = HUGE_VAL;
-    bounds_at_speed(c, V, skid_set, L0, Lv);
+    vds_opt_bounds_at_speed(c, V, skid_set, L0, Lv);
     for (size_t i = 0; i < c->n; ++i) {
         m = fmin(m, c->hi[i] - L0[i]);
         const double s = ((skid_set >> i) & 1u) ? c->lo[i] : c->hi[i];
@@ -482,15 +462,8 @@ static int box_ok_high(solve_ctx *c, double V, unsigned skid_set)
     return box_margin_high(c, V, skid_set) >= 0.0;
 }
 
-/* Illinois regula falsi on a bracket [a, b] whose ends have opposite outcomes, with a
- * bisection every fourth step: the caller evaluates at illinois_next() and reports with
- * illinois_take() which end the point replaces. */
-typedef struct {
-    double a, b, fa, fb;
-    int side, it;
-} illinois;
 
-static double illinois_next(const illinois *r)
+double vds_opt_illinois_next(const vds_opt_illinois *r)
 {
     double t = 0.5 * (r->a + r->b);
     if (isfinite(r->fa) && isfinite(r->fb) && r->it % 4 != 3) {
@@ -501,7 +474,7 @@ static double illinois_next(const illinois *r)
     return t;
 }
 
-static void illinois_take(illinois *r, double t, double f, int replaces_a)
+void vds_opt_illinois_take(vds_opt_illinois *r, double t, double f, int replaces_a)
 {
     if (replaces_a) {
         r->a = t;
@@ -521,15 +494,15 @@ static void illinois_take(illinois *r, double t, double f, int replaces_a)
 
 /* The switch of a monotone margin between V_a and V_b (margins of opposite signs), in ln V;
  * returns the end where it holds. */
-static double bisect_speed(solve_ctx *c, double (*margin)(solve_ctx *, double, unsigned),
+double vds_opt_bisect_speed(solve_ctx *c, double (*margin)(solve_ctx *, double, unsigned),
                            unsigned skid_set, double V_a, double V_b)
 {
-    illinois r = {log(V_a), log(V_b), margin(c, V_a, skid_set), margin(c, V_b, skid_set), 0, 0};
+    vds_opt_illinois r = {log(V_a), log(V_b), margin(c, V_a, skid_set), margin(c, V_b, skid_set), 0, 0};
     const int a_holds = r.fa >= 0.0;
     while (r.it < c->p->max_iter && r.b - r.a > 1e-15 * fmax(1.0, fabs(r.b))) {
-        const double t = illinois_next(&r);
+        const double t = vds_opt_illinois_next(&r);
         const double f = margin(c, exp(t), skid_set);
-        illinois_take(&r, t, f, (f >= 0.0) == a_holds);
+        vds_opt_illinois_take(&r, t, f, (f >= 0.0) == a_holds);
     }
     return a_holds ? exp(r.a) : exp(r.b);
 }
@@ -538,7 +511,7 @@ static double bisect_speed(solve_ctx *c, double (*margin)(solve_ctx *, double, u
 static vds_status solve_at_speed(solve_ctx *c, double V, unsigned skid_set, double *gap)
 {
     double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS];
-    bounds_at_speed(c, V, skid_set, L0, Lv);
+    vds_opt_bounds_at_speed(c, V, skid_set, L0, Lv);
     for (size_t i = 0; i < c->n; ++i)
         if ((skid_set >> i) & 1u) {
             if (!(c->lo[i] < 0.0) || c->lo[i] > c->hi[i]) {
@@ -548,7 +521,7 @@ static vds_status solve_at_speed(solve_ctx *c, double V, unsigned skid_set, doub
             c->hi[i] = c->lo[i];
         }
     const vds_status st = inner_solve(c);
-    *gap = st == VDS_OK ? normalization_gap(c, V) : HUGE_VAL;
+    *gap = st == VDS_OK ? vds_opt_normalization_gap(c, V) : HUGE_VAL;
     return st;
 }
 
@@ -561,11 +534,11 @@ static vds_status solve_at_speed(solve_ctx *c, double V, unsigned skid_set, doub
 static vds_status reach_normalization(solve_ctx *c, double V)
 {
     const size_t n = c->n;
-    double F_min[VDS_MAX_WHEELS], F_lo[VDS_MAX_WHEELS], F_hi[VDS_MAX_WHEELS];
-    double F_best[VDS_MAX_WHEELS], best = -HUGE_VAL;
+    double F_lo[VDS_MAX_WHEELS], F_hi[VDS_MAX_WHEELS];
+    double best = -HUGE_VAL, s_min[VDS_MAX_WHEELS], s_best[VDS_MAX_WHEELS];
+    memcpy(s_min, c->s, sizeof s_min);
     for (size_t i = 0; i < n; ++i) {
         const vds_traction *t = &c->veh->wheel[i].traction;
-        F_min[i] = vds_traction_force(t, c->s[i], NULL);
         F_lo[i] = vds_traction_force(t, c->lo[i], NULL);
         F_hi[i] = vds_traction_force(t, c->hi[i], NULL);
     }
@@ -590,37 +563,72 @@ static vds_status reach_normalization(solve_ctx *c, double V)
                             c->hi[j]);
             double Phi = 0.0;
             for (size_t i = 0; i < n; ++i)
-                Phi += phi(c, i, s_try[i]);
+                Phi += vds_opt_phi(c, i, s_try[i]);
             if (Phi > best) {
                 best = Phi;
-                memcpy(F_best, F_try, sizeof F_best);
+                memcpy(s_best, s_try, sizeof s_best);
             }
         }
     }
-    for (size_t i = 0; i < n; ++i)
-        c->s[i] = fmin(fmax(vds_traction_slip(&c->veh->wheel[i].traction, F_best[i]), c->lo[i]), c->hi[i]);
-    if (!(best > -HUGE_VAL) || normalization_gap(c, V) < 0.0)
+    if (!(best > -HUGE_VAL))
         return VDS_INFEASIBLE;
-    /* bisection on t in [0, 1] along F(t) = (1 - t) F_min + t F_vertex */
+    memcpy(c->s, s_best, sizeof s_best);
+    if (vds_opt_normalization_gap(c, V) < 0.0)
+        return VDS_INFEASIBLE;
+    vds_opt_reach_on_segment(c, V, s_min, s_best);
+    return VDS_OK;
+}
+
+/* Slippages at t on the force-space segment between the points of slippages S_a (t = 0) and
+ * S_b (t = 1); the ends exactly, so that a wheel on the flat tail of its law keeps its slip. */
+static void slips_on_segment(solve_ctx *c, double t, const double *S_a, const double *S_b)
+{
+    for (size_t i = 0; i < c->n; ++i) {
+        const vds_traction *tr = &c->veh->wheel[i].traction;
+        if (t == 0.0 || t == 1.0) {
+            c->s[i] = t == 0.0 ? S_a[i] : S_b[i];
+            continue;
+        }
+        const double F = (1.0 - t) * vds_traction_force(tr, S_a[i], NULL) +
+                         t * vds_traction_force(tr, S_b[i], NULL);
+        c->s[i] = fmin(fmax(vds_traction_slip(tr, F), c->lo[i]), c->hi[i]);
+    }
+}
+
+void vds_opt_reach_on_segment(solve_ctx *c, double V, const double *S_a, const double *S_b)
+{
+    /* bisection on t in [0, 1] along F(t) = (1 - t) F(S_a) + t F(S_b) */
+    const size_t n = c->n;
     double a = 0.0, b = 1.0;
     for (int it = 0; it < c->p->max_iter && b - a > 1e-16; ++it) {
         const double t = 0.5 * (a + b);
+        slips_on_segment(c, t, S_a, S_b);
+        if (vds_opt_normalization_gap(c, V) < 0.0)
+            a = t;
+        else
+            b = t;
+    }
+    /* A wheel on the flat tail of its law (|F| next to mu R_z) has a slip the force does not
+     * resolve: the two ends may still differ in slip. Their forces agree to rounding, so the
+     * straight line between their slips keeps the force balance; bisect on it. */
+    double s_a[VDS_MAX_WHEELS], s_b[VDS_MAX_WHEELS];
+    slips_on_segment(c, a, S_a, S_b);
+    memcpy(s_a, c->s, n * sizeof s_a[0]);
+    slips_on_segment(c, b, S_a, S_b);
+    memcpy(s_b, c->s, n * sizeof s_b[0]);
+    a = 0.0;
+    b = 1.0;
+    for (int it = 0; it < c->p->max_iter && b - a > 1e-16; ++it) {
+        const double t = 0.5 * (a + b);
         for (size_t i = 0; i < n; ++i)
-            c->s[i] = fmin(fmax(vds_traction_slip(&c->veh->wheel[i].traction,
-                                                  (1.0 - t) * F_min[i] + t * F_best[i]),
-                                c->lo[i]),
-                           c->hi[i]);
-        if (normalization_gap(c, V) < 0.0)
+            c->s[i] = (1.0 - t) * s_a[i] + t * s_b[i];
+        if (vds_opt_normalization_gap(c, V) < 0.0)
             a = t;
         else
             b = t;
     }
     for (size_t i = 0; i < n; ++i)
-        c->s[i] = fmin(fmax(vds_traction_slip(&c->veh->wheel[i].traction,
-                                              (1.0 - b) * F_min[i] + b * F_best[i]),
-                            c->lo[i]),
-                       c->hi[i]);
-    return VDS_OK;
+        c->s[i] = (1.0 - b) * s_a[i] + b * s_b[i];
 }
 
 /*
@@ -637,12 +645,12 @@ static vds_status outer_solve(solve_ctx *c, unsigned skid_set, double V_top, dou
         return VDS_INFEASIBLE;
     double V_high = box_ok_high(c, V_big, skid_set)
                         ? V_big
-                        : bisect_speed(c, box_margin_high, skid_set, V_small, V_big);
+                        : vds_opt_bisect_speed(c, box_margin_high, skid_set, V_small, V_big);
     if (!box_ok_low(c, V_high, skid_set))
         return VDS_INFEASIBLE;
     double V_low = box_ok_low(c, V_small, skid_set)
                        ? V_small
-                       : bisect_speed(c, box_margin_low, skid_set, V_small, V_high);
+                       : vds_opt_bisect_speed(c, box_margin_low, skid_set, V_small, V_high);
     if (V_low > V_high)
         return VDS_INFEASIBLE;
     double gap;
@@ -713,13 +721,13 @@ static vds_status outer_solve(solve_ctx *c, unsigned skid_set, double V_top, dou
             f_hi = HUGE_VAL;
         }
     }
-    illinois r = {lo, hi, f_lo, f_hi, 0, 0};
+    vds_opt_illinois r = {lo, hi, f_lo, f_hi, 0, 0};
     while (r.it < c->p->max_iter && r.b - r.a > c->p->tol_rel * r.b) {
-        const double V = illinois_next(&r);
+        const double V = vds_opt_illinois_next(&r);
         double f;
         if (solve_at_speed(c, V, skid_set, &f) != VDS_OK)
             f = HUGE_VAL;
-        illinois_take(&r, V, f, f <= 0.0);
+        vds_opt_illinois_take(&r, V, f, f <= 0.0);
         if (f == 0.0)
             break;
     }
@@ -763,6 +771,11 @@ static vds_status check_problem(const vds_vehicle *veh, const vds_opt_problem *p
         return VDS_ERR_INVALID; /* eta unbounded: no normalization and no lower ratio bound */
     if (!p->no_skid && veh->n > 8)
         return VDS_ERR_INVALID; /* the skid enumeration is 2^n: see docs/optimizer.md */
+    for (size_t i = 0; i < veh->n && !p->no_skid; ++i) /* a skidding wheel needs a lowest slip */
+        if (!isfinite(p->u_max[i]) &&
+            !(p->T_max_N_m[i] / veh->wheel[i].r0_m <
+              veh->wheel[i].traction.mu_px * veh->wheel[i].traction.R_z_N))
+            return VDS_ERR_INVALID;
     return VDS_OK;
 }
 
@@ -898,25 +911,25 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
             if (st != VDS_OK)
                 return res->status = st;
         }
-    } else {
-        /* every skid set (wheels skidding at their lower bound), the best speed wins */
+    } else if (p->no_skid) {
         res->speed_bounded = 1;
-        const unsigned sets = p->no_skid ? 1u : 1u << c.n;
-        double V_best = -1.0, s_best[VDS_MAX_WHEELS], mu_best = 0.0;
-        for (unsigned set = 0; set < sets; ++set) {
-            double V_set;
-            c.have_mu = 0;
-            if (outer_solve(&c, set, HUGE_VAL, &V_set) == VDS_OK && V_set > V_best) {
-                V_best = V_set;
-                memcpy(s_best, c.s, sizeof s_best);
-                mu_best = c.mu;
-            }
-        }
-        if (V_best < 0.0)
-            return res->status = VDS_INFEASIBLE;
-        V = V_best;
-        memcpy(c.s, s_best, sizeof s_best);
-        c.mu = mu_best;
+        st = outer_solve(&c, 0u, HUGE_VAL, &V);
+        if (st != VDS_OK)
+            return res->status = st;
+    } else {
+        /* skid allowed: the exact global solve (optimize_skid.c), started from the no-skid
+         * optimum's speed, which is feasible here too */
+        vds_opt_problem q = *p;
+        q.no_skid = 1;
+        vds_opt_result r_ns;
+        const double V_hint = q.norm != VDS_NORM_NONE && veh->F_sum_N >= 0.0 &&
+                                      vds_optimize(veh, &q, NULL, &r_ns) == VDS_OK
+                                  ? r_ns.state.V_x_m_s
+                                  : 0.0;
+        res->speed_bounded = 1;
+        st = vds_opt_skid_outer(&c, V_hint, &V);
+        if (st != VDS_OK)
+            return res->status = st;
     }
     finish(&c, V, res);
     if (warm && res->status == VDS_OK) {

@@ -1,0 +1,640 @@
+/*
+ * Exact optimum when skid is allowed (docs/optimizer.md, "Allowing skid").
+ *
+ * At a fixed speed V the inner problem is: minimize sum phi_i(F_i) subject to sum F_i = F_sum,
+ * lo_i <= s_i <= hi_i. With skid allowed phi_i is no longer convex in F_i: its marginal cost
+ * m_i = dphi_i/dF_i rises on some slip intervals ("rising pieces", phi_i convex there) and
+ * falls on others ("falling pieces", phi_i concave). The pieces of the exponential law are
+ * known in closed form (wheel_breaks). Three facts make the global minimum computable:
+ *
+ *  1. Two wheels strictly inside falling pieces cannot both be at a minimum: moving force from
+ *     one to the other keeps sum F and is concave along that segment, so one of them can be
+ *     pushed to an end of its piece without raising the cost. Hence some global minimizer has
+ *     at most one wheel strictly inside a falling piece, and every other wheel on a rising
+ *     piece or at a bound next to a falling piece ("pinned").
+ *  2. For such a "structure", the global minimizer is a KKT point of the structure's problem:
+ *     one multiplier lambda, every rising wheel at the unique slip of its piece where m = lambda
+ *     (clipped to the piece), the falling wheel j (if any) with m_j(s_j) = lambda. Without a
+ *     falling wheel sum F(lambda) is non-decreasing, so the KKT point is unique; with one, the
+ *     force sum as a function of s_j is the sum of an increasing part F_j(s_j) and a
+ *     non-increasing part (the others at lambda = m_j(s_j)), so every root in an interval is
+ *     enclosed by the two parts' values at its ends: a branch and bound finds all roots.
+ *  3. Any lambda gives a lower bound on a structure's minimum (weak duality): lambda F_sum +
+ *     sum_i min over the wheel's piece of (phi_i - lambda F_i). The structures are enumerated
+ *     depth first and a branch is cut when that bound, at the incumbent's multiplier, cannot
+ *     beat the incumbent.
+ *
+ * In V, every V-dependent bound tightens as V rises, so the global minimum of sum phi is
+ * non-decreasing in V and psi(V) is strictly increasing: its root is found by regula falsi.
+ * The same machinery with the cost negated gives the largest sum phi, which decides whether
+ * the normalization can be met exactly at the top speed.
+ *
+ * Real-time core: libm only, fixed-size arrays, every loop capped; the time is bounded but
+ * grows as 2^n (n <= 8), so this is the offline path, not the control-loop one.
+ */
+#include <math.h>
+#include <string.h>
+
+#include "optimize_internal.h"
+
+#define PIECES_MAX 4      /* pieces of one wheel's slip range (at most 3 for the exponential law) */
+#define OPTIONS_MAX 6     /* rising pieces and pins of one wheel */
+#define BB_STACK 96       /* intervals pending in the root branch and bound */
+#define BB_INTERVALS 6000 /* intervals examined per falling structure */
+#define SPEED_GRID 8      /* grid of the outer search in V above the no-skid optimum */
+
+typedef struct {
+    double a, b; /* slip interval; a == b for a pinned wheel */
+} piece;
+
+typedef struct {
+    solve_ctx *c;
+    double sign; /* +1: minimize sum phi; -1: maximize it */
+    size_t n;
+    double F_sum, ftol;
+    piece rise[VDS_MAX_WHEELS][OPTIONS_MAX]; /* rising pieces and pins */
+    int n_rise[VDS_MAX_WHEELS];
+    piece fall[VDS_MAX_WHEELS][PIECES_MAX]; /* falling pieces */
+    int n_fall[VDS_MAX_WHEELS];
+    /* the structure being solved */
+    const piece *on[VDS_MAX_WHEELS];
+    int choice[VDS_MAX_WHEELS]; /* index of on[i] in rise[i] (or in fall[i] for wheel j) */
+    int j; /* wheel on a falling piece, -1 if none */
+    double s[VDS_MAX_WHEELS];
+    /* incumbent */
+    int found;
+    double best, lambda_best, s_best[VDS_MAX_WHEELS];
+    /* Lagrangian bounds at lambda_best: min over each option of sign phi - lambda F */
+    double L_rise[VDS_MAX_WHEELS][OPTIONS_MAX], L_fall[VDS_MAX_WHEELS][PIECES_MAX];
+    double L_any[VDS_MAX_WHEELS]; /* smallest of a wheel's options */
+} global_ctx;
+
+static double force(const global_ctx *g, size_t i, double s, double *dF)
+{
+    return vds_traction_force(&g->c->veh->wheel[i].traction, s, dF);
+}
+
+static double cost(const global_ctx *g, size_t i, double s)
+{
+    return g->sign * vds_opt_phi(g->c, i, s);
+}
+
+/* Marginal cost sign dphi_i/dF_i at slippage s and its derivative in s (any sign of s). */
+static double marginal(const global_ctx *g, size_t i, double s, double *dm_ds)
+{
+    const solve_ctx *c = g->c;
+    double R, d2, m;
+    const double q = 1.0 - s;
+    const double log_dF = vds_opt_wheel_law(c, i, s, &R, &d2); /* ln F', F/F', F''/F' */
+    switch (c->cost) {
+    case VDS_NORM_MEAN_SPEED: /* m = 1 / (r q^2 F') */
+        m = exp(-c->log_r[i] - 2.0 * log(q) - log_dF);
+        *dm_ds = m * (2.0 / q - d2);
+        break;
+    case VDS_NORM_POWER: /* m = 1/q + (F/F') / q^2, d(F/F')/ds = 1 - (F/F')(F''/F') */
+        m = (q + R) / (q * q);
+        *dm_ds = (-R * d2 * q + 2.0 * (q + R)) / (q * q * q);
+        break;
+    default: /* ratio-sum: m = r / F' */
+        m = exp(c->log_r[i] - log_dF);
+        *dm_ds = -m * d2;
+        break;
+    }
+    *dm_ds *= g->sign;
+    return g->sign * m;
+}
+
+/*
+ * Slippages in (lo, hi) where dm/ds changes sign, ascending; returns their number. For the
+ * exponential law (F''/F' = -k for s > 0, +k for s < 0):
+ *   ratio-sum   d ln m/ds = -F''/F': falls for s < 0, rises for s > 0, break at 0;
+ *   mean-speed  d ln m/ds = 2/(1 - s) - F''/F': rises for s > 0; for s < 0 it falls below
+ *               s = 1 - 2/k (if k < 2; else below 0);
+ *   power       rises for s > 0; for s = -z < 0 the sign is that of
+ *               h(z) = (1 + z)(1 + e^-kz) - (2/k)(1 - e^-kz), positive at 0 and at infinity,
+ *               with one minimum (h' = 1 - e^-kz (1 + k + kz) rises): falling between its two
+ *               roots when the minimum is negative (only for k < 2).
+ * The pieces are labelled afterwards by the sign of dm/ds at their middle.
+ */
+static int wheel_breaks(const global_ctx *g, size_t i, double lo, double hi, double *br)
+{
+    const double k = g->c->veh->wheel[i].traction.k;
+    double t[2];
+    int nt = 0;
+    switch (g->c->cost) {
+    case VDS_NORM_MEAN_SPEED: t[nt++] = k < 2.0 ? 1.0 - 2.0 / k : 0.0; break;
+    case VDS_NORM_POWER: {
+        double a = 0.0, b = 1.0;
+        while (1.0 - exp(-k * b) * (1.0 + k + k * b) < 0.0 && b < 1e6)
+            b *= 2.0;
+        for (int it = 0; it < 200 && b - a > 1e-15 * b; ++it) { /* minimum of h: h' = 0 */
+            const double z = 0.5 * (a + b);
+            if (1.0 - exp(-k * z) * (1.0 + k + k * z) < 0.0)
+                a = z;
+            else
+                b = z;
+        }
+        const double z_m = 0.5 * (a + b);
+#define H_POWER(z) ((1.0 + (z)) * (1.0 + exp(-k * (z))) - (2.0 / k) * (-expm1(-k * (z))))
+        if (H_POWER(z_m) < 0.0) {
+            double x = 0.0, y = z_m; /* root below the minimum: h falls through 0 */
+            for (int it = 0; it < 200 && y - x > 1e-15 * y; ++it) {
+                const double z = 0.5 * (x + y);
+                if (H_POWER(z) > 0.0) x = z; else y = z;
+            }
+            const double z1 = 0.5 * (x + y);
+            x = z_m;
+            y = 2.0 * z_m + 2.0 / k;
+            while (H_POWER(y) < 0.0 && y < 1e6)
+                y *= 2.0;
+            for (int it = 0; it < 200 && y - x > 1e-15 * y; ++it) {
+                const double z = 0.5 * (x + y);
+                if (H_POWER(z) < 0.0) x = z; else y = z;
+            }
+            t[nt++] = -0.5 * (x + y);
+            t[nt++] = -z1;
+        }
+#undef H_POWER
+        break;
+    }
+    default: t[nt++] = 0.0; break;
+    }
+    int nb = 0;
+    for (int q = 0; q < nt; ++q)
+        if (t[q] > lo && t[q] < hi)
+            br[nb++] = t[q];
+    return nb;
+}
+
+/* Splits wheel i's slip range [lo, hi] into options: rising pieces, pins at bounds next to a
+ * falling piece, and falling pieces. Returns 0 if the wheel has no option. */
+static int wheel_options(global_ctx *g, size_t i)
+{
+    const double lo = g->c->lo[i], hi = g->c->hi[i];
+    g->n_rise[i] = g->n_fall[i] = 0;
+    if (!(lo <= hi))
+        return 0;
+    if (lo == hi) {
+        g->rise[i][g->n_rise[i]++] = (piece){lo, lo};
+        return 1;
+    }
+    double br[3], ends[PIECES_MAX + 1];
+    const int nb = wheel_breaks(g, i, lo, hi, br);
+    int ne = 0;
+    ends[ne++] = lo;
+    for (int q = 0; q < nb; ++q)
+        ends[ne++] = br[q];
+    ends[ne++] = hi;
+    /* label the pieces and merge neighbours with the same label */
+    piece pc[PIECES_MAX];
+    int rising[PIECES_MAX], np = 0;
+    for (int q = 0; q + 1 < ne; ++q) {
+        double dm;
+        marginal(g, i, 0.5 * (ends[q] + ends[q + 1]), &dm);
+        const int r = dm >= 0.0;
+        if (np > 0 && rising[np - 1] == r) {
+            pc[np - 1].b = ends[q + 1];
+        } else {
+            pc[np] = (piece){ends[q], ends[q + 1]};
+            rising[np++] = r;
+        }
+    }
+    /* pins first (the deepest skid), then falling / rising pieces; rising last so that the
+     * depth-first search meets the driving structure first */
+    if (!rising[0])
+        g->rise[i][g->n_rise[i]++] = (piece){lo, lo};
+    if (!rising[np - 1])
+        g->rise[i][g->n_rise[i]++] = (piece){hi, hi};
+    for (int q = np - 1; q >= 0; --q) {
+        if (rising[q])
+            g->rise[i][g->n_rise[i]++] = pc[q];
+        else
+            g->fall[i][g->n_fall[i]++] = pc[q];
+    }
+    return 1;
+}
+
+/* Slippage of wheel i on rising option o at multiplier lambda: m(s) = lambda, clipped. */
+static double response(global_ctx *g, size_t i, const piece *o, double lambda)
+{
+    const double a = o->a, b = o->b;
+    if (a == b)
+        return g->s[i] = a;
+    double dm;
+    const double ma = marginal(g, i, a, &dm), mb = marginal(g, i, b, &dm);
+    if (!(lambda > ma))
+        return g->s[i] = a;
+    if (!(lambda < mb))
+        return g->s[i] = b;
+    const solve_ctx *c = g->c;
+    const vds_traction *t = &c->veh->wheel[i].traction;
+    if ((c->cost == VDS_NORM_RATIO_SUM || c->cost == VDS_NORM_NONE) &&
+        t->law == VDS_TRACTION_EXPONENTIAL && (a >= 0.0 || b <= 0.0)) {
+        /* ratio-sum, exponential law: m = (r / (mu R_z k)) e^(k |s|) in closed form */
+        const double z = (log(g->sign * lambda) - c->log_r[i] + c->log_dF0[i]) / t->k;
+        return g->s[i] = fmin(fmax(a >= 0.0 ? z : -z, a), b);
+    }
+    /* safeguarded Newton on m(s) - lambda, increasing on [a, b] */
+    double x = a, y = b, s = g->s[i];
+    if (!(s > x && s < y))
+        s = 0.5 * (x + y);
+    for (int it = 0; it < c->p->max_iter; ++it) {
+        const double h = marginal(g, i, s, &dm) - lambda;
+        if (h == 0.0)
+            break;
+        if (h > 0.0)
+            y = s;
+        else
+            x = s;
+        double sn = s - h / dm;
+        if (!(sn > x && sn < y))
+            sn = 0.5 * (x + y);
+        if (fabs(sn - s) <= c->p->tol_rel * (1.0 + fabs(s)) || y - x <= c->p->tol_rel * (1.0 + fabs(s))) {
+            s = sn;
+            break;
+        }
+        s = sn;
+    }
+    return g->s[i] = s;
+}
+
+/* Sum of the forces of the wheels on rising options (all but j) at lambda; their slopes
+ * d(sum F)/d lambda into *dT if not NULL. */
+static double others_force(global_ctx *g, double lambda, double *dT)
+{
+    double T = 0.0, slope = 0.0;
+    for (size_t i = 0; i < g->n; ++i) {
+        if ((int)i == g->j)
+            continue;
+        const double s = response(g, i, g->on[i], lambda);
+        double dF;
+        T += force(g, i, s, &dF);
+        if (dT && s > g->on[i]->a && s < g->on[i]->b) {
+            double dm;
+            marginal(g, i, s, &dm);
+            slope += dF / dm;
+        }
+    }
+    if (dT)
+        *dT = slope;
+    return T;
+}
+
+/* The current slippages g->s are a point of the structure with sum F = F_sum: keep the best. */
+static void candidate(global_ctx *g, double lambda)
+{
+    double Phi = 0.0, F = 0.0;
+    for (size_t i = 0; i < g->n; ++i) {
+        Phi += cost(g, i, g->s[i]);
+        F += force(g, i, g->s[i], NULL);
+    }
+    if (!(fabs(F - g->F_sum) <= g->ftol) || !(Phi == Phi))
+        return;
+    if (!g->found || Phi < g->best) {
+        g->found = 1;
+        g->best = Phi;
+        g->lambda_best = lambda;
+        memcpy(g->s_best, g->s, g->n * sizeof g->s[0]);
+    }
+}
+
+/* A point between two multipliers for bisection: the middle in asinh(lambda), so that a
+ * bracket spanning decades (or both signs) shrinks geometrically. */
+static double lambda_mid(double a, double b)
+{
+    return sinh(0.5 * (asinh(a) + asinh(b)));
+}
+
+/* Structure without a falling wheel: the unique lambda with sum F(lambda) = F_sum. */
+static void solve_rising(global_ctx *g)
+{
+    double lam_a = HUGE_VAL, lam_b = -HUGE_VAL, dm;
+    for (size_t i = 0; i < g->n; ++i) {
+        const piece *o = g->on[i];
+        if (o->a == o->b)
+            continue;
+        lam_a = fmin(lam_a, marginal(g, i, o->a, &dm));
+        lam_b = fmax(lam_b, marginal(g, i, o->b, &dm));
+    }
+    if (!(lam_a < lam_b)) { /* every wheel pinned */
+        others_force(g, 0.0, NULL);
+        candidate(g, g->found ? g->lambda_best : 0.0);
+        return;
+    }
+    lam_a = fmax(lam_a, -1e300); /* finite ends for the asinh middle */
+    lam_b = fmin(lam_b, 1e300);
+    double x = lam_a, y = lam_b;
+    double Tx = others_force(g, x, NULL) - g->F_sum;
+    double Ty = others_force(g, y, NULL) - g->F_sum;
+    if (Tx > g->ftol || Ty < -g->ftol)
+        return; /* the structure cannot carry F_sum */
+    if (Tx >= 0.0 || Ty <= 0.0) {
+        others_force(g, Tx >= 0.0 ? x : y, NULL);
+        candidate(g, Tx >= 0.0 ? x : y);
+        return;
+    }
+    double lam = g->found && g->lambda_best > x && g->lambda_best < y ? g->lambda_best
+                                                                       : lambda_mid(x, y);
+    for (int it = 0; it < g->c->p->max_iter; ++it) {
+        double dT;
+        const double T = others_force(g, lam, &dT) - g->F_sum;
+        ++g->c->iterations;
+        if (fabs(T) <= 0.25 * g->ftol)
+            break;
+        if (T > 0.0)
+            y = lam;
+        else
+            x = lam;
+        double ln = dT > 0.0 ? lam - T / dT : lambda_mid(x, y);
+        if (!(ln > x && ln < y))
+            ln = lambda_mid(x, y);
+        if (y - x <= 1e-16 * fmax(fabs(x), fabs(y)))
+            break;
+        lam = ln;
+    }
+    others_force(g, lam, NULL);
+    candidate(g, lam);
+}
+
+/* Structure with wheel j on falling piece fp: every root of
+ * T(s_j) = F_j(s_j) + others(m_j(s_j)) = F_sum in [fp.a, fp.b] by branch and bound. */
+typedef struct {
+    double x, y, Fx, Fy, Ox, Oy;
+} bb_interval;
+
+static void falling_point(global_ctx *g, double s_j, double *F_j, double *O)
+{
+    const size_t j = (size_t)g->j;
+    double dm;
+    *F_j = force(g, j, s_j, NULL);
+    *O = others_force(g, marginal(g, j, s_j, &dm), NULL);
+}
+
+static void falling_candidate(global_ctx *g, double s_j)
+{
+    double F_j, O, dm;
+    falling_point(g, s_j, &F_j, &O);
+    g->s[g->j] = s_j;
+    candidate(g, marginal(g, (size_t)g->j, s_j, &dm));
+}
+
+static void solve_falling(global_ctx *g, const piece *fp)
+{
+    bb_interval st[BB_STACK];
+    int top = 0;
+    bb_interval w = {fp->a, fp->b, 0, 0, 0, 0};
+    falling_point(g, w.x, &w.Fx, &w.Ox);
+    falling_point(g, w.y, &w.Fy, &w.Oy);
+    st[top++] = w;
+    const double c0 = g->F_sum, tol = g->ftol;
+    for (int examined = 0; top > 0 && examined < BB_INTERVALS; ++examined) {
+        const bb_interval v = st[--top];
+        ++g->c->iterations;
+        /* F_j rises and the others' force falls with s_j: T is enclosed by these */
+        if (v.Fx + v.Oy > c0 + tol || v.Fy + v.Ox < c0 - tol)
+            continue;
+        const double hx = v.Fx + v.Ox - c0, hy = v.Fy + v.Oy - c0;
+        if (v.y - v.x <= 1e-13 * (1.0 + fabs(v.x)) || top + 2 > BB_STACK) {
+            if (hx * hy < 0.0) { /* a root inside: regula falsi to the force tolerance */
+                vds_opt_illinois r = {v.x, v.y, hx, hy, 0, 0};
+                double s = v.x, h = hx;
+                while (r.it < 100 && fabs(h) > 0.25 * tol && r.b - r.a > 0.0) {
+                    s = vds_opt_illinois_next(&r);
+                    double F_j, O;
+                    falling_point(g, s, &F_j, &O);
+                    h = F_j + O - c0;
+                    vds_opt_illinois_take(&r, s, h, (h < 0.0) == (hx < 0.0));
+                }
+                falling_candidate(g, s);
+            } else {
+                falling_candidate(g, fabs(hx) <= fabs(hy) ? v.x : v.y);
+            }
+            continue;
+        }
+        const double m = 0.5 * (v.x + v.y);
+        bb_interval left = {v.x, m, v.Fx, 0, v.Ox, 0}, right = {m, v.y, 0, v.Fy, 0, v.Oy};
+        falling_point(g, m, &left.Fy, &left.Oy);
+        right.Fx = left.Fy;
+        right.Ox = left.Oy;
+        st[top++] = right;
+        st[top++] = left;
+    }
+}
+
+/* Lagrangian bounds of every option at lambda = lambda_best (fact 3 above). */
+static void bound_table(global_ctx *g)
+{
+    const double lam = g->lambda_best;
+    for (size_t i = 0; i < g->n; ++i) {
+        g->L_any[i] = HUGE_VAL;
+        for (int o = 0; o < g->n_rise[i]; ++o) {
+            const double s = response(g, i, &g->rise[i][o], lam); /* convex: the minimum */
+            g->L_rise[i][o] = cost(g, i, s) - lam * force(g, i, s, NULL);
+            g->L_any[i] = fmin(g->L_any[i], g->L_rise[i][o]);
+        }
+        for (int o = 0; o < g->n_fall[i]; ++o) { /* concave: the smaller end */
+            const piece *f = &g->fall[i][o];
+            g->L_fall[i][o] = fmin(cost(g, i, f->a) - lam * force(g, i, f->a, NULL),
+                                   cost(g, i, f->b) - lam * force(g, i, f->b, NULL));
+            g->L_any[i] = fmin(g->L_any[i], g->L_fall[i][o]);
+        }
+    }
+}
+
+/* Can a structure completing the choices of wheels < i beat the incumbent? The bound is
+ * evaluated at one multiplier for all wheels, as weak duality requires. */
+static int may_improve(const global_ctx *g, size_t i)
+{
+    if (!g->found)
+        return 1;
+    double L = g->lambda_best * g->F_sum;
+    for (size_t q = 0; q < g->n; ++q)
+        L += q >= i ? g->L_any[q]
+                    : (int)q == g->j ? g->L_fall[q][g->choice[q]] : g->L_rise[q][g->choice[q]];
+    return L < g->best - 1e-13 * (fabs(g->best) + 1.0);
+}
+
+static void enumerate(global_ctx *g, size_t i, double F_lo, double F_hi)
+{
+    if (!may_improve(g, i))
+        return;
+    if (i == g->n) {
+        if (F_lo > g->F_sum + g->ftol || F_hi < g->F_sum - g->ftol)
+            return;
+        const int found_before = g->found;
+        const double best_before = g->best;
+        if (g->j < 0)
+            solve_rising(g);
+        else
+            solve_falling(g, g->on[g->j]);
+        if (g->found && (!found_before || g->best < best_before))
+            bound_table(g);
+        return;
+    }
+    for (int o = 0; o < g->n_rise[i]; ++o) {
+        const piece *p = &g->rise[i][o];
+        g->on[i] = p;
+        g->choice[i] = o;
+        enumerate(g, i + 1, F_lo + force(g, i, p->a, NULL), F_hi + force(g, i, p->b, NULL));
+    }
+    if (g->j >= 0)
+        return;
+    for (int o = 0; o < g->n_fall[i]; ++o) {
+        const piece *p = &g->fall[i][o];
+        g->on[i] = p;
+        g->choice[i] = o;
+        g->j = (int)i;
+        enumerate(g, i + 1, F_lo + force(g, i, p->a, NULL), F_hi + force(g, i, p->b, NULL));
+        g->j = -1;
+    }
+}
+
+/* Global minimum of sign * sum phi over the current bounds c->lo, c->hi with sum F = F_sum;
+ * the minimizer into c->s and the value into *value. */
+static vds_status global_inner(solve_ctx *c, double sign, double *value)
+{
+    global_ctx g;
+    memset(&g, 0, sizeof g);
+    g.c = c;
+    g.sign = sign;
+    g.n = c->n;
+    g.F_sum = c->veh->F_sum_N;
+    g.ftol = 1e-13 * c->scale_N;
+    g.j = -1;
+    for (size_t i = 0; i < c->n; ++i) {
+        if (!wheel_options(&g, i))
+            return VDS_INFEASIBLE;
+        g.s[i] = fmin(fmax(c->s[i], c->lo[i]), c->hi[i]);
+    }
+    enumerate(&g, 0, 0.0, 0.0);
+    if (!g.found)
+        return VDS_INFEASIBLE;
+    memcpy(c->s, g.s_best, c->n * sizeof c->s[0]);
+    c->mu = g.lambda_best > 0.0 ? log(g.lambda_best) : -HUGE_VAL;
+    *value = g.best;
+    return VDS_OK;
+}
+
+static unsigned all_wheels(const solve_ctx *c)
+{
+    return (1u << c->n) - 1u;
+}
+
+/* Box feasibility at V with skid allowed, as two margins, each >= 0 where it holds and
+ * monotone in V (both slip bounds fall as V rises: lo = 1 - u_max x, hi = 1 - u_lo x, x = V /
+ * (omega_0 r)). Lower-type, holding above a threshold speed: the ratio bound's lower slip
+ * below the upper bound, and sum F(lo) <= F_sum. Upper-type, holding below one: the V-free
+ * lower bound below the upper bound, and sum F(hi) >= F_sum. */
+static double margin_low(solve_ctx *c, double V, unsigned set)
+{
+    double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS], F_lo = 0.0, m = HUGE_VAL;
+    vds_opt_bounds_at_speed(c, V, set, L0, Lv);
+    for (size_t i = 0; i < c->n; ++i) {
+        m = fmin(m, c->hi[i] - Lv[i]);
+        F_lo += vds_traction_force(&c->veh->wheel[i].traction, c->lo[i], NULL);
+    }
+    return fmin(m, (c->veh->F_sum_N - F_lo) / c->scale_N);
+}
+
+static double margin_high(solve_ctx *c, double V, unsigned set)
+{
+    double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS], F_hi = 0.0, m = HUGE_VAL;
+    vds_opt_bounds_at_speed(c, V, set, L0, Lv);
+    for (size_t i = 0; i < c->n; ++i) {
+        m = fmin(m, c->hi[i] - L0[i]);
+        F_hi += vds_traction_force(&c->veh->wheel[i].traction, c->hi[i], NULL);
+    }
+    return fmin(m, (F_hi - c->veh->F_sum_N) / c->scale_N);
+}
+
+/* psi(V) with the global inner minimum (HUGE_VAL where the inner problem is infeasible). */
+static double psi(solve_ctx *c, double V)
+{
+    double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS], Phi;
+    vds_opt_bounds_at_speed(c, V, all_wheels(c), L0, Lv);
+    if (global_inner(c, 1.0, &Phi) != VDS_OK)
+        return HUGE_VAL;
+    return c->p->norm == VDS_NORM_NONE ? 0.0 : vds_opt_normalization_gap(c, V);
+}
+
+/* At speed V with psi(V) = f <= 0 (the global minimizer in c->s): a point where the
+ * normalization holds exactly, on the force-space segment between the minimizer and the
+ * maximizer of sum phi (the feasible set at V is convex in force space); VDS_INFEASIBLE if even
+ * the maximum stays below the normalization's target. */
+static vds_status meet_normalization(solve_ctx *c, double V, double f)
+{
+    if (f >= -1e-14)
+        return VDS_OK;
+    double s_min[VDS_MAX_WHEELS], s_max[VDS_MAX_WHEELS], Phi;
+    memcpy(s_min, c->s, c->n * sizeof s_min[0]);
+    if (global_inner(c, -1.0, &Phi) != VDS_OK || vds_opt_normalization_gap(c, V) < 0.0)
+        return VDS_INFEASIBLE;
+    memcpy(s_max, c->s, c->n * sizeof s_max[0]);
+    vds_opt_reach_on_segment(c, V, s_min, s_max);
+    return VDS_OK;
+}
+
+vds_status vds_opt_skid_outer(solve_ctx *c, double V_hint, double *V_out)
+{
+    const unsigned set = all_wheels(c);
+    const double V_ref = c->veh->omega0_rad_s * c->veh->wheel[0].r0_m / c->veh->u_fd;
+    const double V_small = 1e-9 * V_ref, V_big = 1e6 * V_ref;
+    /* the speeds where the bounds admit sum F = F_sum: [V_low, V_high] */
+    if (margin_high(c, V_small, set) < 0.0)
+        return VDS_INFEASIBLE;
+    double V_high = margin_high(c, V_big, set) >= 0.0
+                        ? V_big
+                        : vds_opt_bisect_speed(c, margin_high, set, V_small, V_big);
+    if (margin_low(c, V_high, set) < 0.0)
+        return VDS_INFEASIBLE;
+    const double V_low = margin_low(c, V_small, set) >= 0.0
+                             ? V_small
+                             : vds_opt_bisect_speed(c, margin_low, set, V_small, V_high);
+    double f_high = psi(c, V_high);
+    for (int it = 0; !isfinite(f_high) && it < 60; ++it) /* step inside the rounding edge */
+        f_high = psi(c, V_high *= 1.0 - 1e-15 * (double)(1 << (it < 30 ? it : 30)));
+    if (!isfinite(f_high))
+        return VDS_INFEASIBLE;
+    if (c->p->norm == VDS_NORM_NONE || f_high <= 0.0) {
+        *V_out = V_high;
+        return c->p->norm == VDS_NORM_NONE ? VDS_OK : meet_normalization(c, V_high, f_high);
+    }
+    /* the largest speed with psi <= 0: psi on a geometric grid from the top down, from the
+     * no-skid optimum's speed (psi <= 0 there) or V_low, then regula falsi in the first
+     * bracket found */
+    double V_from = V_low, f_from = HUGE_VAL;
+    if (V_hint > V_low && V_hint < V_high && (f_from = psi(c, V_hint)) <= 0.0)
+        V_from = V_hint;
+    else
+        f_from = psi(c, V_low);
+    double V_b = V_high, f_b = f_high, V_a = -1.0, f_a = HUGE_VAL;
+    for (int k = SPEED_GRID - 1; k >= 1; --k) {
+        const double V = V_from * pow(V_high / V_from, (double)k / SPEED_GRID);
+        const double f = psi(c, V);
+        if (f <= 0.0) {
+            V_a = V;
+            f_a = f;
+            break;
+        }
+        V_b = V;
+        f_b = f;
+    }
+    if (V_a < 0.0) {
+        if (!(f_from <= 0.0))
+            return VDS_INFEASIBLE;
+        V_a = V_from;
+        f_a = f_from;
+    }
+    vds_opt_illinois r = {V_a, V_b, f_a, f_b, 0, 0};
+    while (r.it < c->p->max_iter && r.b - r.a > c->p->tol_rel * r.b) {
+        const double V = vds_opt_illinois_next(&r);
+        const double f = psi(c, V);
+        vds_opt_illinois_take(&r, V, f, f <= 0.0);
+        if (f == 0.0)
+            break;
+    }
+    /* psi may drop steeply through 0 (a skidding wheel on the flat tail of its law): at the
+     * root's lower end, meet the normalization exactly between the minimum and the maximum */
+    *V_out = r.a;
+    return meet_normalization(c, r.a, psi(c, r.a));
+}

@@ -33,7 +33,7 @@ static const char *const simulate_help =
     "  --norm NAME           VDS normalization (docs/optimizer.md); default ratio-sum\n"
     "  --sum VALUE           ratio-sum U or mean-speed K; default n u_fd or n / u_fd\n"
     "                        (power always uses the open driveline's power at each instant)\n"
-    "  --allow-skid          let the VDS skid wheels (slow: 2^n structures per step)\n"
+    "  --allow-skid          let the VDS skid wheels (exact global solve, ~17 ms per step)\n"
     "  --runs N              Monte Carlo over seeds S .. S+N-1 (1 to 100000); default 1\n"
     "  --threads T           threads for --runs (OpenMP); default all cores; results do not\n"
     "                        depend on it\n"

@@ -403,7 +403,7 @@ static double slip_at_power(const solve_ctx *c, size_t i, double V, double s_cap
  * Slip bounds at speed V, with x = V / (omega_0 r_i):
  *   lower  lo_i = max(L0_i, Lv_i), L0_i the V-free bound (0 without skid), Lv_i = 1 - u_max x;
  *   upper  hi_i = min(hi0_i, 1 - u_lo x, s_P(V)), u_lo from u_min and omega_max, s_P the power cap.
- * A wheel of skid_set skids at its lower bound: lo_i = hi_i = max(lo0_i, Lv_i) < 0.
+ * The wheels of the mask skid_set may skid: L0_i = lo0_i; for the others L0_i >= 0.
  */
 void vds_opt_bounds_at_speed(solve_ctx *c, double V, unsigned skid_set, double *L0, double *Lv)
 {
@@ -420,46 +420,26 @@ void vds_opt_bounds_at_speed(solve_ctx *c, double V, unsigned skid_set, double *
     }
 }
 
-/* Margins of the box feasibility at V, >= 0 where it holds; each is the smallest of monotone
- * quantities (slip gaps [-] and force gaps relative to the capacity), so it is continuous and
- * monotone in V, and its zero is found by regula falsi.
- * Lower-type (holds above a threshold speed): the V-dependent lower bound below the upper
- * bound, skidding wheels really skidding, and sum F(lo) <= F_sum. */
-static double box_margin_low(solve_ctx *c, double V, unsigned skid_set)
+static double margin_low(solve_ctx *c, double V, unsigned skid_set)
 {
     double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS], F_lo = 0.0, m = HUGE_VAL;
     vds_opt_bounds_at_speed(c, V, skid_set, L0, Lv);
     for (size_t i = 0; i < c->n; ++i) {
         m = fmin(m, c->hi[i] - Lv[i]);
-        if ((skid_set >> i) & 1u)
-            m = fmin(m, -c->lo[i] - 1e-300); /* lo < 0 */
         F_lo += vds_traction_force(&c->veh->wheel[i].traction, c->lo[i], NULL);
     }
     return fmin(m, (c->veh->F_sum_N - F_lo) / c->scale_N);
 }
 
-/* Upper-type (holds below a threshold): the V-free lower bound below the upper bound, and
- * sum F(hi) >= F_sum (skidding wheels at their lower bound). */
-static double box_margin_high(solve_ctx *c, double V, unsigned skid_set)
+static double margin_high(solve_ctx *c, double V, unsigned skid_set)
 {
     double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS], F_hi = 0.0, m = HUGE_VAL;
     vds_opt_bounds_at_speed(c, V, skid_set, L0, Lv);
     for (size_t i = 0; i < c->n; ++i) {
         m = fmin(m, c->hi[i] - L0[i]);
-        const double s = ((skid_set >> i) & 1u) ? c->lo[i] : c->hi[i];
-        F_hi += vds_traction_force(&c->veh->wheel[i].traction, s, NULL);
+        F_hi += vds_traction_force(&c->veh->wheel[i].traction, c->hi[i], NULL);
     }
     return fmin(m, (F_hi - c->veh->F_sum_N) / c->scale_N);
-}
-
-static int box_ok_low(solve_ctx *c, double V, unsigned skid_set)
-{
-    return box_margin_low(c, V, skid_set) >= 0.0;
-}
-
-static int box_ok_high(solve_ctx *c, double V, unsigned skid_set)
-{
-    return box_margin_high(c, V, skid_set) >= 0.0;
 }
 
 
@@ -492,34 +472,29 @@ void vds_opt_illinois_take(vds_opt_illinois *r, double t, double f, int replaces
     ++r->it;
 }
 
-/* The switch of a monotone margin between V_a and V_b (margins of opposite signs), in ln V;
- * returns the end where it holds. */
-double vds_opt_bisect_speed(solve_ctx *c, double (*margin)(solve_ctx *, double, unsigned),
-                           unsigned skid_set, double V_a, double V_b)
+double vds_opt_box_margin(solve_ctx *c, double V, unsigned skid_set, int upper)
 {
-    vds_opt_illinois r = {log(V_a), log(V_b), margin(c, V_a, skid_set), margin(c, V_b, skid_set), 0, 0};
+    return upper ? margin_high(c, V, skid_set) : margin_low(c, V, skid_set);
+}
+
+double vds_opt_bisect_speed(solve_ctx *c, int upper, unsigned skid_set, double V_a, double V_b)
+{
+    vds_opt_illinois r = {log(V_a), log(V_b), vds_opt_box_margin(c, V_a, skid_set, upper),
+                          vds_opt_box_margin(c, V_b, skid_set, upper), 0, 0};
     const int a_holds = r.fa >= 0.0;
     while (r.it < c->p->max_iter && r.b - r.a > 1e-15 * fmax(1.0, fabs(r.b))) {
         const double t = vds_opt_illinois_next(&r);
-        const double f = margin(c, exp(t), skid_set);
+        const double f = vds_opt_box_margin(c, exp(t), skid_set, upper);
         vds_opt_illinois_take(&r, t, f, (f >= 0.0) == a_holds);
     }
     return a_holds ? exp(r.a) : exp(r.b);
 }
 
-/* Inner solve at speed V with the bounds of that speed; psi(V) in *gap. */
-static vds_status solve_at_speed(solve_ctx *c, double V, unsigned skid_set, double *gap)
+/* Inner solve (no skid) at speed V with the bounds of that speed; psi(V) in *gap. */
+static vds_status solve_at_speed(solve_ctx *c, double V, double *gap)
 {
     double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS];
-    vds_opt_bounds_at_speed(c, V, skid_set, L0, Lv);
-    for (size_t i = 0; i < c->n; ++i)
-        if ((skid_set >> i) & 1u) {
-            if (!(c->lo[i] < 0.0) || c->lo[i] > c->hi[i]) {
-                *gap = HUGE_VAL;
-                return VDS_INFEASIBLE;
-            }
-            c->hi[i] = c->lo[i];
-        }
+    vds_opt_bounds_at_speed(c, V, 0u, L0, Lv);
     const vds_status st = inner_solve(c);
     *gap = st == VDS_OK ? vds_opt_normalization_gap(c, V) : HUGE_VAL;
     return st;
@@ -632,38 +607,38 @@ void vds_opt_reach_on_segment(solve_ctx *c, double V, const double *S_a, const d
 }
 
 /*
- * The largest V at which the inner problem is feasible and the normalization can hold, with
- * the wheels of skid_set skidding at their lower bound. V_top bounds it from above.
+ * The largest V at which the inner problem (no skid) is feasible and the normalization can
+ * hold. V_top bounds it from above.
  * Returns VDS_OK with the solution in c->s, or VDS_INFEASIBLE.
  */
-static vds_status outer_solve(solve_ctx *c, unsigned skid_set, double V_top, double *V_out)
+static vds_status outer_solve(solve_ctx *c, double V_top, double *V_out)
 {
     const double V_ref = c->veh->omega0_rad_s * c->veh->wheel[0].r0_m / c->veh->u_fd;
     double V_small = 1e-9 * V_ref, V_big = fmin(V_top, 1e6 * V_ref);
     /* box feasibility: [V_low, V_high] */
-    if (!box_ok_high(c, V_small, skid_set))
+    if (margin_high(c, V_small, 0u) < 0.0)
         return VDS_INFEASIBLE;
-    double V_high = box_ok_high(c, V_big, skid_set)
+    double V_high = margin_high(c, V_big, 0u) >= 0.0
                         ? V_big
-                        : vds_opt_bisect_speed(c, box_margin_high, skid_set, V_small, V_big);
-    if (!box_ok_low(c, V_high, skid_set))
+                        : vds_opt_bisect_speed(c, 1, 0u, V_small, V_big);
+    if (margin_low(c, V_high, 0u) < 0.0)
         return VDS_INFEASIBLE;
-    double V_low = box_ok_low(c, V_small, skid_set)
+    double V_low = margin_low(c, V_small, 0u) >= 0.0
                        ? V_small
-                       : vds_opt_bisect_speed(c, box_margin_low, skid_set, V_small, V_high);
+                       : vds_opt_bisect_speed(c, 0, 0u, V_small, V_high);
     if (V_low > V_high)
         return VDS_INFEASIBLE;
     double gap;
     if (c->p->norm == VDS_NORM_NONE) { /* bounds only: the fastest feasible speed */
-        vds_status st = solve_at_speed(c, V_high, skid_set, &gap);
+        vds_status st = solve_at_speed(c, V_high, &gap);
         for (int it = 0; st != VDS_OK && it < 60; ++it) /* step inside the rounding edge */
             st = solve_at_speed(c, V_high *= 1.0 - 1e-15 * (double)(1 << (it < 30 ? it : 30)),
-                                skid_set, &gap);
+                                &gap);
         *V_out = V_high;
         return st;
     }
     /* psi at the top: feasible there means the top is the optimum */
-    vds_status st = solve_at_speed(c, V_high, skid_set, &gap);
+    vds_status st = solve_at_speed(c, V_high, &gap);
     if (st == VDS_OK && gap <= 0.0) {
         /* the normalization's lower side holds up to the top speed; its other side is a
          * lower-type condition (docs/optimizer.md), so the top is the optimum if it holds there */
@@ -674,8 +649,8 @@ static vds_status outer_solve(solve_ctx *c, unsigned skid_set, double V_top, dou
     const double g = 0.5 * (sqrt(5.0) - 1.0);
     double a = V_low, b = V_high, V_neg = -1.0;
     double x1 = b - g * (b - a), x2 = a + g * (b - a), f1, f2;
-    solve_at_speed(c, x1, skid_set, &f1);
-    solve_at_speed(c, x2, skid_set, &f2);
+    solve_at_speed(c, x1, &f1);
+    solve_at_speed(c, x2, &f2);
     for (int it = 0; it < c->p->max_iter; ++it) {
         if (f1 <= 0.0) { V_neg = x1; break; }
         if (f2 <= 0.0) { V_neg = x2; break; }
@@ -684,28 +659,28 @@ static vds_status outer_solve(solve_ctx *c, unsigned skid_set, double V_top, dou
         if (f1 < f2) {
             b = x2; x2 = x1; f2 = f1;
             x1 = b - g * (b - a);
-            solve_at_speed(c, x1, skid_set, &f1);
+            solve_at_speed(c, x1, &f1);
         } else {
             a = x1; x1 = x2; f1 = f2;
             x2 = a + g * (b - a);
-            solve_at_speed(c, x2, skid_set, &f2);
+            solve_at_speed(c, x2, &f2);
         }
     }
     if (V_neg < 0.0) {
         double f_low;
-        if (solve_at_speed(c, V_low, skid_set, &f_low) == VDS_OK && f_low <= 0.0)
+        if (solve_at_speed(c, V_low, &f_low) == VDS_OK && f_low <= 0.0)
             V_neg = V_low;
         else
             return VDS_INFEASIBLE;
     }
     /* psi(V_neg) <= 0 < psi(V_pos): Illinois regula falsi in V, bisection as a fallback */
     double lo = V_neg, hi = V_high, f_lo, f_hi = gap;
-    solve_at_speed(c, lo, skid_set, &f_lo);
+    solve_at_speed(c, lo, &f_lo);
     if (!isfinite(f_hi)) { /* the top itself is infeasible for the inner problem */
         for (int it = 0; it < c->p->max_iter && hi - lo > 1e-15 * hi; ++it) {
             const double V = 0.5 * (lo + hi);
             double f;
-            if (solve_at_speed(c, V, skid_set, &f) == VDS_OK && isfinite(f)) {
+            if (solve_at_speed(c, V, &f) == VDS_OK && isfinite(f)) {
                 hi = V;
                 f_hi = f;
                 break;
@@ -725,14 +700,14 @@ static vds_status outer_solve(solve_ctx *c, unsigned skid_set, double V_top, dou
     while (r.it < c->p->max_iter && r.b - r.a > c->p->tol_rel * r.b) {
         const double V = vds_opt_illinois_next(&r);
         double f;
-        if (solve_at_speed(c, V, skid_set, &f) != VDS_OK)
+        if (solve_at_speed(c, V, &f) != VDS_OK)
             f = HUGE_VAL;
         vds_opt_illinois_take(&r, V, f, f <= 0.0);
         if (f == 0.0)
             break;
     }
     lo = r.a;
-    st = solve_at_speed(c, lo, skid_set, &gap);
+    st = solve_at_speed(c, lo, &gap);
     *V_out = lo;
     return st;
 }
@@ -907,13 +882,13 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
         if (!speed_bounds_hold(&c, V)) {
             res->speed_bounded = 1;
             const double V_top = V;
-            st = outer_solve(&c, 0u, V_top, &V);
+            st = outer_solve(&c, V_top, &V);
             if (st != VDS_OK)
                 return res->status = st;
         }
     } else if (p->no_skid) {
         res->speed_bounded = 1;
-        st = outer_solve(&c, 0u, HUGE_VAL, &V);
+        st = outer_solve(&c, HUGE_VAL, &V);
         if (st != VDS_OK)
             return res->status = st;
     } else {

@@ -37,9 +37,18 @@ double vds_opt_phi(const solve_ctx *c, size_t i, double s);
 double vds_opt_normalization_gap(const solve_ctx *c, double V);
 /* Slip bounds of speed V into c->lo, c->hi; wheels of skid_set may skid (bit i: wheel i). */
 void vds_opt_bounds_at_speed(solve_ctx *c, double V, unsigned skid_set, double *L0, double *Lv);
-/* The switch of a monotone margin between V_a and V_b; returns the end where it holds. */
-double vds_opt_bisect_speed(solve_ctx *c, double (*margin)(solve_ctx *, double, unsigned),
-                        unsigned skid_set, double V_a, double V_b);
+/* Margin of the box feasibility at V (wheels of skid_set may skid), >= 0 where it holds: the
+ * smallest of monotone quantities (slip gaps [-], force gaps relative to the capacity), so it
+ * is continuous and monotone in V (both slip bounds fall as V rises) and its zero is found by
+ * regula falsi.
+ *   upper = 0, lower-type, holds above a threshold speed: the ratio bound's lower slip
+ *              1 - u_max x below the upper bound, and sum F(lo) <= F_sum;
+ *   upper = 1, upper-type, holds below a threshold speed: the V-free lower bound below the
+ *              upper bound, and sum F(hi) >= F_sum. */
+double vds_opt_box_margin(solve_ctx *c, double V, unsigned skid_set, int upper);
+/* The switch of the margin (upper-type if upper) between V_a and V_b (margins of opposite
+ * signs), by regula falsi in ln V; returns the end where it holds. */
+double vds_opt_bisect_speed(solve_ctx *c, int upper, unsigned skid_set, double V_a, double V_b);
 /* With psi < 0 at slippages S_a and psi >= 0 at S_b, both meeting the force balance and the
  * bounds of speed V, the point of the force-space segment between them where the
  * normalization holds exactly, into c->s. */

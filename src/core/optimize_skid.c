@@ -362,20 +362,23 @@ typedef struct {
     double x, y, Fx, Fy, Ox, Oy;
 } bb_interval;
 
-static void falling_point(global_ctx *g, double s_j, double *F_j, double *O)
+/* F_j(s_j) and the others' force at lambda = m_j(s_j); returns lambda. */
+static double falling_point(global_ctx *g, double s_j, double *F_j, double *O)
 {
     const size_t j = (size_t)g->j;
     double dm;
+    const double lambda = marginal(g, j, s_j, &dm);
     *F_j = force(g, j, s_j, NULL);
-    *O = others_force(g, marginal(g, j, s_j, &dm), NULL);
+    *O = others_force(g, lambda, NULL);
+    return lambda;
 }
 
 static void falling_candidate(global_ctx *g, double s_j)
 {
-    double F_j, O, dm;
-    falling_point(g, s_j, &F_j, &O);
+    double F_j, O;
+    const double lambda = falling_point(g, s_j, &F_j, &O);
     g->s[g->j] = s_j;
-    candidate(g, marginal(g, (size_t)g->j, s_j, &dm));
+    candidate(g, lambda);
 }
 
 static void solve_falling(global_ctx *g, const piece *fp)
@@ -520,33 +523,6 @@ static unsigned all_wheels(const solve_ctx *c)
     return (1u << c->n) - 1u;
 }
 
-/* Box feasibility at V with skid allowed, as two margins, each >= 0 where it holds and
- * monotone in V (both slip bounds fall as V rises: lo = 1 - u_max x, hi = 1 - u_lo x, x = V /
- * (omega_0 r)). Lower-type, holding above a threshold speed: the ratio bound's lower slip
- * below the upper bound, and sum F(lo) <= F_sum. Upper-type, holding below one: the V-free
- * lower bound below the upper bound, and sum F(hi) >= F_sum. */
-static double margin_low(solve_ctx *c, double V, unsigned set)
-{
-    double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS], F_lo = 0.0, m = HUGE_VAL;
-    vds_opt_bounds_at_speed(c, V, set, L0, Lv);
-    for (size_t i = 0; i < c->n; ++i) {
-        m = fmin(m, c->hi[i] - Lv[i]);
-        F_lo += vds_traction_force(&c->veh->wheel[i].traction, c->lo[i], NULL);
-    }
-    return fmin(m, (c->veh->F_sum_N - F_lo) / c->scale_N);
-}
-
-static double margin_high(solve_ctx *c, double V, unsigned set)
-{
-    double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS], F_hi = 0.0, m = HUGE_VAL;
-    vds_opt_bounds_at_speed(c, V, set, L0, Lv);
-    for (size_t i = 0; i < c->n; ++i) {
-        m = fmin(m, c->hi[i] - L0[i]);
-        F_hi += vds_traction_force(&c->veh->wheel[i].traction, c->hi[i], NULL);
-    }
-    return fmin(m, (F_hi - c->veh->F_sum_N) / c->scale_N);
-}
-
 /* psi(V) with the global inner minimum (HUGE_VAL where the inner problem is infeasible). */
 static double psi(solve_ctx *c, double V)
 {
@@ -580,16 +556,16 @@ vds_status vds_opt_skid_outer(solve_ctx *c, double V_hint, double *V_out)
     const double V_ref = c->veh->omega0_rad_s * c->veh->wheel[0].r0_m / c->veh->u_fd;
     const double V_small = 1e-9 * V_ref, V_big = 1e6 * V_ref;
     /* the speeds where the bounds admit sum F = F_sum: [V_low, V_high] */
-    if (margin_high(c, V_small, set) < 0.0)
+    if (vds_opt_box_margin(c, V_small, set, 1) < 0.0)
         return VDS_INFEASIBLE;
-    double V_high = margin_high(c, V_big, set) >= 0.0
+    double V_high = vds_opt_box_margin(c, V_big, set, 1) >= 0.0
                         ? V_big
-                        : vds_opt_bisect_speed(c, margin_high, set, V_small, V_big);
-    if (margin_low(c, V_high, set) < 0.0)
+                        : vds_opt_bisect_speed(c, 1, set, V_small, V_big);
+    if (vds_opt_box_margin(c, V_high, set, 0) < 0.0)
         return VDS_INFEASIBLE;
-    const double V_low = margin_low(c, V_small, set) >= 0.0
+    const double V_low = vds_opt_box_margin(c, V_small, set, 0) >= 0.0
                              ? V_small
-                             : vds_opt_bisect_speed(c, margin_low, set, V_small, V_high);
+                             : vds_opt_bisect_speed(c, 0, set, V_small, V_high);
     double f_high = psi(c, V_high);
     for (int it = 0; !isfinite(f_high) && it < 60; ++it) /* step inside the rounding edge */
         f_high = psi(c, V_high *= 1.0 - 1e-15 * (double)(1 << (it < 30 ? it : 30)));

@@ -1,12 +1,12 @@
 /* Minimal library user: the base driveline of the paper's 4x4 vehicle. */
 #include <stdio.h>
 #include <vds/model.h>
-#include <vds/vehicle_file.h>
+#include <vds/vehicle.h>
 
 int main(void)
 {
     vds_vehicle_spec spec;
-    if (vds_vehicle_preset("paper-4x4", &spec) != 0)
+    if (vds_vehicle_preset("paper-4x4", &spec) != VDS_OK)
         return 1;
     const double u[4] = {4.3, 4.3, 4.3, 4.3};
     vds_state st;

@@ -20,7 +20,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     vds_vehicle_preset("paper-4x4", &veh);
     vds_terrain_spec spec;
     char err[VDS_ERRMSG_LEN];
-    if (vds_terrain_parse(text, "fuzz.json", &veh, &spec, err) == VDS_READ_OK) {
+    if (vds_terrain_parse(text, "fuzz.json", &veh, &spec, err) == VDS_OK) {
         vds_terrain t;
         if (vds_terrain_generate(&spec, &veh, 5.0, 0.05, 1, &t) == 0) {
             for (size_t k = 0; k < t.n_wheels * t.n_points; ++k)

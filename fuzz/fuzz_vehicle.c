@@ -17,7 +17,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size)
     text[size] = '\0';
     vds_vehicle_spec spec;
     char err[VDS_ERRMSG_LEN];
-    if (vds_vehicle_parse(text, "fuzz.json", &spec, err) == VDS_READ_OK) {
+    if (vds_vehicle_parse(text, "fuzz.json", &spec, err) == VDS_OK) {
         if (vds_vehicle_check(&spec.model) != VDS_OK)
             abort(); /* the reader accepted what the model rejects */
         double u[VDS_MAX_WHEELS];

@@ -150,7 +150,7 @@ static void scaling_all_ratios_divides_eta(void **state)
 {
     (void)state;
     vds_vehicle_spec spec;
-    assert_int_equal(vds_vehicle_preset("paper-4x4", &spec), 0);
+    assert_int_equal(vds_vehicle_preset("paper-4x4", &spec), VDS_OK);
     const double u[4] = {4.81, 4.81, 4.17, 4.17};
     const double c = 1.7385;
     const double uc[4] = {u[0] * c, u[1] * c, u[2] * c, u[3] * c};
@@ -238,9 +238,9 @@ static void axle_equivalent_wheels_equal_real_wheels(void **state)
     (void)state;
     vds_vehicle_spec s4, s2;
     char err[VDS_ERRMSG_LEN];
-    assert_int_equal(vds_vehicle_preset("paper-4x4", &s4), 0);
+    assert_int_equal(vds_vehicle_preset("paper-4x4", &s4), VDS_OK);
     assert_int_equal(vds_vehicle_read_file(VDS_SOURCE_DIR "/data/paper-2x-axle.json", &s2, err),
-                     VDS_READ_OK);
+                     VDS_OK);
     assert_close(s2.model.omega0_rad_s, s4.model.omega0_rad_s, 1e-12);
     for (double u1 = 0.43; u1 <= 8.6; u1 += 0.3721) {
         const double u2 = 9.03 - u1;

@@ -42,8 +42,8 @@ static void table2_from_the_optimizer(void **state)
     vds_vehicle_spec s2, s4;
     char err[VDS_ERRMSG_LEN];
     assert_int_equal(vds_vehicle_read_file(VDS_SOURCE_DIR "/data/paper-2x-axle.json", &s2, err),
-                     VDS_READ_OK);
-    assert_int_equal(vds_vehicle_preset("paper-4x4", &s4), 0);
+                     VDS_OK);
+    assert_int_equal(vds_vehicle_preset("paper-4x4", &s4), VDS_OK);
     vds_opt_problem p;
     vds_opt_result r;
     vds_opt_problem_default(&s2.model, VDS_NORM_RATIO_SUM, &p);

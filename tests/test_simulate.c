@@ -94,7 +94,7 @@ static void rear_wheels_follow_front_tracks_and_patches_stay_on_the_ground(void 
     vds_terrain_spec spec;
     char err[VDS_ERRMSG_LEN];
     assert_int_equal(vds_terrain_read_file(VDS_SOURCE_DIR "/data/mud-patch.json", &veh, &spec, err),
-                     VDS_READ_OK);
+                     VDS_OK);
     vds_terrain t;
     const double dx = 0.02;
     assert_int_equal(vds_terrain_generate(&spec, &veh, 400.0, dx, 3, &t), 0);
@@ -125,7 +125,7 @@ static void terrain_files_shipped_and_invalid(void **state)
     (void)state;
     vds_terrain_spec f, p;
     char err[VDS_ERRMSG_LEN];
-    assert_int_equal(vds_terrain_read_file(VDS_SOURCE_DIR "/data/nsl.json", &veh, &f, err), VDS_READ_OK);
+    assert_int_equal(vds_terrain_read_file(VDS_SOURCE_DIR "/data/nsl.json", &veh, &f, err), VDS_OK);
     vds_terrain_preset("nsl", &p);
     assert_memory_equal(&f.mu_px, &p.mu_px, sizeof f.mu_px);
     assert_memory_equal(&f.radius, &p.radius, sizeof f.radius);
@@ -133,20 +133,20 @@ static void terrain_files_shipped_and_invalid(void **state)
     const char *bad_wheel = "{\"mu_px\":{\"process\":\"constant\",\"value\":0.5,\"patches\":"
                             "[{\"from_m\":1,\"to_m\":2,\"value\":0.1,\"wheels\":[\"XX\"]}]},"
                             "\"radius_factor\":{\"process\":\"constant\",\"value\":1}}";
-    assert_int_equal(vds_terrain_parse(bad_wheel, "t.json", &veh, &f, err), VDS_READ_INVALID);
+    assert_int_equal(vds_terrain_parse(bad_wheel, "t.json", &veh, &f, err), VDS_ERR_INPUT);
     assert_non_null(strstr(err, "t.json: field 'mu_px.patches[0].wheels': value XX is not a wheel"));
     assert_non_null(strstr(err, "allowed: FL, FR, RL, RR"));
     const char *bad_std = "{\"mu_px\":{\"process\":\"gauss-markov\",\"mean\":0.5,\"std\":-1,"
                           "\"correlation_length_m\":1,\"min\":0.1,\"max\":1},"
                           "\"radius_factor\":{\"process\":\"constant\",\"value\":1}}";
-    assert_int_equal(vds_terrain_parse(bad_std, "t.json", &veh, &f, err), VDS_READ_INVALID);
+    assert_int_equal(vds_terrain_parse(bad_std, "t.json", &veh, &f, err), VDS_ERR_INPUT);
     assert_non_null(strstr(err, "'mu_px.std': value -1"));
     const char *no_radius = "{\"mu_px\":{\"process\":\"constant\",\"value\":0.5}}";
-    assert_int_equal(vds_terrain_parse(no_radius, "t.json", &veh, &f, err), VDS_READ_INVALID);
+    assert_int_equal(vds_terrain_parse(no_radius, "t.json", &veh, &f, err), VDS_ERR_INPUT);
     assert_non_null(strstr(err, "radius_factor"));
     const char *bad_kind = "{\"mu_px\":{\"process\":\"white\",\"value\":0.5},"
                            "\"radius_factor\":{\"process\":\"constant\",\"value\":1}}";
-    assert_int_equal(vds_terrain_parse(bad_kind, "t.json", &veh, &f, err), VDS_READ_INVALID);
+    assert_int_equal(vds_terrain_parse(bad_kind, "t.json", &veh, &f, err), VDS_ERR_INPUT);
     assert_non_null(strstr(err, "allowed: \"gauss-markov\", \"constant\""));
 }
 

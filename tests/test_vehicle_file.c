@@ -6,29 +6,37 @@
 
 #include "vds/vehicle_file.h"
 
-static void shipped_file_equals_preset(void **state)
+static void file_equals_preset(const char *path, const char *preset)
 {
-    (void)state;
     vds_vehicle_spec f, p;
     char err[VDS_ERRMSG_LEN];
-    assert_int_equal(vds_vehicle_read_file(VDS_SOURCE_DIR "/data/paper-4x4.json", &f, err),
-                     VDS_READ_OK);
-    assert_int_equal(vds_vehicle_preset("paper-4x4", &p), 0);
+    assert_int_equal(vds_vehicle_read_file(path, &f, err), VDS_OK);
+    assert_int_equal(vds_vehicle_preset(preset, &p), VDS_OK);
     assert_int_equal(f.model.n, p.model.n);
     assert_close(f.model.u_fd, p.model.u_fd, 0.0);
     assert_close(f.model.F_sum_N, p.model.F_sum_N, 0.0);
+    /* the preset's omega_0 is a constant expression; the file's is computed by the model */
     assert_close(f.model.omega0_rad_s, p.model.omega0_rad_s, 0.0);
     assert_close(f.mass_kg, p.mass_kg, 0.0);
-    assert_close(f.tread_m, p.tread_m, 0.0);
-    assert_close(f.wheelbase_m, p.wheelbase_m, 0.0);
-    assert_close(f.cornering_stiffness_N_rad, p.cornering_stiffness_N_rad, 0.0);
+    assert_memory_equal(&f.geometry, &p.geometry, sizeof f.geometry);
+    assert_memory_equal(&f.dynamics, &p.dynamics, sizeof f.dynamics);
     for (size_t i = 0; i < p.model.n; ++i) {
         assert_memory_equal(&f.model.wheel[i], &p.model.wheel[i], sizeof(vds_wheel));
-        assert_string_equal(f.info[i].name, p.info[i].name);
-        assert_string_equal(f.info[i].side, p.info[i].side);
-        assert_int_equal(f.info[i].axle, p.info[i].axle);
+        assert_memory_equal(&f.info[i], &p.info[i], sizeof f.info[i]);
     }
-    assert_int_equal(vds_vehicle_preset("no-such", &p), -1);
+    /* and the whole struct, padding and unused wheels included */
+    assert_memory_equal(&f, &p, sizeof f);
+}
+
+static void shipped_files_equal_presets(void **state)
+{
+    (void)state;
+    file_equals_preset(VDS_SOURCE_DIR "/data/paper-4x4.json", "paper-4x4");
+    file_equals_preset(VDS_SOURCE_DIR "/data/paper-4x4-ev.json", "paper-4x4-ev");
+    vds_vehicle_spec p;
+    assert_int_equal(vds_vehicle_preset("no-such", &p), VDS_ERR_UNKNOWN_NAME);
+    assert_int_equal(vds_vehicle_preset(NULL, &p), VDS_ERR_INVALID);
+    assert_int_equal(vds_vehicle_preset("paper-4x4", NULL), VDS_ERR_INVALID);
 }
 
 static const char *const good =
@@ -40,7 +48,7 @@ static const char *const good =
     "\"K_x_N\":1e5,\"mu_px\":0.6,\"k\":5,\"motor\":{\"T_max_N_m\":800}}]}";
 
 /* Replaces the first occurrence of `from` in `good` by `to` and parses the result. */
-static vds_read_status parse_edit(const char *from, const char *to, char *err)
+static vds_status parse_edit(const char *from, const char *to, char *err)
 {
     char text[2048];
     const char *at = strstr(good, from);
@@ -55,7 +63,7 @@ static void expect_error(const char *from, const char *to, const char *needle1,
                          const char *needle2)
 {
     char err[VDS_ERRMSG_LEN];
-    assert_int_equal(parse_edit(from, to, err), VDS_READ_INVALID);
+    assert_int_equal(parse_edit(from, to, err), VDS_ERR_INPUT);
     if (!strstr(err, "cars/t.json") || !strstr(err, needle1) || (needle2 && !strstr(err, needle2)))
         fail_msg("message \"%s\" lacks \"%s\" / \"%s\"", err, needle1, needle2 ? needle2 : "");
 }
@@ -65,7 +73,7 @@ static void good_file_parses(void **state)
     (void)state;
     vds_vehicle_spec spec;
     char err[VDS_ERRMSG_LEN];
-    assert_int_equal(vds_vehicle_parse(good, "t", &spec, err), VDS_READ_OK);
+    assert_int_equal(vds_vehicle_parse(good, "t", &spec, err), VDS_OK);
     assert_int_equal(spec.model.n, 2);
     assert_close(spec.info[1].T_max_N_m, 800.0, 0.0);
     assert_true(isinf(spec.info[0].T_max_N_m));
@@ -100,11 +108,11 @@ static void wheel_count_is_checked(void **state)
     const char *one = "{\"mass_kg\":1,\"u_fd\":4,\"omega_0_rad_s\":30,\"resistance\":{\"F_sum_N\":1},"
                       "\"wheels\":[{\"name\":\"a\",\"axle\":1,\"side\":\"center\",\"R_z_N\":9000,"
                       "\"r0_m\":0.4,\"K_x_N\":1e5,\"mu_px\":0.6,\"k\":5}]}";
-    assert_int_equal(vds_vehicle_parse(one, "one.json", &spec, err), VDS_READ_INVALID);
+    assert_int_equal(vds_vehicle_parse(one, "one.json", &spec, err), VDS_ERR_INPUT);
     assert_non_null(strstr(err, "has 1 wheels; allowed: 2 to 16"));
-    assert_int_equal(vds_vehicle_parse("[1,2]", "arr.json", &spec, err), VDS_READ_INVALID);
+    assert_int_equal(vds_vehicle_parse("[1,2]", "arr.json", &spec, err), VDS_ERR_INPUT);
     assert_non_null(strstr(err, "must be a JSON object"));
-    assert_int_equal(vds_vehicle_read_file("/nonexistent/v.json", &spec, err), VDS_READ_IO);
+    assert_int_equal(vds_vehicle_read_file("/nonexistent/v.json", &spec, err), VDS_ERR_IO);
     assert_non_null(strstr(err, "/nonexistent/v.json: cannot read"));
 }
 
@@ -118,7 +126,7 @@ static void resistance_from_parts(void **state)
              good, "{\"rolling_resistance_coefficient\":0.05,\"drawbar_pull_N\":300}",
              at + strlen("{\"F_sum_N\":1500}"));
     vds_vehicle_spec spec;
-    assert_int_equal(vds_vehicle_parse(text, "t", &spec, err), VDS_READ_OK);
+    assert_int_equal(vds_vehicle_parse(text, "t", &spec, err), VDS_OK);
     assert_true(spec.resistance_from_parts);
     assert_close(spec.model.F_sum_N, 0.05 * 18000.0 + 300.0, 1e-9);
 }
@@ -126,7 +134,7 @@ static void resistance_from_parts(void **state)
 int main(void)
 {
     const struct CMUnitTest tests[] = {
-        cmocka_unit_test(shipped_file_equals_preset),
+        cmocka_unit_test(shipped_files_equal_presets),
         cmocka_unit_test(good_file_parses),
         cmocka_unit_test(bad_values_are_named),
         cmocka_unit_test(wheel_count_is_checked),

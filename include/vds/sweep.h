@@ -18,7 +18,7 @@
 #define VDS_SWEEP_H
 
 #include "vds/model.h"
-#include "vds/vehicle_file.h"
+#include "vds/vehicle.h"
 
 #ifdef __cplusplus
 extern "C" {

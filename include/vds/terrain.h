@@ -29,7 +29,7 @@
 
 #include <stddef.h>
 
-#include "vds/vehicle_file.h"
+#include "vds/vehicle.h"
 
 #ifdef __cplusplus
 extern "C" {

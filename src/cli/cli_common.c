@@ -217,10 +217,10 @@ int cli_load_course(const char *cmd, const cli_course_opt *c, const vds_vehicle_
     }
     if (c->terrain_file) {
         char err[VDS_ERRMSG_LEN];
-        const vds_read_status st = vds_terrain_read_file(c->terrain_file, veh, ter, err);
-        if (st != VDS_READ_OK) {
+        const vds_status st = vds_terrain_read_file(c->terrain_file, veh, ter, err);
+        if (st != VDS_OK) {
             fprintf(stderr, "vds %s: %s\n", cmd, err);
-            return st == VDS_READ_IO ? VDS_EXIT_IO : VDS_EXIT_INPUT;
+            return cli_exit_for_status(st);
         }
     } else if (vds_terrain_preset(c->terrain_preset ? c->terrain_preset : "nsl", ter) != 0) {
         fprintf(stderr, "vds %s: option --terrain-preset: unknown preset '%s'; allowed: %s\n", cmd,
@@ -238,15 +238,15 @@ int cli_load_vehicle(const char *cmd, const cli_vehicle_opt *v, vds_vehicle_spec
     }
     if (v->file) {
         char err[VDS_ERRMSG_LEN];
-        const vds_read_status st = vds_vehicle_read_file(v->file, spec, err);
-        if (st != VDS_READ_OK) {
+        const vds_status st = vds_vehicle_read_file(v->file, spec, err);
+        if (st != VDS_OK) {
             fprintf(stderr, "vds %s: %s\n", cmd, err);
-            return st == VDS_READ_IO ? VDS_EXIT_IO : VDS_EXIT_INPUT;
+            return cli_exit_for_status(st);
         }
         return VDS_EXIT_OK;
     }
     const char *name = v->preset ? v->preset : "paper-4x4";
-    if (vds_vehicle_preset(name, spec) != 0) {
+    if (vds_vehicle_preset(name, spec) != VDS_OK) {
         fprintf(stderr, "vds %s: option --preset: unknown preset '%s'; allowed: %s\n", cmd, name,
                 vds_vehicle_preset_names());
         return VDS_EXIT_USAGE;
@@ -254,15 +254,25 @@ int cli_load_vehicle(const char *cmd, const cli_vehicle_opt *v, vds_vehicle_spec
     return VDS_EXIT_OK;
 }
 
+/* The one place where library statuses become the README's exit codes. */
 int cli_exit_for_status(vds_status st)
 {
-    if (st == VDS_OK)
-        return VDS_EXIT_OK;
-    if (st > 0)
-        return VDS_EXIT_PHYSICS;
-    if (st == VDS_ERR_NO_CONVERGENCE)
-        return VDS_EXIT_NUMERIC;
-    return VDS_EXIT_INPUT;
+    switch (st) {
+    case VDS_OK: return VDS_EXIT_OK;
+    case VDS_IMMOBILIZED:
+    case VDS_NO_EQUILIBRIUM:
+    case VDS_INFEASIBLE: return VDS_EXIT_PHYSICS;
+    case VDS_BUDGET_REACHED: return VDS_EXIT_NUMERIC;
+    case VDS_ERR_NO_CONVERGENCE: return VDS_EXIT_NUMERIC;
+    case VDS_ERR_IO:
+    case VDS_ERR_NOMEM: return VDS_EXIT_IO;
+    case VDS_ERR_UNKNOWN_NAME:
+    case VDS_ERR_CONFIG: return VDS_EXIT_USAGE;
+    case VDS_ERR_INPUT:
+    case VDS_ERR_INVALID:
+    case VDS_ERR_WHEEL_COUNT: return VDS_EXIT_INPUT;
+    }
+    return VDS_EXIT_NUMERIC;
 }
 
 int cli_print_json(cJSON *obj)

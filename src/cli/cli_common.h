@@ -7,6 +7,7 @@
 
 #include "vds/simulate.h"
 #include "vds/terrain.h"
+#include "vds/vehicle.h"
 #include "vds/vehicle_file.h"
 
 /* Exit codes of the vds program (README "Exit codes", vds --help). */

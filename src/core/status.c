@@ -3,8 +3,8 @@
 const char *vds_status_name(vds_status status)
 {
     switch (status) {
-#define VDS_STATUS_NAME(name, value, msg) \
-    case name:                            \
+#define VDS_STATUS_NAME(name, value, word, msg) \
+    case name:                                  \
         return #name;
         VDS_STATUS_LIST(VDS_STATUS_NAME)
 #undef VDS_STATUS_NAME
@@ -15,8 +15,8 @@ const char *vds_status_name(vds_status status)
 const char *vds_status_message(vds_status status)
 {
     switch (status) {
-#define VDS_STATUS_MSG(name, value, msg) \
-    case name:                           \
+#define VDS_STATUS_MSG(name, value, word, msg) \
+    case name:                                 \
         return msg;
         VDS_STATUS_LIST(VDS_STATUS_MSG)
 #undef VDS_STATUS_MSG
@@ -27,13 +27,11 @@ const char *vds_status_message(vds_status status)
 const char *vds_status_word(vds_status status)
 {
     switch (status) {
-    case VDS_OK: return "ok";
-    case VDS_IMMOBILIZED: return "immobilized";
-    case VDS_NO_EQUILIBRIUM: return "no_equilibrium";
-    case VDS_INFEASIBLE: return "infeasible";
-    case VDS_ERR_INVALID: return "invalid";
-    case VDS_ERR_WHEEL_COUNT: return "invalid_wheel_count";
-    case VDS_ERR_NO_CONVERGENCE: return "no_convergence";
+#define VDS_STATUS_WORD(name, value, word, msg) \
+    case name:                                  \
+        return word;
+        VDS_STATUS_LIST(VDS_STATUS_WORD)
+#undef VDS_STATUS_WORD
     }
     return "unknown";
 }

@@ -9,7 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "vds/vehicle_file.h"
+#include "vds/vehicle.h"
 
 void jr_fail(jr_ctx *ctx, const char *path, const char *fmt, ...)
 {

@@ -128,9 +128,11 @@ static int read_process(jr_ctx *c, const cJSON *o, const quantity *qty, const vd
     return 1;
 }
 
-vds_read_status vds_terrain_parse(const char *text, const char *source,
-                                  const vds_vehicle_spec *veh, vds_terrain_spec *spec, char *err)
+vds_status vds_terrain_parse(const char *text, const char *source, const vds_vehicle_spec *veh,
+                             vds_terrain_spec *spec, char *err)
 {
+    if (!text || !source || !veh || !spec || !err)
+        return VDS_ERR_INVALID;
     memset(spec, 0, sizeof *spec);
     err[0] = '\0';
     jr_ctx c = {source, err, 0};
@@ -138,7 +140,7 @@ vds_read_status vds_terrain_parse(const char *text, const char *source,
     if (!root) {
         snprintf(err, VDS_ERRMSG_LEN, "%s: not valid JSON (syntax error near byte %ld)", source,
                  cJSON_GetErrorPtr() ? (long)(cJSON_GetErrorPtr() - text) : -1L);
-        return VDS_READ_INVALID;
+        return VDS_ERR_INPUT;
     }
     static const char *const keys[] = {"name", "mu_px", "radius_factor", "k",
                                        "rear_in_front_track", NULL};
@@ -168,7 +170,7 @@ vds_read_status vds_terrain_parse(const char *text, const char *source,
             ok = 0;
         } else {
             spec->rear_in_front_track = cJSON_IsTrue(track);
-            if (spec->rear_in_front_track && !(veh->wheelbase_m > 0.0)) {
+            if (spec->rear_in_front_track && !(veh->geometry.wheelbase_m > 0.0)) {
                 jr_fail(&c, "rear_in_front_track", "is true, but vehicle %s gives no "
                         "geometry.wheelbase_m; allowed: false, or a vehicle with a wheelbase", veh->name);
                 ok = 0;
@@ -178,19 +180,21 @@ vds_read_status vds_terrain_parse(const char *text, const char *source,
     cJSON_Delete(root);
     if (!ok && !c.failed)
         snprintf(err, VDS_ERRMSG_LEN, "%s: the terrain is not valid", source);
-    return ok ? VDS_READ_OK : VDS_READ_INVALID;
+    return ok ? VDS_OK : VDS_ERR_INPUT;
 }
 
-vds_read_status vds_terrain_read_file(const char *path, const vds_vehicle_spec *veh,
-                                      vds_terrain_spec *spec, char *err)
+vds_status vds_terrain_read_file(const char *path, const vds_vehicle_spec *veh,
+                                 vds_terrain_spec *spec, char *err)
 {
+    if (!path || !veh || !spec || !err)
+        return VDS_ERR_INVALID;
     char *text = jr_slurp(path);
     if (!text) {
         memset(spec, 0, sizeof *spec);
         snprintf(err, VDS_ERRMSG_LEN, "%s: cannot read the file", path);
-        return VDS_READ_IO;
+        return VDS_ERR_IO;
     }
-    const vds_read_status st = vds_terrain_parse(text, path, veh, spec, err);
+    const vds_status st = vds_terrain_parse(text, path, veh, spec, err);
     free(text);
     return st;
 }

@@ -8,24 +8,6 @@
 
 #include "json_read.h"
 
-double vds_vehicle_sum_R_z(const vds_vehicle *veh)
-{
-    double s = 0.0;
-    for (size_t i = 0; i < veh->n; ++i)
-        s += veh->wheel[i].traction.R_z_N;
-    return s;
-}
-
-static void spec_init(vds_vehicle_spec *spec)
-{
-    memset(spec, 0, sizeof *spec);
-    for (size_t i = 0; i < VDS_MAX_WHEELS; ++i) {
-        spec->info[i].T_max_N_m = HUGE_VAL;
-        spec->info[i].omega_max_rad_s = HUGE_VAL;
-        spec->info[i].P_max_W = HUGE_VAL;
-    }
-}
-
 static int read_motor(jr_ctx *c, const cJSON *m, const char *path, vds_wheel_info *info)
 {
     static const char *const keys[] = {"T_max_N_m", "omega_max_rad_s", "P_max_W", NULL};
@@ -50,11 +32,11 @@ static int read_wheel(jr_ctx *c, const cJSON *w, const char *path, vds_wheel *wh
         return 0;
     }
     double axle;
-    char law[32], p[256];
+    char law[32], side[16], p[256];
     if (!jr_known_keys(c, w, path, keys) ||
         !jr_string(c, w, path, "name", 1, NULL, info->name, sizeof info->name) ||
-        !jr_number(c, w, path, "axle", 1, 0, 1, 0, VDS_MAX_WHEELS, 0, &axle) ||
-        !jr_string(c, w, path, "side", 1, NULL, info->side, sizeof info->side) ||
+        !jr_number(c, w, path, "axle", 1, 0, 1, 0, VDS_MAX_AXLES, 0, &axle) ||
+        !jr_string(c, w, path, "side", 1, NULL, side, sizeof side) ||
         !jr_number(c, w, path, "R_z_N", 1, 0, 0, 1, 1e8, 0, &wheel->traction.R_z_N) ||
         !jr_number(c, w, path, "r0_m", 1, 0, 0, 1, 10, 0, &wheel->r0_m) ||
         !jr_number(c, w, path, "K_x_N", 1, 0, 0, 1, 1e10, 0, &wheel->K_x_N) ||
@@ -64,13 +46,13 @@ static int read_wheel(jr_ctx *c, const cJSON *w, const char *path, vds_wheel *wh
         return 0;
     if (axle != floor(axle)) {
         jr_path(p, sizeof p, path, "axle");
-        jr_fail(c, p, "value %.17g is not a whole number; allowed: 1 to %d", axle, VDS_MAX_WHEELS);
+        jr_fail(c, p, "value %.17g is not a whole number; allowed: 1 to %d", axle, VDS_MAX_AXLES);
         return 0;
     }
     info->axle = (int)axle;
-    if (strcmp(info->side, "left") && strcmp(info->side, "right") && strcmp(info->side, "center")) {
+    if (vds_side_parse(side, &info->side) != VDS_OK) {
         jr_path(p, sizeof p, path, "side");
-        jr_fail(c, p, "value \"%s\"; allowed: \"left\", \"right\", \"center\"", info->side);
+        jr_fail(c, p, "value \"%s\"; allowed: \"left\", \"right\", \"center\"", side);
         return 0;
     }
     if (strcmp(law, "exponential") == 0) {
@@ -129,23 +111,88 @@ static int read_resistance(jr_ctx *c, const cJSON *r, vds_vehicle_spec *spec)
 static int read_geometry(jr_ctx *c, const cJSON *g, vds_vehicle_spec *spec)
 {
     static const char *const keys[] = {"tread_m", "wheelbase_m", "cornering_stiffness_N_rad",
-                                       NULL};
+                                       "axle_x_m", NULL};
+    vds_geometry *geo = &spec->geometry;
     if (!cJSON_IsObject(g)) {
-        jr_fail(c, "geometry", "must be an object with tread_m, wheelbase_m, cornering_stiffness_N_rad");
+        jr_fail(c, "geometry", "must be an object with tread_m, wheelbase_m, "
+                               "cornering_stiffness_N_rad, axle_x_m");
         return 0;
     }
-    return jr_known_keys(c, g, "geometry", keys) &&
-           jr_number(c, g, "geometry", "tread_m", 1, 0, 0, 1, 20, 0, &spec->tread_m) &&
-           jr_number(c, g, "geometry", "wheelbase_m", 1, 0, 0, 1, 50, 0, &spec->wheelbase_m) &&
-           jr_number(c, g, "geometry", "cornering_stiffness_N_rad", 1, 0, 0, 1, 1e8, 0,
-                     &spec->cornering_stiffness_N_rad);
+    if (!jr_known_keys(c, g, "geometry", keys) ||
+        !jr_number(c, g, "geometry", "tread_m", 0, 0, 0, 1, 20, 0, &geo->tread_m) ||
+        !jr_number(c, g, "geometry", "wheelbase_m", 0, 0, 0, 1, 50, 0, &geo->wheelbase_m) ||
+        !jr_number(c, g, "geometry", "cornering_stiffness_N_rad", 0, 0, 0, 1, 1e8, 0,
+                   &geo->cornering_stiffness_N_rad))
+        return 0;
+    const cJSON *ax = cJSON_GetObjectItemCaseSensitive(g, "axle_x_m");
+    if (!ax)
+        return 1;
+    const int na = geo->n_axles;
+    if (!cJSON_IsArray(ax) || cJSON_GetArraySize(ax) != na) {
+        jr_fail(c, "geometry.axle_x_m", "must be an array of %d numbers, one per axle (the "
+                                         "vehicle's wheels name axles 1 to %d)", na, na);
+        return 0;
+    }
+    for (int a = 0; a < na; ++a) {
+        char p[64];
+        snprintf(p, sizeof p, "geometry.axle_x_m[%d]", a);
+        const cJSON *v = cJSON_GetArrayItem(ax, a);
+        const double lo = a == 0 ? 0.0 : geo->axle_x_m[a - 1];
+        if (!cJSON_IsNumber(v) || !isfinite(v->valuedouble) || v->valuedouble < lo ||
+            v->valuedouble > 100.0 || (a == 0 && v->valuedouble != 0.0)) {
+            if (a == 0)
+                jr_fail(c, p, "must be 0 (positions are measured behind the first axle) [m]");
+            else
+                jr_fail(c, p, "must be a number from %.10g (the axle before) to 100 [m]", lo);
+            return 0;
+        }
+        geo->axle_x_m[a] = v->valuedouble;
+    }
+    geo->axle_x_given = 1;
+    const double last = geo->axle_x_m[na - 1];
+    if (geo->wheelbase_m > 0.0 && fabs(geo->wheelbase_m - last) > 1e-9 * geo->wheelbase_m) {
+        jr_fail(c, "geometry.wheelbase_m", "value %.10g differs from the last axle_x_m, %.10g; "
+                "allowed: equal, or leave wheelbase_m out", geo->wheelbase_m, last);
+        return 0;
+    }
+    if (!(last > 0.0) && na > 1) {
+        jr_fail(c, "geometry.axle_x_m", "puts every axle at 0; allowed: the last axle behind "
+                                         "the first");
+        return 0;
+    }
+    geo->wheelbase_m = last;
+    return 1;
+}
+
+static int read_dynamics(jr_ctx *c, const cJSON *o, vds_vehicle_spec *spec)
+{
+    static const char *const keys[] = {"h_cg_m", "yaw_inertia_kg_m2", "wheel_inertia_kg_m2",
+                                       "sigma_x_m", "sigma_y_m", "motor_time_constant_s",
+                                       "torque_bias_ratio", NULL};
+    vds_dynamics *d = &spec->dynamics;
+    if (!cJSON_IsObject(o)) {
+        jr_fail(c, "dynamics", "must be an object (docs/vehicle-file.md)");
+        return 0;
+    }
+    return jr_known_keys(c, o, "dynamics", keys) &&
+           jr_number(c, o, "dynamics", "h_cg_m", 0, 0, 0, 1, 20, 0, &d->h_cg_m) &&
+           jr_number(c, o, "dynamics", "yaw_inertia_kg_m2", 0, 0, 0, 1, 1e9, 0,
+                     &d->yaw_inertia_kg_m2) &&
+           jr_number(c, o, "dynamics", "wheel_inertia_kg_m2", 0, 0, 0, 1, 1e5, 0,
+                     &d->wheel_inertia_kg_m2) &&
+           jr_number(c, o, "dynamics", "sigma_x_m", 0, 0, 0, 1, 100, 0, &d->sigma_x_m) &&
+           jr_number(c, o, "dynamics", "sigma_y_m", 0, 0, 0, 1, 100, 0, &d->sigma_y_m) &&
+           jr_number(c, o, "dynamics", "motor_time_constant_s", 0, 0, 0, 1, 10, 0,
+                     &d->motor_time_constant_s) &&
+           jr_number(c, o, "dynamics", "torque_bias_ratio", 0, 0, 1, 0, 100, 0,
+                     &d->torque_bias_ratio);
 }
 
 static int read_vehicle(jr_ctx *c, const cJSON *root, vds_vehicle_spec *spec)
 {
     static const char *const keys[] = {"name",          "mass_kg",    "g_m_s2", "u_fd",
                                        "V_a_star_m_s",  "omega_0_rad_s", "resistance",
-                                       "geometry",      "wheels",     NULL};
+                                       "geometry",      "dynamics",   "wheels",     NULL};
     if (!cJSON_IsObject(root)) {
         jr_fail(c, "(top level)", "must be a JSON object describing a vehicle");
         return 0;
@@ -217,16 +264,23 @@ static int read_vehicle(jr_ctx *c, const cJSON *root, vds_vehicle_spec *spec)
         spec->V_a_star_m_s = veh->omega0_rad_s * vds_rolling_radius_base(veh);
     }
 
+    vds_vehicle_finish_geometry(spec); /* n_axles, needed by axle_x_m */
     const cJSON *geo = cJSON_GetObjectItemCaseSensitive(root, "geometry");
     if (geo && !read_geometry(c, geo, spec))
         return 0;
-    return vds_vehicle_check(veh) == VDS_OK;
+    vds_vehicle_finish_geometry(spec);
+    const cJSON *dyn = cJSON_GetObjectItemCaseSensitive(root, "dynamics");
+    if (dyn && !read_dynamics(c, dyn, spec))
+        return 0;
+    return vds_vehicle_spec_check(spec) == VDS_OK;
 }
 
-vds_read_status vds_vehicle_parse(const char *text, const char *source, vds_vehicle_spec *spec,
-                                  char *err)
+vds_status vds_vehicle_parse(const char *text, const char *source, vds_vehicle_spec *spec,
+                             char *err)
 {
-    spec_init(spec);
+    if (!text || !source || !spec || !err)
+        return VDS_ERR_INVALID;
+    vds_vehicle_spec_init(spec);
     err[0] = '\0';
     jr_ctx c = {source, err, 0};
     cJSON *root = cJSON_Parse(text);
@@ -238,69 +292,27 @@ vds_read_status vds_vehicle_parse(const char *text, const char *source, vds_vehi
             line += text[i] == '\n';
         snprintf(err, VDS_ERRMSG_LEN, "%s: not valid JSON (syntax error near line %d, byte %ld)",
                  source, line, off);
-        return VDS_READ_INVALID;
+        return VDS_ERR_INPUT;
     }
     const int ok = read_vehicle(&c, root, spec);
     cJSON_Delete(root);
     if (!ok && !c.failed)
         snprintf(err, VDS_ERRMSG_LEN, "%s: the vehicle is not valid", source);
-    return ok ? VDS_READ_OK : VDS_READ_INVALID;
+    return ok ? VDS_OK : VDS_ERR_INPUT;
 }
 
-vds_read_status vds_vehicle_read_file(const char *path, vds_vehicle_spec *spec, char *err)
+vds_status vds_vehicle_read_file(const char *path, vds_vehicle_spec *spec, char *err)
 {
+    if (!path || !spec || !err)
+        return VDS_ERR_INVALID;
     char *text = jr_slurp(path);
     if (!text) {
-        spec_init(spec);
+        vds_vehicle_spec_init(spec);
         snprintf(err, VDS_ERRMSG_LEN, "%s: cannot read the file", path);
-        return VDS_READ_IO;
+        return VDS_ERR_IO;
     }
-    const vds_read_status st = vds_vehicle_parse(text, path, spec, err);
+    const vds_status st = vds_vehicle_parse(text, path, spec, err);
     free(text);
     return st;
 }
 
-/* The reference vehicle of ../shared/reference/paper-4x4.md; data/paper-4x4.json is the
- * same set as a file, and a test checks that both agree. */
-static void preset_paper_4x4(vds_vehicle_spec *spec)
-{
-    spec_init(spec);
-    snprintf(spec->name, sizeof spec->name, "paper-4x4");
-    spec->mass_kg = 8663.0;
-    spec->g_m_s2 = 9.81;
-    vds_vehicle *veh = &spec->model;
-    veh->n = 4;
-    veh->u_fd = 4.3;
-    veh->F_sum_N = 13828.239;
-    static const char *const names[] = {"FL", "FR", "RL", "RR"};
-    for (size_t i = 0; i < 4; ++i) {
-        const int front = i < 2;
-        vds_wheel *w = &veh->wheel[i];
-        w->r0_m = front ? 0.5037457 : 0.5;
-        w->K_x_N = 2.9e5;
-        w->traction.law = VDS_TRACTION_EXPONENTIAL;
-        w->traction.mu_px = 0.5;
-        w->traction.R_z_N = front ? 16364.274 : 26127.741;
-        w->traction.k = 4.79915402;
-        snprintf(spec->info[i].name, sizeof spec->info[i].name, "%s", names[i]);
-        spec->info[i].axle = front ? 1 : 2;
-        snprintf(spec->info[i].side, sizeof spec->info[i].side, "%s", i % 2 ? "right" : "left");
-    }
-    spec->speed_from_V_a_star = 1;
-    spec->V_a_star_m_s = 4.4705;
-    veh->omega0_rad_s = vds_omega0_for_V_a_star(veh, spec->V_a_star_m_s);
-    spec->tread_m = 2.0;
-    spec->wheelbase_m = 3.9;
-    spec->cornering_stiffness_N_rad = 179000.0;
-}
-
-int vds_vehicle_preset(const char *name, vds_vehicle_spec *spec)
-{
-    if (strcmp(name, "paper-4x4") == 0) {
-        preset_paper_4x4(spec);
-        return 0;
-    }
-    return -1;
-}
-
-const char *vds_vehicle_preset_names(void) { return "paper-4x4"; }

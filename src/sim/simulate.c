@@ -77,9 +77,9 @@ static int axle_pairs(const vds_vehicle_spec *veh, int left[VDS_SIM_MAX_AXLES],
         const int a = veh->info[i].axle - 1;
         if (a < 0 || a >= VDS_SIM_MAX_AXLES)
             continue;
-        if (strcmp(veh->info[i].side, "left") == 0 && left[a] < 0)
+        if (veh->info[i].side == VDS_SIDE_LEFT && left[a] < 0)
             left[a] = (int)i;
-        if (strcmp(veh->info[i].side, "right") == 0 && right[a] < 0)
+        if (veh->info[i].side == VDS_SIDE_RIGHT && right[a] < 0)
             right[a] = (int)i;
         if (a + 1 > n_axles)
             n_axles = a + 1;
@@ -275,10 +275,11 @@ int vds_simulate(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
             o->dF_LR_max_all_N = fmax(o->dF_LR_max_all_N, dF_max[d][ax]);
         }
         /* Eq. (31): alpha_max = (0.5 B_t) dF_LR^max / (4 C_alpha l_2) */
-        o->alpha_max_deg = veh->tread_m > 0.0 && veh->wheelbase_m > 0.0 &&
-                                   veh->cornering_stiffness_N_rad > 0.0 && any
-                               ? (0.5 * veh->tread_m * o->dF_LR_max_all_N) /
-                                     (4.0 * veh->cornering_stiffness_N_rad * veh->wheelbase_m) *
+        const vds_geometry *geo = &veh->geometry;
+        o->alpha_max_deg = geo->tread_m > 0.0 && geo->wheelbase_m > 0.0 &&
+                                   geo->cornering_stiffness_N_rad > 0.0 && any
+                               ? (0.5 * geo->tread_m * o->dF_LR_max_all_N) /
+                                     (4.0 * geo->cornering_stiffness_N_rad * geo->wheelbase_m) *
                                      (180.0 / 3.14159265358979323846)
                                : NAN;
     }

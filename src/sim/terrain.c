@@ -95,7 +95,7 @@ static long leader_of(const vds_vehicle_spec *veh, size_t i)
     if (veh->info[i].axle != 2)
         return -1;
     for (size_t j = 0; j < veh->model.n; ++j)
-        if (veh->info[j].axle == 1 && strcmp(veh->info[j].side, veh->info[i].side) == 0)
+        if (veh->info[j].axle == 1 && veh->info[j].side == veh->info[i].side)
             return (long)j;
     return -1;
 }
@@ -108,7 +108,7 @@ int vds_terrain_generate(const vds_terrain_spec *spec, const vds_vehicle_spec *v
         return -1;
     const size_t nw = veh->model.n;
     const size_t n = (size_t)floor(distance_m / dx_m + 1e-9) + 1;
-    const double wheelbase = veh->wheelbase_m;
+    const double wheelbase = veh->geometry.wheelbase_m;
     const size_t lag = spec->rear_in_front_track ? (size_t)llround(wheelbase / dx_m) : 0;
     out->n_wheels = nw;
     out->n_points = n;

@@ -5,13 +5,30 @@
 
 #include "vds/driveline.h"
 
-static int positive_finite(double v) { return isfinite(v) && v > 0.0; }
+#define CONTROLLER_MAGIC 0x56445343u /* "VDSC" */
+
+static int in_range(double v, double lo, double hi) { return isfinite(v) && v >= lo && v <= hi; }
+
+void vds_controller_input_nominal(const vds_vehicle *nominal, vds_controller_input *in)
+{
+    if (!nominal || !in)
+        return;
+    memset(in, 0, sizeof *in);
+    for (size_t i = 0; i < nominal->n && i < VDS_MAX_WHEELS; ++i) {
+        in->mu_px[i] = nominal->wheel[i].traction.mu_px;
+        in->r0_m[i] = nominal->wheel[i].r0_m;
+    }
+    in->F_sum_N = nominal->F_sum_N;
+    in->omega0_rad_s = nominal->omega0_rad_s;
+}
 
 vds_status vds_controller_init(vds_controller *c, const vds_vehicle *nominal,
                                const vds_opt_problem *problem)
 {
+    if (!c)
+        return VDS_ERR_INVALID;
     memset(c, 0, sizeof *c);
-    if (vds_vehicle_check(nominal) != VDS_OK || !problem)
+    if (!nominal || !problem || vds_vehicle_check(nominal) != VDS_OK)
         return VDS_ERR_INVALID;
     c->nominal = *nominal;
     c->problem = *problem;
@@ -23,6 +40,7 @@ vds_status vds_controller_init(vds_controller *c, const vds_vehicle *nominal,
         o->u[i] = nominal->u_fd;
         o->omega_rad_s[i] = nominal->omega0_rad_s / nominal->u_fd;
     }
+    c->magic = CONTROLLER_MAGIC;
     return VDS_OK;
 }
 
@@ -35,43 +53,74 @@ static vds_status reject(vds_controller *c, vds_status why, vds_controller_outpu
     return why;
 }
 
+/* The step's vehicle from the nominal one and the inputs; 0 if an input is out of range. */
+static int instant_vehicle(const vds_controller *c, const vds_controller_input *in,
+                           vds_vehicle *v)
+{
+    *v = c->nominal;
+    if (!in_range(fabs(in->F_sum_N), 0.0, VDS_CTL_F_SUM_MAX_N) ||
+        !in_range(in->omega0_rad_s, VDS_CTL_OMEGA0_MIN, VDS_CTL_OMEGA0_MAX))
+        return 0;
+    for (size_t i = 0; i < v->n; ++i) {
+        vds_wheel *w = &v->wheel[i];
+        if (!(in->mu_px[i] > 0.0 && in->mu_px[i] <= VDS_CTL_MU_MAX) ||
+            !in_range(in->r0_m[i], VDS_CTL_R0_MIN_M, VDS_CTL_R0_MAX_M) ||
+            !(in->R_z_N[i] == 0.0 || in_range(in->R_z_N[i], VDS_CTL_R_Z_MIN_N, VDS_CTL_R_Z_MAX_N)) ||
+            !(in->k[i] == 0.0 || in_range(in->k[i], VDS_CTL_K_MIN, VDS_CTL_K_MAX)))
+            return 0;
+        w->traction.mu_px = in->mu_px[i];
+        w->r0_m = in->r0_m[i];
+        if (in->R_z_N[i] > 0.0)
+            w->traction.R_z_N = in->R_z_N[i];
+        if (in->k[i] > 0.0)
+            w->traction.k = in->k[i];
+    }
+    v->F_sum_N = in->F_sum_N;
+    v->omega0_rad_s = in->omega0_rad_s;
+    return vds_vehicle_check(v) == VDS_OK;
+}
+
+/* Power reference: the open differentials' wheel power, or the locked driveline's where the
+ * open differentials are immobilized (the vehicle can still move with locked ratios). */
+static vds_status power_reference(const vds_vehicle *v, double *P_W)
+{
+    vds_state ref;
+    if (vds_open_differential(v, &ref) != VDS_OK) {
+        double u[VDS_MAX_WHEELS];
+        for (size_t i = 0; i < v->n; ++i)
+            u[i] = v->u_fd;
+        const vds_status st = vds_evaluate(v, u, NULL, &ref);
+        if (st != VDS_OK)
+            return st;
+    }
+    *P_W = 0.0;
+    for (size_t i = 0; i < v->n; ++i)
+        *P_W += ref.power_W[i];
+    return *P_W > 0.0 && isfinite(*P_W) ? VDS_OK : VDS_INFEASIBLE;
+}
+
 vds_status vds_controller_update(vds_controller *c, const vds_controller_input *in,
                                  vds_controller_output *out)
 {
-    vds_vehicle v = c->nominal;
-    if (!in || !isfinite(in->F_sum_N) || !positive_finite(in->omega0_rad_s))
-        return reject(c, VDS_ERR_INVALID, out);
-    for (size_t i = 0; i < v.n; ++i) {
-        if (!positive_finite(in->mu_px[i]) || !positive_finite(in->r0_m[i]))
-            return reject(c, VDS_ERR_INVALID, out);
-        v.wheel[i].traction.mu_px = in->mu_px[i];
-        v.wheel[i].r0_m = in->r0_m[i];
+    if (!c || !out)
+        return VDS_ERR_INVALID;
+    if (c->magic != CONTROLLER_MAGIC || c->nominal.n < 2 || c->nominal.n > VDS_MAX_WHEELS) {
+        memset(out, 0, sizeof *out);
+        return out->status = VDS_ERR_INVALID; /* not initialized: nothing valid to hold */
     }
-    v.F_sum_N = in->F_sum_N;
-    v.omega0_rad_s = in->omega0_rad_s;
-    if (vds_vehicle_check(&v) != VDS_OK)
+    vds_vehicle v;
+    if (!in || !instant_vehicle(c, in, &v))
         return reject(c, VDS_ERR_INVALID, out);
     vds_opt_problem p = c->problem;
     if (c->power_from_open) {
-        vds_state open;
-        if (vds_open_differential(&v, &open) != VDS_OK)
-            return reject(c, VDS_IMMOBILIZED, out);
-        p.power_W = 0.0;
-        for (size_t i = 0; i < v.n; ++i)
-            p.power_W += open.power_W[i];
-        if (!(p.power_W > 0.0))
-            return reject(c, VDS_INFEASIBLE, out);
+        const vds_status st = power_reference(&v, &p.power_W);
+        if (st != VDS_OK)
+            return reject(c, st, out);
     }
     vds_opt_result r;
     const vds_status st = vds_optimize(&v, &p, &c->warm, &r);
     if (st != VDS_OK)
         return reject(c, st, out);
-    int finite = isfinite(r.state.eta_vmp) && isfinite(r.state.V_x_m_s);
-    for (size_t i = 0; i < v.n; ++i)
-        finite &= isfinite(r.state.u[i]) && isfinite(r.state.omega_rad_s[i]) &&
-                  isfinite(r.state.torque_N_m[i]);
-    if (!finite) /* cannot happen for valid inputs; the boundary still holds */
-        return reject(c, VDS_ERR_NO_CONVERGENCE, out);
     vds_controller_output *o = &c->last;
     o->status = VDS_OK;
     o->held = 0;
@@ -82,6 +131,8 @@ vds_status vds_controller_update(vds_controller *c, const vds_controller_input *
     }
     o->eta_vmp = r.state.eta_vmp;
     o->V_x_m_s = r.state.V_x_m_s;
+    o->power_ref_W = p.norm == VDS_NORM_POWER ? p.power_W : 0.0;
+    o->state = r.state;
     *out = *o;
     return VDS_OK;
 }

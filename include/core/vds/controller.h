@@ -21,13 +21,30 @@
 extern "C" {
 #endif
 
-/** Per-step estimates. */
+/** Ranges of the per-step inputs; an input outside them is rejected (the output is held). */
+#define VDS_CTL_MU_MAX 5.0         /**< mu_px in (0, 5] */
+#define VDS_CTL_R0_MIN_M 0.01      /**< r0_m in [0.01, 10] m */
+#define VDS_CTL_R0_MAX_M 10.0
+#define VDS_CTL_R_Z_MIN_N 1.0      /**< R_z_N 0 (nominal) or in [1, 1e8] N */
+#define VDS_CTL_R_Z_MAX_N 1e8
+#define VDS_CTL_K_MIN 0.01         /**< k 0 (nominal) or in [0.01, 1000] */
+#define VDS_CTL_K_MAX 1000.0
+#define VDS_CTL_F_SUM_MAX_N 1e9    /**< |F_sum_N| <= 1e9 N */
+#define VDS_CTL_OMEGA0_MIN 1e-3    /**< omega0_rad_s in [1e-3, 1e5] rad/s */
+#define VDS_CTL_OMEGA0_MAX 1e5
+
+/** Per-step estimates (or, for the oracle of the time-domain vehicle, the true values). */
 typedef struct {
-    double mu_px[VDS_MAX_WHEELS];  /**< peak friction under each wheel [-], > 0 */
-    double r0_m[VDS_MAX_WHEELS];   /**< rolling radius in the driven mode [m], > 0 */
-    double F_sum_N;                /**< total resistance to motion [N], finite */
-    double omega0_rad_s;           /**< transfer-case (reference) speed [rad/s], > 0 */
+    double mu_px[VDS_MAX_WHEELS];  /**< peak friction under each wheel [-] */
+    double r0_m[VDS_MAX_WHEELS];   /**< rolling radius in the driven mode [m] */
+    double R_z_N[VDS_MAX_WHEELS];  /**< normal load [N]; 0 = the nominal vehicle's */
+    double k[VDS_MAX_WHEELS];      /**< traction-law coefficient [-]; 0 = the nominal one */
+    double F_sum_N;                /**< total resistance to motion [N] */
+    double omega0_rad_s;           /**< transfer-case (reference) speed [rad/s] */
 } vds_controller_input;
+
+/** An input with every wheel at the nominal vehicle's values (a starting point for callers). */
+void vds_controller_input_nominal(const vds_vehicle *nominal, vds_controller_input *in);
 
 /** Per-step commands. Never NaN or Inf. */
 typedef struct {
@@ -39,9 +56,13 @@ typedef struct {
     double torque_N_m[VDS_MAX_WHEELS];  /**< expected wheel torques [N m] */
     double eta_vmp;        /**< expected mobility index (0 while none is valid) */
     double V_x_m_s;        /**< expected vehicle speed [m/s] (0 while none is valid) */
+    double power_ref_W;    /**< power normalization: the reference used this step [W] */
+    vds_state state;       /**< the model at the commands (slips, forces, powers); zero until
+                                the first valid step */
 } vds_controller_output;
 
 typedef struct {
+    unsigned magic;               /**< set by vds_controller_init; checked by every update */
     vds_vehicle nominal;          /**< vehicle as set up */
     vds_opt_problem problem;      /**< normalization and constraints */
     int power_from_open;          /**< power normalization: reference from open differentials */
@@ -51,13 +72,22 @@ typedef struct {
 
 /**
  * Sets the controller up. For the power normalization with problem->power_W <= 0 the reference
- * is recomputed every step as the open differentials' power in the step's conditions.
- * @return VDS_OK or VDS_ERR_INVALID (the vehicle or the problem is not valid).
+ * is recomputed every step as the open differentials' wheel power in the step's conditions, or
+ * the locked driveline's (every u_i = u_fd) where the open differentials are immobilized.
+ * @return VDS_OK, or VDS_ERR_INVALID (a NULL pointer, or the vehicle or problem is not valid;
+ *         c is then marked not initialized).
  */
 vds_status vds_controller_init(vds_controller *c, const vds_vehicle *nominal,
                                const vds_opt_problem *problem);
 
-/** One control step. Returns out->status. */
+/**
+ * One control step. Checks c (initialized by vds_controller_init, wheel count in range) and
+ * every input against the ranges above before using them.
+ * @return out->status: VDS_OK; VDS_ERR_INVALID for a bad input or controller (out holds the
+ *         last valid commands); the optimizer's status when the step cannot be solved
+ *         (VDS_IMMOBILIZED, VDS_INFEASIBLE, ...), with the last valid commands held.
+ *         With c or out NULL: VDS_ERR_INVALID and nothing is written.
+ */
 vds_status vds_controller_update(vds_controller *c, const vds_controller_input *in,
                                  vds_controller_output *out);
 

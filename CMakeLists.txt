@@ -38,8 +38,10 @@ set(VDS_CORE_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include/core)
 set(VDS_LIB_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 # --- real-time core: libm only (docs/architecture.md) ------------------------------------------
-set(VDS_CORE_SOURCES src/core/status.c src/core/traction.c src/core/model.c
-  src/core/vehicle.c src/core/driveline.c src/core/optimize.c src/core/optimize_skid.c
+set(VDS_CORE_SOURCES src/core/status.c src/core/roots.c src/core/traction.c src/core/model.c
+  src/core/vehicle.c src/core/driveline.c
+  src/core/optimize/context.c src/core/optimize/speed.c src/core/optimize/kkt.c
+  src/core/optimize/skid.c src/core/optimize/problem.c src/core/optimize/optimize.c
   src/core/controller.c)
 add_library(vds_core_obj OBJECT ${VDS_CORE_SOURCES})
 target_include_directories(vds_core_obj PRIVATE ${VDS_CORE_INCLUDE})

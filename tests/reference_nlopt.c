@@ -1,3 +1,14 @@
+/*
+ * The independent solution of vds_optimize's problem with NLopt's SLSQP, in the ratios u
+ * directly, with analytic gradients by implicit differentiation of Eq. (26):
+ *
+ *   G(V, u) = sum_i F_i(s_i) - F_sum = 0,   s_i = 1 - V u_i / (omega_0 r_i)   (Eqs. 16, 26)
+ *   dV/du_j = -(dG/du_j) / (dG/dV) = -(F'_j V / r_j) / sum_i (F'_i u_i / r_i)
+ *   ds_i/du_j = -(u_i / (omega_0 r_i)) dV/du_j - [i = j] V / (omega_0 r_i)
+ *
+ * so one model evaluation (vds_evaluate) gives the objective, every constraint and every
+ * gradient. The normalization is a budget (an inequality), as in vds_optimize.
+ */
 #include "reference_nlopt.h"
 
 #include <math.h>
@@ -8,45 +19,103 @@ typedef struct {
     const vds_vehicle *veh;
     const vds_opt_problem *p;
     int evaluations;
+    /* the last evaluation and its derivatives */
+    int have;
+    double u[VDS_MAX_WHEELS];
+    vds_state st;
+    double dV[VDS_MAX_WHEELS];                  /* dV_x / du_j */
+    double dF[VDS_MAX_WHEELS][VDS_MAX_WHEELS];  /* dF_i / du_j */
 } ref_ctx;
 
-static vds_state eval(ref_ctx *c, const double *u)
+static const vds_state *eval(ref_ctx *c, const double *u)
 {
-    vds_state st;
-    vds_evaluate(c->veh, u, NULL, &st);
+    const size_t n = c->veh->n;
+    if (c->have && memcmp(u, c->u, n * sizeof *u) == 0)
+        return &c->st;
+    memcpy(c->u, u, n * sizeof *u);
+    vds_evaluate(c->veh, u, NULL, &c->st);
     ++c->evaluations;
-    return st;
+    c->have = 1;
+    const double w0 = c->veh->omega0_rad_s, V = c->st.V_x_m_s;
+    double slope[VDS_MAX_WHEELS], den = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        vds_traction_force(&c->veh->wheel[i].traction, c->st.s[i], &slope[i]);
+        den += slope[i] * u[i] / c->veh->wheel[i].r0_m;
+    }
+    for (size_t j = 0; j < n; ++j)
+        c->dV[j] = c->st.status == VDS_OK ? -(slope[j] * V / c->veh->wheel[j].r0_m) / den : 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        const double r = c->veh->wheel[i].r0_m;
+        for (size_t j = 0; j < n; ++j) {
+            const double ds = -(u[i] / (w0 * r)) * c->dV[j] - (i == j ? V / (w0 * r) : 0.0);
+            c->dF[i][j] = slope[i] * ds;
+        }
+    }
+    return &c->st;
 }
 
-/* Constraint values g_k(u) <= 0, scaled to be relative; returns how many. */
-static unsigned constraints(ref_ctx *c, const double *u, double *g)
+/* The budget as g(u) <= 0 (relative) and its gradient (if g_grad is not NULL). */
+static double budget(ref_ctx *c, const double *u, double *g_grad)
 {
-    const vds_state st = eval(c, u);
+    const vds_state *st = eval(c, u);
     const size_t n = c->veh->n;
+    const vds_opt_problem *p = c->p;
+    const double val = vds_normalization_value(p->norm, st);
+    for (size_t j = 0; g_grad && j < n; ++j) {
+        switch (p->norm) {
+        case VDS_NORM_RATIO_SUM: g_grad[j] = -1.0 / p->ratio_sum; break;
+        case VDS_NORM_MEAN_SPEED: g_grad[j] = -1.0 / (u[j] * u[j] * p->inv_ratio_sum); break;
+        case VDS_NORM_POWER: {
+            double d = 0.0;
+            for (size_t i = 0; i < n; ++i) { /* P_i = F_i r_i omega_0 / u_i */
+                const double k = c->veh->wheel[i].r0_m * c->veh->omega0_rad_s;
+                d += k * (c->dF[i][j] / u[i] - (i == j ? st->F_x_N[i] / (u[i] * u[i]) : 0.0));
+            }
+            g_grad[j] = d / p->power_W;
+            break;
+        }
+        case VDS_NORM_NONE: g_grad[j] = 0.0; break;
+        }
+    }
+    switch (p->norm) {
+    case VDS_NORM_RATIO_SUM: return 1.0 - val / p->ratio_sum; /* sum u >= U */
+    case VDS_NORM_MEAN_SPEED: return val / p->inv_ratio_sum - 1.0;
+    case VDS_NORM_POWER: return val / p->power_W - 1.0;
+    case VDS_NORM_NONE: break;
+    }
+    return -1.0;
+}
+
+/* Constraint values g_k(u) <= 0 (relative) and their gradients; returns how many. */
+static unsigned constraints(ref_ctx *c, const double *u, double *g, double *grad)
+{
+    const vds_state *st = eval(c, u);
+    const size_t n = c->veh->n;
+    const vds_opt_problem *p = c->p;
     unsigned m = 0;
     for (size_t i = 0; i < n; ++i) {
         const double cap = c->veh->wheel[i].traction.mu_px * c->veh->wheel[i].traction.R_z_N;
-        g[m++] = c->p->no_skid ? -st.F_x_N[i] / cap : -1.0;
-        g[m++] = isfinite(c->p->T_max_N_m[i])
-                     ? (fabs(st.torque_N_m[i]) - c->p->T_max_N_m[i]) / c->p->T_max_N_m[i]
-                     : -1.0;
-        g[m++] = isfinite(c->p->P_max_W[i])
-                     ? (st.power_W[i] - c->p->P_max_W[i]) / c->p->P_max_W[i]
-                     : -1.0;
+        const double r = c->veh->wheel[i].r0_m, w0 = c->veh->omega0_rad_s;
+        const int skid = p->no_skid, T = isfinite(p->T_max_N_m[i]), P = isfinite(p->P_max_W[i]);
+        g[m] = skid ? -st->F_x_N[i] / cap : -1.0;
+        for (size_t j = 0; grad && j < n; ++j)
+            grad[m * n + j] = skid ? -c->dF[i][j] / cap : 0.0;
+        ++m;
+        const double sgn = st->torque_N_m[i] < 0.0 ? -1.0 : 1.0;
+        g[m] = T ? (fabs(st->torque_N_m[i]) - p->T_max_N_m[i]) / p->T_max_N_m[i] : -1.0;
+        for (size_t j = 0; grad && j < n; ++j)
+            grad[m * n + j] = T ? sgn * r * c->dF[i][j] / p->T_max_N_m[i] : 0.0;
+        ++m;
+        g[m] = P ? (st->power_W[i] - p->P_max_W[i]) / p->P_max_W[i] : -1.0;
+        for (size_t j = 0; grad && j < n; ++j)
+            grad[m * n + j] = P ? r * w0 * (c->dF[i][j] / u[i] -
+                                            (i == j ? st->F_x_N[i] / (u[i] * u[i]) : 0.0)) /
+                                      p->P_max_W[i]
+                                : 0.0;
+        ++m;
     }
-    return m;
-}
-
-static double normalization(ref_ctx *c, const double *u)
-{
-    const vds_state st = eval(c, u);
-    switch (c->p->norm) {
-    case VDS_NORM_RATIO_SUM: return vds_normalization_value(c->p->norm, &st) / c->p->ratio_sum - 1.0;
-    case VDS_NORM_MEAN_SPEED: return vds_normalization_value(c->p->norm, &st) / c->p->inv_ratio_sum - 1.0;
-    case VDS_NORM_POWER: return vds_normalization_value(c->p->norm, &st) / c->p->power_W - 1.0;
-    case VDS_NORM_NONE: break;
-    }
-    return 0.0;
+    g[m] = budget(c, u, grad ? grad + m * n : NULL);
+    return m + 1;
 }
 
 static void lower_bounds(const vds_vehicle *veh, const vds_opt_problem *p, double *lb, double *ub)
@@ -60,12 +129,14 @@ static void lower_bounds(const vds_vehicle *veh, const vds_opt_problem *p, doubl
 
 double ref_violation(const vds_vehicle *veh, const vds_opt_problem *p, const double *u)
 {
-    ref_ctx c = {veh, p, 0};
-    double g[3 * VDS_MAX_WHEELS], lb[VDS_MAX_WHEELS], ub[VDS_MAX_WHEELS], v = 0.0;
-    const unsigned m = constraints(&c, u, g);
+    ref_ctx c;
+    memset(&c, 0, sizeof c);
+    c.veh = veh;
+    c.p = p;
+    double g[3 * VDS_MAX_WHEELS + 1], lb[VDS_MAX_WHEELS], ub[VDS_MAX_WHEELS], v = 0.0;
+    const unsigned m = constraints(&c, u, g, NULL);
     for (unsigned k = 0; k < m; ++k)
         v = fmax(v, g[k]);
-    v = fmax(v, fabs(normalization(&c, u)));
     lower_bounds(veh, p, lb, ub);
     for (size_t i = 0; i < veh->n; ++i) {
         v = fmax(v, (lb[i] - u[i]) / lb[i]);
@@ -75,67 +146,22 @@ double ref_violation(const vds_vehicle *veh, const vds_opt_problem *p, const dou
     return v;
 }
 
-static double step(double u) { return 1e-7 * u; }
-
 static double objective(unsigned n, const double *x, double *grad, void *data)
 {
     ref_ctx *c = data;
-    const double f = eval(c, x).eta_vmp;
-    if (grad) {
-        double y[VDS_MAX_WHEELS];
-        memcpy(y, x, n * sizeof *x);
-        for (unsigned j = 0; j < n; ++j) {
-            const double h = step(x[j]);
-            y[j] = x[j] + h;
-            const double fp = eval(c, y).eta_vmp;
-            y[j] = x[j] - h;
-            const double fm = eval(c, y).eta_vmp;
-            y[j] = x[j];
-            grad[j] = (fp - fm) / (2.0 * h);
-        }
-    }
-    return f;
+    const vds_state *st = eval(c, x);
+    if (grad)
+        for (unsigned j = 0; j < n; ++j)
+            grad[j] = c->dV[j] / st->V_a_star_m_s;
+    return st->status == VDS_OK ? st->eta_vmp : 0.0;
 }
 
 static void mconstraint(unsigned m, double *result, unsigned n, const double *x, double *grad,
                         void *data)
 {
-    ref_ctx *c = data;
-    constraints(c, x, result);
-    if (grad) {
-        double y[VDS_MAX_WHEELS], gp[3 * VDS_MAX_WHEELS], gm[3 * VDS_MAX_WHEELS];
-        memcpy(y, x, n * sizeof *x);
-        for (unsigned j = 0; j < n; ++j) {
-            const double h = step(x[j]);
-            y[j] = x[j] + h;
-            constraints(c, y, gp);
-            y[j] = x[j] - h;
-            constraints(c, y, gm);
-            y[j] = x[j];
-            for (unsigned k = 0; k < m; ++k)
-                grad[k * n + j] = (gp[k] - gm[k]) / (2.0 * h);
-        }
-    }
-}
-
-static double equality(unsigned n, const double *x, double *grad, void *data)
-{
-    ref_ctx *c = data;
-    const double h0 = normalization(c, x);
-    if (grad) {
-        double y[VDS_MAX_WHEELS];
-        memcpy(y, x, n * sizeof *x);
-        for (unsigned j = 0; j < n; ++j) {
-            const double h = step(x[j]);
-            y[j] = x[j] + h;
-            const double fp = normalization(c, y);
-            y[j] = x[j] - h;
-            const double fm = normalization(c, y);
-            y[j] = x[j];
-            grad[j] = (fp - fm) / (2.0 * h);
-        }
-    }
-    return h0;
+    (void)m;
+    (void)n;
+    constraints(data, x, result, grad);
 }
 
 ref_result ref_optimize(const vds_vehicle *veh, const vds_opt_problem *p, const double *starts,
@@ -144,20 +170,21 @@ ref_result ref_optimize(const vds_vehicle *veh, const vds_opt_problem *p, const 
     ref_result best;
     memset(&best, 0, sizeof best);
     best.eta_vmp = -HUGE_VAL;
-    ref_ctx c = {veh, p, 0};
-    const unsigned n = (unsigned)veh->n;
-    double lb[VDS_MAX_WHEELS], ub[VDS_MAX_WHEELS], tol[3 * VDS_MAX_WHEELS];
+    ref_ctx c;
+    memset(&c, 0, sizeof c);
+    c.veh = veh;
+    c.p = p;
+    const unsigned n = (unsigned)veh->n, mc = 3 * n + 1;
+    double lb[VDS_MAX_WHEELS], ub[VDS_MAX_WHEELS], tol[3 * VDS_MAX_WHEELS + 1];
     lower_bounds(veh, p, lb, ub);
-    for (unsigned k = 0; k < 3 * n; ++k)
+    for (unsigned k = 0; k < mc; ++k)
         tol[k] = 1e-12;
     for (int sidx = 0; sidx < n_starts; ++sidx) {
         nlopt_opt opt = nlopt_create(NLOPT_LD_SLSQP, n);
         nlopt_set_lower_bounds(opt, lb);
         nlopt_set_upper_bounds(opt, ub);
         nlopt_set_max_objective(opt, objective, &c);
-        nlopt_add_inequality_mconstraint(opt, 3 * n, mconstraint, &c, tol);
-        if (p->norm != VDS_NORM_NONE)
-            nlopt_add_equality_constraint(opt, equality, &c, 1e-12);
+        nlopt_add_inequality_mconstraint(opt, mc, mconstraint, &c, tol);
         nlopt_set_ftol_rel(opt, ftol_rel);
         nlopt_set_xtol_rel(opt, 1e-14);
         nlopt_set_maxeval(opt, max_eval);
@@ -169,7 +196,7 @@ ref_result ref_optimize(const vds_vehicle *veh, const vds_opt_problem *p, const 
         if (r < 0)
             continue;
         const double v = ref_violation(veh, p, x);
-        const double eta = eval(&c, x).eta_vmp;
+        const double eta = eval(&c, x)->eta_vmp;
         if (v <= max_violation && eta > best.eta_vmp) {
             best.ok = 1;
             best.eta_vmp = eta;

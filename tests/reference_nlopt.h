@@ -1,6 +1,6 @@
 /* An independent solution of the optimization problem of vds_optimize with NLopt's SLSQP, in
- * the ratios u directly (finite-difference gradients through vds_evaluate). Used by the tests
- * and the benchmark as the reference peer. */
+ * the ratios u directly, with analytic gradients (implicit differentiation of Eq. 26; one
+ * vds_evaluate per point). Used by the tests and the benchmark as the reference peer. */
 #ifndef VDS_REFERENCE_NLOPT_H
 #define VDS_REFERENCE_NLOPT_H
 

@@ -265,9 +265,9 @@ static void optimize_errors(void **state)
     assert_int_equal(r.code, 1);
     run("optimize --mu 0.5,0.5", &r);
     assert_int_equal(r.code, 1);
-    run("optimize --sum 0.5", &r); /* far below 4 u_min */
-    assert_int_equal(r.code, 3);
-    assert_non_null(strstr(r.err, "infeasible"));
+    run("optimize --sum 0.5 --json", &r); /* far below 4 u_min: the bounds decide */
+    assert_int_equal(r.code, 0);
+    assert_non_null(strstr(r.out, "\"speed_bounded\":\ttrue"));
     run("optimize --norm none --sum 3", &r);
     assert_int_equal(r.code, 1);
     run("optimize --vehicle " VDS_SOURCE_DIR "/tests/data/stuck.json --json", &r);

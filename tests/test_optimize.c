@@ -198,6 +198,14 @@ static void random_instances_against_nlopt(void **state)
         if (ref.ok) {
             ++compared;
             const double d = ref.eta_vmp - r.state.eta_vmp;
+            if (d > 1e-9 && getenv("VDS_DEBUG_DUMP")) { /* the instance, to replay it */
+                FILE *df = fopen(getenv("VDS_DEBUG_DUMP"), "wb");
+                if (df) {
+                    fwrite(&v, sizeof v, 1, df);
+                    fwrite(&p, sizeof p, 1, df);
+                    fclose(df);
+                }
+            }
             if (d > 1e-9 && getenv("VDS_DEBUG")) {
                 vds_state a, b;
                 vds_evaluate(&v, r.state.u, NULL, &a);
@@ -245,7 +253,7 @@ static void random_instances_against_nlopt(void **state)
            compared, infeasible_both, bounded, compared_no_skid, worst, skid_hard, skid_gain, skid_worst);
     printf("soft laws (k in [0.5, 2]): %d compared, max(eta_nlopt - eta_vds) = %.3g, above 1e-9 on "
            "%d\n", soft, soft_worst, soft_over);
-    assert_true(soft >= 300 && soft_worst <= 1e-6);
+    assert_true(soft >= 300 && soft_worst <= 1e-9);
     assert_true(compared_no_skid >= 1000);
     assert_true(skid_hard >= 300 && skid_beaten == 0 && skid_gain >= 50);
     assert_true(bounded >= 100);
@@ -346,9 +354,20 @@ static void bad_problems_and_impossible_states(void **state)
     vds_opt_problem_default(&s.model, VDS_NORM_RATIO_SUM, &p);
     p.u_max[2] = NAN;
     assert_int_equal(vds_optimize(&s.model, &p, NULL, &r), VDS_ERR_INVALID);
+    /* a ratio-sum budget below 4 u_min cannot be used up: the ratio bounds decide, and the
+     * optimum is the one with bounds only (none) */
     vds_opt_problem_default(&s.model, VDS_NORM_RATIO_SUM, &p);
-    p.ratio_sum = 4.0 * 0.05 * 4.3; /* below 4 u_min */
-    assert_int_equal(vds_optimize(&s.model, &p, NULL, &r), VDS_INFEASIBLE);
+    p.ratio_sum = 4.0 * 0.05 * 4.3;
+    assert_int_equal(vds_optimize(&s.model, &p, NULL, &r), VDS_OK);
+    assert_true(r.speed_bounded);
+    assert_close(r.budget_used, p.ratio_sum / (4.0 * 0.43), 1e-9 * r.budget_used);
+    vds_opt_result rn;
+    vds_opt_problem q;
+    vds_opt_problem_default(&s.model, VDS_NORM_NONE, &q);
+    assert_int_equal(vds_optimize(&s.model, &q, NULL, &rn), VDS_OK);
+    assert_close(r.state.V_x_m_s, rn.state.V_x_m_s, 1e-12 * rn.state.V_x_m_s);
+    for (size_t i = 0; i < 4; ++i)
+        assert_close(r.state.u[i], 0.43, 1e-9);
     vds_vehicle stuck = s.model;
     stuck.F_sum_N = 1e6;
     vds_opt_problem_default(&stuck, VDS_NORM_RATIO_SUM, &p);

@@ -66,6 +66,8 @@ static cJSON *result_json(const vds_vehicle_spec *spec, const vds_opt_problem *p
     cli_json_number(o, "V_a_star", spec->model.omega0_rad_s * vds_rolling_radius_base(&spec->model));
     cli_json_number(o, "s_da", ok ? r->state.s_da : NAN);
     cli_json_number(o, "s_dv", ok ? r->state.s_dv : NAN);
+    cJSON_AddBoolToObject(o, "speed_bounded", ok && r->speed_bounded);
+    cli_json_number(o, "budget_used", ok && p->norm != VDS_NORM_NONE ? r->budget_used : NAN);
     cJSON *act = cJSON_AddArrayToObject(o, "active_constraints");
     cJSON *wheels = cJSON_AddArrayToObject(o, "wheels");
     for (size_t i = 0; ok && i < r->state.n; ++i) {

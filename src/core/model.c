@@ -1,5 +1,7 @@
 #include "vds/model.h"
 
+#include "vds/roots.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -114,7 +116,8 @@ double vds_resistance_total(const vds_resistance *res, double mass_kg, double g_
 /*
  * Force balance of Eq. (26) in the unknown x = V_x / V_a = 1 - s_da.
  * With a_i = 1 - m_Hi = V_a / V_ti, Eq. (16) reads s_i = 1 - a_i x, so
- * G(x) = sum F_i(1 - a_i x) - F_sum is strictly decreasing in x.
+ * G(x) = sum F_i(1 - a_i x) - F_sum is strictly decreasing in x. One transcendental call per
+ * wheel per evaluation (vds_traction_force).
  */
 static double force_balance(const vds_vehicle *veh, const double *a, double x, double *dG_dx)
 {
@@ -128,13 +131,51 @@ static double force_balance(const vds_vehicle *veh, const double *a, double x, d
     return G;
 }
 
+/* Every number of a state that the caller reads is finite (the "never NaN with VDS_OK" rule). */
+int vds_state_is_finite(const vds_state *st)
+{
+    int ok = isfinite(st->r_a0_m) && isfinite(st->r_a0_star_m) && isfinite(st->s_da) &&
+             isfinite(st->V_a_m_s) && isfinite(st->V_a_star_m_s) && isfinite(st->V_x_m_s) &&
+             isfinite(st->eta_vmp) && isfinite(st->eta_vmp_eq30) && isfinite(st->s_dv) &&
+             isfinite(st->residual_N);
+    for (size_t i = 0; i < st->n && i < VDS_MAX_WHEELS; ++i)
+        ok = ok && isfinite(st->u[i]) && isfinite(st->m_H[i]) && isfinite(st->s[i]) &&
+             isfinite(st->F_x_N[i]) && isfinite(st->torque_N_m[i]) &&
+             isfinite(st->omega_rad_s[i]) && isfinite(st->V_t_m_s[i]) && isfinite(st->power_W[i]);
+    return ok;
+}
+
+/* The bracket [x_lo, x_hi] of the Eq. (26) root: G(x_lo) > 0 >= G(x_hi). x_hi = 1 / a_min puts
+ * every s_i <= 0, so G(x_hi) <= -F_sum < 0 whenever F_sum > 0; only a negative F_sum (downhill)
+ * needs the bracket widened, at most max_iter doublings. */
+static vds_status bracket(const vds_vehicle *veh, const double *a, double a_min, int max_iter,
+                          double *x_lo, double *x_hi, double *G_hi)
+{
+    double dG;
+    *x_lo = 0.0;
+    *x_hi = 1.0 / a_min;
+    *G_hi = veh->F_sum_N > 0.0 ? -1.0 : force_balance(veh, a, *x_hi, &dG);
+    for (int it = 0; *G_hi > 0.0; ++it) {
+        if (it >= max_iter)
+            return VDS_ERR_NO_CONVERGENCE;
+        *x_lo = *x_hi;
+        *x_hi *= 2.0;
+        *G_hi = force_balance(veh, a, *x_hi, &dG);
+    }
+    return VDS_OK;
+}
+
 vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve_opts *opts,
                         vds_state *out)
 {
+    if (!out)
+        return VDS_ERR_INVALID;
     memset(out, 0, sizeof *out);
     vds_status st = vds_vehicle_check(veh);
     if (st != VDS_OK)
         return out->status = st;
+    if (!u)
+        return out->status = VDS_ERR_INVALID;
     const size_t n = veh->n;
     out->n = n;
     for (size_t i = 0; i < n; ++i) {
@@ -153,76 +194,53 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
     out->V_a_star_m_s = omega0 * out->r_a0_star_m; /* Eq. (21) */
 
     double a[VDS_MAX_WHEELS];
-    double a_min = HUGE_VAL, capacity_N = 0.0;
+    double a_min = HUGE_VAL, capacity_N = 0.0, traction_at_rest_N = 0.0, slope0 = 0.0;
     for (size_t i = 0; i < n; ++i) {
         const vds_wheel *w = &veh->wheel[i];
         out->m_H[i] = 1.0 - out->r_a0_m * u[i] / w->r0_m; /* Eq. (11) */
         out->omega_rad_s[i] = omega0 / u[i];              /* Eq. (23) */
         out->V_t_m_s[i] = out->omega_rad_s[i] * w->r0_m;  /* Eq. (3) */
         a[i] = out->r_a0_m * u[i] / w->r0_m;              /* 1 - m_Hi */
-        if (a[i] < a_min)
-            a_min = a[i];
+        a_min = fmin(a_min, a[i]);
         capacity_N += w->traction.mu_px * w->traction.R_z_N;
+        traction_at_rest_N += vds_traction_force(&w->traction, 1.0, NULL); /* every s_i = 1 */
+        slope0 += w->traction.mu_px * w->traction.R_z_N * w->traction.k;  /* dF/ds at s = 0 */
     }
-
-    /* Bracket: G(0) > 0 is needed for V_x > 0 (Eq. 26 at s_da = 1). */
-    double dG;
-    const double G0 = force_balance(veh, a, 0.0, &dG);
-    if (!(G0 > 0.0))
+    /* V_x > 0 needs G(0) > 0: the wheels at s = 1 (V_x = 0) must exceed F_sum (Eq. 26) */
+    if (!(traction_at_rest_N > veh->F_sum_N))
         return out->status = VDS_IMMOBILIZED;
     if (veh->F_sum_N <= -capacity_N)
         return out->status = VDS_NO_EQUILIBRIUM;
-    double x_lo = 0.0, x_hi = 1.0 / a_min; /* every s_i <= 0 at x_hi */
-    double G_hi = force_balance(veh, a, x_hi, &dG);
-    int it = 0;
-    while (G_hi > 0.0) { /* only when F_sum < 0 (downhill): widen the bracket */
-        if (++it > o.max_iter)
-            return out->status = VDS_ERR_NO_CONVERGENCE;
-        x_lo = x_hi;
-        x_hi *= 2.0;
-        G_hi = force_balance(veh, a, x_hi, &dG);
-    }
-    if (G_hi == 0.0)
-        x_lo = x_hi;
+    double x_lo, x_hi, G_hi;
+    if ((st = bracket(veh, a, a_min, o.max_iter, &x_lo, &x_hi, &G_hi)) != VDS_OK)
+        return out->status = st;
 
-    /* Safeguarded Newton on [x_lo, x_hi]: G(x_lo) > 0 >= G(x_hi). First guess: Eq. (26)
-     * linearized at s_i = 0 with equal slips, s_da = F_sum / sum dF_i/ds(0). */
-    double slope0 = 0.0;
-    for (size_t i = 0; i < n; ++i) {
-        double d0;
-        vds_traction_force(&veh->wheel[i].traction, 0.0, &d0);
-        slope0 += d0;
-    }
+    /* Safeguarded Newton (roots.h) on [x_lo, x_hi]. First guess: Eq. (26) linearized at
+     * s_i = 0 with equal slips, s_da = F_sum / sum dF_i/ds(0). */
+    vds_root_opts ro = vds_root_opts_default();
+    ro.tol_x_abs = o.tol_x;
+    ro.tol_x_rel = o.tol_x;
+    ro.max_iter = o.max_iter;
+    vds_root r;
+    vds_root_set(&r, VDS_ROOT_NEWTON, x_lo, traction_at_rest_N - veh->F_sum_N, x_hi,
+                 G_hi == 0.0 ? 0.0 : -1.0, &ro);
     double x = 1.0 - veh->F_sum_N / slope0;
     if (!(x > x_lo && x < x_hi))
         x = 0.5 * (x_lo + x_hi);
-    double G = force_balance(veh, a, x, &dG);
-    double step_old = x_hi - x_lo, step = step_old;
+    vds_root_outcome outcome;
     for (;;) {
-        if (G == 0.0)
+        double dG;
+        const double G = force_balance(veh, a, x, &dG);
+        vds_root_take(&r, x, G, dG);
+        if ((outcome = vds_root_test(&r)) != VDS_ROOT_CONTINUE)
             break;
-        if (G > 0.0)
-            x_lo = x;
-        else
-            x_hi = x;
-        if (++it > o.max_iter)
-            return out->status = VDS_ERR_NO_CONVERGENCE;
-        const double tol = o.tol_x * fmax(1.0, fabs(x));
-        double x_new = x - G / dG;
-        if (fabs(x_new - x) <= tol)
-            break; /* converged: the step is below the tolerance (or one ulp) */
-        /* bisect when Newton leaves the bracket or does not halve the step before last: the
-         * force sum has an inflection at s = 0, where plain Newton can cycle */
-        if (!(x_new > x_lo && x_new < x_hi) || 2.0 * fabs(x_new - x) > fabs(step_old))
-            x_new = 0.5 * (x_lo + x_hi);
-        step_old = step;
-        step = fabs(x_new - x);
-        x = x_new;
-        G = force_balance(veh, a, x, &dG);
-        if (step <= tol || x_hi - x_lo <= tol)
-            break;
+        x = vds_root_next(&r);
     }
-    vds_state_at_speed(veh, u, out->V_a_m_s * x, out);
-    out->iterations = it;
+    if (outcome == VDS_ROOT_CAP)
+        return out->status = VDS_ERR_NO_CONVERGENCE;
+    vds_state_at_speed(veh, u, out->V_a_m_s * vds_root_x(&r), out);
+    out->iterations = r.iter;
+    if (!vds_state_is_finite(out)) /* cannot happen within the documented input ranges */
+        return out->status = VDS_ERR_NO_CONVERGENCE;
     return out->status = VDS_OK;
 }

@@ -16,35 +16,18 @@ double vds_traction_force(const vds_traction *t, double s, double *dF_ds)
     const double F_max = t->mu_px * t->R_z_N;
     switch (t->law) {
     case VDS_TRACTION_EXPONENTIAL: {
-        /* Eq. (25): F = sign(s) mu_px R_z (1 - e^{-k|s|}); -expm1 keeps digits near s = 0. */
-        const double e = exp(-t->k * fabs(s));
+        /* Eq. (25): F = sign(s) mu_px R_z (1 - e^{-k|s|}); one transcendental call: -expm1 keeps
+         * the digits of F near s = 0, and dF/ds = mu_px R_z k e^{-k|s|} = mu_px R_z k (1 + expm1) */
+        const double em1 = expm1(-t->k * fabs(s));
         if (dF_ds)
-            *dF_ds = F_max * t->k * e;
-        const double F = -F_max * expm1(-t->k * fabs(s));
+            *dF_ds = F_max * t->k * (1.0 + em1);
+        const double F = -F_max * em1;
         return s < 0.0 ? -F : F;
     }
     }
     if (dF_ds)
         *dF_ds = 0.0;
     return 0.0;
-}
-
-void vds_traction_eval(const vds_traction *t, double s, double *F_N, double *dF_ds,
-                       double *d2F_ds2)
-{
-    double dF;
-    const double F = vds_traction_force(t, s, &dF);
-    if (F_N)
-        *F_N = F;
-    if (dF_ds)
-        *dF_ds = dF;
-    if (d2F_ds2) {
-        switch (t->law) {
-        case VDS_TRACTION_EXPONENTIAL:
-            *d2F_ds2 = s < 0.0 ? t->k * dF : -t->k * dF; /* concave for s > 0, odd law */
-            break;
-        }
-    }
 }
 
 void vds_traction_ratios(const vds_traction *t, double s, double *log_dF, double *F_over_dF,

@@ -126,6 +126,10 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
  */
 void vds_state_at_speed(const vds_vehicle *veh, const double *u, double V_x_m_s, vds_state *out);
 
+/** 1 if every number of st that callers read (scalars, and the first n per-wheel values) is
+ *  finite: no result with VDS_OK carries NaN or Inf. */
+int vds_state_is_finite(const vds_state *st);
+
 /** omega_0 [rad/s] that gives the base-driveline theoretical velocity V_a* [m/s] (Eqs. 21, 27). */
 double vds_omega0_for_V_a_star(const vds_vehicle *veh, double V_a_star_m_s);
 

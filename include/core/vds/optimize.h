@@ -3,29 +3,33 @@
  * @brief Optimal virtual gear ratios: maximize eta_vmp over u_1..u_n (Eqs. 23-30).
  *
  * For a fixed omega_0, eta_vmp = V_x / V_a* is maximized by maximizing V_x. Because all ratios
- * times c divide eta by c (scale invariance), the problem needs a normalization, one of:
- *   ratio-sum   sum u_i = U                     (default U = n u_fd; the paper's Case III is
+ * times c divide eta by c (scale invariance), the problem needs a normalization: a budget the
+ * ratios may not exceed, one of
+ *   ratio-sum   sum u_i >= U                    (default U = n u_fd; the paper's Case III is
  *                                                n = 2 with U = 2.1 u_fd)
- *   mean-speed  sum 1/u_i = K                   (default K = n / u_fd: the motors turn on
- *                                                average as fast as an open differential's wheels)
- *   power       sum T_i omega_i = P             (default P: the open-differential driveline's
+ *   mean-speed  sum 1/u_i <= K                  (default K = n / u_fd: the motors turn on
+ *                                                average no faster than an open differential's)
+ *   power       sum T_i omega_i <= P            (default P: the open-differential driveline's
  *                                                wheel power in the same conditions)
  *   none        bounds only
- * Constraints: u_min_i <= u_i <= u_max_i; no skid F_i >= 0 (default on); per-motor limits
- * |T_i| <= T_max_i, omega_i <= omega_max_i, T_i omega_i <= P_max_i (driving power).
+ * At the optimum the budget is used up (equality) unless a bound that depends on V_x (ratio
+ * bounds, motor speed or power) stops the vehicle first; then the result says so
+ * (speed_bounded) and budget_used < 1. Constraints: u_min_i <= u_i <= u_max_i; no skid
+ * F_i >= 0 (default on); per-motor limits |T_i| <= T_max_i, omega_i <= omega_max_i,
+ * T_i omega_i <= P_max_i (driving power).
  *
  * Method (docs/optimizer.md). In slip space, u_i = omega_0 r_i (1 - s_i) / V_x, and each
  * normalization turns into "minimize a separable cost sum phi_i(F_i) subject to
  * sum F_i = F_sum" where phi_i is convex in F_i for F_i >= 0. Its optimum equalizes the marginal
- * costs dphi_i/dF_i = lambda over the wheels not at a bound (for ratio-sum: F_i'(s_i) / r_i equal,
- * with the exponential law s_i in closed form); lambda is found by a safeguarded Newton
- * iteration on sum F_i(lambda) = F_sum. Bounds that depend on V_x (ratio bounds, motor speed
- * and power) are checked at the solution; when one is violated, V_x itself becomes an outer
- * unknown: the largest V_x at which the inner problem is feasible, found by bracketing and
- * bisection. Everything is exact up to the tolerances, in bounded time, without allocation.
+ * costs dphi_i/dF_i = lambda over the wheels not at a bound: for ratio-sum in closed form (the
+ * breakpoints of the bounds swept in order), for mean-speed and power by Newton steps with a
+ * safeguarded fallback. Bounds that depend on V_x make V_x an outer unknown, found by regula
+ * falsi on a monotone function. No skid: every loop is capped and the work is O(n^2) per
+ * evaluation with a bounded number of evaluations (docs/optimizer.md, "Bounds on the work").
  * With skid allowed (no_skid = 0) the problem is non-convex and is solved globally by an
- * enumeration of piece structures with a branch and bound (optimize_skid.c): exact, but
- * 0.1-15 ms per call (not the control-loop path); it needs a finite u_max or a torque limit.
+ * enumeration of piece structures with a branch and bound: exact to the tolerance, or
+ * VDS_BUDGET_REACHED when its work budget ends first; it needs a finite u_max or a torque limit,
+ * n <= 8, and is the offline path, not the control-loop one.
  *
  * Real-time core: libm only, caller-owned structs, no allocation, no global state.
  */
@@ -33,6 +37,7 @@
 #define VDS_OPTIMIZE_H
 
 #include "vds/model.h"
+#include "vds/vehicle.h"
 
 #ifdef __cplusplus
 extern "C" {
@@ -70,15 +75,23 @@ typedef struct {
 /**
  * Defaults for a vehicle: the normalization's reference (U = n u_fd, K = n / u_fd, P = the
  * open-differential wheel power, 0 if that driveline is immobilized), ratio bounds
- * 0.1 u_fd .. 2 u_fd (the paper's range), no skid, no motor limits.
+ * 0.1 u_fd .. 2 u_fd (the paper's range), no skid, no motor limits. Nothing is written for a
+ * NULL argument.
  */
 void vds_opt_problem_default(const vds_vehicle *veh, vds_normalization norm, vds_opt_problem *p);
+
+/**
+ * The problem for a whole vehicle: vds_opt_problem_default of spec->model plus the motor limits
+ * of spec->info (T_max, omega_max, P_max). The one set-up shared by the CLI, the simulation and
+ * controller users. Returns VDS_OK or VDS_ERR_INVALID (NULL arguments).
+ */
+vds_status vds_opt_problem_for_vehicle(const vds_vehicle_spec *spec, vds_normalization norm,
+                                       vds_opt_problem *p);
 
 /** Warm-start memory kept by the caller between control steps; zero it before the first call. */
 typedef struct {
     int valid;
     double log_lambda;  /**< last multiplier, ln(lambda) */
-    double V_x_m_s;     /**< last speed */
     double s[VDS_MAX_WHEELS]; /**< last slippages */
 } vds_opt_warm;
 
@@ -102,7 +115,9 @@ typedef struct {
     unsigned active[VDS_MAX_WHEELS];  /**< VDS_ACTIVE_* bits per wheel */
     double log_lambda;                /**< ln of the multiplier of sum F_i = F_sum */
     int speed_bounded;                /**< 1: a bound depending on V_x (ratio, motor speed, power) is active */
-    int iterations;                   /**< inner Newton iterations, all solves together */
+    double budget_used;               /**< normalization value / budget (1 when used up; for
+                                           ratio-sum U / sum u); 0 for none */
+    int iterations;                   /**< work: one-wheel law evaluations, all solves together */
 } vds_opt_result;
 
 /**
@@ -112,7 +127,10 @@ typedef struct {
  * @param[in,out] warm  warm start, or NULL
  * @param[out]    res   result; res->state holds u, omega, torque, power, s, F_x, eta, V_x
  * @return VDS_OK; VDS_IMMOBILIZED if no ratios move the vehicle; VDS_INFEASIBLE if the
- *         normalization and constraints exclude every solution; VDS_ERR_INVALID for a bad problem.
+ *         normalization and constraints exclude every solution; VDS_BUDGET_REACHED (skid
+ *         allowed) with a feasible but not certified result; VDS_ERR_INVALID for a bad problem or
+ *         a NULL pointer; VDS_ERR_NO_CONVERGENCE if a solve reached its cap. Whenever the status
+ *         is VDS_OK or VDS_BUDGET_REACHED every number of res->state is finite.
  */
 vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_opt_warm *warm,
                         vds_opt_result *res);

@@ -42,13 +42,6 @@ const char *vds_traction_law_name(vds_traction_law law);
 double vds_traction_force(const vds_traction *t, double s, double *dF_ds);
 
 /**
- * Force and its first two derivatives at slippage s: F [N], dF/ds [N], d2F/ds2 [N].
- * Any of the outputs may be NULL.
- */
-void vds_traction_eval(const vds_traction *t, double s, double *F_N, double *dF_ds,
-                       double *d2F_ds2);
-
-/**
  * Ratios of the law in a form that neither overflows nor underflows, for the optimizer:
  * ln(dF/ds), F / (dF/ds) [-] and (d2F/ds2) / (dF/ds) [-] at slippage s.
  */

@@ -25,9 +25,15 @@
  *     beat the incumbent.
  *
  * In V, every V-dependent bound tightens as V rises, so the global minimum of sum phi is
- * non-decreasing in V and psi(V) is strictly increasing: its root is found by regula falsi.
- * The same machinery with the cost negated gives the largest sum phi, which decides whether
- * the normalization can be met exactly at the top speed.
+ * non-decreasing in V and psi(V) is increasing: the optimum is the largest V with psi <= 0,
+ * found by a grid from the no-skid optimum's speed and regula falsi (roots.h).
+ *
+ * Work: a branch is pruned when both ends of an interval already meet the force balance to the
+ * tolerance (their candidates are taken, nothing between them can be better by more than the
+ * tolerance), the marginal costs at the ends of every piece are computed once per bound set,
+ * and the search examines at most SKID_BB_INTERVALS intervals per falling structure and
+ * SKID_STRUCTURES structures per inner solve. Reaching either budget is reported
+ * (VDS_BUDGET_REACHED: the point returned is feasible, the best found, but not certified).
  *
  * Real-time core: libm only, fixed-size arrays, every loop capped; the time is bounded but
  * grows as 2^n (n <= 8), so this is the offline path, not the control-loop one.
@@ -35,21 +41,22 @@
 #include <math.h>
 #include <string.h>
 
-#include "optimize_internal.h"
+#include "optimize_impl.h"
 
-#define PIECES_MAX 4      /* pieces of one wheel's slip range (at most 3 for the exponential law) */
-#define OPTIONS_MAX 6     /* rising pieces and pins of one wheel */
-#define BB_STACK 96       /* intervals pending in the root branch and bound */
-#define BB_INTERVALS 6000 /* intervals examined per falling structure */
-#define SPEED_GRID 8      /* grid of the outer search in V above the no-skid optimum */
+#define PIECES_MAX 4            /* pieces of one wheel's slip range (<= 3, exponential law) */
+#define OPTIONS_MAX 6           /* rising pieces and pins of one wheel */
+#define BB_STACK 96             /* intervals pending in the root branch and bound */
+#define SKID_BB_INTERVALS 20000 /* intervals examined per falling structure */
+#define SKID_STRUCTURES 200000  /* structures solved per inner solve */
+#define SPEED_GRID 8            /* grid of the outer search in V above the no-skid optimum */
 
 typedef struct {
-    double a, b; /* slip interval; a == b for a pinned wheel */
+    double a, b;   /* slip interval; a == b for a pinned wheel */
+    double ma, mb; /* signed marginal costs at a and b (rising pieces; cached) */
 } piece;
 
 typedef struct {
-    solve_ctx *c;
-    double sign; /* +1: minimize sum phi; -1: maximize it */
+    opt_ctx *c;
     size_t n;
     double F_sum, ftol;
     piece rise[VDS_MAX_WHEELS][OPTIONS_MAX]; /* rising pieces and pins */
@@ -67,28 +74,40 @@ typedef struct {
     /* Lagrangian bounds at lambda_best: min over each option of sign phi - lambda F */
     double L_rise[VDS_MAX_WHEELS][OPTIONS_MAX], L_fall[VDS_MAX_WHEELS][PIECES_MAX];
     double L_any[VDS_MAX_WHEELS]; /* smallest of a wheel's options */
+    long structures;              /* structures solved, against SKID_STRUCTURES */
 } global_ctx;
 
 static double force(const global_ctx *g, size_t i, double s, double *dF)
 {
-    return vds_traction_force(&g->c->veh->wheel[i].traction, s, dF);
+    return opt_force(g->c, i, s, dF);
 }
 
 static double cost(const global_ctx *g, size_t i, double s)
 {
-    return g->sign * vds_opt_phi(g->c, i, s);
+    return opt_phi(g->c, i, s);
+}
+
+/* ln(dF/ds), F/(dF/ds) and (d2F/ds2)/(dF/ds) of wheel i at s, any sign (exponential law):
+ * F' = mu R_z k e^{-k|s|}, F / F' = sign(s) (e^{k|s|} - 1) / k, F'' / F' = -k sign(s). */
+static double law_ratios(const opt_ctx *c, size_t i, double s, double *R, double *d2)
+{
+    const opt_wheel *w = &c->w[i];
+    const double ks = w->k * fabs(s);
+    *R = (s < 0.0 ? -1.0 : 1.0) * expm1(ks) / w->k;
+    *d2 = s < 0.0 ? w->k : -w->k;
+    return w->log_slope0 - ks;
 }
 
 /* Marginal cost sign dphi_i/dF_i at slippage s and its derivative in s (any sign of s). */
 static double marginal(const global_ctx *g, size_t i, double s, double *dm_ds)
 {
-    const solve_ctx *c = g->c;
+    const opt_ctx *c = g->c;
     double R, d2, m;
     const double q = 1.0 - s;
-    const double log_dF = vds_opt_wheel_law(c, i, s, &R, &d2); /* ln F', F/F', F''/F' */
+    const double log_dF = law_ratios(c, i, s, &R, &d2); /* ln F', F/F', F''/F' */
     switch (c->cost) {
     case VDS_NORM_MEAN_SPEED: /* m = 1 / (r q^2 F') */
-        m = exp(-c->log_r[i] - 2.0 * log(q) - log_dF);
+        m = exp(-c->w[i].log_r - 2.0 * log(q) - log_dF);
         *dm_ds = m * (2.0 / q - d2);
         break;
     case VDS_NORM_POWER: /* m = 1/q + (F/F') / q^2, d(F/F')/ds = 1 - (F/F')(F''/F') */
@@ -96,12 +115,85 @@ static double marginal(const global_ctx *g, size_t i, double s, double *dm_ds)
         *dm_ds = (-R * d2 * q + 2.0 * (q + R)) / (q * q * q);
         break;
     default: /* ratio-sum: m = r / F' */
-        m = exp(c->log_r[i] - log_dF);
+        m = exp(c->w[i].log_r - log_dF);
         *dm_ds = -m * d2;
         break;
     }
-    *dm_ds *= g->sign;
-    return g->sign * m;
+    return m;
+}
+
+/*
+ * Slippages in (lo, hi) where dm/ds changes sign, ascending; returns their number. For the
+ * exponential law (F''/F' = -k for s > 0, +k for s < 0):
+ *   ratio-sum   d ln m/ds = -F''/F': falls for s < 0, rises for s > 0, break at 0;
+ *   mean-speed  d ln m/ds = 2/(1 - s) - F''/F': rises for s > 0; for s < 0 it falls below
+ *               s = 1 - 2/k (if k < 2; else below 0);
+ *   power       rises for s > 0; for s = -z < 0 the sign is that of
+ *               h(z) = (1 + z)(1 + e^-kz) - (2/k)(1 - e^-kz), positive at 0 and at infinity,
+ *               with one minimum (h' = 1 - e^-kz (1 + k + kz) rises): falling between its two
+ *               roots when the minimum is negative (only for k < 2).
+ * The pieces are labelled afterwards by the sign of dm/ds at their middle.
+ */
+/* The power cost's functions of z = -s > 0 for a law coefficient k: which = 0 gives
+ * h'(z) = 1 - e^{-kz} (1 + k + kz), which = 1 gives h(z). */
+static double power_h(int which, double k, double z)
+{
+    if (which == 0)
+        return 1.0 - exp(-k * z) * (1.0 + k + k * z);
+    return (1.0 + z) * (1.0 + exp(-k * z)) - (2.0 / k) * (-expm1(-k * z));
+}
+
+/* The sign change of power_h(which) on [a, b] by bisection (roots.h). */
+static double power_root(opt_ctx *c, int which, double k, double a, double b)
+{
+    vds_root_opts ro = c->roots;
+    ro.tol_x_abs = 0.0;
+    ro.tol_x_rel = 1e-15;
+    vds_root r;
+    vds_root_set(&r, VDS_ROOT_BISECTION, a, power_h(which, k, a), b, power_h(which, k, b), &ro);
+    for (;;) {
+        const double z = vds_root_next(&r);
+        vds_root_take(&r, z, power_h(which, k, z), 0.0);
+        const vds_root_outcome out = vds_root_test(&r);
+        if (out == VDS_ROOT_CAP)
+            c->capped = 1;
+        if (out != VDS_ROOT_CONTINUE)
+            break;
+    }
+    return vds_root_x(&r);
+}
+
+/* The slips where a wheel's dm/ds can change sign, from k alone: computed once per call. */
+static void law_breaks(opt_ctx *c)
+{
+    if (c->breaks_ready)
+        return;
+    c->breaks_ready = 1;
+    for (size_t i = 0; i < c->n; ++i) {
+        const double k = c->w[i].k;
+        double *t = c->breaks[i];
+        int nt = 0;
+        switch (c->cost) {
+        case VDS_NORM_MEAN_SPEED: t[nt++] = k < 2.0 ? 1.0 - 2.0 / k : 0.0; break;
+        case VDS_NORM_POWER: {
+            double b = 1.0;
+            while (power_h(0, k, b) < 0.0 && b < 1e6)
+                b *= 2.0;
+            const double z_m = power_root(c, 0, k, 0.0, b); /* the minimum of h */
+            if (power_h(1, k, z_m) < 0.0) {
+                const double z1 = power_root(c, 1, k, 0.0, z_m); /* h falls through 0 */
+                double y = 2.0 * z_m + 2.0 / k;
+                while (power_h(1, k, y) < 0.0 && y < 1e6)
+                    y *= 2.0;
+                t[nt++] = -power_root(c, 1, k, z_m, y); /* and rises through 0 */
+                t[nt++] = -z1;
+            }
+            break;
+        }
+        default: t[nt++] = 0.0; break;
+        }
+        c->n_breaks[i] = nt;
+    }
 }
 
 /*
@@ -118,51 +210,10 @@ static double marginal(const global_ctx *g, size_t i, double s, double *dm_ds)
  */
 static int wheel_breaks(const global_ctx *g, size_t i, double lo, double hi, double *br)
 {
-    const double k = g->c->veh->wheel[i].traction.k;
-    double t[2];
-    int nt = 0;
-    switch (g->c->cost) {
-    case VDS_NORM_MEAN_SPEED: t[nt++] = k < 2.0 ? 1.0 - 2.0 / k : 0.0; break;
-    case VDS_NORM_POWER: {
-        double a = 0.0, b = 1.0;
-        while (1.0 - exp(-k * b) * (1.0 + k + k * b) < 0.0 && b < 1e6)
-            b *= 2.0;
-        for (int it = 0; it < 200 && b - a > 1e-15 * b; ++it) { /* minimum of h: h' = 0 */
-            const double z = 0.5 * (a + b);
-            if (1.0 - exp(-k * z) * (1.0 + k + k * z) < 0.0)
-                a = z;
-            else
-                b = z;
-        }
-        const double z_m = 0.5 * (a + b);
-#define H_POWER(z) ((1.0 + (z)) * (1.0 + exp(-k * (z))) - (2.0 / k) * (-expm1(-k * (z))))
-        if (H_POWER(z_m) < 0.0) {
-            double x = 0.0, y = z_m; /* root below the minimum: h falls through 0 */
-            for (int it = 0; it < 200 && y - x > 1e-15 * y; ++it) {
-                const double z = 0.5 * (x + y);
-                if (H_POWER(z) > 0.0) x = z; else y = z;
-            }
-            const double z1 = 0.5 * (x + y);
-            x = z_m;
-            y = 2.0 * z_m + 2.0 / k;
-            while (H_POWER(y) < 0.0 && y < 1e6)
-                y *= 2.0;
-            for (int it = 0; it < 200 && y - x > 1e-15 * y; ++it) {
-                const double z = 0.5 * (x + y);
-                if (H_POWER(z) < 0.0) x = z; else y = z;
-            }
-            t[nt++] = -0.5 * (x + y);
-            t[nt++] = -z1;
-        }
-#undef H_POWER
-        break;
-    }
-    default: t[nt++] = 0.0; break;
-    }
     int nb = 0;
-    for (int q = 0; q < nt; ++q)
-        if (t[q] > lo && t[q] < hi)
-            br[nb++] = t[q];
+    for (int q = 0; q < g->c->n_breaks[i]; ++q)
+        if (g->c->breaks[i][q] > lo && g->c->breaks[i][q] < hi)
+            br[nb++] = g->c->breaks[i][q];
     return nb;
 }
 
@@ -175,7 +226,7 @@ static int wheel_options(global_ctx *g, size_t i)
     if (!(lo <= hi))
         return 0;
     if (lo == hi) {
-        g->rise[i][g->n_rise[i]++] = (piece){lo, lo};
+        g->rise[i][g->n_rise[i]++] = (piece){lo, lo, 0.0, 0.0};
         return 1;
     }
     double br[3], ends[PIECES_MAX + 1];
@@ -195,21 +246,25 @@ static int wheel_options(global_ctx *g, size_t i)
         if (np > 0 && rising[np - 1] == r) {
             pc[np - 1].b = ends[q + 1];
         } else {
-            pc[np] = (piece){ends[q], ends[q + 1]};
+            pc[np] = (piece){ends[q], ends[q + 1], 0.0, 0.0};
             rising[np++] = r;
         }
     }
     /* pins first (the deepest skid), then falling / rising pieces; rising last so that the
      * depth-first search meets the driving structure first */
     if (!rising[0])
-        g->rise[i][g->n_rise[i]++] = (piece){lo, lo};
+        g->rise[i][g->n_rise[i]++] = (piece){lo, lo, 0.0, 0.0};
     if (!rising[np - 1])
-        g->rise[i][g->n_rise[i]++] = (piece){hi, hi};
+        g->rise[i][g->n_rise[i]++] = (piece){hi, hi, 0.0, 0.0};
     for (int q = np - 1; q >= 0; --q) {
-        if (rising[q])
+        if (rising[q]) {
+            double dm;
+            pc[q].ma = marginal(g, i, pc[q].a, &dm);
+            pc[q].mb = marginal(g, i, pc[q].b, &dm);
             g->rise[i][g->n_rise[i]++] = pc[q];
-        else
+        } else {
             g->fall[i][g->n_fall[i]++] = pc[q];
+        }
     }
     return 1;
 }
@@ -221,41 +276,36 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
     if (a == b)
         return g->s[i] = a;
     double dm;
-    const double ma = marginal(g, i, a, &dm), mb = marginal(g, i, b, &dm);
-    if (!(lambda > ma))
+    if (!(lambda > o->ma))
         return g->s[i] = a;
-    if (!(lambda < mb))
+    if (!(lambda < o->mb))
         return g->s[i] = b;
-    const solve_ctx *c = g->c;
-    const vds_traction *t = &c->veh->wheel[i].traction;
-    if ((c->cost == VDS_NORM_RATIO_SUM || c->cost == VDS_NORM_NONE) &&
-        t->law == VDS_TRACTION_EXPONENTIAL && (a >= 0.0 || b <= 0.0)) {
+    opt_ctx *c = g->c;
+    const opt_wheel *w = &c->w[i];
+    if (c->cost == VDS_NORM_RATIO_SUM && (a >= 0.0 || b <= 0.0)) {
         /* ratio-sum, exponential law: m = (r / (mu R_z k)) e^(k |s|) in closed form */
-        const double z = (log(g->sign * lambda) - c->log_r[i] + c->log_dF0[i]) / t->k;
+        const double z = (log(lambda) - w->log_r + w->log_slope0) / w->k;
         return g->s[i] = fmin(fmax(a >= 0.0 ? z : -z, a), b);
     }
-    /* safeguarded Newton on m(s) - lambda, increasing on [a, b] */
-    double x = a, y = b, s = g->s[i];
-    if (!(s > x && s < y))
-        s = 0.5 * (x + y);
-    for (int it = 0; it < c->p->max_iter; ++it) {
+    /* safeguarded Newton on m(s) - lambda, increasing on [a, b] (roots.h) */
+    vds_root_opts ro = c->roots;
+    ro.tol_x_abs = c->p->tol_rel;
+    vds_root r;
+    vds_root_set(&r, VDS_ROOT_NEWTON, a, o->ma - lambda, b, o->mb - lambda, &ro);
+    double s = g->s[i];
+    if (!(s > a && s < b))
+        s = 0.5 * (a + b);
+    for (;;) {
         const double h = marginal(g, i, s, &dm) - lambda;
-        if (h == 0.0)
+        vds_root_take(&r, s, h, dm);
+        const vds_root_outcome out = vds_root_test(&r);
+        if (out == VDS_ROOT_CAP)
+            c->capped = 1;
+        if (out != VDS_ROOT_CONTINUE)
             break;
-        if (h > 0.0)
-            y = s;
-        else
-            x = s;
-        double sn = s - h / dm;
-        if (!(sn > x && sn < y))
-            sn = 0.5 * (x + y);
-        if (fabs(sn - s) <= c->p->tol_rel * (1.0 + fabs(s)) || y - x <= c->p->tol_rel * (1.0 + fabs(s))) {
-            s = sn;
-            break;
-        }
-        s = sn;
+        s = vds_root_next(&r);
     }
-    return g->s[i] = s;
+    return g->s[i] = vds_root_x(&r);
 }
 
 /* Sum of the forces of the wheels on rising options (all but j) at lambda; their slopes
@@ -308,13 +358,14 @@ static double lambda_mid(double a, double b)
 /* Structure without a falling wheel: the unique lambda with sum F(lambda) = F_sum. */
 static void solve_rising(global_ctx *g)
 {
-    double lam_a = HUGE_VAL, lam_b = -HUGE_VAL, dm;
+    double lam_a = HUGE_VAL, lam_b = -HUGE_VAL;
+    ++g->structures;
     for (size_t i = 0; i < g->n; ++i) {
         const piece *o = g->on[i];
         if (o->a == o->b)
             continue;
-        lam_a = fmin(lam_a, marginal(g, i, o->a, &dm));
-        lam_b = fmax(lam_b, marginal(g, i, o->b, &dm));
+        lam_a = fmin(lam_a, o->ma);
+        lam_b = fmax(lam_b, o->mb);
     }
     if (!(lam_a < lam_b)) { /* every wheel pinned */
         others_force(g, 0.0, NULL);
@@ -333,95 +384,143 @@ static void solve_rising(global_ctx *g)
         candidate(g, Tx >= 0.0 ? x : y);
         return;
     }
+    /* safeguarded Newton in y = asinh(lambda) (roots.h): its bisections halve a bracket that
+     * spans decades, or both signs, geometrically */
+    vds_root_opts ro = g->c->roots;
+    ro.tol_x_abs = 0.0;
+    ro.tol_x_rel = 1e-16; /* relative in asinh(lambda): lambda itself to about one ulp */
+    ro.tol_f = 0.25 * g->ftol;
+    vds_root r;
+    vds_root_set(&r, VDS_ROOT_NEWTON, asinh(x), Tx, asinh(y), Ty, &ro);
     double lam = g->found && g->lambda_best > x && g->lambda_best < y ? g->lambda_best
                                                                        : lambda_mid(x, y);
-    for (int it = 0; it < g->c->p->max_iter; ++it) {
+    for (;;) {
         double dT;
         const double T = others_force(g, lam, &dT) - g->F_sum;
         ++g->c->iterations;
-        if (fabs(T) <= 0.25 * g->ftol)
+        const double yv = asinh(lam);
+        vds_root_take(&r, yv, T, dT * cosh(yv));
+        const vds_root_outcome out = vds_root_test(&r);
+        if (out == VDS_ROOT_CAP)
+            g->c->capped = 1;
+        if (out != VDS_ROOT_CONTINUE)
             break;
-        if (T > 0.0)
-            y = lam;
-        else
-            x = lam;
-        double ln = dT > 0.0 ? lam - T / dT : lambda_mid(x, y);
-        if (!(ln > x && ln < y))
-            ln = lambda_mid(x, y);
-        if (y - x <= 1e-16 * fmax(fabs(x), fabs(y)))
-            break;
-        lam = ln;
+        lam = sinh(vds_root_next(&r));
     }
     others_force(g, lam, NULL);
     candidate(g, lam);
 }
 
 /* Structure with wheel j on falling piece fp: every root of
- * T(s_j) = F_j(s_j) + others(m_j(s_j)) = F_sum in [fp.a, fp.b] by branch and bound. */
+ * T(s_j) = F_j(s_j) + others(m_j(s_j)) = F_sum in [fp.a, fp.b] by branch and bound. An interval
+ * keeps the forces F_j and the others' force O at its ends, and the others' cost P there. */
 typedef struct {
-    double x, y, Fx, Fy, Ox, Oy;
+    double x, y, Fx, Fy, Ox, Oy, Px, Py;
 } bb_interval;
 
-/* F_j(s_j) and the others' force at lambda = m_j(s_j); returns lambda. */
-static double falling_point(global_ctx *g, double s_j, double *F_j, double *O)
+/* F_j(s_j), the others' force at lambda = m_j(s_j) and their cost; returns lambda. */
+static double falling_point(global_ctx *g, double s_j, double *F_j, double *O, double *P)
 {
     const size_t j = (size_t)g->j;
     double dm;
     const double lambda = marginal(g, j, s_j, &dm);
     *F_j = force(g, j, s_j, NULL);
     *O = others_force(g, lambda, NULL);
+    double cost_others = 0.0;
+    for (size_t i = 0; P && i < g->n; ++i)
+        if (i != j)
+            cost_others += cost(g, i, g->s[i]);
+    if (P)
+        *P = cost_others;
     return lambda;
 }
 
 static void falling_candidate(global_ctx *g, double s_j)
 {
     double F_j, O;
-    const double lambda = falling_point(g, s_j, &F_j, &O);
+    const double lambda = falling_point(g, s_j, &F_j, &O, NULL);
     g->s[g->j] = s_j;
     candidate(g, lambda);
+}
+
+/* The root of T(s_j) - F_sum in [x, y] (values hx, hy of opposite signs) by regula falsi to the
+ * force tolerance (roots.h). */
+static double falling_root(global_ctx *g, double x, double hx, double y, double hy)
+{
+    vds_root_opts ro = g->c->roots;
+    ro.tol_f = 0.25 * g->ftol;
+    ro.tol_x_abs = 0.0;
+    ro.tol_x_rel = 1e-16;
+    vds_root r;
+    vds_root_set(&r, VDS_ROOT_ILLINOIS, x, hx, y, hy, &ro);
+    for (;;) {
+        const double s = vds_root_next(&r);
+        double F_j, O;
+        falling_point(g, s, &F_j, &O, NULL);
+        vds_root_take(&r, s, F_j + O - g->F_sum, 0.0);
+        const vds_root_outcome out = vds_root_test(&r);
+        if (out == VDS_ROOT_CAP)
+            g->c->capped = 1;
+        if (out != VDS_ROOT_CONTINUE)
+            break;
+    }
+    return vds_root_x(&r);
 }
 
 static void solve_falling(global_ctx *g, const piece *fp)
 {
     bb_interval st[BB_STACK];
     int top = 0;
-    bb_interval w = {fp->a, fp->b, 0, 0, 0, 0};
-    falling_point(g, w.x, &w.Fx, &w.Ox);
-    falling_point(g, w.y, &w.Fy, &w.Oy);
+    bb_interval w = {fp->a, fp->b, 0, 0, 0, 0, 0, 0};
+    ++g->structures;
+    falling_point(g, w.x, &w.Fx, &w.Ox, &w.Px);
+    falling_point(g, w.y, &w.Fy, &w.Oy, &w.Py);
     st[top++] = w;
     const double c0 = g->F_sum, tol = g->ftol;
-    for (int examined = 0; top > 0 && examined < BB_INTERVALS; ++examined) {
+    /* every phi_i rises with s_i for ratio-sum and mean-speed, so the cost of the falling wheel
+     * and that of the others are each monotone along the interval: their smallest end values
+     * bound the structure's cost there */
+    const int monotone = g->c->cost != VDS_NORM_POWER;
+    const size_t j = (size_t)g->j;
+    int examined = 0;
+    for (; top > 0 && examined < SKID_BB_INTERVALS; ++examined) {
         const bb_interval v = st[--top];
         ++g->c->iterations;
         /* F_j rises and the others' force falls with s_j: T is enclosed by these */
         if (v.Fx + v.Oy > c0 + tol || v.Fy + v.Ox < c0 - tol)
             continue;
+        if (monotone && g->found &&
+            fmin(cost(g, j, v.x), cost(g, j, v.y)) + fmin(v.Px, v.Py) >=
+                g->best - 1e-13 * (fabs(g->best) + 1.0))
+            continue; /* nothing in the interval beats the incumbent */
         const double hx = v.Fx + v.Ox - c0, hy = v.Fy + v.Oy - c0;
+        if ((v.Fy + v.Ox) - (v.Fx + v.Oy) <= tol || (fabs(hx) <= tol && fabs(hy) <= tol)) {
+            /* T varies by less than the tolerance over the interval (a flat stretch: a wheel
+             * on the saturated tail of its law), or both ends meet the balance: the ends'
+             * candidates stand for the interval; candidate() keeps only balanced ones */
+            falling_candidate(g, v.x);
+            falling_candidate(g, v.y);
+            continue;
+        }
         if (v.y - v.x <= 1e-13 * (1.0 + fabs(v.x)) || top + 2 > BB_STACK) {
-            if (hx * hy < 0.0) { /* a root inside: regula falsi to the force tolerance */
-                vds_opt_illinois r = {v.x, v.y, hx, hy, 0, 0};
-                double s = v.x, h = hx;
-                while (r.it < 100 && fabs(h) > 0.25 * tol && r.b - r.a > 0.0) {
-                    s = vds_opt_illinois_next(&r);
-                    double F_j, O;
-                    falling_point(g, s, &F_j, &O);
-                    h = F_j + O - c0;
-                    vds_opt_illinois_take(&r, s, h, (h < 0.0) == (hx < 0.0));
-                }
-                falling_candidate(g, s);
-            } else {
+            if (hx * hy < 0.0) /* a root inside */
+                falling_candidate(g, falling_root(g, v.x, hx, v.y, hy));
+            else
                 falling_candidate(g, fabs(hx) <= fabs(hy) ? v.x : v.y);
-            }
             continue;
         }
         const double m = 0.5 * (v.x + v.y);
-        bb_interval left = {v.x, m, v.Fx, 0, v.Ox, 0}, right = {m, v.y, 0, v.Fy, 0, v.Oy};
-        falling_point(g, m, &left.Fy, &left.Oy);
+        bb_interval left = {v.x, m, v.Fx, 0, v.Ox, 0, v.Px, 0};
+        bb_interval right = {m, v.y, 0, v.Fy, 0, v.Oy, 0, v.Py};
+        falling_point(g, m, &left.Fy, &left.Oy, &left.Py);
         right.Fx = left.Fy;
         right.Ox = left.Oy;
+        right.Px = left.Py;
         st[top++] = right;
         st[top++] = left;
     }
+    if (top > 0)
+        g->c->budget_reached = 1; /* intervals left unexamined: not certified */
 }
 
 /* Lagrangian bounds of every option at lambda = lambda_best (fact 3 above). */
@@ -461,6 +560,10 @@ static void enumerate(global_ctx *g, size_t i, double F_lo, double F_hi)
 {
     if (!may_improve(g, i))
         return;
+    if (g->structures >= SKID_STRUCTURES) {
+        g->c->budget_reached = 1; /* structures left unexamined: not certified */
+        return;
+    }
     if (i == g->n) {
         if (F_lo > g->F_sum + g->ftol || F_hi < g->F_sum - g->ftol)
             return;
@@ -492,18 +595,18 @@ static void enumerate(global_ctx *g, size_t i, double F_lo, double F_hi)
     }
 }
 
-/* Global minimum of sign * sum phi over the current bounds c->lo, c->hi with sum F = F_sum;
- * the minimizer into c->s and the value into *value. */
-static vds_status global_inner(solve_ctx *c, double sign, double *value)
+/* Global minimum of sum phi over the current bounds c->lo, c->hi with sum F = F_sum; the
+ * minimizer into c->s. */
+static vds_status global_inner(opt_ctx *c)
 {
     global_ctx g;
     memset(&g, 0, sizeof g);
     g.c = c;
-    g.sign = sign;
     g.n = c->n;
     g.F_sum = c->veh->F_sum_N;
-    g.ftol = 1e-13 * c->scale_N;
+    g.ftol = c->ftol_N;
     g.j = -1;
+    law_breaks(c);
     for (size_t i = 0; i < c->n; ++i) {
         if (!wheel_options(&g, i))
             return VDS_INFEASIBLE;
@@ -514,66 +617,55 @@ static vds_status global_inner(solve_ctx *c, double sign, double *value)
         return VDS_INFEASIBLE;
     memcpy(c->s, g.s_best, c->n * sizeof c->s[0]);
     c->mu = g.lambda_best > 0.0 ? log(g.lambda_best) : -HUGE_VAL;
-    *value = g.best;
+    c->have_mu = g.lambda_best > 0.0;
     return VDS_OK;
-}
-
-static unsigned all_wheels(const solve_ctx *c)
-{
-    return (1u << c->n) - 1u;
 }
 
 /* psi(V) with the global inner minimum (HUGE_VAL where the inner problem is infeasible). */
-static double psi(solve_ctx *c, double V)
+static double psi(opt_ctx *c, double V)
 {
-    double L0[VDS_MAX_WHEELS], Lv[VDS_MAX_WHEELS], Phi;
-    vds_opt_bounds_at_speed(c, V, all_wheels(c), L0, Lv);
-    if (global_inner(c, 1.0, &Phi) != VDS_OK)
+    opt_bounds_at_speed(c, V, 1);
+    if (global_inner(c) != VDS_OK)
         return HUGE_VAL;
-    return c->p->norm == VDS_NORM_NONE ? 0.0 : vds_opt_normalization_gap(c, V);
+    return c->p->norm == VDS_NORM_NONE ? 0.0 : opt_budget_gap(c, V);
 }
 
-/* At speed V with psi(V) = f <= 0 (the global minimizer in c->s): a point where the
- * normalization holds exactly, on the force-space segment between the minimizer and the
- * maximizer of sum phi (the feasible set at V is convex in force space); VDS_INFEASIBLE if even
- * the maximum stays below the normalization's target. */
-static vds_status meet_normalization(solve_ctx *c, double V, double f)
+/* The largest V in [V_a, V_b] with psi <= 0 (psi(V_a) <= 0 < psi(V_b)): regula falsi (roots.h),
+ * the feasible end of the final bracket. */
+static double budget_root(opt_ctx *c, double V_a, double f_a, double V_b, double f_b)
 {
-    if (f >= -1e-14)
-        return VDS_OK;
-    double s_min[VDS_MAX_WHEELS], s_max[VDS_MAX_WHEELS], Phi;
-    memcpy(s_min, c->s, c->n * sizeof s_min[0]);
-    if (global_inner(c, -1.0, &Phi) != VDS_OK || vds_opt_normalization_gap(c, V) < 0.0)
-        return VDS_INFEASIBLE;
-    memcpy(s_max, c->s, c->n * sizeof s_max[0]);
-    vds_opt_reach_on_segment(c, V, s_min, s_max);
-    return VDS_OK;
+    vds_root_opts ro = c->roots;
+    ro.tol_x_abs = 0.0;
+    vds_root r;
+    /* feasible points (psi <= 0) are negative values, never zero */
+    vds_root_set(&r, VDS_ROOT_ILLINOIS, V_a, f_a - 1e-300, V_b, f_b, &ro);
+    for (;;) {
+        const double V = vds_root_next(&r);
+        const double f = psi(c, V);
+        vds_root_take(&r, V, f <= 0.0 ? f - 1e-300 : f, 0.0);
+        const vds_root_outcome out = vds_root_test(&r);
+        if (out == VDS_ROOT_CAP)
+            c->capped = 1;
+        if (out != VDS_ROOT_CONTINUE)
+            break;
+    }
+    return r.fa < 0.0 ? r.a : r.b;
 }
 
-vds_status vds_opt_skid_outer(solve_ctx *c, double V_hint, double *V_out)
+vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
 {
-    const unsigned set = all_wheels(c);
-    const double V_ref = c->veh->omega0_rad_s * c->veh->wheel[0].r0_m / c->veh->u_fd;
-    const double V_small = 1e-9 * V_ref, V_big = 1e6 * V_ref;
-    /* the speeds where the bounds admit sum F = F_sum: [V_low, V_high] */
-    if (vds_opt_box_margin(c, V_small, set, 1) < 0.0)
-        return VDS_INFEASIBLE;
-    double V_high = vds_opt_box_margin(c, V_big, set, 1) >= 0.0
-                        ? V_big
-                        : vds_opt_bisect_speed(c, 1, set, V_small, V_big);
-    if (vds_opt_box_margin(c, V_high, set, 0) < 0.0)
-        return VDS_INFEASIBLE;
-    const double V_low = vds_opt_box_margin(c, V_small, set, 0) >= 0.0
-                             ? V_small
-                             : vds_opt_bisect_speed(c, 0, set, V_small, V_high);
+    double V_low, V_high;
+    const vds_status st = opt_speed_interval(c, HUGE_VAL, 1, &V_low, &V_high);
+    if (st != VDS_OK)
+        return st;
     double f_high = psi(c, V_high);
-    for (int it = 0; !isfinite(f_high) && it < 60; ++it) /* step inside the rounding edge */
+    for (int it = 0; !isfinite(f_high) && it < OPT_EDGE_STEPS; ++it) /* inside the rounding edge */
         f_high = psi(c, V_high *= 1.0 - 1e-15 * (double)(1 << (it < 30 ? it : 30)));
     if (!isfinite(f_high))
         return VDS_INFEASIBLE;
-    if (c->p->norm == VDS_NORM_NONE || f_high <= 0.0) {
+    if (f_high <= 0.0) { /* the top speed fits the budget (always for none) */
         *V_out = V_high;
-        return c->p->norm == VDS_NORM_NONE ? VDS_OK : meet_normalization(c, V_high, f_high);
+        return VDS_OK;
     }
     /* the largest speed with psi <= 0: psi on a geometric grid from the top down, from the
      * no-skid optimum's speed (psi <= 0 there) or V_low, then regula falsi in the first
@@ -601,16 +693,6 @@ vds_status vds_opt_skid_outer(solve_ctx *c, double V_hint, double *V_out)
         V_a = V_from;
         f_a = f_from;
     }
-    vds_opt_illinois r = {V_a, V_b, f_a, f_b, 0, 0};
-    while (r.it < c->p->max_iter && r.b - r.a > c->p->tol_rel * r.b) {
-        const double V = vds_opt_illinois_next(&r);
-        const double f = psi(c, V);
-        vds_opt_illinois_take(&r, V, f, f <= 0.0);
-        if (f == 0.0)
-            break;
-    }
-    /* psi may drop steeply through 0 (a skidding wheel on the flat tail of its law): at the
-     * root's lower end, meet the normalization exactly between the minimum and the maximum */
-    *V_out = r.a;
-    return meet_normalization(c, r.a, psi(c, r.a));
+    *V_out = budget_root(c, V_a, f_a, V_b, f_b);
+    return isfinite(psi(c, *V_out)) ? VDS_OK : VDS_ERR_NO_CONVERGENCE; /* leaves c->s there */
 }

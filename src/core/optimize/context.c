@@ -1,0 +1,124 @@
+/*
+ * The optimizer's shared context: per-wheel constants, the law, the normalization's cost phi and
+ * its marginal cost m, the budget gap (optimize_impl.h has the notation).
+ */
+#include <math.h>
+#include <string.h>
+
+#include "optimize_impl.h"
+
+void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
+{
+    memset(c, 0, sizeof *c);
+    c->veh = veh;
+    c->p = p;
+    c->n = veh->n;
+    c->cost = p->norm == VDS_NORM_NONE ? VDS_NORM_RATIO_SUM : p->norm;
+    c->roots = vds_root_opts_default();
+    c->roots.tol_x_rel = p->tol_rel;
+    c->roots.max_iter = p->max_iter;
+    for (size_t i = 0; i < c->n; ++i) {
+        const vds_wheel *wh = &veh->wheel[i];
+        opt_wheel *w = &c->w[i];
+        w->r = wh->r0_m;
+        w->log_r = log(wh->r0_m);
+        w->k = wh->traction.k;
+        w->F_max = wh->traction.mu_px * wh->traction.R_z_N;
+        w->slope0 = w->F_max * w->k;
+        w->log_slope0 = log(w->slope0);
+        c->scale_N += w->F_max;
+        /* the torque limit as a force bounds the slip: hi0 where F = T_max / r, or s_max */
+        const double F_T = p->T_max_N_m[i] / wh->r0_m;
+        w->hi0 = p->s_max;
+        if (F_T < opt_force(c, i, p->s_max, NULL))
+            w->hi0 = vds_traction_slip(&wh->traction, F_T);
+        w->lo0 = p->no_skid ? 0.0 : -HUGE_VAL;
+        if (!p->no_skid && F_T < w->F_max)
+            w->lo0 = vds_traction_slip(&wh->traction, -F_T);
+        w->u_lo = fmax(p->u_min[i], veh->omega0_rad_s / p->omega_max_rad_s[i]);
+        w->u_max = p->u_max[i];
+        w->P_max = p->P_max_W[i];
+    }
+    c->ftol_N = 1e-13 * c->scale_N;
+}
+
+double opt_force(const opt_ctx *c, size_t i, double s, double *dF)
+{
+    /* Eq. (25), exponential law: -expm1 keeps the digits of F near s = 0 */
+    const opt_wheel *w = &c->w[i];
+    const double em1 = expm1(-w->k * fabs(s));
+    if (dF)
+        *dF = w->slope0 * (1.0 + em1);
+    return s < 0.0 ? w->F_max * em1 : -w->F_max * em1;
+}
+
+double opt_ln_m(const opt_ctx *c, size_t i, double s, double *dlnm)
+{
+    const opt_wheel *w = &c->w[i];
+    const double q = 1.0 - s;
+    switch (c->cost) {
+    case VDS_NORM_MEAN_SPEED:
+        /* m = 1 / (r q^2 F'),  F' = mu R_z k e^{-k s} */
+        if (dlnm)
+            *dlnm = 2.0 / q + w->k;
+        return -w->log_r - 2.0 * log(q) - w->log_slope0 + w->k * s;
+    case VDS_NORM_POWER: {
+        /* m = d(F/q)/dF = 1/q + (F/F') / q^2 = (q + R) / q^2,  R = F/F' = (e^{ks} - 1) / k */
+        const double R = expm1(w->k * s) / w->k;
+        if (dlnm)
+            *dlnm = w->k * R / (q + R) + 2.0 / q;
+        return log((q + R) / (q * q));
+    }
+    case VDS_NORM_RATIO_SUM:
+    case VDS_NORM_NONE:
+        break;
+    }
+    /* ratio-sum: m = r / F' = (r / (mu R_z k)) e^{k s}: no transcendental call */
+    if (dlnm)
+        *dlnm = w->k;
+    return w->log_r - w->log_slope0 + w->k * s;
+}
+
+double opt_phi(const opt_ctx *c, size_t i, double s)
+{
+    const opt_wheel *w = &c->w[i];
+    switch (c->cost) {
+    case VDS_NORM_MEAN_SPEED: return 1.0 / (w->r * (1.0 - s));
+    case VDS_NORM_POWER: return opt_force(c, i, s, NULL) / (1.0 - s);
+    case VDS_NORM_RATIO_SUM:
+    case VDS_NORM_NONE: break;
+    }
+    return -w->r * (1.0 - s);
+}
+
+static double sum_phi(const opt_ctx *c)
+{
+    double Phi = 0.0;
+    for (size_t i = 0; i < c->n; ++i)
+        Phi += opt_phi(c, i, c->s[i]);
+    return Phi;
+}
+
+double opt_speed_from_budget(const opt_ctx *c)
+{
+    const double Phi = sum_phi(c), w0 = c->veh->omega0_rad_s;
+    switch (c->p->norm) {
+    case VDS_NORM_RATIO_SUM: return -w0 * Phi / c->p->ratio_sum;
+    case VDS_NORM_MEAN_SPEED: return c->p->inv_ratio_sum * w0 / Phi;
+    case VDS_NORM_POWER: return c->p->power_W / Phi;
+    case VDS_NORM_NONE: break;
+    }
+    return 0.0;
+}
+
+double opt_budget_gap(const opt_ctx *c, double V)
+{
+    const double Phi = sum_phi(c), w0 = c->veh->omega0_rad_s;
+    switch (c->p->norm) {
+    case VDS_NORM_RATIO_SUM: return (Phi + c->p->ratio_sum * V / w0) / c->p->ratio_sum;
+    case VDS_NORM_MEAN_SPEED: return (Phi - c->p->inv_ratio_sum * w0 / V) * V / w0;
+    case VDS_NORM_POWER: return (Phi - c->p->power_W / V) * V / c->p->power_W;
+    case VDS_NORM_NONE: break;
+    }
+    return 0.0;
+}

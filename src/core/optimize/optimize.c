@@ -1,0 +1,161 @@
+/*
+ * vds_optimize: the problem check, the dispatch to the no-skid KKT solve (kkt.c) or the global
+ * skid solve (skid.c), and the result (optimize.h; the method in docs/optimizer.md).
+ */
+#include <math.h>
+#include <string.h>
+
+#include "optimize_impl.h"
+
+static vds_status check_problem(const vds_vehicle *veh, const vds_opt_problem *p)
+{
+    if (!(p->s_max > 0.0 && p->s_max < 1.0) || !(p->tol_rel > 0.0 && p->tol_rel < 1e-3) ||
+        p->max_iter < 10)
+        return VDS_ERR_INVALID;
+    switch (p->norm) {
+    case VDS_NORM_RATIO_SUM:
+        if (!(isfinite(p->ratio_sum) && p->ratio_sum > 0.0)) return VDS_ERR_INVALID;
+        break;
+    case VDS_NORM_MEAN_SPEED:
+        if (!(isfinite(p->inv_ratio_sum) && p->inv_ratio_sum > 0.0)) return VDS_ERR_INVALID;
+        break;
+    case VDS_NORM_POWER:
+        if (!(isfinite(p->power_W) && p->power_W > 0.0)) return VDS_ERR_INVALID;
+        break;
+    case VDS_NORM_NONE:
+        break;
+    default:
+        return VDS_ERR_INVALID;
+    }
+    int speed_bounded = 0;
+    for (size_t i = 0; i < veh->n; ++i) {
+        if (!(p->u_min[i] >= 0.0 && isfinite(p->u_min[i])) || !(p->u_max[i] > p->u_min[i]) ||
+            isnan(p->u_max[i]) || !(p->T_max_N_m[i] > 0.0) || !(p->omega_max_rad_s[i] > 0.0) ||
+            !(p->P_max_W[i] > 0.0))
+            return VDS_ERR_INVALID;
+        speed_bounded |= p->u_min[i] > 0.0 || isfinite(p->omega_max_rad_s[i]);
+    }
+    if (p->norm == VDS_NORM_NONE && !speed_bounded)
+        return VDS_ERR_INVALID; /* eta unbounded: no normalization and no lower ratio bound */
+    if (!p->no_skid && veh->n > 8)
+        return VDS_ERR_INVALID; /* the skid enumeration grows as 2^n: see docs/optimizer.md */
+    for (size_t i = 0; i < veh->n && !p->no_skid; ++i) /* a skidding wheel needs a lowest slip */
+        if (!isfinite(p->u_max[i]) &&
+            !(p->T_max_N_m[i] / veh->wheel[i].r0_m <
+              veh->wheel[i].traction.mu_px * veh->wheel[i].traction.R_z_N))
+            return VDS_ERR_INVALID;
+    return VDS_OK;
+}
+
+/* The result at speed V with the slippages in c->s; VDS_ERR_NO_CONVERGENCE if not finite. */
+static vds_status finish(opt_ctx *c, double V, vds_opt_result *res)
+{
+    const vds_vehicle *veh = c->veh;
+    const vds_opt_problem *p = c->p;
+    double u[VDS_MAX_WHEELS];
+    for (size_t i = 0; i < c->n; ++i)
+        u[i] = veh->omega0_rad_s * c->w[i].r * (1.0 - c->s[i]) / V;
+    vds_state_at_speed(veh, u, V, &res->state); /* V and the slippages are known: no Eq. (26) */
+    res->log_lambda = c->mu;
+    res->iterations = c->iterations;
+    if (!(V > 0.0) || !vds_state_is_finite(&res->state))
+        return VDS_ERR_NO_CONVERGENCE;
+    const double tol = 1e-9;
+    for (size_t i = 0; i < c->n; ++i) {
+        unsigned a = 0;
+        const double ui = res->state.u[i];
+        if (ui <= p->u_min[i] * (1.0 + tol)) a |= VDS_ACTIVE_U_MIN;
+        if (ui >= p->u_max[i] * (1.0 - tol)) a |= VDS_ACTIVE_U_MAX;
+        if (veh->omega0_rad_s / ui >= p->omega_max_rad_s[i] * (1.0 - tol)) a |= VDS_ACTIVE_OMEGA_MAX;
+        if (p->no_skid && fabs(res->state.s[i]) <= tol) a |= VDS_ACTIVE_NO_SKID;
+        if (fabs(res->state.torque_N_m[i]) >= p->T_max_N_m[i] * (1.0 - tol)) a |= VDS_ACTIVE_T_MAX;
+        if (res->state.power_W[i] >= p->P_max_W[i] * (1.0 - tol)) a |= VDS_ACTIVE_P_MAX;
+        res->active[i] = a;
+    }
+    const double val = vds_normalization_value(p->norm, &res->state);
+    switch (p->norm) {
+    case VDS_NORM_RATIO_SUM: res->budget_used = p->ratio_sum / val; break;
+    case VDS_NORM_MEAN_SPEED: res->budget_used = val / p->inv_ratio_sum; break;
+    case VDS_NORM_POWER: res->budget_used = val / p->power_W; break;
+    case VDS_NORM_NONE: res->budget_used = 0.0; break;
+    }
+    return VDS_OK;
+}
+
+/* none: V_x rises with every wheel's speed (dV_x/domega_i > 0), so with bounds only the
+ * fastest ratios u_i = u_lo,i are optimal whenever they meet the other constraints. */
+static int fastest_ratios(opt_ctx *c, double *V)
+{
+    double u_fast[VDS_MAX_WHEELS];
+    for (size_t i = 0; i < c->n; ++i)
+        u_fast[i] = c->w[i].u_lo;
+    vds_state fast;
+    if (vds_evaluate(c->veh, u_fast, NULL, &fast) != VDS_OK)
+        return 0;
+    int ok = 1;
+    for (size_t i = 0; i < c->n; ++i) {
+        ok &= !c->p->no_skid || fast.F_x_N[i] >= 0.0;
+        ok &= fabs(fast.torque_N_m[i]) <= c->p->T_max_N_m[i];
+        ok &= fast.power_W[i] <= c->p->P_max_W[i];
+        c->s[i] = fast.s[i];
+    }
+    *V = fast.V_x_m_s;
+    return ok;
+}
+
+vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_opt_warm *warm,
+                        vds_opt_result *res)
+{
+    if (!res)
+        return VDS_ERR_INVALID;
+    memset(res, 0, sizeof *res);
+    res->norm = p ? p->norm : VDS_NORM_RATIO_SUM;
+    vds_status st = vds_vehicle_check(veh);
+    if (st != VDS_OK)
+        return res->status = st;
+    if (!p || check_problem(veh, p) != VDS_OK)
+        return res->status = VDS_ERR_INVALID;
+
+    opt_ctx c;
+    opt_ctx_init(&c, veh, p);
+    double capacity_N = 0.0;
+    for (size_t i = 0; i < c.n; ++i)
+        capacity_N += opt_force(&c, i, c.w[i].hi0, NULL);
+    if (!(veh->F_sum_N < capacity_N))
+        return res->status = VDS_IMMOBILIZED;
+    if (p->no_skid && veh->F_sum_N < 0.0)
+        return res->status = VDS_INFEASIBLE; /* braking needs skidding wheels */
+    if (warm && warm->valid && isfinite(warm->log_lambda)) {
+        c.mu = warm->log_lambda;
+        c.have_mu = 1;
+        for (size_t i = 0; i < c.n; ++i)
+            c.s[i] = warm->s[i];
+    }
+
+    double V = 0.0;
+    int bounded = 1;
+    if (p->norm == VDS_NORM_NONE && fastest_ratios(&c, &V)) {
+        st = VDS_OK; /* the answer sits on the ratio / motor-speed bounds */
+    } else {
+        st = opt_kkt_solve(&c, &V, &bounded);
+        if (!p->no_skid) {
+            /* skid allowed: the exact global solve, started from the no-skid optimum's speed,
+             * which is feasible here too (0 when there is none) */
+            const double V_hint = st == VDS_OK && p->norm != VDS_NORM_NONE ? V : 0.0;
+            bounded = 1;
+            st = opt_skid_solve(&c, V_hint, &V);
+        }
+    }
+    res->speed_bounded = bounded;
+    if (st == VDS_OK && c.capped)
+        st = VDS_ERR_NO_CONVERGENCE;
+    if (st == VDS_OK && (st = finish(&c, V, res)) == VDS_OK && c.budget_reached)
+        st = VDS_BUDGET_REACHED;
+    if (warm && st == VDS_OK) {
+        warm->valid = 1;
+        warm->log_lambda = c.mu;
+        for (size_t i = 0; i < c.n; ++i)
+            warm->s[i] = res->state.s[i];
+    }
+    return res->status = st;
+}

@@ -1,0 +1,103 @@
+/*
+ * Internals of the optimizer (not installed). The modules and which way they call:
+ *
+ *   optimize.c  problem check, dispatch, result and warm start      -> kkt.c, skid.c
+ *   kkt.c       no skid: the convex KKT solve at one speed and the
+ *               outer search in the speed V                          -> speed.c, context.c
+ *   skid.c      skid allowed: the exact global solve                 -> speed.c, context.c
+ *   speed.c     slip bounds of a speed, the interval of speeds where
+ *               the bounds admit sum F = F_sum, the speed searches    -> context.c
+ *   context.c   per-wheel constants, the law, the normalization's
+ *               cost phi and marginal cost m, the budget gap psi     -> traction, roots
+ *   problem.c   problem defaults, from a vehicle, names, values      -> driveline
+ *
+ * No file calls into one above it, and nothing recurses. Notation (docs/optimizer.md):
+ *   s_i      tire slippage of wheel i (the inner unknowns)
+ *   V        the vehicle speed V_x [m/s]; u_i = omega_0 r_i (1 - s_i) / V
+ *   phi_i    the wheel's share of the normalization, a function of s_i:
+ *              ratio-sum   phi_i = -r_i (1 - s_i)      budget  sum phi <= -U V / omega_0
+ *              mean-speed  phi_i = 1 / (r_i (1 - s_i)) budget  sum phi <= K omega_0 / V
+ *              power       phi_i = F_i / (1 - s_i)     budget  sum phi <= P / V
+ *            so that, at fixed F_sum, the largest V is the smallest sum phi.
+ *   m_i      marginal cost dphi_i / dF_i, increasing in s_i >= 0 (phi_i convex in F_i);
+ *            at the optimum every wheel not at a bound has m_i = lambda, mu = ln lambda.
+ */
+#ifndef VDS_OPTIMIZE_IMPL_H
+#define VDS_OPTIMIZE_IMPL_H
+
+#include "vds/optimize.h"
+#include "vds/roots.h"
+
+/* Caps of the loops that are not 1-D root solves (those take vds_root_opts from the problem). */
+#define OPT_JOINT_NEWTON_STEPS 8   /* warm-start joint Newton steps before the safeguarded solve */
+#define OPT_EDGE_STEPS 60          /* steps inside the rounding edge of a speed interval */
+
+/* Per-wheel constants of the exponential law (Eq. 25) and of the problem, once per call. */
+typedef struct {
+    double r, log_r;        /* rolling radius r_i^0 [m] and its log */
+    double k, F_max;        /* law coefficient, mu_px R_z [N] */
+    double slope0, log_slope0; /* dF/ds at s = 0: mu_px R_z k [N], and its log */
+    double lo0, hi0;        /* slip bounds that do not depend on V */
+    double u_lo;            /* lowest ratio: max(u_min, omega_0 / omega_max) */
+    double u_max, P_max;    /* highest ratio, driving-power limit [W] */
+} opt_wheel;
+
+typedef struct {
+    const vds_vehicle *veh;
+    const vds_opt_problem *p;
+    vds_normalization cost;         /* the phi in use (ratio-sum for "none") */
+    size_t n;
+    opt_wheel w[VDS_MAX_WHEELS];
+    vds_root_opts roots;            /* tolerances and cap of every 1-D solve (from p) */
+    double ftol_N;                  /* force-balance tolerance [N]: 1e-13 sum mu R_z */
+    double scale_N;                 /* sum mu R_z [N] */
+    /* the current solve */
+    double lo[VDS_MAX_WHEELS], hi[VDS_MAX_WHEELS];     /* slip bounds */
+    double F_lo[VDS_MAX_WHEELS], F_hi[VDS_MAX_WHEELS]; /* forces there [N] */
+    double L_lo[VDS_MAX_WHEELS], L_hi[VDS_MAX_WHEELS]; /* ln m there */
+    double s[VDS_MAX_WHEELS];       /* slippages of the current solution */
+    double mu;                      /* ln lambda of the current solution */
+    int have_mu;
+    int iterations;                 /* work done: model evaluations of one wheel, all solves */
+    int capped;                     /* 1: a 1-D solve reached its cap (reported as a status) */
+    int budget_reached;             /* 1: the global (skid) search reached its work budget */
+    /* skid.c: slips where a wheel's marginal cost turns (they depend on k only) */
+    double breaks[VDS_MAX_WHEELS][2];
+    int n_breaks[VDS_MAX_WHEELS];
+    int breaks_ready;
+} opt_ctx;
+
+/* ---- context.c ---------------------------------------------------------------------------- */
+void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p);
+/* F_i(s) [N] and dF_i/ds into *dF (if not NULL): one transcendental call. Any sign of s. */
+double opt_force(const opt_ctx *c, size_t i, double s, double *dF);
+/* ln m_i(s) for s >= 0 and d ln m_i / ds (if not NULL), for the cost of c. */
+double opt_ln_m(const opt_ctx *c, size_t i, double s, double *dlnm);
+/* phi_i(s), any sign of s. */
+double opt_phi(const opt_ctx *c, size_t i, double s);
+/* The speed V at which the slippages in c->s meet the budget exactly; 0 for none. */
+double opt_speed_from_budget(const opt_ctx *c);
+/* psi(V) for the slippages in c->s, scaled to be relative: <= 0 where they fit the budget at V. */
+double opt_budget_gap(const opt_ctx *c, double V);
+
+/* ---- speed.c ------------------------------------------------------------------------------ */
+/* Slip bounds at speed V into c->lo, c->hi (skid: the V-free lower bounds may be negative). */
+void opt_bounds_at_speed(opt_ctx *c, double V, int skid);
+/* The speeds [*V_low, *V_high] (V_high <= V_top) where the bounds admit sum F = F_sum;
+ * VDS_INFEASIBLE if there are none. */
+vds_status opt_speed_interval(opt_ctx *c, double V_top, int skid, double *V_low, double *V_high);
+
+/* ---- kkt.c -------------------------------------------------------------------------------- */
+/* Minimizes sum phi subject to sum F = F_sum within c->lo, c->hi (s >= 0): slippages in c->s,
+ * ln lambda in c->mu. VDS_OK, VDS_INFEASIBLE, or VDS_ERR_NO_CONVERGENCE. */
+vds_status opt_kkt_inner(opt_ctx *c);
+/* The no-skid optimum: the largest V whose inner minimum fits the budget. Slippages in c->s.
+ * *speed_bounded is set when a bound depending on V decides it. */
+vds_status opt_kkt_solve(opt_ctx *c, double *V, int *speed_bounded);
+
+/* ---- skid.c ------------------------------------------------------------------------------- */
+/* The optimum with skid allowed (global). V_hint > 0: a speed known to be feasible (the no-skid
+ * optimum), or 0. Slippages in c->s. */
+vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V);
+
+#endif

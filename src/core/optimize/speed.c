@@ -1,0 +1,130 @@
+/*
+ * Bounds that depend on the speed V, and the interval of speeds where they admit a solution.
+ *
+ * With x_i = V / (omega_0 r_i), a ratio u_i = (1 - s_i) / x_i, so the bounds of wheel i at V are
+ *   lower  lo_i = max(lo0_i, 1 - u_max x_i)                  (lo0_i = 0 without skid)
+ *   upper  hi_i = min(hi0_i, 1 - u_lo x_i, s_P(V))           (s_P: the driving-power cap)
+ * lo_i rises and hi_i falls as V rises, so the box shrinks with V. The bounds
+ * admit sum F = F_sum on an interval [V_low, V_high]: above V_low the "lower-type" conditions
+ * hold (every hi_i >= 1 - u_max x_i, sum F(lo) <= F_sum), below V_high the "upper-type" ones
+ * (every hi_i >= lo0_i, sum F(hi) >= F_sum). Each margin is the smallest of monotone quantities
+ * (slip gaps, force gaps relative to sum mu R_z), so it changes sign once and its switch is a
+ * root found by regula falsi in ln V (roots.h).
+ */
+#include <math.h>
+
+#include "optimize_impl.h"
+
+/* Largest s in [0, s_cap] with F(s) V / (1 - s) <= P_max: the driving-power limit. */
+static double slip_at_power(opt_ctx *c, size_t i, double V, double s_cap)
+{
+    const double Q = c->w[i].P_max / V; /* limit on F / (1 - s) [N] */
+    if (opt_force(c, i, s_cap, NULL) <= Q * (1.0 - s_cap))
+        return s_cap;
+    /* g(s) = F(s) - Q (1 - s) rises from -Q at s = 0 to > 0 at s_cap */
+    vds_root r;
+    vds_root_set(&r, VDS_ROOT_NEWTON, 0.0, -Q, s_cap, 1.0, &c->roots);
+    double s = 0.5 * s_cap;
+    for (;;) {
+        double dF;
+        const double g = opt_force(c, i, s, &dF) - Q * (1.0 - s);
+        ++c->iterations;
+        vds_root_take(&r, s, g, dF + Q);
+        const vds_root_outcome o = vds_root_test(&r);
+        if (o == VDS_ROOT_CAP)
+            c->capped = 1;
+        if (o != VDS_ROOT_CONTINUE)
+            break;
+        s = vds_root_next(&r);
+    }
+    /* the root, nudged to the side where the limit holds (the bracket's lower end always does) */
+    double x = vds_root_x(&r);
+    for (int it = 0; it < OPT_EDGE_STEPS && x > r.a && opt_force(c, i, x, NULL) > Q * (1.0 - x); ++it)
+        x = fmax(r.a, x - 4.0 * c->p->tol_rel * (1.0 + (double)it) * x);
+    return opt_force(c, i, x, NULL) > Q * (1.0 - x) ? r.a : x;
+}
+
+void opt_bounds_at_speed(opt_ctx *c, double V, int skid)
+{
+    for (size_t i = 0; i < c->n; ++i) {
+        const opt_wheel *w = &c->w[i];
+        const double x = V / (c->veh->omega0_rad_s * w->r);
+        const double L0 = skid ? w->lo0 : fmax(w->lo0, 0.0);
+        double hi = fmin(w->hi0, 1.0 - w->u_lo * x);
+        if (isfinite(w->P_max) && hi > 0.0)
+            hi = fmin(hi, slip_at_power(c, i, V, hi));
+        c->lo[i] = fmax(L0, 1.0 - w->u_max * x);
+        c->hi[i] = hi;
+    }
+}
+
+/* Margin of the lower-type conditions (>= 0 where they hold, above a speed). */
+static double margin_low(opt_ctx *c, double V, int skid)
+{
+    opt_bounds_at_speed(c, V, skid);
+    double F_lo = 0.0, m = HUGE_VAL;
+    for (size_t i = 0; i < c->n; ++i) {
+        const double x = V / (c->veh->omega0_rad_s * c->w[i].r);
+        m = fmin(m, c->hi[i] - (1.0 - c->w[i].u_max * x));
+        F_lo += opt_force(c, i, c->lo[i], NULL);
+    }
+    return fmin(m, (c->veh->F_sum_N - F_lo) / c->scale_N);
+}
+
+/* Margin of the upper-type conditions (>= 0 where they hold, below a speed). */
+static double margin_high(opt_ctx *c, double V, int skid)
+{
+    opt_bounds_at_speed(c, V, skid);
+    double F_hi = 0.0, m = HUGE_VAL;
+    for (size_t i = 0; i < c->n; ++i) {
+        const double L0 = skid ? c->w[i].lo0 : fmax(c->w[i].lo0, 0.0);
+        m = fmin(m, c->hi[i] - L0);
+        F_hi += opt_force(c, i, c->hi[i], NULL);
+    }
+    return fmin(m, (F_hi - c->veh->F_sum_N) / c->scale_N);
+}
+
+static double margin(opt_ctx *c, double V, int skid, int upper)
+{
+    return upper ? margin_high(c, V, skid) : margin_low(c, V, skid);
+}
+
+/* A margin as a value for the root stepper: holding (m >= 0) is negative, never zero. */
+static double side_value(double m) { return m >= 0.0 ? -(m + 1e-300) : -m; }
+
+/* The switch of a margin between V_a and V_b (margins of opposite signs), by regula falsi in
+ * ln V; returns the end where it holds. */
+static double switch_speed(opt_ctx *c, int upper, int skid, double V_a, double V_b)
+{
+    vds_root_opts o = c->roots;
+    o.tol_x_abs = 1e-15 * fmax(1.0, fabs(log(V_b)));
+    o.tol_x_rel = 0.0;
+    vds_root r;
+    vds_root_set(&r, VDS_ROOT_ILLINOIS, log(V_a), side_value(margin(c, V_a, skid, upper)),
+                 log(V_b), side_value(margin(c, V_b, skid, upper)), &o);
+    for (;;) {
+        const double t = vds_root_next(&r);
+        vds_root_take(&r, t, side_value(margin(c, exp(t), skid, upper)), 0.0);
+        const vds_root_outcome out = vds_root_test(&r);
+        if (out == VDS_ROOT_CAP)
+            c->capped = 1;
+        if (out != VDS_ROOT_CONTINUE)
+            break;
+    }
+    return r.fa < 0.0 ? exp(r.a) : exp(r.b);
+}
+
+vds_status opt_speed_interval(opt_ctx *c, double V_top, int skid, double *V_low, double *V_high)
+{
+    const double V_ref = c->veh->omega0_rad_s * c->w[0].r / c->veh->u_fd;
+    const double V_small = 1e-9 * V_ref, V_big = fmin(V_top, 1e6 * V_ref);
+    if (!(V_big > V_small) || margin_high(c, V_small, skid) < 0.0)
+        return VDS_INFEASIBLE;
+    *V_high = margin_high(c, V_big, skid) >= 0.0 ? V_big
+                                                  : switch_speed(c, 1, skid, V_small, V_big);
+    if (margin_low(c, *V_high, skid) < 0.0)
+        return VDS_INFEASIBLE;
+    *V_low = margin_low(c, V_small, skid) >= 0.0 ? V_small
+                                                 : switch_speed(c, 0, skid, V_small, *V_high);
+    return *V_low <= *V_high ? VDS_OK : VDS_INFEASIBLE;
+}

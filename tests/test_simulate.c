@@ -201,6 +201,7 @@ static void open_split_and_vds_versus_locked(void **state)
     vds_sim_config c = vds_sim_config_default();
     c.distance_m = 200.0;
     c.keep_series = 1;
+    c.norm = VDS_NORM_RATIO_SUM; /* locked ratios meet the ratio-sum budget n u_fd exactly */
     vds_sim_result r;
     assert_int_equal(vds_simulate(&veh, &spec, &c, &r), 0);
     const size_t n = r.n_points;
@@ -232,6 +233,48 @@ static void open_split_and_vds_versus_locked(void **state)
     assert_true(compared > 100);
     assert_close(r.gain_percent, 100.0 * (r.eta_vds_paired / r.eta_open_paired - 1.0), 1e-9);
     assert_close(r.gain_V_percent, r.gain_percent, 1e-9); /* V_a* is constant */
+    vds_sim_result_free(&r);
+}
+
+/* Under the power budget: the VDS at the locked driveline's power is never slower than locked
+ * ratios, the VDS at the open differentials' power never slower than equal slip at that power
+ * (both are feasible points of the VDS's problem), and the equal-slip wheels share one slip. */
+static void power_budget_comparisons_are_paired_and_dominate(void **state)
+{
+    (void)state;
+    vds_terrain_spec spec;
+    vds_terrain_preset("nsl", &spec);
+    vds_sim_config c = vds_sim_config_default();
+    assert_int_equal(c.norm, VDS_NORM_POWER);
+    c.distance_m = 120.0;
+    c.keep_series = 1;
+    vds_sim_result r;
+    assert_int_equal(vds_simulate(&veh, &spec, &c, &r), VDS_OK);
+    const size_t n = r.n_points;
+    size_t compared = 0;
+    for (size_t j = 0; j < n; ++j) {
+        const int L = VDS_DRIVELINE_LOCKED, VL = VDS_DRIVELINE_VDS_LOCKED_POWER;
+        const int E = VDS_DRIVELINE_EQUAL_SLIP, V = VDS_DRIVELINE_VDS;
+        if (r.status[L][j] == 0 && r.status[VL][j] == 0) {
+            ++compared;
+            assert_true(r.eta[VL][j] >= r.eta[L][j] - 1e-10);
+            double P_l = 0.0, P_v = 0.0; /* the same power */
+            for (size_t i = 0; i < 4; ++i) {
+                P_l += r.T[L][i * n + j] * r.omega[L][i * n + j];
+                P_v += r.T[VL][i * n + j] * r.omega[VL][i * n + j];
+            }
+            assert_close(P_v, P_l, 1e-9 * P_l);
+        }
+        if (r.status[E][j] == 0 && r.status[V][j] == 0) {
+            assert_true(r.eta[V][j] >= r.eta[E][j] - 1e-10);
+            for (size_t i = 1; i < 4; ++i)
+                assert_close(r.s[E][i * n + j], r.s[E][j], 1e-12);
+        }
+    }
+    assert_true(compared > n / 2);
+    /* the gains are the paired means of the series */
+    assert_true(r.over_locked.steps > 0 && r.over_open.steps > 0 && r.over_equal_slip.steps > 0);
+    assert_true(r.over_locked.gain_percent >= -1e-9 && r.over_equal_slip.gain_percent >= -1e-9);
     vds_sim_result_free(&r);
 }
 
@@ -272,6 +315,7 @@ int main(void)
         cmocka_unit_test(terrain_files_shipped_and_invalid),
         cmocka_unit_test(immobilization_is_detected_and_counted),
         cmocka_unit_test(open_split_and_vds_versus_locked),
+        cmocka_unit_test(power_budget_comparisons_are_paired_and_dominate),
         cmocka_unit_test(monte_carlo_independent_of_thread_count),
     };
     return cmocka_run_group_tests(tests, setup, NULL);

@@ -10,10 +10,11 @@
  * factor from such a process (mean 1). A process may also be constant. Patches put a fixed
  * value on a stretch of ground [from, to) for some wheels (a mud patch, a dry strip).
  *
- * Positions: x is the position of the front axle; a wheel on axle 2 is on the ground at
- * x - wheelbase when the vehicle gives a wheelbase (other axles at x). With
- * rear_in_front_track, each axle-2 wheel sees exactly what the axle-1 wheel of its side saw
- * one wheelbase earlier (the same ground), random part and patches alike.
+ * Positions: x is the position of the first axle; a wheel on axle a is on the ground at
+ * x - axle_x_m[a - 1] (the vehicle's geometry: 0 and the wheelbase for two axles, evenly spaced
+ * or as the file gives them for more; all at x without a wheelbase). With rear_in_front_track,
+ * every wheel of a later axle sees exactly what the first-axle wheel of its side saw when that
+ * wheel was where it is now (the same ground), random part and patches alike.
  *
  * Random numbers: GSL's MT19937, one stream per wheel and quantity, seeded from the run's
  * seed by a fixed mixing function, normal deviates by gsl_ran_gaussian: the same seed gives
@@ -63,7 +64,8 @@ typedef struct {
     vds_process radius;       /**< factor on each wheel's r0 [-], mean 1 */
     int has_k;                /**< 0: k from the vehicle */
     vds_process k;            /**< absolute k [-] */
-    int rear_in_front_track;  /**< 1: axle-2 wheels follow axle-1 wheels of their side */
+    int rear_in_front_track;  /**< 1: wheels of later axles follow the first axle's wheels of
+                                   their side */
 } vds_terrain_spec;
 
 /** A terrain sampled along a course: values[wheel * n_points + j] at x_j = j dx. */

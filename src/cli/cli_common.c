@@ -261,7 +261,8 @@ int cli_exit_for_status(vds_status st)
     case VDS_OK: return VDS_EXIT_OK;
     case VDS_IMMOBILIZED:
     case VDS_NO_EQUILIBRIUM:
-    case VDS_INFEASIBLE: return VDS_EXIT_PHYSICS;
+    case VDS_INFEASIBLE:
+    case VDS_MOTOR_LIMITED: return VDS_EXIT_PHYSICS;
     case VDS_BUDGET_REACHED: return VDS_EXIT_NUMERIC;
     case VDS_ERR_NO_CONVERGENCE: return VDS_EXIT_NUMERIC;
     case VDS_ERR_IO:

@@ -529,6 +529,8 @@ int cmd_report(int argc, char **argv)
     fprintf(html, "<h3>All drivelines on the same terrain</h3>\n<table><tr><th>driveline</th><th>eta mean</th><th>eta std</th><th>eta min</th><th>eta max</th><th>V_x mean [m/s]</th><th>immobilized</th><th>slip loss [W]</th><th>tractive eff.</th><th>max dF_LR [N]</th><th>alpha_max [deg]</th></tr>\n");
     for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
         const vds_sim_stats *s = &sim.stats[d];
+        if (s->steps == 0)
+            continue;
         char b[11][48];
         fmt(b[0], 48, s->eta_mean, 4); fmt(b[1], 48, s->eta_std, 4); fmt(b[2], 48, s->eta_min, 4);
         fmt(b[3], 48, s->eta_max, 4); fmt(b[4], 48, s->V_mean, 4);

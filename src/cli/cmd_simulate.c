@@ -52,12 +52,9 @@ static int parse_drivelines(const char *text, unsigned *mask)
         const char *comma = strchr(p, ',');
         const size_t len = comma ? (size_t)(comma - p) : strlen(p);
         int found = -1;
-        for (int d = 0; d < VDS_N_DRIVELINES; ++d)
-            if (strlen(vds_driveline_name(d)) == len && strncmp(p, vds_driveline_name(d), len) == 0)
-                found = d;
-        if (found < 0) {
+        if (vds_driveline_parse(p, len, &found) != VDS_OK) {
             fprintf(stderr, "vds simulate: option --drivelines: '%.*s' is not allowed; allowed: "
-                            "open, locked, vds\n", (int)len, p);
+                            "open, locked, equal-slip, vds\n", (int)len, p);
             return 0;
         }
         *mask |= 1u << found;
@@ -66,7 +63,7 @@ static int parse_drivelines(const char *text, unsigned *mask)
         p = comma + 1;
     }
     if (!*mask) {
-        fprintf(stderr, "vds simulate: option --drivelines: empty; allowed: open, locked, vds\n");
+        fprintf(stderr, "vds simulate: option --drivelines: empty; allowed: open, locked, equal-slip, vds\n");
         return 0;
     }
     return 1;

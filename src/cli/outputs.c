@@ -202,12 +202,14 @@ int out_runs_csv(const char *path, const vds_sim_result *runs, size_t nr)
     FILE *f = cli_open_output("output", path);
     if (!f)
         return VDS_EXIT_IO;
+    static const int cols[] = {VDS_DRIVELINE_OPEN, VDS_DRIVELINE_LOCKED, VDS_DRIVELINE_VDS};
     fprintf(f, "seed,open_eta_mean,locked_eta_mean,vds_eta_mean,open_immobilized_fraction,"
                "gain_percent\n");
     for (size_t k = 0; k < nr; ++k) {
         const vds_sim_result *r = &runs[k];
         fprintf(f, "%lu", r->config.seed);
-        for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
+        for (size_t q = 0; q < 3; ++q) {
+            const int d = cols[q];
             if (isfinite(r->stats[d].eta_mean))
                 fprintf(f, ",%.10g", r->stats[d].eta_mean);
             else

@@ -82,8 +82,10 @@ static int instant_vehicle(const vds_controller *c, const vds_controller_input *
 
 /* Power reference: the open differentials' wheel power, or the locked driveline's where the
  * open differentials are immobilized (the vehicle can still move with locked ratios). */
-static vds_status power_reference(const vds_vehicle *v, double *P_W)
+vds_status vds_controller_power_reference(const vds_vehicle *v, double *P_W)
 {
+    if (!v || !P_W)
+        return VDS_ERR_INVALID;
     vds_state ref;
     if (vds_open_differential(v, &ref) != VDS_OK) {
         double u[VDS_MAX_WHEELS];
@@ -113,9 +115,13 @@ vds_status vds_controller_update(vds_controller *c, const vds_controller_input *
         return reject(c, VDS_ERR_INVALID, out);
     vds_opt_problem p = c->problem;
     if (c->power_from_open) {
-        const vds_status st = power_reference(&v, &p.power_W);
+        if (!(in->power_W == 0.0 || (in->power_W > 0.0 && in->power_W <= VDS_CTL_POWER_MAX_W)))
+            return reject(c, VDS_ERR_INVALID, out);
+        const vds_status st = in->power_W > 0.0 ? VDS_OK : vds_controller_power_reference(&v, &p.power_W);
         if (st != VDS_OK)
             return reject(c, st, out);
+        if (in->power_W > 0.0)
+            p.power_W = in->power_W;
     }
     vds_opt_result r;
     const vds_status st = vds_optimize(&v, &p, &c->warm, &r);

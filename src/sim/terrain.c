@@ -89,10 +89,11 @@ static void apply_patches(const vds_process *p, size_t wheel, long leader, doubl
     }
 }
 
-/* The axle-1 wheel whose track wheel i follows, or -1. */
+/* The first-axle wheel whose track wheel i follows (a wheel of a later axle on the same
+ * side), or -1. */
 static long leader_of(const vds_vehicle_spec *veh, size_t i)
 {
-    if (veh->info[i].axle != 2)
+    if (veh->info[i].axle <= 1)
         return -1;
     for (size_t j = 0; j < veh->model.n; ++j)
         if (veh->info[j].axle == 1 && veh->info[j].side == veh->info[i].side)
@@ -100,23 +101,36 @@ static long leader_of(const vds_vehicle_spec *veh, size_t i)
     return -1;
 }
 
+/* Grid points behind the first axle of wheel i's axle (its ground lags by this many steps). */
+static size_t axle_lag(const vds_vehicle_spec *veh, size_t i, double dx_m)
+{
+    return (size_t)llround(veh->geometry.axle_x_m[veh->info[i].axle - 1] / dx_m);
+}
+
 int vds_terrain_generate(const vds_terrain_spec *spec, const vds_vehicle_spec *veh,
                          double distance_m, double dx_m, unsigned long seed, vds_terrain *out)
 {
+    if (!out)
+        return -1;
     memset(out, 0, sizeof *out);
-    if (!(distance_m > 0.0) || !(dx_m > 0.0) || !isfinite(distance_m) || distance_m / dx_m > 1e8)
+    if (!spec || !veh || !(distance_m > 0.0) || !(dx_m > 0.0) || !isfinite(distance_m) ||
+        distance_m / dx_m > 1e8)
         return -1;
     const size_t nw = veh->model.n;
     const size_t n = (size_t)floor(distance_m / dx_m + 1e-9) + 1;
-    const double wheelbase = veh->geometry.wheelbase_m;
-    const size_t lag = spec->rear_in_front_track ? (size_t)llround(wheelbase / dx_m) : 0;
+    /* every stream is sampled over lag_max extra points behind the start, so that a wheel in a
+     * leading wheel's track sees that wheel's ground its axle distance later */
+    size_t lag_max = 0;
+    for (size_t i = 0; spec->rear_in_front_track && i < nw; ++i)
+        if (axle_lag(veh, i, dx_m) > lag_max)
+            lag_max = axle_lag(veh, i, dx_m);
     out->n_wheels = nw;
     out->n_points = n;
     out->dx_m = dx_m;
     out->mu_px = malloc(nw * n * sizeof(double));
     out->r_factor = malloc(nw * n * sizeof(double));
     out->k = malloc(nw * n * sizeof(double));
-    double *tmp = malloc((n + lag) * sizeof(double));
+    double *tmp = malloc((n + lag_max) * sizeof(double));
     gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
     if (!out->mu_px || !out->r_factor || !out->k || !tmp || !rng) {
         free(tmp);
@@ -136,13 +150,14 @@ int vds_terrain_generate(const vds_terrain_spec *spec, const vds_vehicle_spec *v
             }
             const long lead = spec->rear_in_front_track ? leader_of(veh, i) : -1;
             const size_t src = lead >= 0 ? (size_t)lead : i;
-            /* the stream of the wheel whose ground this is; a leader's stream is sampled over
-             * lag extra points behind the start, so a follower sees it one wheelbase later */
+            /* the stream of the wheel whose ground this is */
             gsl_rng_set(rng, (unsigned long)(mix(mix((uint64_t)seed) ^ (src * 3u + q)) >> 32));
-            sample_process(procs[q], rng, n + lag, dx_m, tmp);
-            /* tmp[p] is the ground at (p - lag) dx: a follower at x_j is on ground x_j - lag dx */
-            memcpy(row, tmp + (lead >= 0 ? 0 : lag), n * sizeof(double));
-            const double offset = veh->info[i].axle == 2 ? wheelbase : 0.0;
+            sample_process(procs[q], rng, n + lag_max, dx_m, tmp);
+            /* tmp[p] is the ground at (p - lag_max) dx: a wheel lag points behind the first
+             * axle, in the leader's track, is at x_j on ground x_j - lag dx */
+            const size_t lag = lead >= 0 ? axle_lag(veh, i, dx_m) : 0;
+            memcpy(row, tmp + lag_max - lag, n * sizeof(double));
+            const double offset = veh->geometry.axle_x_m[veh->info[i].axle - 1];
             apply_patches(procs[q], i, lead, offset, n, dx_m, row);
         }
     }

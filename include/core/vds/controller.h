@@ -23,8 +23,8 @@ extern "C" {
 
 /** Ranges of the per-step inputs; an input outside them is rejected (the output is held). */
 #define VDS_CTL_MU_MAX 5.0         /**< mu_px in (0, 5] */
-#define VDS_CTL_R0_MIN_M 0.01      /**< r0_m in [0.01, 10] m */
-#define VDS_CTL_R0_MAX_M 10.0
+#define VDS_CTL_R0_MIN_M 0.01      /**< r0_m in [0.01, 20] m (a 10 m file radius times 2) */
+#define VDS_CTL_R0_MAX_M 20.0
 #define VDS_CTL_R_Z_MIN_N 1.0      /**< R_z_N 0 (nominal) or in [1, 1e8] N */
 #define VDS_CTL_R_Z_MAX_N 1e8
 #define VDS_CTL_K_MIN 0.01         /**< k 0 (nominal) or in [0.01, 1000] */
@@ -32,6 +32,7 @@ extern "C" {
 #define VDS_CTL_F_SUM_MAX_N 1e9    /**< |F_sum_N| <= 1e9 N */
 #define VDS_CTL_OMEGA0_MIN 1e-3    /**< omega0_rad_s in [1e-3, 1e5] rad/s */
 #define VDS_CTL_OMEGA0_MAX 1e5
+#define VDS_CTL_POWER_MAX_W 1e9    /**< power_W 0 (reference) or in (0, 1e9] W */
 
 /** Per-step estimates (or, for the oracle of the time-domain vehicle, the true values). */
 typedef struct {
@@ -41,6 +42,10 @@ typedef struct {
     double k[VDS_MAX_WHEELS];      /**< traction-law coefficient [-]; 0 = the nominal one */
     double F_sum_N;                /**< total resistance to motion [N] */
     double omega0_rad_s;           /**< transfer-case (reference) speed [rad/s] */
+    double power_W;                /**< power normalization with a per-step budget (the problem's
+                                        power_W <= 0): this step's budget [W]; 0 = the open
+                                        differentials' power in the step's conditions (the
+                                        locked driveline's where they are immobilized) */
 } vds_controller_input;
 
 /** An input with every wheel at the nominal vehicle's values (a starting point for callers). */
@@ -71,14 +76,22 @@ typedef struct {
 } vds_controller;
 
 /**
- * Sets the controller up. For the power normalization with problem->power_W <= 0 the reference
- * is recomputed every step as the open differentials' wheel power in the step's conditions, or
- * the locked driveline's (every u_i = u_fd) where the open differentials are immobilized.
+ * Sets the controller up. For the power normalization with problem->power_W <= 0 the budget is
+ * set every step: the input's power_W when it is > 0, else the open differentials' wheel power
+ * in the step's conditions, or the locked driveline's (every u_i = u_fd) where the open
+ * differentials are immobilized.
  * @return VDS_OK, or VDS_ERR_INVALID (a NULL pointer, or the vehicle or problem is not valid;
  *         c is then marked not initialized).
  */
 vds_status vds_controller_init(vds_controller *c, const vds_vehicle *nominal,
                                const vds_opt_problem *problem);
+
+/**
+ * The power normalization's default budget in the conditions v: the open differentials' wheel
+ * power, or the locked driveline's (every u_i = u_fd) where the open differentials are
+ * immobilized (traction only, before motor limits). VDS_OK, or the locked driveline's status.
+ */
+vds_status vds_controller_power_reference(const vds_vehicle *v, double *P_W);
 
 /**
  * One control step. Checks c (initialized by vds_controller_init, wheel count in range) and

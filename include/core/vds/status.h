@@ -27,6 +27,9 @@ extern "C" {
       "no equilibrium: the negative resistance exceeds the wheels' braking capacity")        \
     X(VDS_INFEASIBLE, 3, "infeasible",                                                       \
       "infeasible: no ratios satisfy the normalization and constraints")                     \
+    X(VDS_MOTOR_LIMITED, 5, "motor_limited",                                                 \
+      "motor-limited: traction could carry the load, but the motors cannot deliver the "     \
+      "torque, speed or power it needs")                                                     \
     X(VDS_BUDGET_REACHED, 4, "budget_reached",                                               \
       "the global search reached its work budget: the result is the best point found, "      \
       "feasible but not certified optimal")                                                  \

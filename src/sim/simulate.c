@@ -207,7 +207,8 @@ static void account(course *c, int d, const vds_vehicle *v, const vds_state *s, 
     for (size_t i = 0; i < v->n; ++i) {
         loss += s->F_x_N[i] * (s->V_t_m_s[i] - s->V_x_m_s);
         P_in += s->power_W[i];
-        braking |= s->F_x_N[i] < 0.0;
+        /* braking beyond rounding: a no-skid optimum may leave F_i = -1e-17 mu R_z */
+        braking |= s->F_x_N[i] < -1e-9 * v->wheel[i].traction.mu_px * v->wheel[i].traction.R_z_N;
     }
     a->braking += braking ? 1u : 0u;
     a->loss_sum += loss;

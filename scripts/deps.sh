@@ -1,12 +1,18 @@
 #!/usr/bin/env bash
 # Installs the Debian packages vds needs, only those that are missing.
-# Usage: deps.sh [ci]
+# Usage: deps.sh [ci | slurm]
 set -euo pipefail
-packages=(build-essential cmake pkg-config libcjson-dev libgsl-dev libcmocka-dev libnlopt-dev gnuplot-nox)
-# `deps.sh ci`: also what the hardening jobs need (fuzzing with clang's libFuzzer, valgrind)
-if [ "${1:-}" = "ci" ]; then
-  packages+=(clang libclang-rt-14-dev valgrind)
-fi
+# groff-base renders the man page (the install test checks it renders without warnings)
+packages=(build-essential cmake pkg-config libcjson-dev libgsl-dev libcmocka-dev libnlopt-dev gnuplot-nox
+  groff-base)
+case "${1:-}" in
+  # `deps.sh ci`: also what the hardening jobs need (fuzzing with clang's libFuzzer, valgrind)
+  ci) packages+=(clang libclang-rt-14-dev valgrind) ;;
+  # `deps.sh slurm`: a single-node Slurm cluster for scripts/slurm_test.sh
+  slurm) packages+=(slurm-wlm munge) ;;
+  "") ;;
+  *) echo "deps.sh: unknown group '$1' (allowed: ci, slurm)" >&2; exit 1 ;;
+esac
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

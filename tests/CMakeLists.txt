@@ -30,3 +30,8 @@ if(NOT VDS_SANITIZE)
   add_test(NAME core_is_libm_only
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core_is_libm_only.sh $<TARGET_FILE:vds_core_static>)
 endif()
+
+# examples/slurm run as Slurm would run each array task, without a cluster (scripts/slurm_test.sh
+# runs them on a real one)
+add_test(NAME slurm_example_scripts
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_example_test.sh $<TARGET_FILE:vds> ${PROJECT_SOURCE_DIR})

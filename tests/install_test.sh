@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Installs the build into a temporary prefix and builds examples/eval_paper.c against it with
-# pkg-config, statically and dynamically; both must print the base driveline's eta_vmp.
+# pkg-config, statically and dynamically; both must print the base driveline's eta_vmp. The man
+# page vds(1) must be installed and render without a warning; the documentation (README.md,
+# LICENSE, every docs/*.md, the examples) must be installed under share/doc/vds.
 set -euo pipefail
 build=$1 src=$2
 prefix=$(mktemp -d)
@@ -20,4 +22,28 @@ out2=$(LD_LIBRARY_PATH="$(pkg-config --variable=libdir vds)" "$prefix/ex_shared"
 echo "$out1 / $out2"
 [ "$out1" = "eta_vmp = 0.91714" ] && [ "$out2" = "eta_vmp = 0.91714" ]
 "$prefix/bin/vds" eval --vehicle "$prefix/share/vds/paper-4x4.json" --ratios 4.3,4.3,4.3,4.3 | grep -q "eta_vmp           0.917143"
+
+# the man page and the documentation
+page=$prefix/share/man/man1/vds.1
+doc=$prefix/share/doc/vds
+test -f "$page"
+cmp "$page" "$src/man/vds.1"
+test -f "$doc/README.md" && test -f "$doc/LICENSE"
+grep -q "^MIT License" "$doc/LICENSE"
+for f in "$src"/docs/*.md; do cmp "$f" "$doc/docs/$(basename "$f")"; done
+test -x "$doc/examples/slurm/vds_array.sbatch" && test -x "$doc/examples/slurm/merge.sh"
+test -f "$doc/examples/slurm/README.md"
+# groff (Debian's groff-base, which man uses) with every warning on: none may be printed
+warnings=$(groff -man -Tutf8 -ww -z "$page" 2>&1)
+[ -z "$warnings" ] || { echo "groff warnings in vds.1:"; echo "$warnings"; exit 1; }
+text=$(groff -man -Tutf8 -rLL=100n -P-cbou "$page" 2>&1)
+for want in "VDS(1)" "SYNOPSIS" "EXIT STATUS" "vds simulate [--vehicle FILE" "--terrain-preset NAME" \
+    "PREFIX/share/doc/vds/docs/" "MIT. Copyright (c) 2026 the vds authors."; do
+  grep -qF -- "$want" <<<"$text" || { echo "the rendered vds.1 lacks '$want'"; exit 1; }
+done
+if command -v man >/dev/null; then
+  # man finds the installed page by the prefix's MANPATH
+  shown=$(MANPATH=$prefix/share/man MANWIDTH=80 man vds 2>&1)
+  grep -qF "vds - Virtual Driveline System" <<<"$shown" || { echo "man vds: $shown"; exit 1; }
+fi
 echo "install test passed"

@@ -6,7 +6,8 @@
 # (--dependency=afterok), waits, and checks that every task and the merge completed with exit
 # code 0 and that the merged CSV is byte-identical to one `vds simulate` over all seeds. A path
 # with spaces, quotes and $(...) in it is passed as an option and as the output folder, so a
-# name that reached a shell unquoted would show.
+# name that reached a shell unquoted would show. Then it submits an array whose tasks fail
+# (an invalid option) and checks that they leave no part and that their merge is held.
 #
 # Usage: bash scripts/slurm_test.sh     (as root; installs slurm-wlm and munge when missing)
 # Exit codes: 0 passed; 77 skipped: the daemons cannot run in this environment (the reason is
@@ -157,7 +158,7 @@ say "cluster in $tmp: node $host, $cpus CPUs, slurmctld port $ctld_port, slurmd 
 
 slurmctld -D -f "$SLURM_CONF" >"$tmp/log/slurmctld.out" 2>&1 &
 slurmctld_pid=$!
-ctld_up() { scontrol ping | grep -q UP; }
+ctld_up() { [[ $(scontrol ping) == *UP* ]]; }
 if ! wait_daemon slurmctld "$slurmctld_pid" 20 ctld_up; then
   log_tail "$tmp/log/slurmctld.out"; log_tail "$tmp/log/slurmctld.log"
   skip "slurmctld did not start: $why (scontrol ping never answered UP)"
@@ -229,7 +230,7 @@ for k in 0 1; do
   grep -q -- "--distance" "$tmp/work/vds-mc-${array_job}_$k.log" ||
     fail "the log of task $k does not name the bad option"
 done
-never() { scontrol -o show job "$merge_job" | grep -q "Reason=DependencyNeverSatisfied"; }
+never() { [[ $(scontrol -o show job "$merge_job") == *" Reason=DependencyNeverSatisfied "* ]]; }
 wait_for 20 never || fail "the merge job after failed tasks is not held: $(scontrol -o show job "$merge_job" |
   grep -o 'JobState=[^ ]*\|Reason=[^ ]*' | tr '\n' ' ')"
 [ -z "$(find "$bad_parts" -name 'part-*')" ] || fail "a failed task left a part: $(ls "$bad_parts")"

@@ -1,13 +1,30 @@
+find_package(PkgConfig REQUIRED)
 pkg_check_modules(CMOCKA REQUIRED IMPORTED_TARGET cmocka)
 
-function(vds_test name)
+# A cmocka test program linked against `lib` (vds_core_static or vds_static).
+function(vds_test_with lib name)
   add_executable(${name} ${name}.c ${ARGN})
-  target_link_libraries(${name} PRIVATE vds_static PkgConfig::CMOCKA m)
+  target_link_libraries(${name} PRIVATE ${lib} PkgConfig::CMOCKA m)
   target_compile_options(${name} PRIVATE ${VDS_WARNINGS})
-  target_compile_definitions(${name} PRIVATE
-    VDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}" VDS_BINARY="$<TARGET_FILE:vds>")
+  target_compile_definitions(${name} PRIVATE VDS_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "CMOCKA_MESSAGE_OUTPUT=stdout")
+endfunction()
+
+# --- the real-time core alone (also with VDS_CORE_ONLY=ON) ------------------------------------
+vds_test_with(vds_core_static test_core)
+if(NOT VDS_SANITIZE)
+  add_test(NAME core_is_libm_only
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core_is_libm_only.sh $<TARGET_FILE:vds_core_static>)
+endif()
+if(VDS_CORE_ONLY)
+  return()
+endif()
+
+# --- the full library and the program --------------------------------------------------------
+function(vds_test name)
+  vds_test_with(vds_static ${name} ${ARGN})
+  target_compile_definitions(${name} PRIVATE VDS_BINARY="$<TARGET_FILE:vds>")
 endfunction()
 
 vds_test(test_model)
@@ -24,11 +41,6 @@ add_dependencies(test_cli vds)
 if(NOT VDS_SANITIZE)
   add_test(NAME install_and_pkg_config
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-endif()
-
-if(NOT VDS_SANITIZE)
-  add_test(NAME core_is_libm_only
-    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core_is_libm_only.sh $<TARGET_FILE:vds_core_static>)
 endif()
 
 # examples/slurm run as Slurm would run each array task, without a cluster (scripts/slurm_test.sh

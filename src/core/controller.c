@@ -114,9 +114,9 @@ vds_status vds_controller_update(vds_controller *c, const vds_controller_input *
     if (!in || !instant_vehicle(c, in, &v))
         return reject(c, VDS_ERR_INVALID, out);
     vds_opt_problem p = c->problem;
+    if (!(in->power_W == 0.0 || (in->power_W > 0.0 && in->power_W <= VDS_CTL_POWER_MAX_W)))
+        return reject(c, VDS_ERR_INVALID, out);
     if (c->power_from_open) {
-        if (!(in->power_W == 0.0 || (in->power_W > 0.0 && in->power_W <= VDS_CTL_POWER_MAX_W)))
-            return reject(c, VDS_ERR_INVALID, out);
         const vds_status st = in->power_W > 0.0 ? VDS_OK : vds_controller_power_reference(&v, &p.power_W);
         if (st != VDS_OK)
             return reject(c, st, out);

@@ -82,6 +82,9 @@ vds_root_outcome vds_root_test(const vds_root *r)
     const double tol = tol_x(r, r->x);
     if (r->b - r->a <= tol)
         return VDS_ROOT_CONVERGED;
+    const double mid = 0.5 * (r->a + r->b);
+    if (!(mid > r->a && mid < r->b))
+        return VDS_ROOT_CONVERGED; /* no double left between the ends: as close as it gets */
     if (r->method == VDS_ROOT_NEWTON && r->dfx != 0.0 && isfinite(r->dfx) &&
         fabs(r->fx / r->dfx) <= tol)
         return VDS_ROOT_CONVERGED; /* the next Newton step is below the tolerance (or one ulp) */

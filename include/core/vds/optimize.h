@@ -60,14 +60,15 @@ typedef struct {
     vds_normalization norm;
     double ratio_sum;         /**< ratio-sum: U = sum u_i [-] */
     double inv_ratio_sum;     /**< mean-speed: K = sum 1/u_i [-] */
-    double power_W;           /**< power: P = sum T_i omega_i [W], > 0 */
+    double power_W;           /**< power: P = sum T_i omega_i [W], >= 0 (0: no load) */
     int no_skid;              /**< 1: every F_i >= 0 */
     double u_min[VDS_MAX_WHEELS];           /**< [-], >= 0 */
     double u_max[VDS_MAX_WHEELS];           /**< [-], > u_min; HUGE_VAL = none */
     double T_max_N_m[VDS_MAX_WHEELS];       /**< |T_i| limit [N m]; HUGE_VAL = none */
     double omega_max_rad_s[VDS_MAX_WHEELS]; /**< omega_i limit [rad/s]; HUGE_VAL = none */
     double P_max_W[VDS_MAX_WHEELS];         /**< T_i omega_i limit [W]; HUGE_VAL = none */
-    double s_max;      /**< largest slippage allowed, < 1 (s = 1 is a wheel with V_x = 0); default 1 - 1e-9 */
+    double s_max;      /**< largest slippage allowed, < 1 (s = 1 is a wheel with V_x = 0); default
+                            1 - 1e-12 (the model's immobilization test, s = 1, to 1e-13) */
     double tol_rel;    /**< relative tolerance of the 1-D solves; default 1e-15 */
     int max_iter;      /**< iteration cap of each 1-D solve; default 200 */
 } vds_opt_problem;

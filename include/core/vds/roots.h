@@ -31,7 +31,8 @@
  * "not") pass any negative number for one class and any non-negative one for the other.
  *
  * Stopping (vds_root_test): converged when the last value is exactly 0, |f| <= tol_f, the last
- * Newton step is at most tol_x, or the bracket is at most tol_x wide, where tol_x =
+ * Newton step is at most tol_x, the bracket is at most tol_x wide or holds no double between
+ * its ends, where tol_x =
  * tol_x_abs + tol_x_rel |x|; VDS_ROOT_CAP after max_iter evaluations. Every tolerance and cap is a
  * field with a documented default (vds_root_opts_default); nothing is hidden in the loops.
  *

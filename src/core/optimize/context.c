@@ -117,7 +117,8 @@ double opt_budget_gap(const opt_ctx *c, double V)
     switch (c->p->norm) {
     case VDS_NORM_RATIO_SUM: return (Phi + c->p->ratio_sum * V / w0) / c->p->ratio_sum;
     case VDS_NORM_MEAN_SPEED: return (Phi - c->p->inv_ratio_sum * w0 / V) * V / w0;
-    case VDS_NORM_POWER: return (Phi - c->p->power_W / V) * V / c->p->power_W;
+    case VDS_NORM_POWER: /* sum P_i - P, relative; P = 0 (no load) keeps the sign */
+        return (Phi * V - c->p->power_W) / fmax(c->p->power_W, 1e-300);
     case VDS_NORM_NONE: break;
     }
     return 0.0;

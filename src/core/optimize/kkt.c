@@ -405,14 +405,17 @@ vds_status opt_kkt_solve(opt_ctx *c, double *V_out, int *speed_bounded)
         if (st != VDS_OK)
             return st;
         const double V = opt_speed_from_budget(c);
-        if (!(V > 0.0) || !isfinite(V))
+        if (c->p->norm == VDS_NORM_POWER && c->p->power_W == 0.0 && c->veh->F_sum_N <= 0.0) {
+            V_top = HUGE_VAL; /* no load, no power: the budget never binds, the bounds decide */
+        } else if (!(V > 0.0) || !isfinite(V)) {
             return VDS_INFEASIBLE;
-        if (speed_bounds_hold(c, V)) {
+        } else if (speed_bounds_hold(c, V)) {
             *speed_bounded = 0;
             *V_out = V;
             return VDS_OK;
+        } else {
+            V_top = V; /* the V-free optimum bounds the speed from above */
         }
-        V_top = V; /* the V-free optimum bounds the speed from above */
     }
     double V_low, V_high;
     vds_status st = opt_speed_interval(c, V_top, 0, &V_low, &V_high);

@@ -20,7 +20,7 @@ static vds_status check_problem(const vds_vehicle *veh, const vds_opt_problem *p
         if (!(isfinite(p->inv_ratio_sum) && p->inv_ratio_sum > 0.0)) return VDS_ERR_INVALID;
         break;
     case VDS_NORM_POWER:
-        if (!(isfinite(p->power_W) && p->power_W > 0.0)) return VDS_ERR_INVALID;
+        if (!(isfinite(p->power_W) && p->power_W >= 0.0)) return VDS_ERR_INVALID;
         break;
     case VDS_NORM_NONE:
         break;
@@ -121,6 +121,8 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
     double capacity_N = 0.0;
     for (size_t i = 0; i < c.n; ++i)
         capacity_N += opt_force(&c, i, c.w[i].hi0, NULL);
+    if (!(veh->F_sum_N > -c.scale_N))
+        return res->status = VDS_NO_EQUILIBRIUM; /* as vds_evaluate: beyond every braking limit */
     if (!(veh->F_sum_N < capacity_N))
         return res->status = VDS_IMMOBILIZED;
     if (p->no_skid && veh->F_sum_N < 0.0)

@@ -71,7 +71,7 @@ void vds_opt_problem_default(const vds_vehicle *veh, vds_normalization norm, vds
         p->omega_max_rad_s[i] = HUGE_VAL;
         p->P_max_W[i] = HUGE_VAL;
     }
-    p->s_max = 1.0 - 1e-9;
+    p->s_max = 1.0 - 1e-12;
     p->tol_rel = 1e-15;
     p->max_iter = 200;
 }

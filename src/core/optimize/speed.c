@@ -116,8 +116,15 @@ static double switch_speed(opt_ctx *c, int upper, int skid, double V_a, double V
 
 vds_status opt_speed_interval(opt_ctx *c, double V_top, int skid, double *V_low, double *V_high)
 {
+    /* below V_small every wheel would need a slip above hi0 to stay within u_max (or, without a
+     * u_max, a ratio above 1e6 u_fd): the interval starts above it */
     const double V_ref = c->veh->omega0_rad_s * c->w[0].r / c->veh->u_fd;
-    const double V_small = 1e-9 * V_ref, V_big = fmin(V_top, 1e6 * V_ref);
+    double V_small = HUGE_VAL;
+    for (size_t i = 0; i < c->n; ++i) {
+        const double u_cap = isfinite(c->w[i].u_max) ? c->w[i].u_max : 1e6 * c->veh->u_fd;
+        V_small = fmin(V_small, 0.5 * c->veh->omega0_rad_s * c->w[i].r * (1.0 - c->w[i].hi0) / u_cap);
+    }
+    const double V_big = fmin(V_top, 1e6 * V_ref);
     if (!(V_big > V_small) || margin_high(c, V_small, skid) < 0.0)
         return VDS_INFEASIBLE;
     *V_high = margin_high(c, V_big, skid) >= 0.0 ? V_big

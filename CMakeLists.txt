@@ -68,7 +68,8 @@ if(NOT VDS_CORE_ONLY)
   find_package(OpenMP REQUIRED COMPONENTS C)
 
   # --- full library: files, analysis, simulation (cJSON, GSL, OpenMP) ---------------------------
-  set(VDS_SOURCES src/io/json_read.c src/io/vehicle_file.c src/io/terrain_file.c
+  set(VDS_SOURCES src/io/input_file.c src/io/json_strict.c src/io/json_read.c
+    src/io/vehicle_file.c src/io/terrain_file.c
     src/analysis/sweep.c src/sim/terrain.c src/sim/simulate.c)
   add_library(vds_obj OBJECT ${VDS_SOURCES})
   target_include_directories(vds_obj PRIVATE ${VDS_LIB_INCLUDE} ${VDS_CORE_INCLUDE})

@@ -96,7 +96,9 @@ static void bad_values_are_named(void **state)
     expect_error("{\"F_sum_N\":1500}", "{}", "resistance", "empty");
     expect_error("\"motor\":{\"T_max_N_m\":800}", "\"motor\":{\"T_max_N_m\":0}",
                  "wheels[1].motor.T_max_N_m", "out of range");
-    expect_error("\"u_fd\":4", "\"u_fd\":1e999", "u_fd", "out of range");
+    expect_error("\"u_fd\":4", "\"u_fd\":1e999", "(field 'u_fd')", "overflows to infinity");
+    expect_error("\"u_fd\":4", "\"u_fd\":1e-5", "field 'u_fd': value 1e-5 is out of range",
+                 "allowed: 0.01 <= value <= 1000");
     expect_error("\"k\":5}", "\"k\":5", "not valid JSON", NULL);
 }
 
@@ -113,7 +115,8 @@ static void wheel_count_is_checked(void **state)
     assert_int_equal(vds_vehicle_parse("[1,2]", "arr.json", &spec, err), VDS_ERR_INPUT);
     assert_non_null(strstr(err, "must be a JSON object"));
     assert_int_equal(vds_vehicle_read_file("/nonexistent/v.json", &spec, err), VDS_ERR_IO);
-    assert_non_null(strstr(err, "/nonexistent/v.json: cannot read"));
+    assert_non_null(
+        strstr(err, "/nonexistent/v.json: cannot open the file: No such file or directory"));
 }
 
 static void resistance_from_parts(void **state)

@@ -163,22 +163,11 @@ void jr_shortest(char *buf, size_t cap, double x)
     snprintf(buf, cap, "%s", g);
 }
 
-int jr_number(jr_ctx *ctx, const cJSON *obj, const char *path, const char *key, int required,
-              double dflt, double lo, int lo_open, double hi, int hi_open, double *out)
+int jr_number_value(jr_ctx *ctx, const cJSON *v, const char *p, double lo, int lo_open,
+                    double hi, int hi_open, double *out)
 {
-    char p[256];
-    jr_path(p, sizeof p, path, key);
-    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
-    if (!v) {
-        if (required) {
-            jr_fail(ctx, p, "missing; a number is required");
-            return 0;
-        }
-        *out = dflt;
-        return 1;
-    }
     if (!cJSON_IsNumber(v)) {
-        jr_fail(ctx, p, "is %s; a number is required", type_name(v));
+        jr_fail(ctx, p, "is %s; a number is required", v ? type_name(v) : "missing");
         return 0;
     }
     const double x = v->valuedouble;
@@ -194,6 +183,23 @@ int jr_number(jr_ctx *ctx, const cJSON *obj, const char *path, const char *key, 
     }
     *out = x + 0.0; /* -0 + 0 = +0: a file's -0 is stored as 0 */
     return 1;
+}
+
+int jr_number(jr_ctx *ctx, const cJSON *obj, const char *path, const char *key, int required,
+              double dflt, double lo, int lo_open, double hi, int hi_open, double *out)
+{
+    char p[256];
+    jr_path(p, sizeof p, path, key);
+    const cJSON *v = cJSON_GetObjectItemCaseSensitive(obj, key);
+    if (!v) {
+        if (required) {
+            jr_fail(ctx, p, "missing; a number is required");
+            return 0;
+        }
+        *out = dflt;
+        return 1;
+    }
+    return jr_number_value(ctx, v, p, lo, lo_open, hi, hi_open, out);
 }
 
 /* The string at key: *s is it, or dflt when absent and not required. */

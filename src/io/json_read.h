@@ -48,6 +48,10 @@ int jr_known_keys(jr_ctx *ctx, const cJSON *obj, const char *path, const char *c
 int jr_number(jr_ctx *ctx, const cJSON *obj, const char *path, const char *key, int required,
               double dflt, double lo, int lo_open, double hi, int hi_open, double *out);
 
+/* The same for a value v (an array element) at path p. */
+int jr_number_value(jr_ctx *ctx, const cJSON *v, const char *p, double lo, int lo_open,
+                    double hi, int hi_open, double *out);
+
 /* String of at most cap-1 bytes (at least 1 when given); required or default. */
 int jr_string(jr_ctx *ctx, const cJSON *obj, const char *path, const char *key, int required,
               const char *dflt, char *out, size_t cap);

@@ -36,6 +36,7 @@
 #define R_WHEELBASE 0.1, 0, 50.0, 0     /* geometry.wheelbase_m, the last axle_x_m */
 #define R_C_ALPHA 1.0, 0, 1e8, 0        /* geometry.cornering_stiffness_N_rad */
 #define AXLE_X_MAX_M 50.0               /* geometry.axle_x_m[a] */
+#define AXLE_X_MIN_LAST_M 0.1           /* the last axle_x_m: the wheelbase */
 #define R_H_CG 0.01, 0, 20.0, 0         /* dynamics.h_cg_m */
 #define R_I_Z 1e-3, 0, 1e9, 0           /* dynamics.yaw_inertia_kg_m2 */
 #define R_J 1e-4, 0, 1e5, 0             /* dynamics.wheel_inertia_kg_m2 */
@@ -183,38 +184,24 @@ static int read_geometry(jr_ctx *c, const cJSON *g, vds_vehicle_spec *spec)
                                          "vehicle's wheels name axles 1 to %d)", na, na);
         return 0;
     }
+    /* axle 1 at 0, each axle at or behind the one before, the last one 0.1 to 50 m behind */
     for (int a = 0; a < na; ++a) {
         char p[64];
         snprintf(p, sizeof p, "geometry.axle_x_m[%d]", a);
-        const cJSON *v = cJSON_GetArrayItem(ax, a);
-        const double lo = a == 0 ? 0.0 : geo->axle_x_m[a - 1];
-        if (!cJSON_IsNumber(v) || !isfinite(v->valuedouble) || v->valuedouble < lo ||
-            v->valuedouble > AXLE_X_MAX_M || (a == 0 && v->valuedouble != 0.0)) {
-            char xs[32] = "not a number";
-            if (cJSON_IsNumber(v))
-                jr_shortest(xs, sizeof xs, v->valuedouble);
-            if (a == 0)
-                jr_fail(c, p, "value %s; allowed: 0 (positions are measured behind the first "
-                              "axle) [m]", xs);
-            else
-                jr_fail(c, p, "value %s; allowed: %.10g (the axle before) <= value <= %g [m]", xs,
-                        lo, AXLE_X_MAX_M);
+        double lo = a == 0 ? 0.0 : geo->axle_x_m[a - 1], hi = a == 0 ? 0.0 : AXLE_X_MAX_M;
+        if (a > 0 && a == na - 1)
+            lo = fmax(lo, AXLE_X_MIN_LAST_M);
+        if (!jr_number_value(c, cJSON_GetArrayItem(ax, a), p, lo, 0, hi, 0, &geo->axle_x_m[a]))
             return 0;
-        }
-        geo->axle_x_m[a] = v->valuedouble + 0.0;
     }
     geo->axle_x_given = 1;
     const double last = geo->axle_x_m[na - 1];
     if (geo->wheelbase_m > 0.0 && fabs(geo->wheelbase_m - last) > 1e-9 * geo->wheelbase_m) {
-        jr_fail(c, "geometry.wheelbase_m", "value %.10g differs from the last axle_x_m, %.10g; "
-                "allowed: equal, or leave wheelbase_m out", geo->wheelbase_m, last);
-        return 0;
-    }
-    if (na > 1 && !(last >= 0.1)) {
-        char xs[32];
-        jr_shortest(xs, sizeof xs, last);
-        jr_fail(c, "geometry.axle_x_m", "puts the last axle %s m behind the first; allowed: "
-                "0.1 to %g m (the wheelbase)", xs, AXLE_X_MAX_M);
+        char ws[32], ls[32];
+        jr_shortest(ws, sizeof ws, geo->wheelbase_m);
+        jr_shortest(ls, sizeof ls, last);
+        jr_fail(c, "geometry.wheelbase_m", "value %s differs from the last axle_x_m, %s; "
+                "allowed: equal, or leave wheelbase_m out", ws, ls);
         return 0;
     }
     geo->wheelbase_m = last;

@@ -38,8 +38,10 @@ set(VDS_CORE_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include/core)
 set(VDS_LIB_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 
 # --- real-time core: libm only (docs/architecture.md) ------------------------------------------
-set(VDS_CORE_SOURCES src/core/status.c src/core/traction.c src/core/model.c
-  src/core/vehicle.c src/core/driveline.c src/core/optimize.c src/core/optimize_skid.c
+set(VDS_CORE_SOURCES src/core/status.c src/core/roots.c src/core/traction.c src/core/model.c
+  src/core/vehicle.c src/core/driveline.c
+  src/core/optimize/context.c src/core/optimize/speed.c src/core/optimize/kkt.c
+  src/core/optimize/skid.c src/core/optimize/problem.c src/core/optimize/optimize.c
   src/core/controller.c)
 add_library(vds_core_obj OBJECT ${VDS_CORE_SOURCES})
 target_include_directories(vds_core_obj PRIVATE ${VDS_CORE_INCLUDE})
@@ -70,7 +72,7 @@ if(NOT VDS_CORE_ONLY)
   # --- full library: files, analysis, simulation (cJSON, GSL, OpenMP) ---------------------------
   set(VDS_SOURCES src/io/input_file.c src/io/json_strict.c src/io/json_read.c
     src/io/vehicle_file.c src/io/terrain_file.c
-    src/analysis/sweep.c src/sim/terrain.c src/sim/simulate.c)
+    src/analysis/sweep.c src/sim/terrain.c src/sim/qs_driveline.c src/sim/simulate.c)
   add_library(vds_obj OBJECT ${VDS_SOURCES})
   target_include_directories(vds_obj PRIVATE ${VDS_LIB_INCLUDE} ${VDS_CORE_INCLUDE})
   target_link_libraries(vds_obj PRIVATE PkgConfig::CJSON PkgConfig::GSL OpenMP::OpenMP_C)
@@ -145,3 +147,4 @@ endif()
 if(VDS_BUILD_BENCH AND NOT VDS_CORE_ONLY AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+include(cmake/install_extras.cmake)

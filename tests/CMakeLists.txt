@@ -33,3 +33,12 @@ if(NOT VDS_SANITIZE)
   add_test(NAME core_is_libm_only
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core_is_libm_only.sh $<TARGET_FILE:vds_core_static>)
 endif()
+
+# examples/slurm run as Slurm would run each array task, without a cluster (scripts/slurm_test.sh
+# runs them on a real one)
+add_test(NAME slurm_example_scripts
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_example_test.sh $<TARGET_FILE:vds> ${PROJECT_SOURCE_DIR})
+
+# every option of vds --help and vds CMD --help is documented under its command in man/vds.1
+add_test(NAME man_page_matches_help
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/man_page_test.sh $<TARGET_FILE:vds> ${PROJECT_SOURCE_DIR}/man/vds.1)

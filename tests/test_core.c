@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "vds/controller.h"
+#include "vds/driveline.h"
 #include "vds/roots.h"
 #include "vds/vehicle.h"
 
@@ -183,10 +184,10 @@ static void controller_rejects_hostile_inputs_and_structs(void **state)
     const struct {
         double *field, value;
     } bad[] = {{&in.mu_px[0], 50.0},      {&in.mu_px[1], 1e300},  {&in.mu_px[2], 0.0},
-               {&in.r0_m[3], 1e-3},       {&in.r0_m[0], 1e300},   {&in.k[1], 1e4},
+               {&in.r0_m[3], 1e-4},       {&in.r0_m[0], 1e300},   {&in.k[1], 1e4},
                {&in.k[2], -1.0},          {&in.R_z_N[0], 0.5},    {&in.R_z_N[1], 1e300},
-               {&in.F_sum_N, 1e300},      {&in.F_sum_N, -1e300},  {&in.omega0_rad_s, 1e6},
-               {&in.omega0_rad_s, 1e-9},  {&in.power_W, -1.0}};
+               {&in.F_sum_N, 1e300},      {&in.F_sum_N, -1e300},  {&in.omega0_rad_s, 1e9},
+               {&in.omega0_rad_s, 1e-9},  {&in.power_W, -1.0},    {&in.power_W, NAN}};
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
         vds_controller_input_nominal(&spec.model, &in);
         *bad[k].field = bad[k].value;
@@ -212,12 +213,16 @@ static void same_impossibility_same_status(void **state)
     vds_state st;
     vds_opt_problem p;
     vds_opt_result r;
-    /* far beyond the braking capacity: no equilibrium, whatever the normalization */
-    v.F_sum_N = -1e300;
-    assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_NO_EQUILIBRIUM);
+    /* beyond the braking capacity: no equilibrium, whatever the normalization; outside the
+     * model's domain (|F_sum| <= 1e9 N): invalid, whatever the normalization */
     for (int k = 0; k < 4; ++k) {
         vds_opt_problem_default(&spec.model, (vds_normalization)k, &p);
+        v.F_sum_N = -1e9;
+        assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_NO_EQUILIBRIUM);
         assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_NO_EQUILIBRIUM);
+        v.F_sum_N = -1e300;
+        assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_ERR_INVALID);
+        assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_ERR_INVALID);
     }
     /* just below the traction limit: the model and the optimizer both say it moves */
     double cap = 0.0;
@@ -253,6 +258,36 @@ static void same_impossibility_same_status(void **state)
     vds_opt_problem_default(NULL, VDS_NORM_POWER, &p);
     vds_opt_problem_default(&v, VDS_NORM_POWER, NULL);
     assert_int_equal(vds_opt_problem_for_vehicle(NULL, VDS_NORM_POWER, &p), VDS_ERR_INVALID);
+}
+
+/* Values outside the model's domain are refused, never NaN with VDS_OK: denormals, DBL_MAX,
+ * zero, in every field of the model's vehicle. */
+static void outside_the_domain_is_invalid_never_nan(void **state)
+{
+    (void)state;
+    vds_vehicle_spec spec;
+    vds_vehicle_preset("paper-4x4", &spec);
+    const double bad[] = {5e-324, 2.2e-308, 0.0, -0.0, -1.0, 1.7976931348623157e308, NAN, INFINITY};
+    double u[4] = {4.3, 4.3, 4.3, 4.3};
+    for (size_t f = 0; f < 8; ++f)
+        for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
+            vds_vehicle v = spec.model;
+            double *field[] = {&v.wheel[1].r0_m, &v.wheel[2].K_x_N, &v.wheel[0].traction.mu_px,
+                               &v.wheel[3].traction.R_z_N, &v.wheel[1].traction.k, &v.u_fd,
+                               &v.omega0_rad_s, &u[2]};
+            const double keep = *field[f];
+            *field[f] = bad[k];
+            vds_state st;
+            vds_opt_problem p;
+            vds_opt_result r;
+            vds_opt_problem_default(&spec.model, VDS_NORM_MEAN_SPEED, &p);
+            const vds_status a = vds_evaluate(&v, u, NULL, &st);
+            const vds_status b = f < 7 ? vds_optimize(&v, &p, NULL, &r) : VDS_ERR_INVALID;
+            const vds_status c = f < 7 ? vds_open_differential(&v, &st) : VDS_ERR_INVALID;
+            if (a != VDS_ERR_INVALID || b != VDS_ERR_INVALID || c != VDS_ERR_INVALID)
+                fail_msg("field %zu = %g: evaluate %d, optimize %d, open %d", f, bad[k], a, b, c);
+            *field[f] = keep;
+        }
 }
 
 /* Table 2 through the core alone: the paper's axle-equivalent vehicle built from the preset
@@ -291,6 +326,7 @@ int main(void)
         cmocka_unit_test(vehicle_check_names_what_is_wrong),
         cmocka_unit_test(controller_rejects_hostile_inputs_and_structs),
         cmocka_unit_test(same_impossibility_same_status),
+        cmocka_unit_test(outside_the_domain_is_invalid_never_nan),
         cmocka_unit_test(table2_through_the_core_alone),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -7,8 +7,6 @@
 
 #define CONTROLLER_MAGIC 0x56445343u /* "VDSC" */
 
-static int in_range(double v, double lo, double hi) { return isfinite(v) && v >= lo && v <= hi; }
-
 void vds_controller_input_nominal(const vds_vehicle *nominal, vds_controller_input *in)
 {
     if (!nominal || !in)
@@ -53,26 +51,21 @@ static vds_status reject(vds_controller *c, vds_status why, vds_controller_outpu
     return why;
 }
 
-/* The step's vehicle from the nominal one and the inputs; 0 if an input is out of range. */
+/* The step's vehicle from the nominal one and the inputs; 0 if an input is outside the model's
+ * domain (vds_vehicle_check) or a sentinel is not 0. */
 static int instant_vehicle(const vds_controller *c, const vds_controller_input *in,
                            vds_vehicle *v)
 {
     *v = c->nominal;
-    if (!in_range(fabs(in->F_sum_N), 0.0, VDS_CTL_F_SUM_MAX_N) ||
-        !in_range(in->omega0_rad_s, VDS_CTL_OMEGA0_MIN, VDS_CTL_OMEGA0_MAX))
-        return 0;
     for (size_t i = 0; i < v->n; ++i) {
         vds_wheel *w = &v->wheel[i];
-        if (!(in->mu_px[i] > 0.0 && in->mu_px[i] <= VDS_CTL_MU_MAX) ||
-            !in_range(in->r0_m[i], VDS_CTL_R0_MIN_M, VDS_CTL_R0_MAX_M) ||
-            !(in->R_z_N[i] == 0.0 || in_range(in->R_z_N[i], VDS_CTL_R_Z_MIN_N, VDS_CTL_R_Z_MAX_N)) ||
-            !(in->k[i] == 0.0 || in_range(in->k[i], VDS_CTL_K_MIN, VDS_CTL_K_MAX)))
+        if (in->R_z_N[i] < 0.0 || in->k[i] < 0.0 || isnan(in->R_z_N[i]) || isnan(in->k[i]))
             return 0;
         w->traction.mu_px = in->mu_px[i];
         w->r0_m = in->r0_m[i];
-        if (in->R_z_N[i] > 0.0)
+        if (in->R_z_N[i] != 0.0)
             w->traction.R_z_N = in->R_z_N[i];
-        if (in->k[i] > 0.0)
+        if (in->k[i] != 0.0)
             w->traction.k = in->k[i];
     }
     v->F_sum_N = in->F_sum_N;
@@ -80,8 +73,6 @@ static int instant_vehicle(const vds_controller *c, const vds_controller_input *
     return vds_vehicle_check(v) == VDS_OK;
 }
 
-/* Power reference: the open differentials' wheel power, or the locked driveline's where the
- * open differentials are immobilized (the vehicle can still move with locked ratios). */
 vds_status vds_controller_power_reference(const vds_vehicle *v, double *P_W)
 {
     if (!v || !P_W)

@@ -13,7 +13,7 @@ vds_solve_opts vds_solve_opts_default(void)
     return o;
 }
 
-static int finite_positive(double v) { return isfinite(v) && v > 0.0; }
+static int within(double v, double lo, double hi) { return isfinite(v) && v >= lo && v <= hi; }
 
 vds_status vds_vehicle_check(const vds_vehicle *veh)
 {
@@ -21,14 +21,17 @@ vds_status vds_vehicle_check(const vds_vehicle *veh)
         return VDS_ERR_INVALID;
     if (veh->n < 2 || veh->n > VDS_MAX_WHEELS)
         return VDS_ERR_WHEEL_COUNT;
-    if (!finite_positive(veh->u_fd) || !finite_positive(veh->omega0_rad_s) ||
-        !isfinite(veh->F_sum_N))
+    if (!within(veh->u_fd, VDS_U_FD_MIN, VDS_U_FD_MAX) ||
+        !within(veh->omega0_rad_s, VDS_OMEGA0_MIN, VDS_OMEGA0_MAX) ||
+        !within(veh->F_sum_N, -VDS_F_SUM_MAX_N, VDS_F_SUM_MAX_N))
         return VDS_ERR_INVALID;
     for (size_t i = 0; i < veh->n; ++i) {
         const vds_wheel *w = &veh->wheel[i];
-        if (!finite_positive(w->r0_m) || !finite_positive(w->K_x_N) ||
-            !finite_positive(w->traction.mu_px) || !finite_positive(w->traction.R_z_N) ||
-            !finite_positive(w->traction.k) || !vds_traction_law_name(w->traction.law))
+        if (!within(w->r0_m, VDS_R0_MIN_M, VDS_R0_MAX_M) ||
+            !within(w->K_x_N, VDS_K_X_MIN_N, VDS_K_X_MAX_N) ||
+            !within(w->traction.mu_px, VDS_MU_MIN, VDS_MU_MAX) ||
+            !within(w->traction.R_z_N, VDS_R_Z_MIN_N, VDS_R_Z_MAX_N) ||
+            !within(w->traction.k, VDS_K_MIN, VDS_K_MAX) || !vds_traction_law_name(w->traction.law))
             return VDS_ERR_INVALID;
     }
     return VDS_OK;
@@ -179,7 +182,7 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
     const size_t n = veh->n;
     out->n = n;
     for (size_t i = 0; i < n; ++i) {
-        if (!finite_positive(u[i]))
+        if (!within(u[i] / veh->u_fd, VDS_U_REL_MIN, VDS_U_REL_MAX))
             return out->status = VDS_ERR_INVALID;
         out->u[i] = u[i];
     }

@@ -21,18 +21,15 @@
 extern "C" {
 #endif
 
-/** Ranges of the per-step inputs; an input outside them is rejected (the output is held). */
-#define VDS_CTL_MU_MAX 5.0         /**< mu_px in (0, 5] */
-#define VDS_CTL_R0_MIN_M 0.01      /**< r0_m in [0.01, 20] m (a 10 m file radius times 2) */
-#define VDS_CTL_R0_MAX_M 20.0
-#define VDS_CTL_R_Z_MIN_N 1.0      /**< R_z_N 0 (nominal) or in [1, 1e8] N */
-#define VDS_CTL_R_Z_MAX_N 1e8
-#define VDS_CTL_K_MIN 0.01         /**< k 0 (nominal) or in [0.01, 1000] */
-#define VDS_CTL_K_MAX 1000.0
-#define VDS_CTL_F_SUM_MAX_N 1e9    /**< |F_sum_N| <= 1e9 N */
-#define VDS_CTL_OMEGA0_MIN 1e-3    /**< omega0_rad_s in [1e-3, 1e5] rad/s */
-#define VDS_CTL_OMEGA0_MAX 1e5
-#define VDS_CTL_POWER_MAX_W 1e9    /**< power_W 0 (reference) or in (0, 1e9] W */
+/** Ranges of the per-step inputs (the model's domain, model.h); an input outside them is
+ *  rejected and the output held. R_z_N and k may also be 0 (the nominal value). */
+#define VDS_CTL_MU_MAX VDS_MU_MAX           /**< mu_px in [1e-4, 5] */
+#define VDS_CTL_R0_MIN_M VDS_R0_MIN_M       /**< r0_m in [1e-3, 20] m */
+#define VDS_CTL_R0_MAX_M VDS_R0_MAX_M
+#define VDS_CTL_F_SUM_MAX_N VDS_F_SUM_MAX_N /**< |F_sum_N| <= 1e9 N */
+#define VDS_CTL_OMEGA0_MIN VDS_OMEGA0_MIN   /**< omega0_rad_s in [1e-8, 1e8] rad/s */
+#define VDS_CTL_OMEGA0_MAX VDS_OMEGA0_MAX
+#define VDS_CTL_POWER_MAX_W 1e9             /**< power_W 0 (reference) or in (0, 1e9] W */
 
 /** Per-step estimates (or, for the oracle of the time-domain vehicle, the true values). */
 typedef struct {

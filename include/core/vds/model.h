@@ -37,6 +37,28 @@ extern "C" {
 /** Largest number of driven wheels a vehicle may have. */
 #define VDS_MAX_WHEELS 16
 
+/* The model's domain, checked by vds_vehicle_check (closed ranges, SI units). Inside it every
+ * number the model, the open differentials and the optimizer return is finite; the file
+ * readers' ranges (docs/vehicle-file.md) lie inside it, and a terrain's variation (radius
+ * factor up to 2) stays inside it too. */
+#define VDS_R0_MIN_M 1e-3      /**< rolling radius r0 [m] */
+#define VDS_R0_MAX_M 20.0
+#define VDS_K_X_MIN_N 1.0      /**< longitudinal stiffness K_x [N per unit slip] */
+#define VDS_K_X_MAX_N 1e10
+#define VDS_MU_MIN 1e-4        /**< peak friction mu_px [-] */
+#define VDS_MU_MAX 5.0
+#define VDS_R_Z_MIN_N 1.0      /**< normal load R_z [N] */
+#define VDS_R_Z_MAX_N 1e8
+#define VDS_K_MIN 0.01         /**< traction-law coefficient k [-] */
+#define VDS_K_MAX 1000.0
+#define VDS_U_FD_MIN 0.01      /**< final drive ratio u_fd [-] */
+#define VDS_U_FD_MAX 1000.0
+#define VDS_OMEGA0_MIN 1e-8    /**< transfer-case speed omega_0 [rad/s] */
+#define VDS_OMEGA0_MAX 1e8
+#define VDS_F_SUM_MAX_N 1e9    /**< |F_sum| [N] */
+#define VDS_U_REL_MIN 1e-6     /**< a ratio u_i relative to u_fd (vds_evaluate) [-] */
+#define VDS_U_REL_MAX 1e6
+
 /** One driven wheel (or axle-equivalent wheel). */
 typedef struct {
     double r0_m;           /**< rolling radius in the driven mode r^0 [m], > 0 */
@@ -87,7 +109,8 @@ typedef struct {
     double power_W[VDS_MAX_WHEELS];      /**< wheel powers T omega [W] */
 } vds_state;
 
-/** Checks a vehicle: n in range, every parameter finite and positive where it must be. */
+/** Checks a vehicle: n in range and every parameter inside the model's domain (above):
+ *  VDS_OK, VDS_ERR_WHEEL_COUNT or VDS_ERR_INVALID (NULL included). */
 vds_status vds_vehicle_check(const vds_vehicle *veh);
 
 /** Generalized rolling radius r_a^0 [m] for ratios u, Eqs. (9), (24). */
@@ -111,7 +134,7 @@ void vds_kinematic_discrepancy(const vds_vehicle *veh, const double *u, double *
  * V_a, V_a*, V_t and omega are zero).
  *
  * @param[in]  veh   vehicle (checked)
- * @param[in]  u     n ratios u_i > 0 [-]
+ * @param[in]  u     n ratios u_i [-], each in [1e-6, 1e6] u_fd
  * @param[in]  opts  stopping rules; NULL for the defaults
  * @param[out] out   result
  * @return out->status

@@ -1,14 +1,24 @@
 /*
- * Benchmark of vds_optimize against NLopt's SLSQP on the same instances.
- * Not a test: run by hand (build/bench/bench_optimize), results in docs/benchmarks.md.
+ * Benchmark of the optimizer (issue 12; results in docs/benchmarks.md). Not a test: run by hand,
+ *   build-rel/bench/bench_optimize [STEPS] [RANDOM] [NLOPT]
+ * STEPS course steps per row (default 20000), RANDOM random problems per n and normalization
+ * (default 100000), NLOPT NLopt steps per row (default 200). One core, clock_gettime around each
+ * call with the timer's own cost (the median of empty readings) subtracted.
  *
- * Instances: the paper-4x4 vehicle (n = 4) and an 8x8 made of four such axles (n = 8), with
- * every wheel's mu_px and r0 varying as along a stochastic course (a random walk around the
- * nominal values), default constraints (ratio bounds 0.1..2 u_fd, no skid).
- * cold: every call from scratch; warm: each call warm-started from the previous step.
- * NLopt: SLSQP from u = u_fd scaled onto the normalization, ftol_rel 1e-12, finite-difference
- * gradients through vds_evaluate (tests/reference_nlopt.c); its accuracy is reported as the
- * largest eta_vds - eta_nlopt.
+ *  1. Course rows: the paper-4x4 vehicle (n = 4) and its axles repeated (n = 2, 8, 16) along a
+ *     stochastic course (every wheel's mu_px and r0 random-walk around the nominal, 1 m
+ *     correlation, 1 cm steps), default constraints. vds cold (no warm start) and warm (from the
+ *     previous step); NLopt SLSQP with analytic gradients (tests/reference_nlopt.c) cold (from
+ *     u = u_fd on the budget) and warm (from its previous step's solution), both to ftol_rel
+ *     1e-12; the accuracy is max(eta_vds - eta_NLopt) (positive: vds better). Ratios: warm to
+ *     warm and cold to cold.
+ *  2. The floor: a closed-form ratio-sum reference (the multiplier and slips of the
+ *     no-bound-active case, and the state at them) timed on the same instances.
+ *  3. vds_evaluate (one Eq. 26 solve) on the course.
+ *  4. Worst cases: RANDOM random constrained problems per n = 2..16 and normalization (random
+ *     vehicles, tight ratio bounds, torque, power and motor-speed limits): median, p99 and worst
+ *     time, worst / median, and the work counter (law evaluations) median and worst.
+ *  5. --allow-skid, the exact global (offline) path: per-step median, mean, p99 at n = 4, 8.
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -19,7 +29,7 @@
 
 #include "../tests/reference_nlopt.h"
 #include "vds/optimize.h"
-#include "vds/vehicle_file.h"
+#include "vds/vehicle.h"
 
 static double now_ns(void)
 {
@@ -34,11 +44,20 @@ static int cmp_double(const void *a, const void *b)
     return (x > y) - (x < y);
 }
 
+/* q-quantile of v[0..n) (sorts v) */
 static double quantile(double *v, size_t n, double q)
 {
     qsort(v, n, sizeof *v, cmp_double);
     size_t k = (size_t)(q * (double)(n - 1) + 0.5);
     return v[k < n ? k : n - 1];
+}
+
+static double mean_of(const double *v, size_t n)
+{
+    double s = 0.0;
+    for (size_t k = 0; k < n; ++k)
+        s += v[k] / (double)n;
+    return s;
 }
 
 static unsigned long long rng_state = 0x9E3779B97F4A7C15ULL;
@@ -49,12 +68,17 @@ static double uniform(void)
     rng_state ^= rng_state >> 27;
     return (double)((rng_state * 2685821657736338717ULL) >> 11) / 9007199254740992.0;
 }
+static double uni(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+
+static double timer_cost_ns;
+
+static double elapsed(double t0) { return fmax(now_ns() - t0 - timer_cost_ns, 0.0); }
 
 /* A course of `steps` vehicles: mu and r0 of each wheel random-walk around the nominal. */
 static void make_course(const vds_vehicle *base, size_t steps, vds_vehicle *out)
 {
     double z_mu[VDS_MAX_WHEELS] = {0}, z_r[VDS_MAX_WHEELS] = {0};
-    const double rho = exp(-0.01 / 1.0); /* 1 cm steps, 1 m correlation length */
+    const double rho = exp(-0.01 / 1.0);
     for (size_t k = 0; k < steps; ++k) {
         out[k] = *base;
         for (size_t i = 0; i < base->n; ++i) {
@@ -62,100 +86,283 @@ static void make_course(const vds_vehicle *base, size_t steps, vds_vehicle *out)
             const double g2 = sqrt(-2.0 * log(1.0 - uniform())) * cos(6.283185307179586 * uniform());
             z_mu[i] = rho * z_mu[i] + sqrt(1.0 - rho * rho) * g1;
             z_r[i] = rho * z_r[i] + sqrt(1.0 - rho * rho) * g2;
-            double mu = base->wheel[i].traction.mu_px + 0.1 * z_mu[i];
-            out[k].wheel[i].traction.mu_px = fmin(fmax(mu, 0.2), 1.0);
+            out[k].wheel[i].traction.mu_px = fmin(fmax(base->wheel[i].traction.mu_px + 0.1 * z_mu[i], 0.2), 1.0);
             out[k].wheel[i].r0_m = base->wheel[i].r0_m * (1.0 + 0.01 * z_r[i]);
         }
     }
 }
 
-static vds_vehicle eight_by_eight(const vds_vehicle *v4)
+/* The paper's axles repeated to n wheels (n even), F_sum scaled with the wheel count. */
+static vds_vehicle repeated(const vds_vehicle *v4, size_t n)
 {
     vds_vehicle v = *v4;
-    v.n = 8;
-    for (size_t i = 0; i < 8; ++i)
-        v.wheel[i] = v4->wheel[i % 4];
-    v.F_sum_N *= 2.0;
+    v.n = n;
+    for (size_t i = 0; i < n; ++i)
+        v.wheel[i] = v4->wheel[n == 2 ? 2 * i : i % 4];
+    if (n == 2)
+        for (size_t i = 0; i < 2; ++i) {
+            v.wheel[i].traction.R_z_N *= 2.0;
+            v.wheel[i].K_x_N *= 2.0;
+        }
+    v.F_sum_N = v4->F_sum_N * (n == 2 ? 1.0 : (double)n / 4.0);
     return v;
+}
+
+/* The closed-form floor: ratio-sum, no bound active (optimize.h's method, without checks). */
+static void closed_form(const vds_vehicle *v, const vds_opt_problem *p, vds_state *st)
+{
+    double A = 0.0, B = 0.0, s[VDS_MAX_WHEELS], u[VDS_MAX_WHEELS], Phi = 0.0;
+    for (size_t i = 0; i < v->n; ++i) {
+        A += v->wheel[i].traction.mu_px * v->wheel[i].traction.R_z_N;
+        B += v->wheel[i].r0_m / v->wheel[i].traction.k;
+    }
+    const double mu = -log((A - v->F_sum_N) / B);
+    for (size_t i = 0; i < v->n; ++i) {
+        const vds_wheel *w = &v->wheel[i];
+        s[i] = (mu - log(w->r0_m) + log(w->traction.mu_px * w->traction.R_z_N * w->traction.k)) /
+               w->traction.k;
+        Phi -= w->r0_m * (1.0 - s[i]);
+    }
+    const double V = -v->omega0_rad_s * Phi / p->ratio_sum;
+    for (size_t i = 0; i < v->n; ++i)
+        u[i] = v->omega0_rad_s * v->wheel[i].r0_m * (1.0 - s[i]) / V;
+    vds_state_at_speed(v, u, V, st);
+}
+
+/* NLopt from `start` (n ratios; the budget's uniform point if NULL) to ftol_rel 1e-12. */
+static ref_result nlopt_from(const vds_vehicle *v, const vds_opt_problem *p, const double *start)
+{
+    double x[VDS_MAX_WHEELS];
+    for (size_t i = 0; i < v->n; ++i)
+        x[i] = start ? start[i]
+               : p->norm == VDS_NORM_RATIO_SUM ? p->ratio_sum / (double)v->n
+               : p->norm == VDS_NORM_MEAN_SPEED ? (double)v->n / p->inv_ratio_sum
+                                                : v->u_fd;
+    return ref_optimize(v, p, x, 1, 1e-9, 1e-12, 5000);
+}
+
+static void course_rows(size_t steps, size_t nl_steps, vds_vehicle *course, double *t, double *t2)
+{
+    vds_vehicle_spec spec;
+    vds_vehicle_preset("paper-4x4", &spec);
+    static const size_t sizes[] = {2, 4, 8, 16};
+    const vds_normalization norms[] = {VDS_NORM_RATIO_SUM, VDS_NORM_MEAN_SPEED, VDS_NORM_POWER,
+                                       VDS_NORM_NONE};
+    printf("\n1. Course, default constraints (%zu steps per row; NLopt: %zu steps)\n", steps,
+           nl_steps);
+    printf("%-10s %2s  %9s %9s %9s  %10s %10s  %7s %7s  %9s\n", "norm", "n", "cold med",
+           "warm med", "warm p99", "NLopt cold", "NLopt warm", "cold x", "warm x", "eta gap");
+    volatile double sink = 0.0;
+    for (size_t si = 0; si < 4; ++si) {
+        const vds_vehicle base = repeated(&spec.model, sizes[si]);
+        make_course(&base, steps, course);
+        for (size_t ni = 0; ni < 4; ++ni) {
+            vds_opt_problem p;
+            vds_opt_problem_default(&base, norms[ni], &p);
+            vds_opt_result r;
+            for (size_t k = 0; k < steps; ++k) {
+                const double t0 = now_ns();
+                vds_optimize(&course[k], &p, NULL, &r);
+                t[k] = elapsed(t0);
+                sink += r.state.eta_vmp;
+            }
+            const double cold = quantile(t, steps, 0.5);
+            vds_opt_warm warm;
+            memset(&warm, 0, sizeof warm);
+            for (size_t k = 0; k < steps; ++k) {
+                const double t0 = now_ns();
+                vds_optimize(&course[k], &p, &warm, &r);
+                t[k] = elapsed(t0);
+                sink += r.state.eta_vmp;
+            }
+            const double warm_med = quantile(t, steps, 0.5), warm_p99 = quantile(t, steps, 0.99);
+            double gap = -HUGE_VAL, prev[VDS_MAX_WHEELS];
+            size_t m = 0;
+            for (size_t k = 0; k < nl_steps && k < steps; ++k, ++m) {
+                vds_optimize(&course[k], &p, NULL, &r);
+                double t0 = now_ns();
+                const ref_result c = nlopt_from(&course[k], &p, NULL);
+                t[m] = elapsed(t0);
+                t0 = now_ns();
+                const ref_result w = nlopt_from(&course[k], &p, k > 0 ? prev : NULL);
+                t2[m] = elapsed(t0);
+                memcpy(prev, w.ok ? w.u : c.u, sizeof prev);
+                if (c.ok && r.status == VDS_OK)
+                    gap = fmax(gap, r.state.eta_vmp - c.eta_vmp);
+                if (w.ok && r.status == VDS_OK)
+                    gap = fmax(gap, r.state.eta_vmp - w.eta_vmp);
+            }
+            const double nl_cold = quantile(t, m, 0.5), nl_warm = quantile(t2, m, 0.5);
+            printf("%-10s %2zu  %7.3fus %7.3fus %7.3fus  %8.1fus %8.1fus  %6.0fx %6.0fx  %9.2g\n",
+                   vds_normalization_name(p.norm), base.n, cold * 1e-3, warm_med * 1e-3,
+                   warm_p99 * 1e-3, nl_cold * 1e-3, nl_warm * 1e-3, nl_cold / cold,
+                   nl_warm / warm_med, gap);
+        }
+    }
+    (void)sink;
+}
+
+static void floor_rows(size_t steps, vds_vehicle *course, double *t, double *t2)
+{
+    vds_vehicle_spec spec;
+    vds_vehicle_preset("paper-4x4", &spec);
+    make_course(&spec.model, steps, course);
+    vds_opt_problem p;
+    vds_opt_problem_default(&spec.model, VDS_NORM_RATIO_SUM, &p);
+    vds_opt_result r;
+    vds_state st;
+    vds_opt_warm warm;
+    memset(&warm, 0, sizeof warm);
+    double worst = 0.0;
+    for (size_t k = 0; k < steps; ++k) {
+        double t0 = now_ns();
+        closed_form(&course[k], &p, &st);
+        t[k] = elapsed(t0);
+        t0 = now_ns();
+        vds_optimize(&course[k], &p, &warm, &r);
+        t2[k] = elapsed(t0);
+        worst = fmax(worst, fabs(r.state.eta_vmp - st.eta_vmp));
+    }
+    const double ref = quantile(t, steps, 0.5), vds = quantile(t2, steps, 0.5);
+    printf("\n2. The floor, ratio-sum, n = 4, warm: closed-form reference %.3f us, vds %.3f us "
+           "(%.2fx); max |eta_vds - eta_reference| = %.2g\n", ref * 1e-3, vds * 1e-3, vds / ref,
+           worst);
+    const double u[4] = {4.3, 4.3, 4.3, 4.3};
+    for (size_t k = 0; k < steps; ++k) {
+        const double t0 = now_ns();
+        vds_evaluate(&course[k], u, NULL, &st);
+        t[k] = elapsed(t0);
+    }
+    printf("3. vds_evaluate, n = 4 (one Eq. 26 solve and the state): median %.3f us, p99 %.3f us\n",
+           quantile(t, steps, 0.5) * 1e-3, quantile(t, steps, 0.99) * 1e-3);
+}
+
+/* A random vehicle and constrained problem (the ranges of tests/test_optimize.c). */
+static void random_problem(size_t n, vds_normalization norm, vds_vehicle *v, vds_opt_problem *p)
+{
+    memset(v, 0, sizeof *v);
+    v->n = n;
+    v->u_fd = uni(3.0, 6.0);
+    double cap = 0.0, r_mean = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        vds_wheel *w = &v->wheel[i];
+        w->r0_m = uni(0.45, 0.55);
+        w->K_x_N = uni(1e5, 5e5);
+        w->traction.law = VDS_TRACTION_EXPONENTIAL;
+        w->traction.mu_px = uni(0.2, 0.9);
+        w->traction.R_z_N = uni(5e3, 3e4);
+        w->traction.k = uni(2.0, 12.0);
+        cap += w->traction.mu_px * w->traction.R_z_N;
+        r_mean += w->r0_m / (double)n;
+    }
+    v->omega0_rad_s = uni(4.0, 10.0) * v->u_fd / r_mean;
+    v->F_sum_N = uni(0.05, 0.7) * cap;
+    vds_opt_problem_default(v, norm, p);
+    if (uniform() < 0.5)
+        for (size_t i = 0; i < n; ++i) {
+            p->u_min[i] = uni(0.6, 0.97) * v->u_fd;
+            p->u_max[i] = uni(1.03, 1.5) * v->u_fd;
+        }
+    if (uniform() < 0.3)
+        for (size_t i = 0; i < n; ++i)
+            p->T_max_N_m[i] = uni(0.8, 2.5) * v->F_sum_N / (double)n * v->wheel[i].r0_m;
+    if (uniform() < 0.2)
+        for (size_t i = 0; i < n; ++i)
+            p->P_max_W[i] = uni(0.8, 3.0) * v->F_sum_N / (double)n * v->omega0_rad_s *
+                            v->wheel[i].r0_m / v->u_fd;
+    if (uniform() < 0.2)
+        for (size_t i = 0; i < n; ++i)
+            p->omega_max_rad_s[i] = v->omega0_rad_s / (uni(0.75, 0.98) * v->u_fd);
+}
+
+static void worst_rows(size_t count, double *t, double *work)
+{
+    const vds_normalization norms[] = {VDS_NORM_RATIO_SUM, VDS_NORM_MEAN_SPEED, VDS_NORM_POWER,
+                                       VDS_NORM_NONE};
+    printf("\n4. Worst cases: %zu random constrained problems per row, cold calls\n", count);
+    printf("%-10s %2s  %9s %9s %10s %8s  %8s %8s  %6s\n", "norm", "n", "median", "p99", "worst",
+           "worst/med", "work med", "work max", "ok");
+    vds_vehicle v;
+    vds_opt_problem p;
+    vds_opt_result r;
+    for (size_t ni = 0; ni < 4; ++ni)
+        for (size_t n = 2; n <= 16; ++n) {
+            size_t ok = 0;
+            for (size_t k = 0; k < count; ++k) {
+                random_problem(n, norms[ni], &v, &p);
+                if (p.norm == VDS_NORM_POWER && !(p.power_W > 0.0))
+                    p.power_W = v.F_sum_N * v.omega0_rad_s * v.wheel[0].r0_m / v.u_fd;
+                const double t0 = now_ns();
+                const vds_status st = vds_optimize(&v, &p, NULL, &r);
+                t[k] = elapsed(t0);
+                work[k] = (double)r.iterations;
+                ok += st == VDS_OK;
+            }
+            const double med = quantile(t, count, 0.5), p99 = quantile(t, count, 0.99);
+            const double worst = quantile(t, count, 1.0);
+            const double wmed = quantile(work, count, 0.5), wmax = quantile(work, count, 1.0);
+            printf("%-10s %2zu  %7.2fus %7.2fus %8.2fus %8.1f  %8.0f %8.0f  %5.1f%%\n",
+                   vds_normalization_name(norms[ni]), n, med * 1e-3, p99 * 1e-3, worst * 1e-3,
+                   worst / med, wmed, wmax, 100.0 * (double)ok / (double)count);
+        }
+}
+
+static void skid_rows(vds_vehicle *course, double *t)
+{
+    vds_vehicle_spec spec;
+    vds_vehicle_preset("paper-4x4", &spec);
+    const size_t steps = 300;
+    const vds_normalization norms[] = {VDS_NORM_RATIO_SUM, VDS_NORM_MEAN_SPEED, VDS_NORM_POWER};
+    printf("\n5. --allow-skid (exact global solve, offline path), %zu course steps, warm\n", steps);
+    printf("%-10s %2s  %10s %10s %10s  %s\n", "norm", "n", "median", "mean", "p99", "budget reached");
+    for (size_t si = 0; si < 2; ++si) {
+        const vds_vehicle base = repeated(&spec.model, si ? 8 : 4);
+        make_course(&base, steps, course);
+        for (size_t ni = 0; ni < 3; ++ni) {
+            vds_opt_problem p;
+            vds_opt_problem_default(&base, norms[ni], &p);
+            p.no_skid = 0;
+            vds_opt_warm warm;
+            memset(&warm, 0, sizeof warm);
+            vds_opt_result r;
+            size_t budget = 0;
+            for (size_t k = 0; k < steps; ++k) {
+                const double t0 = now_ns();
+                budget += vds_optimize(&course[k], &p, &warm, &r) == VDS_BUDGET_REACHED;
+                t[k] = elapsed(t0);
+            }
+            const double mean = mean_of(t, steps);
+            printf("%-10s %2zu  %8.1fus %8.1fus %8.1fus  %zu\n", vds_normalization_name(p.norm),
+                   base.n, quantile(t, steps, 0.5) * 1e-3, mean * 1e-3,
+                   quantile(t, steps, 0.99) * 1e-3, budget);
+        }
+    }
 }
 
 int main(int argc, char **argv)
 {
     const size_t steps = argc > 1 ? (size_t)atol(argv[1]) : 20000;
-    const size_t nlopt_steps = argc > 2 ? (size_t)atol(argv[2]) : 200;
-    vds_vehicle_spec spec;
-    vds_vehicle_preset("paper-4x4", &spec);
-    const vds_vehicle v4 = spec.model, v8 = eight_by_eight(&spec.model);
-    vds_vehicle *course = malloc(steps * sizeof *course);
-    double *t = malloc(steps * sizeof *t);
-    if (!course || !t)
+    const size_t random = argc > 2 ? (size_t)atol(argv[2]) : 100000;
+    const size_t nl_steps = argc > 3 ? (size_t)atol(argv[3]) : 200;
+    size_t cap = steps > random ? steps : random;
+    if (cap < 10000)
+        cap = 10000;
+    vds_vehicle *course = malloc((steps > 300 ? steps : 300) * sizeof *course);
+    double *t = malloc(cap * sizeof *t), *t2 = malloc(cap * sizeof *t2);
+    if (!course || !t || !t2)
         return 1;
-    printf("vds_optimize vs NLopt SLSQP, %zu steps per row (NLopt: first %zu steps)\n", steps,
-           nlopt_steps);
-    printf("%-11s %2s  %10s %10s  %10s %10s  %11s %11s  %9s  %10s\n", "norm", "n",
-           "cold med", "cold p99", "warm med", "warm p99", "NLopt med", "NLopt p99",
-           "ratio", "eta gap");
-    const vds_normalization norms[] = {VDS_NORM_RATIO_SUM, VDS_NORM_MEAN_SPEED, VDS_NORM_POWER,
-                                       VDS_NORM_NONE};
-    volatile double sink = 0.0;
-    for (int row = 0; row < 4; ++row) {
-        /* rows 2, 3: --allow-skid, the exact global (offline) path, on fewer steps */
-        const int vi = row % 2, skid = row / 2;
-        const vds_vehicle *base = vi == 0 ? &v4 : &v8;
-        const size_t n_steps = skid && steps > 300 ? 300 : steps;
-        make_course(base, steps, course);
-        if (row == 2)
-            printf("--allow-skid (exact global solve), %zu steps per row\n", n_steps);
-        for (size_t ni = 0; ni < 4; ++ni) {
-            vds_opt_problem p;
-            vds_opt_problem_default(base, norms[ni], &p);
-            p.no_skid = !skid;
-            vds_opt_result r;
-            /* cold */
-            for (size_t k = 0; k < n_steps; ++k) {
-                const double t0 = now_ns();
-                vds_optimize(&course[k], &p, NULL, &r);
-                t[k] = now_ns() - t0;
-                sink += r.state.eta_vmp;
-            }
-            const double cold_med = quantile(t, n_steps, 0.5), cold_p99 = quantile(t, n_steps, 0.99);
-            /* warm */
-            vds_opt_warm warm;
-            memset(&warm, 0, sizeof warm);
-            for (size_t k = 0; k < n_steps; ++k) {
-                const double t0 = now_ns();
-                vds_optimize(&course[k], &p, &warm, &r);
-                t[k] = now_ns() - t0;
-                sink += r.state.eta_vmp;
-            }
-            const double warm_med = quantile(t, n_steps, 0.5), warm_p99 = quantile(t, n_steps, 0.99);
-            /* NLopt on the first nlopt_steps instances */
-            double gap = -HUGE_VAL;
-            size_t m = 0;
-            for (size_t k = 0; k < nlopt_steps && k < n_steps; ++k) {
-                vds_optimize(&course[k], &p, NULL, &r);
-                double start[VDS_MAX_WHEELS];
-                for (size_t i = 0; i < base->n; ++i)
-                    start[i] = base->u_fd;
-                if (p.norm == VDS_NORM_RATIO_SUM)
-                    for (size_t i = 0; i < base->n; ++i)
-                        start[i] = p.ratio_sum / (double)base->n;
-                const double t0 = now_ns();
-                const ref_result ref = ref_optimize(&course[k], &p, start, 1, 1e-9, 1e-12, 5000);
-                t[m++] = now_ns() - t0;
-                if (ref.ok && r.status == VDS_OK && r.state.eta_vmp - ref.eta_vmp > gap)
-                    gap = r.state.eta_vmp - ref.eta_vmp;
-            }
-            const double nl_med = quantile(t, m, 0.5), nl_p99 = quantile(t, m, 0.99);
-            printf("%-11s %2zu  %8.2fus %8.2fus  %8.2fus %8.2fus  %9.1fus %9.1fus  %8.0fx  %10.2g\n",
-                   vds_normalization_name(p.norm), base->n, cold_med * 1e-3, cold_p99 * 1e-3,
-                   warm_med * 1e-3, warm_p99 * 1e-3, nl_med * 1e-3, nl_p99 * 1e-3,
-                   nl_med / warm_med, gap);
-        }
+    for (size_t k = 0; k < 10000; ++k) { /* the timer's own cost */
+        const double t0 = now_ns();
+        t[k] = now_ns() - t0;
     }
-    printf("ratio = NLopt median / vds warm median; eta gap = max(eta_vds - eta_NLopt) "
-           "(positive: vds better)\n");
+    timer_cost_ns = quantile(t, 10000, 0.5);
+    printf("vds optimizer benchmark (timer cost %.0f ns, subtracted)\n", timer_cost_ns);
+    course_rows(steps, nl_steps, course, t, t2);
+    floor_rows(steps, course, t, t2);
+    worst_rows(random, t, t2);
+    skid_rows(course, t);
     free(course);
     free(t);
-    return sink == 12345.0;
+    free(t2);
+    return 0;
 }

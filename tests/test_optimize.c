@@ -168,6 +168,14 @@ static void random_instances_against_nlopt(void **state)
         }
         const ref_result ref = ref_optimize(&v, &p, starts, ns, 1e-11, 1e-15, 3000);
         if (st != VDS_OK) {
+            if (ref.ok && getenv("VDS_DEBUG_DUMP")) { /* the instance, to replay it */
+                FILE *df = fopen(getenv("VDS_DEBUG_DUMP"), "wb");
+                if (df) {
+                    fwrite(&v, sizeof v, 1, df);
+                    fwrite(&p, sizeof p, 1, df);
+                    fclose(df);
+                }
+            }
             if (ref.ok)
                 fail_msg("instance %d (n=%zu, %s): vds says infeasible, NLopt found eta %.12f "
                          "(violation %.2g)", t, n, vds_normalization_name(p.norm), ref.eta_vmp,

@@ -42,19 +42,21 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
     c->ftol_N = 1e-13 * c->scale_N;
 }
 
-double opt_force(const opt_ctx *c, size_t i, double s, double *dF)
+double opt_force(opt_ctx *c, size_t i, double s, double *dF)
 {
     /* Eq. (25), exponential law: -expm1 keeps the digits of F near s = 0 */
     const opt_wheel *w = &c->w[i];
+    ++c->iterations;
     const double em1 = expm1(-w->k * fabs(s));
     if (dF)
         *dF = w->slope0 * (1.0 + em1);
     return s < 0.0 ? w->F_max * em1 : -w->F_max * em1;
 }
 
-double opt_ln_m(const opt_ctx *c, size_t i, double s, double *dlnm)
+double opt_ln_m(opt_ctx *c, size_t i, double s, double *dlnm)
 {
     const opt_wheel *w = &c->w[i];
+    ++c->iterations;
     const double q = 1.0 - s;
     switch (c->cost) {
     case VDS_NORM_MEAN_SPEED:
@@ -79,7 +81,7 @@ double opt_ln_m(const opt_ctx *c, size_t i, double s, double *dlnm)
     return w->log_r - w->log_slope0 + w->k * s;
 }
 
-double opt_phi(const opt_ctx *c, size_t i, double s)
+double opt_phi(opt_ctx *c, size_t i, double s)
 {
     const opt_wheel *w = &c->w[i];
     switch (c->cost) {
@@ -91,7 +93,7 @@ double opt_phi(const opt_ctx *c, size_t i, double s)
     return -w->r * (1.0 - s);
 }
 
-static double sum_phi(const opt_ctx *c)
+static double sum_phi(opt_ctx *c)
 {
     double Phi = 0.0;
     for (size_t i = 0; i < c->n; ++i)
@@ -99,7 +101,7 @@ static double sum_phi(const opt_ctx *c)
     return Phi;
 }
 
-double opt_speed_from_budget(const opt_ctx *c)
+double opt_speed_from_budget(opt_ctx *c)
 {
     const double Phi = sum_phi(c), w0 = c->veh->omega0_rad_s;
     switch (c->p->norm) {
@@ -111,7 +113,7 @@ double opt_speed_from_budget(const opt_ctx *c)
     return 0.0;
 }
 
-double opt_budget_gap(const opt_ctx *c, double V)
+double opt_budget_gap(opt_ctx *c, double V)
 {
     const double Phi = sum_phi(c), w0 = c->veh->omega0_rad_s;
     switch (c->p->norm) {

@@ -53,6 +53,7 @@ static int ratio_sum_all_free(opt_ctx *c)
         A += c->w[i].F_max;
         B += c->w[i].r / c->w[i].k;
     }
+    c->iterations += (int)c->n; /* one closed-form slip per wheel */
     const double e = (A - c->veh->F_sum_N) / B; /* e^{-mu} = 1 / lambda */
     if (!(e > 0.0))
         return 0;
@@ -118,7 +119,6 @@ static double wheel_slip_at(opt_ctx *c, size_t i, double mu, double *ds)
         s = fmin(fmax((mu + w->log_r + w->log_slope0) / (w->k + 2.0), c->lo[i]), c->hi[i]);
     for (;;) {
         const double g = opt_ln_m(c, i, s, &d) - mu;
-        ++c->iterations;
         vds_root_take(&r, s, g, d);
         const vds_root_outcome o = vds_root_test(&r);
         if (o == VDS_ROOT_CAP)
@@ -189,10 +189,12 @@ static void ratio_sum_sweep(opt_ctx *c, const double *dF_lo, const double *dF_hi
 }
 
 /*
- * Joint Newton on (s_free, mu) with the active set of mu: ln m_i(s_i) = mu for the free wheels
- * and sum F_i = F_sum, linearized together (one law evaluation per wheel per step). Accepted
- * only if it converges with every free wheel strictly inside its bounds and the KKT signs of
- * the wheels at bounds hold; otherwise 0 and the safeguarded method runs (same KKT point).
+ * Active-set Newton on (s_free, mu): ln m_i(s_i) = mu for the free wheels and sum F_i = F_sum,
+ * linearized together (one law evaluation per wheel per step). A free wheel that a step takes
+ * past a bound is fixed there; at convergence a fixed wheel whose KKT sign is wrong (mu above
+ * L_lo at its lower bound, below L_hi at its upper one) is freed again. Accepted only when it
+ * converges with every sign right, within OPT_JOINT_NEWTON_STEPS + 2n steps; otherwise 0 and
+ * the safeguarded method runs (the same KKT point).
  */
 static int joint_newton(opt_ctx *c, double mu)
 {
@@ -206,10 +208,11 @@ static int joint_newton(opt_ctx *c, double mu)
         if (!fixed[i] && !(s[i] > c->lo[i] && s[i] < c->hi[i]))
             s[i] = wheel_slip_at(c, i, mu, &ds);
     }
-    for (int it = 0; it < OPT_JOINT_NEWTON_STEPS; ++it) {
+    const int steps = OPT_JOINT_NEWTON_STEPS + 2 * (int)c->n;
+    for (int it = 0; it < steps; ++it) {
         double G = -F_sum, A = 0.0, B = 0.0, g[VDS_MAX_WHEELS], d[VDS_MAX_WHEELS], worst = 0.0;
         for (size_t i = 0; i < c->n; ++i) {
-            double dF;
+            double dF = 0.0;
             G += fixed[i] < 0 ? c->F_lo[i] : fixed[i] > 0 ? c->F_hi[i] : opt_force(c, i, s[i], &dF);
             if (fixed[i])
                 continue;
@@ -217,16 +220,21 @@ static int joint_newton(opt_ctx *c, double mu)
             A += dF / d[i]; /* d(sum F)/d(mu) along the linearized slips */
             B += dF * g[i] / d[i];
             worst = fmax(worst, fabs(g[i]));
-            ++c->iterations;
         }
         if (fabs(G) <= c->ftol_N && worst <= 4.0 * c->p->tol_rel * (1.0 + fabs(mu))) {
+            int freed = 0;
             for (size_t i = 0; i < c->n; ++i) /* KKT signs of the wheels at bounds */
-                if ((fixed[i] < 0 && mu > c->L_lo[i]) || (fixed[i] > 0 && mu < c->L_hi[i]))
-                    return 0;
-            memcpy(c->s, s, c->n * sizeof s[0]);
-            c->mu = mu;
-            c->have_mu = 1;
-            return 1;
+                if ((fixed[i] < 0 && mu > c->L_lo[i]) || (fixed[i] > 0 && mu < c->L_hi[i])) {
+                    fixed[i] = 0;
+                    freed = 1;
+                }
+            if (!freed) {
+                memcpy(c->s, s, c->n * sizeof s[0]);
+                c->mu = mu;
+                c->have_mu = 1;
+                return 1;
+            }
+            continue;
         }
         if (!(A > 0.0))
             return 0;
@@ -237,8 +245,13 @@ static int joint_newton(opt_ctx *c, double mu)
             if (fixed[i])
                 continue;
             s[i] += (dmu - g[i]) / d[i];
-            if (!(s[i] > c->lo[i] && s[i] < c->hi[i]))
-                return 0;
+            if (!(s[i] > c->lo[i])) { /* past a bound: fixed there */
+                s[i] = c->lo[i];
+                fixed[i] = -1;
+            } else if (!(s[i] < c->hi[i])) {
+                s[i] = c->hi[i];
+                fixed[i] = 1;
+            }
         }
     }
     return 0;
@@ -357,43 +370,81 @@ static int speed_bounds_hold(opt_ctx *c, double V)
     return 1;
 }
 
-/* Inner solve at speed V with that speed's bounds; psi(V) (+HUGE_VAL if infeasible). */
-static vds_status solve_at_speed(opt_ctx *c, double V, double *psi)
+/* The search value at speed V: negative at or below the optimum speed, positive above it
+ * (too fast for the bounds, or over the budget); never zero. Leaves V's solution in c->s when
+ * *fits is set (the bounds admit F_sum and the inner minimum fits the budget). */
+static double probe(opt_ctx *c, double V, int *fits)
 {
-    opt_bounds_at_speed(c, V, 0);
-    const vds_status st = opt_kkt_inner(c);
-    *psi = st == VDS_OK ? opt_budget_gap(c, V) : HUGE_VAL;
-    return st;
+    double m;
+    *fits = 0;
+    const int side = opt_speed_side(c, V, 0, &m);
+    if (side < 0)
+        return m - 1.0; /* too slow for the ratio bounds: the optimum is faster */
+    if (side > 0)
+        return 1.0 - m;
+    if (opt_kkt_inner(c) != VDS_OK)
+        return 1.0; /* the edge of the box, to rounding: treat as too fast */
+    const double psi = c->p->norm == VDS_NORM_NONE ? -1.0 : opt_budget_gap(c, V);
+    *fits = psi <= 0.0;
+    if (*fits && V > c->V_fit) { /* the fastest fitting point so far: the answer's candidate */
+        c->V_fit = V;
+        c->mu_fit = c->mu;
+        memcpy(c->s_fit, c->s, c->n * sizeof c->s[0]);
+    }
+    return psi <= 0.0 ? psi - 1e-300 : psi;
 }
 
-/* The largest V in [V_low, V_high] with psi(V) <= 0, psi(V_low) <= 0 < psi(V_high): regula falsi
- * in ln V (roots.h); the feasible end of the final bracket. */
-static double budget_root(opt_ctx *c, double V_low, double f_low, double V_high, double f_high)
+/* The largest V with probe <= 0, below V_top: a bracket from V_top down (the bounds usually cut
+ * the V-free optimum by little), then regula falsi in ln V (roots.h). */
+static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
 {
+    static const double steps[] = {1.0, 1.0 - 1e-6, 1.0 - 1e-4, 1.0 - 1e-2, 0.9, 0.5};
+    const double V_ref = c->veh->omega0_rad_s * c->w[0].r / c->veh->u_fd;
+    const double V_small = 1e-12 * V_ref;
+    double V_hi = V_top, f_hi = 1.0, V_lo = V_top, f_lo = 1.0;
+    int fits = 0;
+    c->V_fit = 0.0;
+    for (int k = 0;; ++k) {
+        V_lo = k < 6 ? V_top * steps[k] : V_lo * 0.1;
+        if (V_lo < V_small)
+            return VDS_INFEASIBLE;
+        f_lo = probe(c, V_lo, &fits);
+        if (f_lo < 0.0)
+            break;
+        V_hi = V_lo;
+        f_hi = f_lo;
+    }
+    if (V_lo == V_top && fits) { /* the top itself fits */
+        *V_out = V_top;
+        return VDS_OK;
+    }
     vds_root_opts o = c->roots;
     o.tol_x_abs = c->p->tol_rel;
     o.tol_x_rel = 0.0;
     vds_root r;
-    /* feasible points (psi <= 0) are negative values, never zero */
-    vds_root_set(&r, VDS_ROOT_ILLINOIS, log(V_low), f_low - 1e-300, log(V_high), f_high, &o);
+    vds_root_set(&r, VDS_ROOT_ILLINOIS, log(V_lo), f_lo, log(V_hi), f_hi, &o);
     for (;;) {
         const double t = vds_root_next(&r);
-        double f;
-        if (solve_at_speed(c, exp(t), &f) != VDS_OK)
-            f = HUGE_VAL;
-        vds_root_take(&r, t, f <= 0.0 ? f - 1e-300 : f, 0.0);
+        vds_root_take(&r, t, probe(c, exp(t), &fits), 0.0);
         const vds_root_outcome out = vds_root_test(&r);
         if (out == VDS_ROOT_CAP)
             c->capped = 1;
         if (out != VDS_ROOT_CONTINUE)
             break;
     }
-    return exp(r.fa < 0.0 ? r.a : r.b);
+    /* the fastest point that fitted (the bracket's negative end, or below it): its own slips,
+     * not a new solve there, whose rounding could fall on the other side of psi = 0 */
+    if (!(c->V_fit > 0.0))
+        return VDS_INFEASIBLE; /* the slowest speed the bounds admit is over the budget */
+    memcpy(c->s, c->s_fit, c->n * sizeof c->s[0]);
+    c->mu = c->mu_fit;
+    *V_out = c->V_fit;
+    return VDS_OK;
 }
 
 vds_status opt_kkt_solve(opt_ctx *c, double *V_out, int *speed_bounded)
 {
-    double V_top = HUGE_VAL, psi;
+    double V_top = HUGE_VAL;
     *speed_bounded = 1;
     if (c->p->norm != VDS_NORM_NONE) {
         /* fast path: the bounds that do not depend on V, then V from the budget */
@@ -406,7 +457,7 @@ vds_status opt_kkt_solve(opt_ctx *c, double *V_out, int *speed_bounded)
             return st;
         const double V = opt_speed_from_budget(c);
         if (c->p->norm == VDS_NORM_POWER && c->p->power_W == 0.0 && c->veh->F_sum_N <= 0.0) {
-            V_top = HUGE_VAL; /* no load, no power: the budget never binds, the bounds decide */
+            /* no load, no power: the budget never binds, the bounds decide */
         } else if (!(V > 0.0) || !isfinite(V)) {
             return VDS_INFEASIBLE;
         } else if (speed_bounds_hold(c, V)) {
@@ -417,25 +468,10 @@ vds_status opt_kkt_solve(opt_ctx *c, double *V_out, int *speed_bounded)
             V_top = V; /* the V-free optimum bounds the speed from above */
         }
     }
-    double V_low, V_high;
-    vds_status st = opt_speed_interval(c, V_top, 0, &V_low, &V_high);
-    if (st != VDS_OK)
-        return st;
-    st = solve_at_speed(c, V_high, &psi);
-    for (int it = 0; st != VDS_OK && it < OPT_EDGE_STEPS; ++it) /* step inside the rounding edge */
-        st = solve_at_speed(c, V_high *= 1.0 - 1e-15 * (double)(1 << (it < 30 ? it : 30)), &psi);
-    if (st != VDS_OK)
-        return st;
-    if (c->p->norm == VDS_NORM_NONE || psi <= 0.0) {
-        *V_out = V_high; /* the top speed fits the budget: a bound depending on V decides */
-        return VDS_OK;
-    }
-    double psi_low;
-    if (solve_at_speed(c, V_low, &psi_low) != VDS_OK || !(psi_low <= 0.0))
+    /* without skid V = omega_i r_i (1 - s_i) <= omega_0 r_i / u_lo,i for every wheel */
+    for (size_t i = 0; i < c->n; ++i)
+        V_top = fmin(V_top, c->veh->omega0_rad_s * c->w[i].r / c->w[i].u_lo);
+    if (!isfinite(V_top)) /* no lower ratio bound (none needs one; a budget bounds V_top) */
         return VDS_INFEASIBLE;
-    const double V = budget_root(c, V_low, psi_low, V_high, psi);
-    if (solve_at_speed(c, V, &psi) != VDS_OK)
-        return VDS_ERR_NO_CONVERGENCE;
-    *V_out = V;
-    return VDS_OK;
+    return outer_search(c, V_top, V_out);
 }

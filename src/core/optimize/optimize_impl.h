@@ -58,9 +58,13 @@ typedef struct {
     double s[VDS_MAX_WHEELS];       /* slippages of the current solution */
     double mu;                      /* ln lambda of the current solution */
     int have_mu;
-    int iterations;                 /* work done: model evaluations of one wheel, all solves */
+    int iterations;                 /* work: one-wheel law evaluations (force, marginal cost, or
+                                       both), counted where they happen (opt_force, opt_ln_m,
+                                       skid.c's law_ratios) */
     int capped;                     /* 1: a 1-D solve reached its cap (reported as a status) */
     int budget_reached;             /* 1: the global (skid) search reached its work budget */
+    double s_P[VDS_MAX_WHEELS];     /* speed.c: the last power-cap slip of each wheel (warm) */
+    double V_fit, mu_fit, s_fit[VDS_MAX_WHEELS]; /* kkt.c: the fastest fitting speed probed */
     /* skid.c: slips where a wheel's marginal cost turns (they depend on k only) */
     double breaks[VDS_MAX_WHEELS][2];
     int n_breaks[VDS_MAX_WHEELS];
@@ -70,19 +74,23 @@ typedef struct {
 /* ---- context.c ---------------------------------------------------------------------------- */
 void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p);
 /* F_i(s) [N] and dF_i/ds into *dF (if not NULL): one transcendental call. Any sign of s. */
-double opt_force(const opt_ctx *c, size_t i, double s, double *dF);
+double opt_force(opt_ctx *c, size_t i, double s, double *dF);
 /* ln m_i(s) for s >= 0 and d ln m_i / ds (if not NULL), for the cost of c. */
-double opt_ln_m(const opt_ctx *c, size_t i, double s, double *dlnm);
+double opt_ln_m(opt_ctx *c, size_t i, double s, double *dlnm);
 /* phi_i(s), any sign of s. */
-double opt_phi(const opt_ctx *c, size_t i, double s);
+double opt_phi(opt_ctx *c, size_t i, double s);
 /* The speed V at which the slippages in c->s meet the budget exactly; 0 for none. */
-double opt_speed_from_budget(const opt_ctx *c);
+double opt_speed_from_budget(opt_ctx *c);
 /* psi(V) for the slippages in c->s, scaled to be relative: <= 0 where they fit the budget at V. */
-double opt_budget_gap(const opt_ctx *c, double V);
+double opt_budget_gap(opt_ctx *c, double V);
 
 /* ---- speed.c ------------------------------------------------------------------------------ */
 /* Slip bounds at speed V into c->lo, c->hi (skid: the V-free lower bounds may be negative). */
 void opt_bounds_at_speed(opt_ctx *c, double V, int skid);
+/* Where the bounds at speed V stand: -1 too slow (a lower-type condition fails: some wheel
+ * would need u > u_max, or sum F(lo) > F_sum), +1 too fast (an upper-type one fails), 0 they
+ * admit sum F = F_sum; the governing margin into *margin. Leaves V's bounds in c->lo, c->hi. */
+int opt_speed_side(opt_ctx *c, double V, int skid, double *margin);
 /* The speeds [*V_low, *V_high] (V_high <= V_top) where the bounds admit sum F = F_sum;
  * VDS_INFEASIBLE if there are none. */
 vds_status opt_speed_interval(opt_ctx *c, double V_top, int skid, double *V_low, double *V_high);

@@ -89,9 +89,10 @@ static double cost(const global_ctx *g, size_t i, double s)
 
 /* ln(dF/ds), F/(dF/ds) and (d2F/ds2)/(dF/ds) of wheel i at s, any sign (exponential law):
  * F' = mu R_z k e^{-k|s|}, F / F' = sign(s) (e^{k|s|} - 1) / k, F'' / F' = -k sign(s). */
-static double law_ratios(const opt_ctx *c, size_t i, double s, double *R, double *d2)
+static double law_ratios(opt_ctx *c, size_t i, double s, double *R, double *d2)
 {
     const opt_wheel *w = &c->w[i];
+    ++c->iterations;
     const double ks = w->k * fabs(s);
     *R = (s < 0.0 ? -1.0 : 1.0) * expm1(ks) / w->k;
     *d2 = s < 0.0 ? w->k : -w->k;
@@ -101,7 +102,7 @@ static double law_ratios(const opt_ctx *c, size_t i, double s, double *R, double
 /* Marginal cost sign dphi_i/dF_i at slippage s and its derivative in s (any sign of s). */
 static double marginal(const global_ctx *g, size_t i, double s, double *dm_ds)
 {
-    const opt_ctx *c = g->c;
+    opt_ctx *c = g->c;
     double R, d2, m;
     const double q = 1.0 - s;
     const double log_dF = law_ratios(c, i, s, &R, &d2); /* ln F', F/F', F''/F' */
@@ -397,7 +398,6 @@ static void solve_rising(global_ctx *g)
     for (;;) {
         double dT;
         const double T = others_force(g, lam, &dT) - g->F_sum;
-        ++g->c->iterations;
         const double yv = asinh(lam);
         vds_root_take(&r, yv, T, dT * cosh(yv));
         const vds_root_outcome out = vds_root_test(&r);
@@ -485,7 +485,6 @@ static void solve_falling(global_ctx *g, const piece *fp)
     int examined = 0;
     for (; top > 0 && examined < SKID_BB_INTERVALS; ++examined) {
         const bb_interval v = st[--top];
-        ++g->c->iterations;
         /* F_j rises and the others' force falls with s_j: T is enclosed by these */
         if (v.Fx + v.Oy > c0 + tol || v.Fy + v.Ox < c0 - tol)
             continue;

@@ -24,11 +24,11 @@ static double slip_at_power(opt_ctx *c, size_t i, double V, double s_cap)
     /* g(s) = F(s) - Q (1 - s) rises from -Q at s = 0 to > 0 at s_cap */
     vds_root r;
     vds_root_set(&r, VDS_ROOT_NEWTON, 0.0, -Q, s_cap, 1.0, &c->roots);
-    double s = 0.5 * s_cap;
+    /* from the last cap of this wheel (the searches in V move it little), else the middle */
+    double s = c->s_P[i] > 0.0 && c->s_P[i] < s_cap ? c->s_P[i] : 0.5 * s_cap;
     for (;;) {
         double dF;
         const double g = opt_force(c, i, s, &dF) - Q * (1.0 - s);
-        ++c->iterations;
         vds_root_take(&r, s, g, dF + Q);
         const vds_root_outcome o = vds_root_test(&r);
         if (o == VDS_ROOT_CAP)
@@ -41,7 +41,7 @@ static double slip_at_power(opt_ctx *c, size_t i, double V, double s_cap)
     double x = vds_root_x(&r);
     for (int it = 0; it < OPT_EDGE_STEPS && x > r.a && opt_force(c, i, x, NULL) > Q * (1.0 - x); ++it)
         x = fmax(r.a, x - 4.0 * c->p->tol_rel * (1.0 + (double)it) * x);
-    return opt_force(c, i, x, NULL) > Q * (1.0 - x) ? r.a : x;
+    return c->s_P[i] = opt_force(c, i, x, NULL) > Q * (1.0 - x) ? r.a : x;
 }
 
 void opt_bounds_at_speed(opt_ctx *c, double V, int skid)
@@ -112,6 +112,32 @@ static double switch_speed(opt_ctx *c, int upper, int skid, double V_a, double V
             break;
     }
     return r.fa < 0.0 ? exp(r.a) : exp(r.b);
+}
+
+int opt_speed_side(opt_ctx *c, double V, int skid, double *margin)
+{
+    opt_bounds_at_speed(c, V, skid);
+    double F_lo = 0.0, F_hi = 0.0, m_low = HUGE_VAL, m_high = HUGE_VAL;
+    for (size_t i = 0; i < c->n; ++i) {
+        const double x = V / (c->veh->omega0_rad_s * c->w[i].r);
+        const double L0 = skid ? c->w[i].lo0 : fmax(c->w[i].lo0, 0.0);
+        m_low = fmin(m_low, c->hi[i] - (1.0 - c->w[i].u_max * x));
+        m_high = fmin(m_high, c->hi[i] - L0);
+        F_lo += opt_force(c, i, c->lo[i], NULL);
+        F_hi += opt_force(c, i, c->hi[i], NULL);
+    }
+    m_low = fmin(m_low, (c->veh->F_sum_N - F_lo) / c->scale_N);
+    m_high = fmin(m_high, (F_hi - c->veh->F_sum_N) / c->scale_N);
+    if (m_high < 0.0) { /* too fast (also when both fail: the interval is empty) */
+        *margin = m_high;
+        return 1;
+    }
+    if (m_low < 0.0) {
+        *margin = m_low;
+        return -1;
+    }
+    *margin = fmin(m_low, m_high);
+    return 0;
 }
 
 vds_status opt_speed_interval(opt_ctx *c, double V_top, int skid, double *V_low, double *V_high)

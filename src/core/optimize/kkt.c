@@ -29,20 +29,18 @@
 
 #include "optimize_impl.h"
 
-/* Forces, slopes and ln m at the bounds; dF_lo/dF_hi into the arrays given (may be NULL). */
-static void bound_values(opt_ctx *c, double *dF_lo, double *dF_hi)
+/* Forces, slopes (unless opt_speed_side left them) and ln m at the bounds, into c. */
+static void bound_values(opt_ctx *c)
 {
     for (size_t i = 0; i < c->n; ++i) {
-        double a, b;
-        c->F_lo[i] = opt_force(c, i, c->lo[i], &a);
-        c->F_hi[i] = opt_force(c, i, c->hi[i], &b);
+        if (!c->forces_ready) {
+            c->F_lo[i] = opt_force(c, i, c->lo[i], &c->dF_lo[i]);
+            c->F_hi[i] = opt_force(c, i, c->hi[i], &c->dF_hi[i]);
+        }
         c->L_lo[i] = opt_ln_m(c, i, c->lo[i], NULL);
         c->L_hi[i] = opt_ln_m(c, i, c->hi[i], NULL);
-        if (dF_lo)
-            dF_lo[i] = a;
-        if (dF_hi)
-            dF_hi[i] = b;
     }
+    c->forces_ready = 1;
 }
 
 /* ratio-sum with every wheel free: the closed form; 0 if a slip leaves its bounds. */
@@ -319,13 +317,13 @@ static double cold_mu(opt_ctx *c)
 
 vds_status opt_kkt_inner(opt_ctx *c)
 {
+    c->unique_mu = 1;
     for (size_t i = 0; i < c->n; ++i)
         if (!(c->lo[i] <= c->hi[i]))
             return VDS_INFEASIBLE;
     if (c->cost == VDS_NORM_RATIO_SUM && ratio_sum_all_free(c))
         return VDS_OK;
-    double dF_lo[VDS_MAX_WHEELS], dF_hi[VDS_MAX_WHEELS];
-    bound_values(c, dF_lo, dF_hi);
+    bound_values(c);
     const double F_sum = c->veh->F_sum_N;
     double F_lo = 0.0, F_hi = 0.0, mu_a = HUGE_VAL, mu_b = -HUGE_VAL;
     for (size_t i = 0; i < c->n; ++i) {
@@ -338,6 +336,7 @@ vds_status opt_kkt_inner(opt_ctx *c)
         return VDS_INFEASIBLE;
     if (F_sum <= F_lo || F_sum >= F_hi) { /* every wheel at one of its bounds */
         const int low = F_sum <= F_lo;
+        c->unique_mu = 0;
         for (size_t i = 0; i < c->n; ++i)
             c->s[i] = low ? c->lo[i] : c->hi[i];
         c->mu = low ? mu_a : mu_b;
@@ -345,7 +344,7 @@ vds_status opt_kkt_inner(opt_ctx *c)
         return VDS_OK;
     }
     if (c->cost == VDS_NORM_RATIO_SUM) {
-        ratio_sum_sweep(c, dF_lo, dF_hi);
+        ratio_sum_sweep(c, c->dF_lo, c->dF_hi);
         return VDS_OK;
     }
     const double mu0 = c->have_mu && c->mu > mu_a && c->mu < mu_b ? c->mu : cold_mu(c);
@@ -370,14 +369,68 @@ static int speed_bounds_hold(opt_ctx *c, double V)
     return 1;
 }
 
+/* d psi / d ln V at the inner solution in c->s, by the envelope theorem: only the bounds that
+ * move with V change the minimum, d(min sum phi) = sum over wheels on such a bound of
+ * (phi_i' - lambda F_i') db_i (the bound's multiplier), with db_i / d ln V = -u_max x_i (lower
+ * ratio bound), -u_lo x_i (upper ratio or motor-speed bound) or -F_i V / (F_i' V + P_max,i)
+ * (the power cap: F V = P_max (1 - s)). 0 when the multiplier is not unique (every wheel at a
+ * bound): the root search bisects then. */
+static double psi_slope(opt_ctx *c, double V)
+{
+    if (!c->unique_mu)
+        return 0.0;
+    const double lambda = exp(c->mu), w0 = c->veh->omega0_rad_s;
+    double dPhi = 0.0, Phi = 0.0;
+    for (size_t i = 0; i < c->n; ++i) {
+        const opt_wheel *w = &c->w[i];
+        const double si = c->s[i], x = V / (w0 * w->r), q = 1.0 - si;
+        Phi += opt_phi(c, i, si);
+        double db = 0.0;
+        if (si == c->lo[i] && c->lo[i] > fmax(w->lo0, 0.0))
+            db = -w->u_max * x;
+        else if (si == c->hi[i] && c->hi[i] < w->hi0) {
+            if (c->hi[i] == 1.0 - w->u_lo * x)
+                db = -w->u_lo * x;
+            else { /* the power cap */
+                double dF;
+                const double F = opt_force(c, i, si, &dF);
+                db = -F * V / (dF * V + w->P_max);
+            }
+        }
+        if (db == 0.0)
+            continue;
+        double dF;
+        const double F = opt_force(c, i, si, &dF);
+        double dphi; /* phi_i'(s) */
+        switch (c->cost) {
+        case VDS_NORM_MEAN_SPEED: dphi = 1.0 / (w->r * q * q); break;
+        case VDS_NORM_POWER: dphi = (dF * q + F) / (q * q); break;
+        default: dphi = w->r; break;
+        }
+        dPhi += (dphi - lambda * dF) * db;
+    }
+    switch (c->p->norm) { /* the derivatives of opt_budget_gap's scaled forms */
+    case VDS_NORM_RATIO_SUM: return (dPhi + c->p->ratio_sum * V / w0) / c->p->ratio_sum;
+    case VDS_NORM_MEAN_SPEED: return (V * dPhi + Phi * V) / w0;
+    case VDS_NORM_POWER: return (V * dPhi + Phi * V) / fmax(c->p->power_W, 1e-300);
+    case VDS_NORM_NONE: break;
+    }
+    return 0.0;
+}
+
 /* The search value at speed V: negative at or below the optimum speed, positive above it
  * (too fast for the bounds, or over the budget); never zero. Leaves V's solution in c->s when
  * *fits is set (the bounds admit F_sum and the inner minimum fits the budget). */
-static double probe(opt_ctx *c, double V, int *fits)
+static double probe(opt_ctx *c, double V, int *fits, double *slope)
 {
     double m;
     *fits = 0;
+    *slope = 0.0;
     const int side = opt_speed_side(c, V, 0, &m);
+    if (side == 2) {
+        c->box_empty = 1; /* no speed fits at all */
+        return 1.0 - m;
+    }
     if (side < 0)
         return m - 1.0; /* too slow for the ratio bounds: the optimum is faster */
     if (side > 0)
@@ -386,6 +439,8 @@ static double probe(opt_ctx *c, double V, int *fits)
         return 1.0; /* the edge of the box, to rounding: treat as too fast */
     const double psi = c->p->norm == VDS_NORM_NONE ? -1.0 : opt_budget_gap(c, V);
     *fits = psi <= 0.0;
+    if (c->p->norm != VDS_NORM_NONE)
+        *slope = psi_slope(c, V);
     if (*fits && V > c->V_fit) { /* the fastest fitting point so far: the answer's candidate */
         c->V_fit = V;
         c->mu_fit = c->mu;
@@ -398,17 +453,20 @@ static double probe(opt_ctx *c, double V, int *fits)
  * the V-free optimum by little), then regula falsi in ln V (roots.h). */
 static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
 {
-    static const double steps[] = {1.0, 1.0 - 1e-6, 1.0 - 1e-4, 1.0 - 1e-2, 0.9, 0.5};
+    static const double steps[] = {1.0, 1.0 - 1e-3, 1.0 - 3e-2, 0.8, 0.5, 0.2};
     const double V_ref = c->veh->omega0_rad_s * c->w[0].r / c->veh->u_fd;
     const double V_small = 1e-12 * V_ref;
-    double V_hi = V_top, f_hi = 1.0, V_lo = V_top, f_lo = 1.0;
+    double V_hi = V_top, f_hi = 1.0, V_lo = V_top, f_lo = 1.0, d_lo = 0.0;
     int fits = 0;
     c->V_fit = 0.0;
+    c->box_empty = 0;
     for (int k = 0;; ++k) {
         V_lo = k < 6 ? V_top * steps[k] : V_lo * 0.1;
         if (V_lo < V_small)
             return VDS_INFEASIBLE;
-        f_lo = probe(c, V_lo, &fits);
+        f_lo = probe(c, V_lo, &fits, &d_lo);
+        if (c->box_empty)
+            return VDS_INFEASIBLE;
         if (f_lo < 0.0)
             break;
         V_hi = V_lo;
@@ -418,18 +476,39 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
         *V_out = V_top;
         return VDS_OK;
     }
+    if (!fits) {
+        /* the bracket jumped from above the budget (or too fast) to too slow: the slowest speed
+         * the ratio bounds admit, V_low, decides. Its switch by regula falsi on the smooth
+         * lower-type margin, not by bisection on the jump; then psi there. */
+        V_lo = opt_switch_speed(c, 0, 0, V_lo, V_hi);
+        f_lo = probe(c, V_lo, &fits, &d_lo);
+        if (!fits)
+            return VDS_INFEASIBLE; /* over the budget at the slowest admissible speed */
+    }
     vds_root_opts o = c->roots;
     o.tol_x_abs = c->p->tol_rel;
     o.tol_x_rel = 0.0;
+    /* safeguarded Newton in ln V with psi's slope where the probe has one (bisection where it
+     * has none: outside the box, or a multiplier that is not unique) */
     vds_root r;
-    vds_root_set(&r, VDS_ROOT_ILLINOIS, log(V_lo), f_lo, log(V_hi), f_hi, &o);
-    for (;;) {
+    vds_root_set(&r, VDS_ROOT_NEWTON, log(V_lo), f_lo, log(V_hi), f_hi, &o);
+    vds_root_take(&r, log(V_lo), f_lo, d_lo);
+    while (vds_root_test(&r) == VDS_ROOT_CONTINUE && !c->box_empty) {
         const double t = vds_root_next(&r);
-        vds_root_take(&r, t, probe(c, exp(t), &fits), 0.0);
-        const vds_root_outcome out = vds_root_test(&r);
-        if (out == VDS_ROOT_CAP)
-            c->capped = 1;
-        if (out != VDS_ROOT_CONTINUE)
+        double slope;
+        const double f = probe(c, exp(t), &fits, &slope);
+        vds_root_take(&r, t, f, slope);
+    }
+    if (vds_root_test(&r) == VDS_ROOT_CAP)
+        c->capped = 1;
+    /* Newton may converge from above (every point just over the budget): step down from the
+     * root by its own error until a point fits */
+    double delta = fmax(r.dfx > 0.0 && r.fx > 0.0 ? 2.0 * r.fx / r.dfx : 0.0, o.tol_x_abs);
+    for (int k = 0; k < OPT_EDGE_STEPS && c->V_fit < exp(r.x) && exp(r.x - delta) > c->V_fit;
+         ++k, delta *= 2.0) {
+        double slope;
+        probe(c, exp(r.x - delta), &fits, &slope);
+        if (fits)
             break;
     }
     /* the fastest point that fitted (the bracket's negative end, or below it): its own slips,
@@ -452,6 +531,7 @@ vds_status opt_kkt_solve(opt_ctx *c, double *V_out, int *speed_bounded)
             c->lo[i] = fmax(c->w[i].lo0, 0.0);
             c->hi[i] = c->w[i].hi0;
         }
+        c->forces_ready = 0;
         const vds_status st = opt_kkt_inner(c);
         if (st != VDS_OK)
             return st;

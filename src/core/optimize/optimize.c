@@ -149,6 +149,7 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
         }
     }
     res->speed_bounded = bounded;
+    res->iterations = c.iterations; /* the work, also when the call fails */
     if (st == VDS_OK && c.capped)
         st = VDS_ERR_NO_CONVERGENCE;
     if (st == VDS_OK && (st = finish(&c, V, res)) == VDS_OK && c.budget_reached)

@@ -54,10 +54,13 @@ typedef struct {
     /* the current solve */
     double lo[VDS_MAX_WHEELS], hi[VDS_MAX_WHEELS];     /* slip bounds */
     double F_lo[VDS_MAX_WHEELS], F_hi[VDS_MAX_WHEELS]; /* forces there [N] */
+    double dF_lo[VDS_MAX_WHEELS], dF_hi[VDS_MAX_WHEELS]; /* and their slopes [N] */
+    int forces_ready;               /* 1: F_lo .. dF_hi belong to the current lo, hi */
     double L_lo[VDS_MAX_WHEELS], L_hi[VDS_MAX_WHEELS]; /* ln m there */
     double s[VDS_MAX_WHEELS];       /* slippages of the current solution */
     double mu;                      /* ln lambda of the current solution */
     int have_mu;
+    int unique_mu;                  /* 0: every wheel at a bound, any mu in an interval fits */
     int iterations;                 /* work: one-wheel law evaluations (force, marginal cost, or
                                        both), counted where they happen (opt_force, opt_ln_m,
                                        skid.c's law_ratios) */
@@ -65,6 +68,7 @@ typedef struct {
     int budget_reached;             /* 1: the global (skid) search reached its work budget */
     double s_P[VDS_MAX_WHEELS];     /* speed.c: the last power-cap slip of each wheel (warm) */
     double V_fit, mu_fit, s_fit[VDS_MAX_WHEELS]; /* kkt.c: the fastest fitting speed probed */
+    int box_empty;                  /* kkt.c: a probe found the speed interval empty */
     /* skid.c: slips where a wheel's marginal cost turns (they depend on k only) */
     double breaks[VDS_MAX_WHEELS][2];
     int n_breaks[VDS_MAX_WHEELS];
@@ -88,9 +92,13 @@ double opt_budget_gap(opt_ctx *c, double V);
 /* Slip bounds at speed V into c->lo, c->hi (skid: the V-free lower bounds may be negative). */
 void opt_bounds_at_speed(opt_ctx *c, double V, int skid);
 /* Where the bounds at speed V stand: -1 too slow (a lower-type condition fails: some wheel
- * would need u > u_max, or sum F(lo) > F_sum), +1 too fast (an upper-type one fails), 0 they
- * admit sum F = F_sum; the governing margin into *margin. Leaves V's bounds in c->lo, c->hi. */
+ * would need u > u_max, or sum F(lo) > F_sum), +1 too fast (an upper-type one fails), 2 both
+ * (then no speed fits: V_high < V < V_low), 0 they admit sum F = F_sum; the governing margin
+ * into *margin. Leaves V's bounds in c->lo, c->hi and the forces there in c->F_lo .. dF_hi. */
 int opt_speed_side(opt_ctx *c, double V, int skid, double *margin);
+/* The switch of the lower-type (upper = 0) or upper-type (upper = 1) box conditions between
+ * V_a and V_b (where they differ), by regula falsi in ln V; returns the end where they hold. */
+double opt_switch_speed(opt_ctx *c, int upper, int skid, double V_a, double V_b);
 /* The speeds [*V_low, *V_high] (V_high <= V_top) where the bounds admit sum F = F_sum;
  * VDS_INFEASIBLE if there are none. */
 vds_status opt_speed_interval(opt_ctx *c, double V_top, int skid, double *V_low, double *V_high);

@@ -56,6 +56,7 @@ void opt_bounds_at_speed(opt_ctx *c, double V, int skid)
         c->lo[i] = fmax(L0, 1.0 - w->u_max * x);
         c->hi[i] = hi;
     }
+    c->forces_ready = 0;
 }
 
 /* Margin of the lower-type conditions (>= 0 where they hold, above a speed). */
@@ -94,7 +95,7 @@ static double side_value(double m) { return m >= 0.0 ? -(m + 1e-300) : -m; }
 
 /* The switch of a margin between V_a and V_b (margins of opposite signs), by regula falsi in
  * ln V; returns the end where it holds. */
-static double switch_speed(opt_ctx *c, int upper, int skid, double V_a, double V_b)
+double opt_switch_speed(opt_ctx *c, int upper, int skid, double V_a, double V_b)
 {
     vds_root_opts o = c->roots;
     o.tol_x_abs = 1e-15 * fmax(1.0, fabs(log(V_b)));
@@ -123,12 +124,17 @@ int opt_speed_side(opt_ctx *c, double V, int skid, double *margin)
         const double L0 = skid ? c->w[i].lo0 : fmax(c->w[i].lo0, 0.0);
         m_low = fmin(m_low, c->hi[i] - (1.0 - c->w[i].u_max * x));
         m_high = fmin(m_high, c->hi[i] - L0);
-        F_lo += opt_force(c, i, c->lo[i], NULL);
-        F_hi += opt_force(c, i, c->hi[i], NULL);
+        F_lo += c->F_lo[i] = opt_force(c, i, c->lo[i], &c->dF_lo[i]);
+        F_hi += c->F_hi[i] = opt_force(c, i, c->hi[i], &c->dF_hi[i]);
     }
+    c->forces_ready = 1; /* the inner solve at these bounds reuses them */
     m_low = fmin(m_low, (c->veh->F_sum_N - F_lo) / c->scale_N);
     m_high = fmin(m_high, (F_hi - c->veh->F_sum_N) / c->scale_N);
-    if (m_high < 0.0) { /* too fast (also when both fail: the interval is empty) */
+    if (m_high < 0.0 && m_low < 0.0) { /* both fail: V < V_low and V > V_high, none fits */
+        *margin = fmin(m_low, m_high);
+        return 2;
+    }
+    if (m_high < 0.0) {
         *margin = m_high;
         return 1;
     }
@@ -154,10 +160,10 @@ vds_status opt_speed_interval(opt_ctx *c, double V_top, int skid, double *V_low,
     if (!(V_big > V_small) || margin_high(c, V_small, skid) < 0.0)
         return VDS_INFEASIBLE;
     *V_high = margin_high(c, V_big, skid) >= 0.0 ? V_big
-                                                  : switch_speed(c, 1, skid, V_small, V_big);
+                                                  : opt_switch_speed(c, 1, skid, V_small, V_big);
     if (margin_low(c, *V_high, skid) < 0.0)
         return VDS_INFEASIBLE;
     *V_low = margin_low(c, V_small, skid) >= 0.0 ? V_small
-                                                 : switch_speed(c, 0, skid, V_small, *V_high);
+                                                 : opt_switch_speed(c, 0, skid, V_small, *V_high);
     return *V_low <= *V_high ? VDS_OK : VDS_INFEASIBLE;
 }

@@ -69,7 +69,8 @@ if(NOT VDS_CORE_ONLY)
 
   # --- full library: files, analysis, simulation (cJSON, GSL, OpenMP) ---------------------------
   set(VDS_SOURCES src/io/json_read.c src/io/vehicle_file.c src/io/terrain_file.c
-    src/analysis/sweep.c src/sim/terrain.c src/sim/simulate.c)
+    src/analysis/sweep.c src/analysis/paper_reference.c src/analysis/study.c
+    src/sim/terrain.c src/sim/simulate.c)
   add_library(vds_obj OBJECT ${VDS_SOURCES})
   target_include_directories(vds_obj PRIVATE ${VDS_LIB_INCLUDE} ${VDS_CORE_INCLUDE})
   target_link_libraries(vds_obj PRIVATE PkgConfig::CJSON PkgConfig::GSL OpenMP::OpenMP_C)

@@ -1,10 +1,13 @@
-/* Shared pieces of the vds command line: exit codes, option parsing, vehicle loading. */
+/* Shared pieces of the vds command line: exit codes, the vehicle and course options, loading
+ * them, the status-to-exit-code map and JSON output. */
 #ifndef VDS_CLI_COMMON_H
 #define VDS_CLI_COMMON_H
 
 #include <cjson/cJSON.h>
-#include <stdio.h>
+#include <stddef.h>
 
+#include "cli_opt.h"
+#include "cli_out.h"
 #include "vds/simulate.h"
 #include "vds/terrain.h"
 #include "vds/vehicle.h"
@@ -20,61 +23,52 @@ enum {
     VDS_EXIT_NUMERIC = 5     /* a solver did not converge (a bug: please report it) */
 };
 
-/* Iterates "--name value" / "--name=value" options. */
-typedef struct {
-    int argc;
-    char **argv;
-    int i;             /* next argument */
-    const char *name;  /* current option, e.g. "--ratios" */
-    const char *value; /* its value, when taken */
-    const char *inline_value;
-    const char *cmd;   /* command name for messages */
-    char name_buf[64]; /* the option name of a "--name=value" argument */
-} cli_args;
-
-void cli_args_init(cli_args *a, const char *cmd, int argc, char **argv);
-/* Next option; 0 at the end. A non-option argument is an error (returns -1). */
-int cli_next(cli_args *a);
-/* 1 if the current option is `name`. */
-int cli_is(const cli_args *a, const char *name);
-/* Takes the value of the current option; NULL (and a message) if missing. */
-const char *cli_value(cli_args *a);
-/* Fails if the current flag was given a value with '='. */
-int cli_no_value(cli_args *a);
-/* Prints "vds CMD: unknown option"; returns VDS_EXIT_USAGE. */
-int cli_unknown(const cli_args *a);
-
-/* Strict number parsing of an option value; messages name the option and value. */
-int cli_parse_double(const char *cmd, const char *opt, const char *text, double lo, double hi,
-                     double *out);
-int cli_parse_int(const char *cmd, const char *opt, const char *text, long lo, long hi, long *out);
-/* Comma-separated list of exactly n numbers in (lo, hi]. */
-int cli_parse_list(const char *cmd, const char *opt, const char *text, size_t n, double lo,
-                   double hi, double *out);
+/* The meanings --help prints for the codes every command shares. */
+extern const char cli_exit_ok[], cli_exit_usage[], cli_exit_input[], cli_exit_io[],
+    cli_exit_numeric[];
 
 /* Vehicle selection: --vehicle FILE or --preset NAME (default paper-4x4). */
 typedef struct {
     const char *file;
     const char *preset;
 } cli_vehicle_opt;
-/* Handles --vehicle/--preset; 1 if the current option was one of them, -1 on error. */
-int cli_vehicle_option(cli_args *a, cli_vehicle_opt *v);
-/* The options every command starts with: --vehicle, --preset and --help (printing `help`).
- * Returns 0 if the current option is none of them, 1 if it was handled, 2 if help was printed
- * (the command returns VDS_EXIT_OK), -1 on error (VDS_EXIT_USAGE). */
-int cli_common_option(cli_args *a, cli_vehicle_opt *v, const char *help);
 
-/* Options of a course (vds simulate, vds report). */
+#define CLI_VEHICLE_OPTIONS(type, member)                                                        \
+    {.name = "vehicle", .kind = CLI_TEXT, .offset = offsetof(type, member.file),                 \
+     .metavar = "FILE", .help = "vehicle description (JSON, docs/vehicle-file.md)",              \
+     .allowed = "a readable regular file", .group = "vehicle"},                                  \
+    {.name = "preset", .kind = CLI_TEXT, .offset = offsetof(type, member.preset),                \
+     .metavar = "NAME", .help = "built-in vehicle", .sval = "paper-4x4",                         \
+     .names = vds_vehicle_preset_names, .group = "vehicle"}
+
+/* The course: terrain, length, step, seed (vds simulate, vds report); runs and threads are the
+ * Monte Carlo's. */
 typedef struct {
     const char *terrain_file, *terrain_preset;
     double distance_m, dx_m;
     long seed, runs, threads;
 } cli_course_opt;
-/* Defaults: nsl, 1000 m, 0.02 m, seed 1, `runs` runs, all threads. */
-cli_course_opt cli_course_defaults(long runs);
-/* Handles --terrain, --terrain-preset, --distance, --step, --seed, --runs, --threads with the
- * value `val`: 1 if it was one of them, 0 if not, -1 on a bad value. */
-int cli_course_option(cli_args *a, const char *val, cli_course_opt *c);
+
+#define CLI_COURSE_OPTIONS(type, member)                                                         \
+    {.name = "terrain", .kind = CLI_TEXT, .offset = offsetof(type, member.terrain_file),         \
+     .metavar = "FILE", .help = "terrain description (JSON, docs/terrain-file.md)",              \
+     .allowed = "a readable regular file", .group = "terrain"},                                  \
+    {.name = "terrain-preset", .kind = CLI_TEXT, .offset = offsetof(type, member.terrain_preset), \
+     .metavar = "NAME", .help = "built-in terrain", .sval = "nsl",                               \
+     .names = vds_terrain_preset_names, .group = "terrain"},                                     \
+    {.name = "distance", .kind = CLI_REAL, .offset = offsetof(type, member.distance_m),          \
+     .metavar = "M", .help = "course length [m]", .dval = 1000.0, .lo = 1e-3, .hi = 1e6},        \
+    {.name = "step", .kind = CLI_REAL, .offset = offsetof(type, member.dx_m), .metavar = "M",    \
+     .help = "step along the course [m]; at most 2e7 steps", .dval = 0.02, .lo = 1e-6,          \
+     .hi = 10.0},                                                                                \
+    {.name = "seed", .kind = CLI_WHOLE, .offset = offsetof(type, member.seed), .metavar = "S",   \
+     .help = "terrain seed", .dval = 1, .lo = 0, .hi = 4294967295.0}
+
+#define CLI_THREADS_OPTION(type, member)                                                         \
+    {.name = "threads", .kind = CLI_WHOLE, .offset = offsetof(type, member.threads),             \
+     .metavar = "T", .help = "threads for the Monte Carlo (OpenMP); results do not depend on it", \
+     .dval = 0, .deflt = "all cores", .lo = 1, .hi = 1024}
+
 /* Copies distance, step and seed into a simulation configuration. */
 void cli_course_to_config(const cli_course_opt *c, vds_sim_config *cfg);
 /* Checks the course and loads its terrain for the vehicle; returns an exit code. */
@@ -84,18 +78,14 @@ int cli_load_course(const char *cmd, const cli_course_opt *c, const vds_vehicle_
 /* Loads the vehicle; returns an exit code. */
 int cli_load_vehicle(const char *cmd, const cli_vehicle_opt *v, vds_vehicle_spec *spec);
 
-/* Maps a model status to an exit code. */
+/* Maps a library status to an exit code: the one place where that happens. */
 int cli_exit_for_status(vds_status st);
 
-/* Prints a cJSON object to stdout followed by a newline, frees it; returns an exit code. */
-int cli_print_json(cJSON *obj);
+/* Writes a cJSON object followed by a newline, frees it; returns an exit code (VDS_EXIT_IO if
+ * out of memory; a failed write is reported when o is closed). */
+int cli_print_json(const char *cmd, cli_out *o, cJSON *obj);
 
 /* Adds a number, or null when it is not finite (never NaN in JSON). */
 void cli_json_number(cJSON *obj, const char *key, double v);
-
-/* Opens an output file, printing a message on failure. */
-FILE *cli_open_output(const char *cmd, const char *path);
-/* Closes it; returns VDS_EXIT_OK or VDS_EXIT_IO with a message. */
-int cli_close_output(const char *cmd, const char *path, FILE *f);
 
 #endif

@@ -1,5 +1,6 @@
 /* vds eval: one configuration of ratios through the model of Eqs. (3)-(30). */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -7,48 +8,63 @@
 #include "commands.h"
 #include "vds/model.h"
 
-static const char *const eval_help =
-    "usage: vds eval [--vehicle FILE | --preset NAME] --ratios u1,...,un [--json]\n"
-    "\n"
+typedef struct {
+    cli_vehicle_opt vehicle;
+    const char *ratios;
+    int json;
+} eval_args;
+
+static const cli_opt eval_opts[] = {
+    CLI_VEHICLE_OPTIONS(eval_args, vehicle),
+    {.name = "ratios", .kind = CLI_LIST, .offset = offsetof(eval_args, ratios), .metavar = "LIST",
+     .help = "the gear ratios u_i of the driven wheels, in the vehicle's order", .lo = 1e-6, .hi = 1e6, .flags = CLI_REQUIRED},
+    {.name = "json", .kind = CLI_SET, .offset = offsetof(eval_args, json),
+     .help = "print one JSON object (docs/json-output.md)"},
+};
+
+static const cli_exit_doc eval_exits[] = {
+    {0, cli_exit_ok},
+    {1, cli_exit_usage},
+    {2, cli_exit_input},
+    {3, "the vehicle cannot move with these ratios: immobilized or no equilibrium (the state "
+        "is printed without slippages and forces)"},
+    {4, cli_exit_io},
+    {5, cli_exit_numeric},
+};
+
+static const cli_command eval_cmd = {
+    "eval",
     "Evaluates one set of gear ratios (one per driven wheel, in the vehicle's wheel\n"
     "order): generalized rolling radius (Eq. 24), kinematic discrepancy (Eq. 11),\n"
     "generalized slippage s_da from Eq. (26), tire slippages (Eq. 16), forces\n"
-    "(Eq. 25), torques T = F r0, velocities and the mobility index eta_vmp (Eq. 29).\n"
-    "\n"
-    "  --vehicle FILE   vehicle description (JSON, docs/vehicle-file.md)\n"
-    "  --preset NAME    built-in vehicle; default paper-4x4\n"
-    "  --ratios LIST    n comma-separated ratios u_i > 0\n"
-    "  --json           print one JSON object (docs/json-output.md)\n"
-    "  --help           this text\n"
-    "\n"
-    "Exit codes: 0 ok, 1 usage, 2 invalid input, 3 immobilized, 4 I/O, 5 no convergence.\n";
+    "(Eq. 25), torques T = F r0, velocities and the mobility index eta_vmp (Eq. 29).\n",
+    eval_opts, CLI_COUNT(eval_opts), eval_exits, CLI_COUNT(eval_exits)};
 
-static void print_text(const vds_vehicle_spec *spec, const vds_state *st)
+static void print_text(cli_out *o, const vds_vehicle_spec *spec, const vds_state *st)
 {
-    printf("vehicle %s, %zu driven wheels, omega_0 = %.6f rad/s, F_sum = %.3f N\n", spec->name,
-           st->n, spec->model.omega0_rad_s, spec->model.F_sum_N);
-    printf("status            %s\n", vds_status_word(st->status));
-    printf("r_a0 [m]          %.9f   (Eq. 24)\n", st->r_a0_m);
-    printf("r_a0* [m]         %.9f   (Eq. 27)\n", st->r_a0_star_m);
-    printf("V_a [m/s]         %.6f\n", st->V_a_m_s);
-    printf("V_a* [m/s]        %.6f\n", st->V_a_star_m_s);
-    if (st->status == VDS_OK) {
-        printf("s_da              %.6f   (Eq. 26)\n", st->s_da);
-        printf("V_x [m/s]         %.6f\n", st->V_x_m_s);
-        printf("eta_vmp           %.6f   (Eq. 29; Eq. 30 gives %.6f)\n", st->eta_vmp,
-               st->eta_vmp_eq30);
-        printf("s_dv              %.6f   (Eq. 22)\n", st->s_dv);
+    cli_out_printf(o, "vehicle %s, %zu driven wheels, omega_0 = %s rad/s, F_sum = %s N\n",
+                   spec->name, st->n, cli_fixed(spec->model.omega0_rad_s, 6).s,
+                   cli_fixed(spec->model.F_sum_N, 3).s);
+    cli_out_printf(o, "status            %s\n", vds_status_word(st->status));
+    cli_out_printf(o, "r_a0 [m]          %s   (Eq. 24)\n", cli_fixed(st->r_a0_m, 9).s);
+    cli_out_printf(o, "r_a0* [m]         %s   (Eq. 27)\n", cli_fixed(st->r_a0_star_m, 9).s);
+    cli_out_printf(o, "V_a [m/s]         %s\n", cli_fixed(st->V_a_m_s, 6).s);
+    cli_out_printf(o, "V_a* [m/s]        %s\n", cli_fixed(st->V_a_star_m_s, 6).s);
+    const int ok = st->status == VDS_OK;
+    if (ok) {
+        cli_out_printf(o, "s_da              %s   (Eq. 26)\n", cli_fixed(st->s_da, 6).s);
+        cli_out_printf(o, "V_x [m/s]         %s\n", cli_fixed(st->V_x_m_s, 6).s);
+        cli_out_printf(o, "eta_vmp           %s   (Eq. 29; Eq. 30 gives %s)\n",
+                       cli_fixed(st->eta_vmp, 6).s, cli_fixed(st->eta_vmp_eq30, 6).s);
+        cli_out_printf(o, "s_dv              %s   (Eq. 22)\n", cli_fixed(st->s_dv, 6).s);
     }
-    printf("\n%-8s %9s %10s %10s %12s %12s %10s\n", "wheel", "u", "m_H", "s", "F_x [N]",
-           "T [N m]", "V_t [m/s]");
-    for (size_t i = 0; i < st->n; ++i) {
-        if (st->status == VDS_OK)
-            printf("%-8s %9.5f %10.6f %10.6f %12.3f %12.3f %10.5f\n", spec->info[i].name, st->u[i],
-                   st->m_H[i], st->s[i], st->F_x_N[i], st->torque_N_m[i], st->V_t_m_s[i]);
-        else
-            printf("%-8s %9.5f %10.6f %10s %12s %12s %10.5f\n", spec->info[i].name, st->u[i],
-                   st->m_H[i], "-", "-", "-", st->V_t_m_s[i]);
-    }
+    cli_out_printf(o, "\n%-8s %9s %10s %10s %12s %12s %10s\n", "wheel", "u", "m_H", "s",
+                   "F_x [N]", "T [N m]", "V_t [m/s]");
+    for (size_t i = 0; i < st->n; ++i)
+        cli_out_printf(o, "%-8s %9s %10s %10s %12s %12s %10s\n", spec->info[i].name,
+                       cli_fixed(st->u[i], 5).s, cli_fixed(st->m_H[i], 6).s,
+                       ok ? cli_fixed(st->s[i], 6).s : "-", ok ? cli_fixed(st->F_x_N[i], 3).s : "-",
+                       ok ? cli_fixed(st->torque_N_m[i], 3).s : "-", cli_fixed(st->V_t_m_s[i], 5).s);
 }
 
 static cJSON *state_json(const vds_vehicle_spec *spec, const vds_state *st)
@@ -85,52 +101,25 @@ static cJSON *state_json(const vds_vehicle_spec *spec, const vds_state *st)
     return o;
 }
 
-int cmd_eval(int argc, char **argv)
+int cmd_eval(cli_out *so, int argc, char **argv)
 {
-    cli_args a;
-    cli_vehicle_opt vo = {NULL, NULL};
-    const char *ratios = NULL;
-    int json = 0, r;
-    cli_args_init(&a, "eval", argc, argv);
-    while ((r = cli_next(&a)) > 0) {
-        const int v = cli_common_option(&a, &vo, eval_help);
-        if (v < 0)
-            return VDS_EXIT_USAGE;
-        if (v == 2)
-            return VDS_EXIT_OK;
-        if (v > 0)
-            continue;
-        if (cli_is(&a, "--ratios")) {
-            if (!(ratios = cli_value(&a)))
-                return VDS_EXIT_USAGE;
-        } else if (cli_is(&a, "--json")) {
-            if (!cli_no_value(&a))
-                return VDS_EXIT_USAGE;
-            json = 1;
-        } else {
-            return cli_unknown(&a);
-        }
-    }
-    if (r < 0)
-        return VDS_EXIT_USAGE;
+    eval_args a;
+    const int parsed = cli_parse(&eval_cmd, so, argc, argv, &a);
+    if (parsed != CLI_PARSED)
+        return parsed == CLI_HELP ? VDS_EXIT_OK : VDS_EXIT_USAGE;
     vds_vehicle_spec spec;
-    int code = cli_load_vehicle("eval", &vo, &spec);
+    int code = cli_load_vehicle("eval", &a.vehicle, &spec);
     if (code != VDS_EXIT_OK)
         return code;
-    if (!ratios) {
-        fprintf(stderr, "vds eval: option --ratios is required: %zu comma-separated ratios > 0 (see vds eval --help)\n",
-                spec.model.n);
-        return VDS_EXIT_USAGE;
-    }
     double u[VDS_MAX_WHEELS];
-    if (!cli_parse_list("eval", "--ratios", ratios, spec.model.n, 0.0, 1e6, u))
+    if (!cli_parse_list("eval", cli_find(&eval_cmd, "ratios"), a.ratios, spec.model.n, u))
         return VDS_EXIT_USAGE;
     vds_state st;
     const vds_status status = vds_evaluate(&spec.model, u, NULL, &st);
-    if (json)
-        code = cli_print_json(state_json(&spec, &st));
+    if (a.json)
+        code = cli_print_json("eval", so, state_json(&spec, &st));
     else
-        print_text(&spec, &st);
+        print_text(so, &spec, &st);
     if (status != VDS_OK)
         fprintf(stderr, "vds eval: %s\n", vds_status_message(status));
     return code != VDS_EXIT_OK ? code : cli_exit_for_status(status);

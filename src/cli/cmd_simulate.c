@@ -1,5 +1,6 @@
 /* vds simulate: the 1000 m course, open differentials against locked ratios and the VDS. */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,212 +10,230 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "outputs.h"
+#include "vds/paper_reference.h"
 #include "vds/simulate.h"
 
-static const char *const simulate_help =
-    "usage: vds simulate [--vehicle FILE | --preset NAME] [--terrain FILE | --terrain-preset nsl]\n"
-    "                    [--distance M] [--step M] [--seed S] [--drivelines open,locked,vds]\n"
-    "                    [--norm ratio-sum|mean-speed|power] [--sum VALUE] [--allow-skid]\n"
-    "                    [--runs N] [--threads T] [--csv FILE] [--json] [--quiet]\n"
-    "\n"
+typedef struct {
+    cli_vehicle_opt vehicle;
+    cli_course_opt course;
+    unsigned drivelines;
+    int norm;
+    double sum;
+    int no_skid, json, quiet;
+    const char *csv;
+} simulate_args;
+
+static const cli_choice driveline_choices[] = {
+    {"open", VDS_DRIVELINE_OPEN, 0}, {"locked", VDS_DRIVELINE_LOCKED, 0},
+    {"vds", VDS_DRIVELINE_VDS, 0},   {NULL, 0, 0},
+};
+
+static const cli_choice sim_norm_choices[] = {
+    {"ratio-sum", VDS_NORM_RATIO_SUM, 0}, {"mean-speed", VDS_NORM_MEAN_SPEED, 0},
+    {"power", VDS_NORM_POWER, 0},         {NULL, 0, 0},
+};
+
+static const cli_opt simulate_opts[] = {
+    CLI_VEHICLE_OPTIONS(simulate_args, vehicle),
+    CLI_COURSE_OPTIONS(simulate_args, course),
+    {.name = "drivelines", .kind = CLI_CHOICES, .offset = offsetof(simulate_args, drivelines),
+     .metavar = "LIST", .help = "the drivelines to compare", .choices = driveline_choices,
+     .ival = (1 << VDS_DRIVELINE_OPEN) | (1 << VDS_DRIVELINE_LOCKED) | (1 << VDS_DRIVELINE_VDS),
+     .deflt = "all three"},
+    {.name = "norm", .kind = CLI_CHOICE, .offset = offsetof(simulate_args, norm), .metavar = "NAME",
+     .help = "VDS normalization (docs/optimizer.md)", .ival = VDS_NORM_RATIO_SUM,
+     .choices = sim_norm_choices},
+    {.name = "sum", .kind = CLI_REAL, .offset = offsetof(simulate_args, sum), .metavar = "VALUE",
+     .help = "ratio-sum U or mean-speed K (power always uses the open driveline's power at each "
+             "instant)", .dval = NAN, .deflt = "n u_fd or n / u_fd", .lo = 1e-6, .hi = 1e12},
+    {.name = "allow-skid", .kind = CLI_CLEAR, .offset = offsetof(simulate_args, no_skid), .ival = 1,
+     .help = "let the VDS skid wheels (exact global solve, ~17 ms per step; at most 8 wheels)"},
+    {.name = "runs", .kind = CLI_WHOLE, .offset = offsetof(simulate_args, course.runs),
+     .metavar = "N", .help = "Monte Carlo over seeds S .. S+N-1", .dval = 1, .lo = 1, .hi = 100000},
+    CLI_THREADS_OPTION(simulate_args, course),
+    {.name = "csv", .kind = CLI_TEXT, .offset = offsetof(simulate_args, csv), .metavar = "FILE",
+     .help = "one run: the series per step; several runs: one row per run (written whole or not "
+             "at all)"},
+    {.name = "json", .kind = CLI_SET, .offset = offsetof(simulate_args, json),
+     .help = "print one JSON object (docs/json-output.md)"},
+    {.name = "quiet", .kind = CLI_SET, .offset = offsetof(simulate_args, quiet),
+     .help = "no progress on the terminal (there is none when stderr is not one)"},
+};
+
+static const cli_exit_doc simulate_exits[] = {
+    {0, cli_exit_ok},
+    {1, cli_exit_usage},
+    {2, cli_exit_input},
+    {3, "a requested driveline cannot move on the course at all: immobilized or infeasible at "
+        "every step (of every run); the results are printed"},
+    {4, cli_exit_io},
+};
+
+static const cli_command simulate_cmd = {
+    "simulate",
     "Drives the vehicle over a stochastic course (quasi-static, stepping along distance; every\n"
     "driveline on the same terrain) and compares open differentials, locked ratios (u_fd) and\n"
     "the VDS optimizer: the paper's Figs. 8-13, Tables 3-4 and Eq. (31). omega_0 is held at the\n"
-    "value that gives the vehicle's V_a* (4.4705 m/s for paper-4x4); eta = V_x / V_a*.\n"
-    "\n"
-    "  --vehicle FILE        vehicle description (docs/vehicle-file.md)\n"
-    "  --preset NAME         built-in vehicle; default paper-4x4\n"
-    "  --terrain FILE        terrain description (docs/terrain-file.md)\n"
-    "  --terrain-preset NAME built-in terrain; default nsl\n"
-    "  --distance M          course length [m], 0 < M <= 1e6; default 1000\n"
-    "  --step M              step along the course [m], 0 < M <= 10; default 0.02\n"
-    "  --seed S              terrain seed, 0 to 4294967295; default 1\n"
-    "  --drivelines LIST     any of open, locked, vds; default all three\n"
-    "  --norm NAME           VDS normalization (docs/optimizer.md); default ratio-sum\n"
-    "  --sum VALUE           ratio-sum U or mean-speed K; default n u_fd or n / u_fd\n"
-    "                        (power always uses the open driveline's power at each instant)\n"
-    "  --allow-skid          let the VDS skid wheels (exact global solve, ~17 ms per step)\n"
-    "  --runs N              Monte Carlo over seeds S .. S+N-1 (1 to 100000); default 1\n"
-    "  --threads T           threads for --runs (OpenMP); default all cores; results do not\n"
-    "                        depend on it\n"
-    "  --csv FILE            one run: the series per step; several runs: one row per run\n"
-    "  --json                print one JSON object (docs/json-output.md)\n"
-    "  --quiet               no progress on the terminal (there is none when stderr is not one)\n"
-    "  --help                this text\n"
-    "\n"
-    "Exit codes: 0 ok, 1 usage, 2 invalid input, 4 I/O.\n";
+    "value that gives the vehicle's V_a* (4.4705 m/s for paper-4x4); eta = V_x / V_a*. The\n"
+    "output says how much of the course each driveline could not move (immobilized or\n"
+    "infeasible).\n",
+    simulate_opts, CLI_COUNT(simulate_opts), simulate_exits, CLI_COUNT(simulate_exits)};
 
-static int parse_drivelines(const char *text, unsigned *mask)
+static void print_stats(cli_out *o, const vds_sim_result *r)
 {
-    *mask = 0;
-    const char *p = text;
-    while (*p) {
-        const char *comma = strchr(p, ',');
-        const size_t len = comma ? (size_t)(comma - p) : strlen(p);
-        int found = -1;
-        for (int d = 0; d < VDS_N_DRIVELINES; ++d)
-            if (strlen(vds_driveline_name(d)) == len && strncmp(p, vds_driveline_name(d), len) == 0)
-                found = d;
-        if (found < 0) {
-            fprintf(stderr, "vds simulate: option --drivelines: '%.*s' is not allowed; allowed: "
-                            "open, locked, vds\n", (int)len, p);
-            return 0;
-        }
-        *mask |= 1u << found;
-        if (!comma)
-            break;
-        p = comma + 1;
+    cli_out_printf(o, "%-7s %9s %8s %8s %8s %9s %9s %9s %10s %9s\n", "", "eta mean", "eta std",
+                   "eta min", "eta max", "V [m/s]", "immob.", "loss [W]", "dF_LR [N]",
+                   "alpha [deg]");
+    for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
+        if (!((r->config.drivelines >> d) & 1u))
+            continue;
+        const vds_sim_stats *s = &r->stats[d];
+        cli_out_printf(o, "%-7s %9s %8s %8s %8s %9s %9s %9s %10s %9s\n", vds_driveline_name(d),
+                       cli_fixed(s->eta_mean, 4).s, cli_fixed(s->eta_std, 4).s,
+                       cli_fixed(s->eta_min, 4).s, cli_fixed(s->eta_max, 4).s,
+                       cli_fixed(s->V_mean, 4).s, cli_fixed(s->immobilized_fraction, 4).s,
+                       cli_fixed(s->slip_power_loss_mean_W, 0).s,
+                       cli_fixed(s->dF_LR_max_all_N, 0).s, cli_fixed(s->alpha_max_deg, 4).s);
     }
-    if (!*mask) {
-        fprintf(stderr, "vds simulate: option --drivelines: empty; allowed: open, locked, vds\n");
-        return 0;
-    }
-    return 1;
+    cli_out_puts(o, "(immob.: the fraction of the steps where the driveline cannot move: "
+                    "immobilized or infeasible)\n");
 }
 
-static void print_text(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
+static void print_text(cli_out *o, const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                        const vds_sim_result *r, const vds_mc_summary *mc)
 {
     const vds_sim_config *c = &r->config;
-    printf("vehicle %s on terrain %s: %.6g m in steps of %.6g m (%zu steps), seed %lu%s\n",
-           veh->name, ter->name, c->distance_m, c->dx_m, r->n_points, c->seed,
-           mc ? " (first run)" : "");
-    printf("VDS normalization %s, %s\n\n", vds_normalization_name(c->norm),
-           c->no_skid ? "no skid" : "skid allowed");
-    printf("%-7s %9s %8s %8s %8s %9s %9s %9s %10s %9s\n", "", "eta mean", "eta std", "eta min",
-           "eta max", "V [m/s]", "immob.", "loss [W]", "dF_LR [N]", "alpha [deg]");
-    for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
-        if (!((c->drivelines >> d) & 1u))
-            continue;
-        const vds_sim_stats *s = &r->stats[d];
-        printf("%-7s %9.4f %8.4f %8.4f %8.4f %9.4f %9.4f %9.0f %10.0f %9.4f\n",
-               vds_driveline_name(d), s->eta_mean, s->eta_std, s->eta_min, s->eta_max, s->V_mean,
-               s->immobilized_fraction, s->slip_power_loss_mean_W, s->dF_LR_max_all_N,
-               s->alpha_max_deg);
-    }
+    cli_out_printf(o, "vehicle %s on terrain %s: %s m in steps of %s m (%zu steps), seed %lu%s\n",
+                   veh->name, ter->name, cli_general(c->distance_m, 6).s,
+                   cli_general(c->dx_m, 6).s, r->n_points, c->seed, mc ? " (first run)" : "");
+    cli_out_printf(o, "VDS normalization %s, %s\n\n", vds_normalization_name(c->norm),
+                   c->no_skid ? "no skid" : "skid allowed");
+    print_stats(o, r);
+    const double V_a_star = veh->model.omega0_rad_s * vds_rolling_radius_base(&veh->model);
     if (isfinite(r->gain_percent))
-        printf("\nTables 3-4 layout (means over the %zu steps where both move): VDS %.4f vs open %.4f (eta), %.4f vs %.4f m/s (V_x): "
-               "%+.2f %% (paper: 1.0462 vs 0.8972, +16.61 %%)\n", r->paired_steps, r->eta_vds_paired,
-               r->eta_open_paired, r->eta_vds_paired * (veh->model.omega0_rad_s *
-               vds_rolling_radius_base(&veh->model)), r->eta_open_paired *
-               (veh->model.omega0_rad_s * vds_rolling_radius_base(&veh->model)), r->gain_percent);
+        cli_out_printf(o, "\nTables 3-4 layout (means over the %zu steps where both move): VDS %s "
+                          "vs open %s (eta), %s vs %s m/s (V_x): %s %% (paper: %s vs %s, %s %%)\n",
+                       r->paired_steps, cli_fixed(r->eta_vds_paired, 4).s,
+                       cli_fixed(r->eta_open_paired, 4).s,
+                       cli_fixed(r->eta_vds_paired * V_a_star, 4).s,
+                       cli_fixed(r->eta_open_paired * V_a_star, 4).s,
+                       cli_signed(r->gain_percent, 2).s,
+                       cli_fixed(vds_paper(VDS_PAPER_T3_ETA_VDS), 4).s,
+                       cli_fixed(vds_paper(VDS_PAPER_T3_ETA_OPEN), 4).s,
+                       cli_signed(vds_paper(VDS_PAPER_T3_GAIN), 2).s);
     if (mc)
-        printf("Monte Carlo, %zu runs: mean gain %+.3f %%, 95 %% CI [%+.3f, %+.3f] %%\n",
-               mc->runs, mc->gain_mean, mc->gain_ci95_lo, mc->gain_ci95_hi);
+        cli_out_printf(o, "Monte Carlo, %zu runs: mean gain %s %%, 95 %% CI [%s, %s] %%\n",
+                       mc->runs, cli_signed(mc->gain_mean, 3).s, cli_signed(mc->gain_ci95_lo, 3).s,
+                       cli_signed(mc->gain_ci95_hi, 3).s);
 }
 
-int cmd_simulate(int argc, char **argv)
+/* The checks of the options that need each other or the vehicle. Returns an exit code. */
+static int check(const simulate_args *a, const vds_vehicle_spec *veh)
 {
-    cli_args a;
-    cli_vehicle_opt vo = {NULL, NULL};
-    const char *csv = NULL, *norm_text = "ratio-sum";
-    vds_sim_config cfg = vds_sim_config_default();
-    cli_course_opt co = cli_course_defaults(1);
-    int json = 0, r, quiet = 0;
-    cli_args_init(&a, "simulate", argc, argv);
-    while ((r = cli_next(&a)) > 0) {
-        const int v = cli_common_option(&a, &vo, simulate_help);
-        if (v < 0)
-            return VDS_EXIT_USAGE;
-        if (v == 2)
-            return VDS_EXIT_OK;
-        if (v > 0)
-            continue;
-        const char *val = NULL;
-        if (cli_is(&a, "--json") || cli_is(&a, "--allow-skid") || cli_is(&a, "--quiet")) {
-            if (!cli_no_value(&a))
-                return VDS_EXIT_USAGE;
-            if (cli_is(&a, "--json"))
-                json = 1;
-            else if (cli_is(&a, "--quiet"))
-                quiet = 1;
-            else
-                cfg.no_skid = 0;
-            continue;
-        }
-        if (!(val = cli_value(&a)))
-            return VDS_EXIT_USAGE;
-        const int course = cli_course_option(&a, val, &co);
-        if (course < 0)
-            return VDS_EXIT_USAGE;
-        if (course > 0)
-            continue;
-        if (cli_is(&a, "--csv"))
-            csv = val;
-        else if (cli_is(&a, "--norm"))
-            norm_text = val;
-        else if (cli_is(&a, "--sum")) {
-            if (!cli_parse_double("simulate", "--sum", val, 0.0, 1e12, &cfg.norm_target))
-                return VDS_EXIT_USAGE;
-        } else if (cli_is(&a, "--drivelines")) {
-            if (!parse_drivelines(val, &cfg.drivelines))
-                return VDS_EXIT_USAGE;
-        } else {
-            return cli_unknown(&a);
-        }
-    }
-    if (r < 0)
-        return VDS_EXIT_USAGE;
-    cli_course_to_config(&co, &cfg);
-    const long runs = co.runs, threads = co.threads;
-    if (vds_normalization_parse(norm_text, &cfg.norm) != 0 || cfg.norm == VDS_NORM_NONE) {
-        fprintf(stderr, "vds simulate: option --norm: value '%s' is not allowed; allowed: "
-                        "ratio-sum, mean-speed, power\n", norm_text);
-        return VDS_EXIT_USAGE;
-    }
-    if (isfinite(cfg.norm_target) && cfg.norm == VDS_NORM_POWER) {
+    if (!isnan(a->sum) && a->norm == VDS_NORM_POWER) {
         fprintf(stderr, "vds simulate: option --sum: the power normalization uses the open "
                         "driveline's power at each instant; --sum is for ratio-sum and mean-speed\n");
         return VDS_EXIT_USAGE;
     }
-    vds_vehicle_spec veh;
-    int code = cli_load_vehicle("simulate", &vo, &veh);
-    if (code != VDS_EXIT_OK)
-        return code;
-    if (!cfg.no_skid && veh.model.n > 8) {
+    if (!a->no_skid && veh->model.n > 8) {
         fprintf(stderr, "vds simulate: --allow-skid supports at most 8 wheels (the vehicle has %zu)\n",
-                veh.model.n);
+                veh->model.n);
         return VDS_EXIT_USAGE;
     }
-    vds_terrain_spec ter;
-    if ((code = cli_load_course("simulate", &co, &veh, &ter)) != VDS_EXIT_OK)
-        return code;
-    gsl_set_error_handler_off();
-    out_progress prog = out_progress_start("simulate: Monte Carlo", quiet);
-    vds_sim_result first;
-    vds_mc_summary mc;
-    vds_sim_result *all = NULL;
-    if (runs == 1) {
-        cfg.keep_series = csv != NULL;
-        if (vds_simulate(&veh, &ter, &cfg, &first) != 0) {
-            fprintf(stderr, "vds simulate: out of memory or invalid course\n");
-            return VDS_EXIT_IO;
-        }
-        if (csv && (code = out_series_csv(csv, &veh, &first, 0, first.n_points, 1)) != VDS_EXIT_OK) {
-            vds_sim_result_free(&first);
-            return code;
-        }
-    } else {
-        all = calloc((size_t)runs, sizeof *all);
-        if (!all || vds_monte_carlo(&veh, &ter, &cfg, (size_t)runs, (int)threads, all, &mc, out_progress_fn(&prog), &prog) != 0) {
-            free(all);
-            fprintf(stderr, "vds simulate: out of memory or invalid course\n");
-            return VDS_EXIT_IO;
-        }
-        out_progress_end(&prog);
-        first = all[0];
-        if (csv && (code = out_runs_csv(csv, all, (size_t)runs)) != VDS_EXIT_OK) {
-            free(all);
-            return code;
+    return VDS_EXIT_OK;
+}
+
+/* Exit code 3 with a message for each requested driveline that cannot move at all (in every
+ * run), else 0. */
+static int stuck_drivelines(const vds_sim_result *runs, size_t n)
+{
+    int code = VDS_EXIT_OK;
+    for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
+        if (!((runs[0].config.drivelines >> d) & 1u))
+            continue;
+        size_t stuck = 0;
+        for (size_t k = 0; k < n; ++k)
+            stuck += (size_t)out_driveline_stuck(&runs[k], d);
+        if (stuck == n) {
+            fprintf(stderr, "vds simulate: the %s driveline cannot move on this course: immobilized "
+                            "or infeasible at every one of its %zu steps%s\n",
+                    vds_driveline_name(d), runs[0].n_points, n > 1 ? " in every run" : "");
+            code = VDS_EXIT_PHYSICS;
         }
     }
-    if (json)
-        code = cli_print_json(out_sim_json(&veh, &ter, &first, runs > 1 ? &mc : NULL));
+    return code;
+}
+
+/* Runs the course(s) and writes the CSV; *first is the first run, *all the runs (NULL for
+ * one). Returns an exit code. */
+static int run(const simulate_args *a, const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
+               vds_sim_config *cfg, vds_sim_result *first, vds_sim_result **all, vds_mc_summary *mc)
+{
+    const long runs = a->course.runs;
+    *all = NULL;
+    if (runs == 1) {
+        cfg->keep_series = a->csv != NULL;
+        if (vds_simulate(veh, ter, cfg, first) != 0) {
+            fprintf(stderr, "vds simulate: out of memory or invalid course\n");
+            return VDS_EXIT_IO;
+        }
+        const int code = a->csv ? out_series_csv("simulate", a->csv, veh, first, 0, first->n_points, 1)
+                                : VDS_EXIT_OK;
+        if (code != VDS_EXIT_OK)
+            vds_sim_result_free(first);
+        return code;
+    }
+    out_progress prog = out_progress_start("simulate: Monte Carlo", a->quiet);
+    *all = calloc((size_t)runs, sizeof **all);
+    if (!*all || vds_monte_carlo(veh, ter, cfg, (size_t)runs, (int)a->course.threads, *all, mc,
+                                 out_progress_fn(&prog), &prog) != 0) {
+        free(*all);
+        *all = NULL;
+        fprintf(stderr, "vds simulate: out of memory or invalid course\n");
+        return VDS_EXIT_IO;
+    }
+    out_progress_end(&prog);
+    *first = (*all)[0];
+    const int code = a->csv ? out_runs_csv("simulate", a->csv, *all, (size_t)runs) : VDS_EXIT_OK;
+    if (code != VDS_EXIT_OK) {
+        free(*all);
+        *all = NULL;
+    }
+    return code;
+}
+
+int cmd_simulate(cli_out *so, int argc, char **argv)
+{
+    simulate_args a;
+    const int parsed = cli_parse(&simulate_cmd, so, argc, argv, &a);
+    if (parsed != CLI_PARSED)
+        return parsed == CLI_HELP ? VDS_EXIT_OK : VDS_EXIT_USAGE;
+    vds_sim_config cfg = vds_sim_config_default();
+    cli_course_to_config(&a.course, &cfg);
+    cfg.drivelines = a.drivelines;
+    cfg.norm = (vds_normalization)a.norm;
+    cfg.norm_target = a.sum;
+    cfg.no_skid = a.no_skid;
+    vds_vehicle_spec veh;
+    vds_terrain_spec ter;
+    int code = cli_load_vehicle("simulate", &a.vehicle, &veh);
+    if (code != VDS_EXIT_OK || (code = check(&a, &veh)) != VDS_EXIT_OK ||
+        (code = cli_load_course("simulate", &a.course, &veh, &ter)) != VDS_EXIT_OK)
+        return code;
+    gsl_set_error_handler_off();
+    vds_sim_result first, *all = NULL;
+    vds_mc_summary mc;
+    if ((code = run(&a, &veh, &ter, &cfg, &first, &all, &mc)) != VDS_EXIT_OK)
+        return code;
+    const vds_mc_summary *m = all ? &mc : NULL;
+    if (a.json)
+        code = cli_print_json("simulate", so, out_sim_json(&veh, &ter, &first, m));
     else
-        print_text(&veh, &ter, &first, runs > 1 ? &mc : NULL);
+        print_text(so, &veh, &ter, &first, m);
+    const int stuck = all ? stuck_drivelines(all, (size_t)a.course.runs) : stuck_drivelines(&first, 1);
     if (all)
         free(all);
     else
         vds_sim_result_free(&first);
-    return code;
+    return code != VDS_EXIT_OK ? code : stuck;
 }

@@ -1,17 +1,52 @@
 /* vds sweep: the paper's Table 1 cases, the data of Figs. 2-6 and the Table 2 row. */
 #include <gsl/gsl_errno.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
 #include "cli_common.h"
 #include "commands.h"
 #include "outputs.h"
+#include "vds/study.h"
 #include "vds/sweep.h"
 
-static const char *const sweep_help =
-    "usage: vds sweep [--vehicle FILE | --preset NAME] --case I|II|III [--points N]\n"
-    "                 [--csv FILE] [--json]\n"
-    "\n"
+typedef struct {
+    cli_vehicle_opt vehicle;
+    int which;
+    long points;
+    const char *csv;
+    int json;
+} sweep_args;
+
+static const cli_choice case_choices[] = {
+    {"I", VDS_CASE_I, 0},  {"II", VDS_CASE_II, 0}, {"III", VDS_CASE_III, 0},
+    {"1", VDS_CASE_I, 1},  {"2", VDS_CASE_II, 1},  {"3", VDS_CASE_III, 1},
+    {NULL, 0, 0},
+};
+
+static const cli_opt sweep_opts[] = {
+    CLI_VEHICLE_OPTIONS(sweep_args, vehicle),
+    {.name = "case", .kind = CLI_CHOICE, .offset = offsetof(sweep_args, which), .metavar = "C",
+     .help = "the case of Table 1", .ival = -1, .choices = case_choices, .flags = CLI_REQUIRED},
+    {.name = "points", .kind = CLI_WHOLE, .offset = offsetof(sweep_args, points), .metavar = "N",
+     .help = "grid points", .dval = 381, .deflt = "381 (step 0.005 u_fd)", .lo = 3, .hi = 1000000},
+    {.name = "csv", .kind = CLI_TEXT, .offset = offsetof(sweep_args, csv), .metavar = "FILE",
+     .help = "write the sweep data as CSV (written whole or not at all)"},
+    {.name = "json", .kind = CLI_SET, .offset = offsetof(sweep_args, json),
+     .help = "print one JSON object (docs/json-output.md)"},
+};
+
+static const cli_exit_doc sweep_exits[] = {
+    {0, cli_exit_ok},
+    {1, cli_exit_usage},
+    {2, cli_exit_input},
+    {3, "the vehicle cannot move at any point of the sweep"},
+    {4, cli_exit_io},
+    {5, cli_exit_numeric},
+};
+
+static const cli_command sweep_cmd = {
+    "sweep",
     "Sweeps the ratios of the first two axles as in the paper's Table 1:\n"
     "  I    u1 from 0.1 u_fd to 2 u_fd, u2 = u_fd\n"
     "  II   u1 = u_fd, u2 from 0.1 u_fd to 2 u_fd\n"
@@ -19,71 +54,42 @@ static const char *const sweep_help =
     "Writes the data of Figs. 2-6 (m_H, s, F per axle, eta_vmp, s_dv against the swept\n"
     "ratio) and prints the maximum of eta_vmp along the sweep (Table 2 for Case III;\n"
     "Brent's method, not read off the grid) and the ratios where an axle's force is\n"
-    "zero (Brent's root finder).\n"
-    "\n"
-    "  --vehicle FILE   vehicle description (JSON, docs/vehicle-file.md)\n"
-    "  --preset NAME    built-in vehicle; default paper-4x4\n"
-    "  --case C         I, II or III (required)\n"
-    "  --points N       grid points, 3 to 1000000; default 381 (step 0.005 u_fd)\n"
-    "  --csv FILE       write the sweep data as CSV\n"
-    "  --json           print one JSON object (docs/json-output.md)\n"
-    "  --help           this text\n"
-    "\n"
-    "Exit codes: 0 ok, 1 usage, 2 invalid input, 3 immobilized everywhere, 4 I/O.\n";
+    "zero (Brent's root finder).\n",
+    sweep_opts, CLI_COUNT(sweep_opts), sweep_exits, CLI_COUNT(sweep_exits)};
 
-int cmd_sweep(int argc, char **argv)
+static void print_text(cli_out *o, const vds_vehicle_spec *spec, const vds_study_sweep *s)
 {
-    cli_args a;
-    cli_vehicle_opt vo = {NULL, NULL};
-    const char *csv = NULL, *case_text = NULL;
-    long points = 381;
-    int json = 0, r;
-    cli_args_init(&a, "sweep", argc, argv);
-    while ((r = cli_next(&a)) > 0) {
-        const int v = cli_common_option(&a, &vo, sweep_help);
-        if (v < 0)
-            return VDS_EXIT_USAGE;
-        if (v == 2)
-            return VDS_EXIT_OK;
-        if (v > 0)
-            continue;
-        const char *val;
-        if (cli_is(&a, "--case")) {
-            if (!(case_text = cli_value(&a)))
-                return VDS_EXIT_USAGE;
-        } else if (cli_is(&a, "--points")) {
-            if (!(val = cli_value(&a)) || !cli_parse_int("sweep", "--points", val, 3, 1000000, &points))
-                return VDS_EXIT_USAGE;
-        } else if (cli_is(&a, "--csv")) {
-            if (!(csv = cli_value(&a)))
-                return VDS_EXIT_USAGE;
-        } else if (cli_is(&a, "--json")) {
-            if (!cli_no_value(&a))
-                return VDS_EXIT_USAGE;
-            json = 1;
-        } else {
-            return cli_unknown(&a);
-        }
-    }
-    if (r < 0)
-        return VDS_EXIT_USAGE;
-    vds_sweep_case which;
-    if (!case_text) {
-        fprintf(stderr, "vds sweep: option --case is required; allowed: I, II, III\n");
-        return VDS_EXIT_USAGE;
-    } else if (strcmp(case_text, "I") == 0 || strcmp(case_text, "1") == 0) {
-        which = VDS_CASE_I;
-    } else if (strcmp(case_text, "II") == 0 || strcmp(case_text, "2") == 0) {
-        which = VDS_CASE_II;
-    } else if (strcmp(case_text, "III") == 0 || strcmp(case_text, "3") == 0) {
-        which = VDS_CASE_III;
+    const vds_sweep_case which = s->sweep.which;
+    const vds_sweep_optimum *opt = &s->optimum;
+    const char *swept = which == VDS_CASE_II ? "u2" : "u1";
+    cli_out_printf(o, "Case %s on vehicle %s: %s from %s to %s, %d points%s\n",
+                   out_case_name(which), spec->name, swept, cli_fixed(s->sweep.p_min, 4).s,
+                   cli_fixed(s->sweep.p_max, 4).s, s->points,
+                   which == VDS_CASE_III ? " (u1 + u2 = 2.1 u_fd)" : "");
+    if (opt->status == VDS_OK) {
+        cli_out_printf(o, "maximum of eta_vmp%s:\n", opt->at_bound ? " (at an end of the range)" : "");
+        cli_out_printf(o, "  eta_vmp %s  s_dv %s  u1 %s  u2 %s  s1 %s  s2 %s\n",
+                       cli_fixed(opt->eta_vmp, 6).s, cli_fixed(opt->s_dv, 6).s,
+                       cli_fixed(opt->u1, 6).s, cli_fixed(opt->u2, 6).s, cli_fixed(opt->s1, 6).s,
+                       cli_fixed(opt->s2, 6).s);
     } else {
-        fprintf(stderr, "vds sweep: option --case: value '%s' is not allowed; allowed: I, II, III\n",
-                case_text);
-        return VDS_EXIT_USAGE;
+        cli_out_printf(o, "no mobile point on the sweep: %s\n", vds_status_message(opt->status));
     }
+    cli_out_printf(o, "zero circumferential force:%s\n", s->n_zero ? "" : " none in the range");
+    for (int i = 0; i < s->n_zero; ++i)
+        cli_out_printf(o, "  axle %d at %s = %s (u1 %s, u2 %s)\n", s->zero[i].axle, swept,
+                       cli_fixed(s->zero[i].p, 6).s, cli_fixed(s->zero[i].u1, 6).s,
+                       cli_fixed(s->zero[i].u2, 6).s);
+}
+
+int cmd_sweep(cli_out *so, int argc, char **argv)
+{
+    sweep_args a;
+    const int parsed = cli_parse(&sweep_cmd, so, argc, argv, &a);
+    if (parsed != CLI_PARSED)
+        return parsed == CLI_HELP ? VDS_EXIT_OK : VDS_EXIT_USAGE;
     vds_vehicle_spec spec;
-    int code = cli_load_vehicle("sweep", &vo, &spec);
+    int code = cli_load_vehicle("sweep", &a.vehicle, &spec);
     if (code != VDS_EXIT_OK)
         return code;
     if (vds_sweep_check_axles(&spec) != 0) {
@@ -91,39 +97,32 @@ int cmd_sweep(int argc, char **argv)
         return VDS_EXIT_INPUT;
     }
     gsl_set_error_handler_off();
-    const vds_sweep sw = vds_sweep_paper(&spec, which);
-    const int np = (int)points;
-    if (csv && (code = out_sweep_csv(csv, &spec, &sw, np)) != VDS_EXIT_OK)
-        return code;
-    const double tol = 1e-10;
-    const vds_sweep_optimum opt = vds_sweep_maximize(&spec, &sw, np, tol);
-    vds_zero_force zf[64];
-    const int nz = vds_sweep_zero_forces(&spec, &sw, np, tol, zf, 64);
-
-    if (json) {
-        cJSON *o = out_sweep_json(&spec, &sw, np, &opt, zf, nz);
-        if (csv)
-            cJSON_AddStringToObject(o, "csv", csv);
-        code = cli_print_json(o);
-    } else {
-        printf("Case %s on vehicle %s: %s from %.4f to %.4f, %d points%s\n", out_case_name(which),
-               spec.name, which == VDS_CASE_II ? "u2" : "u1", sw.p_min, sw.p_max, np,
-               which == VDS_CASE_III ? " (u1 + u2 = 2.1 u_fd)" : "");
-        if (opt.status == VDS_OK) {
-            printf("maximum of eta_vmp%s:\n", opt.at_bound ? " (at an end of the range)" : "");
-            printf("  eta_vmp %.6f  s_dv %.6f  u1 %.6f  u2 %.6f  s1 %.6f  s2 %.6f\n", opt.eta_vmp,
-                   opt.s_dv, opt.u1, opt.u2, opt.s1, opt.s2);
-        } else {
-            printf("no mobile point on the sweep: %s\n", vds_status_message(opt.status));
-        }
-        printf("zero circumferential force:%s\n", nz ? "" : " none in the range");
-        for (int i = 0; i < nz; ++i)
-            printf("  axle %d at %s = %.6f (u1 %.6f, u2 %.6f)\n", zf[i].axle,
-                   which == VDS_CASE_II ? "u2" : "u1", zf[i].p, zf[i].u1, zf[i].u2);
-        if (csv)
-            printf("data written to %s\n", csv);
+    vds_study_sweep sw;
+    const vds_status st = vds_study_sweep_run(&spec, (vds_sweep_case)a.which, (int)a.points,
+                                              1e-10, &sw);
+    if (st != VDS_OK) {
+        fprintf(stderr, "vds sweep: %s\n", vds_status_message(st));
+        return cli_exit_for_status(st);
     }
+    if (a.csv && (code = out_sweep_csv("sweep", a.csv, &sw)) != VDS_EXIT_OK) {
+        vds_study_sweep_free(&sw);
+        return code;
+    }
+    if (a.json) {
+        cJSON *o = out_sweep_json(&spec, &sw);
+        if (a.csv)
+            cJSON_AddStringToObject(o, "csv", a.csv);
+        code = cli_print_json("sweep", so, o);
+    } else {
+        print_text(so, &spec, &sw);
+        if (a.csv)
+            cli_out_printf(so, "data written to %s\n", a.csv);
+    }
+    const vds_status opt = sw.optimum.status;
+    vds_study_sweep_free(&sw);
     if (code != VDS_EXIT_OK)
         return code;
-    return opt.status == VDS_OK ? VDS_EXIT_OK : cli_exit_for_status(opt.status);
+    if (opt != VDS_OK)
+        fprintf(stderr, "vds sweep: %s\n", vds_status_message(opt));
+    return opt == VDS_OK ? VDS_EXIT_OK : cli_exit_for_status(opt);
 }

@@ -32,11 +32,19 @@ static const char *const main_help =
     "  2  invalid input file (syntax, unknown key, missing field, value out of range)\n"
     "  3  physically impossible: the vehicle cannot move (immobilized), no equilibrium,\n"
     "     or no ratios satisfy the constraints\n"
-    "  4  a file cannot be read or written\n"
+    "  4  a file cannot be read or written (standard output included)\n"
     "  5  a solver did not converge (please report it)\n"
     "\n"
     "  --help      this text\n"
     "  --version   print the version\n";
+
+static const struct {
+    const char *name;
+    int (*run)(cli_out *so, int argc, char **argv);
+} commands[] = {
+    {"eval", cmd_eval},         {"sweep", cmd_sweep},   {"optimize", cmd_optimize},
+    {"simulate", cmd_simulate}, {"report", cmd_report},
+};
 
 int vds_cli_main(int argc, char **argv)
 {
@@ -45,24 +53,27 @@ int vds_cli_main(int argc, char **argv)
         return VDS_EXIT_USAGE;
     }
     const char *cmd = argv[1];
-    if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
-        fputs(main_help, stdout);
-        return VDS_EXIT_OK;
+    cli_out so;
+    int code = -1;
+    for (size_t k = 0; k < sizeof commands / sizeof commands[0] && code < 0; ++k)
+        if (strcmp(cmd, commands[k].name) == 0) {
+            cli_out_stdout(&so, commands[k].name);
+            code = commands[k].run(&so, argc - 1, argv + 1);
+        }
+    if (code < 0) {
+        cli_out_stdout(&so, "");
+        if (strcmp(cmd, "--help") == 0 || strcmp(cmd, "-h") == 0 || strcmp(cmd, "help") == 0) {
+            cli_out_puts(&so, main_help);
+            code = VDS_EXIT_OK;
+        } else if (strcmp(cmd, "--version") == 0) {
+            cli_out_printf(&so, "vds %s\n", VDS_VERSION);
+            code = VDS_EXIT_OK;
+        } else {
+            fprintf(stderr, "vds: unknown command '%s'; allowed: eval, sweep, optimize, simulate, "
+                            "report (see vds --help)\n", cmd);
+            code = VDS_EXIT_USAGE;
+        }
     }
-    if (strcmp(cmd, "--version") == 0) {
-        printf("vds %s\n", VDS_VERSION);
-        return VDS_EXIT_OK;
-    }
-    if (strcmp(cmd, "eval") == 0)
-        return cmd_eval(argc - 2, argv + 2);
-    if (strcmp(cmd, "sweep") == 0)
-        return cmd_sweep(argc - 2, argv + 2);
-    if (strcmp(cmd, "optimize") == 0)
-        return cmd_optimize(argc - 2, argv + 2);
-    if (strcmp(cmd, "simulate") == 0)
-        return cmd_simulate(argc - 2, argv + 2);
-    if (strcmp(cmd, "report") == 0)
-        return cmd_report(argc - 2, argv + 2);
-    fprintf(stderr, "vds: unknown command '%s'; allowed: eval, sweep, optimize, simulate, report (see vds --help)\n", cmd);
-    return VDS_EXIT_USAGE;
+    const int io = cli_out_close(&so); /* every byte written to standard output, or exit 4 */
+    return io != VDS_EXIT_OK ? io : code;
 }

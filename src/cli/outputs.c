@@ -7,70 +7,83 @@
 #include <unistd.h>
 
 #include "cli_common.h"
+#include "escape.h"
 
 const char *out_case_name(vds_sweep_case c)
 {
     return c == VDS_CASE_I ? "I" : c == VDS_CASE_II ? "II" : "III";
 }
 
-int out_sweep_csv(const char *path, const vds_vehicle_spec *spec, const vds_sweep *sw, int points)
+void out_csv_number(cli_out *o, double v, int digits)
 {
-    FILE *f = cli_open_output("output", path);
-    if (!f)
-        return VDS_EXIT_IO;
-    fprintf(f, "p,u1,u2,status,m_H1,m_H2,s1,s2,F1_N,F2_N,s_da,eta_vmp,s_dv\n");
-    for (int k = 0; k < points; ++k) {
-        const double p = vds_sweep_grid_point(sw, k, points);
-        double u1, u2;
-        vds_sweep_axle_ratios(sw, spec->model.u_fd, p, &u1, &u2);
-        vds_state st;
-        const vds_status s = vds_sweep_evaluate(spec, sw, p, &st);
-        const vds_axle_values a1 = vds_axle_summary(spec, &st, 1);
-        const vds_axle_values a2 = vds_axle_summary(spec, &st, 2);
-        if (s == VDS_OK)
-            fprintf(f, "%.10g,%.10g,%.10g,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g\n",
-                    p, u1, u2, vds_status_word(s), a1.m_H, a2.m_H, a1.s, a2.s, a1.F_x_N, a2.F_x_N,
-                    st.s_da, st.eta_vmp, st.s_dv);
-        else
-            fprintf(f, "%.10g,%.10g,%.10g,%s,%.10g,%.10g,,,,,,,\n", p, u1, u2, vds_status_word(s),
-                    a1.m_H, a2.m_H);
-    }
-    return cli_close_output("output", path, f);
+    if (!isfinite(v))
+        return; /* an empty cell */
+    char buf[48];
+    snprintf(buf, sizeof buf, "%.*g", digits, v == 0.0 ? 0.0 : v); /* no "-0" */
+    cli_out_puts(o, buf);
 }
 
-cJSON *out_sweep_json(const vds_vehicle_spec *spec, const vds_sweep *sw, int np,
-                      const vds_sweep_optimum *opt_in, const vds_zero_force *zf, int nz)
+static void csv_numbers(cli_out *o, const double *v, size_t n, int digits)
 {
-    const vds_sweep_optimum opt = *opt_in;
+    for (size_t k = 0; k < n; ++k) {
+        cli_out_putc(o, ',');
+        out_csv_number(o, v[k], digits);
+    }
+}
+
+int out_sweep_csv(const char *cmd, const char *path, const vds_study_sweep *sw)
+{
+    cli_out o;
+    if (cli_out_open(&o, cmd, path) != 0)
+        return VDS_EXIT_IO;
+    cli_out_puts(&o, "p,u1,u2,status,m_H1,m_H2,s1,s2,F1_N,F2_N,s_da,eta_vmp,s_dv\n");
+    for (int k = 0; k < sw->points; ++k) {
+        const vds_sweep_row *r = &sw->rows[k];
+        const double head[3] = {r->p, r->u1, r->u2};
+        const double tail[9] = {r->axle[0].m_H, r->axle[1].m_H, r->axle[0].s, r->axle[1].s,
+                                r->axle[0].F_x_N, r->axle[1].F_x_N, r->s_da, r->eta_vmp, r->s_dv};
+        out_csv_number(&o, head[0], 10);
+        csv_numbers(&o, head + 1, 2, 10);
+        cli_out_printf(&o, ",%s", vds_status_word(r->status));
+        csv_numbers(&o, tail, 9, 10);
+        cli_out_putc(&o, '\n');
+    }
+    return cli_out_close(&o);
+}
+
+cJSON *out_sweep_json(const vds_vehicle_spec *spec, const vds_study_sweep *s)
+{
+    const vds_sweep *sw = &s->sweep;
+    const vds_sweep_optimum *opt = &s->optimum;
     const vds_sweep_case which = sw->which;
     cJSON *o = cJSON_CreateObject();
     cJSON_AddStringToObject(o, "case", out_case_name(which));
     cJSON_AddStringToObject(o, "vehicle", spec->name);
-    cJSON_AddNumberToObject(o, "points", (double)np);
+    cJSON_AddNumberToObject(o, "points", (double)s->points);
     cli_json_number(o, "p_min", sw->p_min);
     cli_json_number(o, "p_max", sw->p_max);
     if (which == VDS_CASE_III)
         cli_json_number(o, "ratio_sum", sw->ratio_sum);
-    cJSON_AddStringToObject(o, "status", vds_status_word(opt.status));
-    if (opt.status == VDS_OK) {
+    cJSON_AddStringToObject(o, "status", vds_status_word(opt->status));
+    if (opt->status == VDS_OK) {
         cJSON *m = cJSON_AddObjectToObject(o, "optimum");
-        cli_json_number(m, "u1", opt.u1);
-        cli_json_number(m, "u2", opt.u2);
-        cli_json_number(m, "eta_vmp", opt.eta_vmp);
-        cli_json_number(m, "s_dv", opt.s_dv);
-        cli_json_number(m, "s1", opt.s1);
-        cli_json_number(m, "s2", opt.s2);
-        cJSON_AddBoolToObject(m, "at_bound", opt.at_bound);
+        cli_json_number(m, "u1", opt->u1);
+        cli_json_number(m, "u2", opt->u2);
+        cli_json_number(m, "eta_vmp", opt->eta_vmp);
+        cli_json_number(m, "s_dv", opt->s_dv);
+        cli_json_number(m, "s1", opt->s1);
+        cli_json_number(m, "s2", opt->s2);
+        cJSON_AddBoolToObject(m, "at_bound", opt->at_bound);
     } else {
         cJSON_AddNullToObject(o, "optimum");
     }
     cJSON *z = cJSON_AddArrayToObject(o, "zero_force");
-    for (int i = 0; i < nz; ++i) {
+    for (int i = 0; i < s->n_zero; ++i) {
         cJSON *e = cJSON_CreateObject();
-        cJSON_AddNumberToObject(e, "axle", zf[i].axle);
-        cli_json_number(e, "u", zf[i].p);
-        cli_json_number(e, "u1", zf[i].u1);
-        cli_json_number(e, "u2", zf[i].u2);
+        cJSON_AddNumberToObject(e, "axle", s->zero[i].axle);
+        cli_json_number(e, "u", s->zero[i].p);
+        cli_json_number(e, "u1", s->zero[i].u1);
+        cli_json_number(e, "u2", s->zero[i].u2);
         cJSON_AddItemToArray(z, e);
     }
     return o;
@@ -143,86 +156,136 @@ cJSON *out_sim_json(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
     return o;
 }
 
-int out_series_csv(const char *path, const vds_vehicle_spec *veh, const vds_sim_result *r,
-                   size_t j0, size_t j1, size_t stride)
+/* The series CSV: x_m; mu_<wheel>, r_<wheel> per wheel; then per simulated driveline d:
+ * d_status, d_eta, d_V_x, d_s_da and d_<q>_<wheel> for q in u, s, F, T, omega. */
+enum { PER_DRIVELINE = 4, PER_WHEEL_QUANTITIES = 5 };
+static const char *const wheel_quantity[PER_WHEEL_QUANTITIES] = {"u", "s", "F", "T", "omega"};
+
+int out_series_column(const vds_sim_result *r, out_col q, int d, size_t i)
 {
-    FILE *f = cli_open_output("output", path);
-    if (!f)
-        return VDS_EXIT_IO;
-    const size_t n = r->n_points, nw = r->n_wheels;
-    static const char *const q[] = {"u", "s", "F", "T", "omega"};
-    fprintf(f, "x_m");
-    for (size_t i = 0; i < nw; ++i)
-        fprintf(f, ",mu_%s,r_%s", veh->info[i].name, veh->info[i].name);
+    const size_t nw = r->n_wheels;
+    if (q == OUT_COL_X)
+        return 1;
+    if (q == OUT_COL_MU || q == OUT_COL_R)
+        return i < nw ? (int)(2 + 2 * i + (q == OUT_COL_R)) : 0;
+    if (d < 0 || d >= VDS_N_DRIVELINES || !r->eta[d])
+        return 0;
+    size_t col = 2 + 2 * nw; /* the first driveline column */
+    for (int e = 0; e < d; ++e)
+        if (r->eta[e])
+            col += PER_DRIVELINE + PER_WHEEL_QUANTITIES * nw;
+    if (q <= OUT_COL_S_DA)
+        return (int)(col + (size_t)(q - OUT_COL_STATUS));
+    if (i >= nw)
+        return 0;
+    return (int)(col + PER_DRIVELINE + (size_t)(q - OUT_COL_U) * nw + i);
+}
+
+/* A header field PREFIX_NAME, quoted as CSV needs. */
+static void header_field(cli_out *o, const char *a, const char *b, const char *name)
+{
+    char field[160];
+    snprintf(field, sizeof field, "%s%s%s", a, b, name);
+    cli_out_putc(o, ',');
+    out_csv_field(o, field);
+}
+
+static void series_header(cli_out *o, const vds_vehicle_spec *veh, const vds_sim_result *r)
+{
+    const size_t nw = r->n_wheels;
+    cli_out_puts(o, "x_m");
+    for (size_t i = 0; i < nw; ++i) {
+        header_field(o, "mu_", "", veh->info[i].name);
+        header_field(o, "r_", "", veh->info[i].name);
+    }
     for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
         if (!r->eta[d])
             continue;
         const char *dn = vds_driveline_name(d);
-        fprintf(f, ",%s_status,%s_eta,%s_V_x,%s_s_da", dn, dn, dn, dn);
-        for (size_t k = 0; k < 5; ++k)
+        cli_out_printf(o, ",%s_status,%s_eta,%s_V_x,%s_s_da", dn, dn, dn, dn);
+        for (size_t k = 0; k < PER_WHEEL_QUANTITIES; ++k) {
+            char prefix[40];
+            snprintf(prefix, sizeof prefix, "%s_%s_", dn, wheel_quantity[k]);
             for (size_t i = 0; i < nw; ++i)
-                fprintf(f, ",%s_%s_%s", dn, q[k], veh->info[i].name);
-    }
-    fputc('\n', f);
-    if (j1 > n)
-        j1 = n;
-    if (stride < 1)
-        stride = 1;
-    for (size_t j = j0; j < j1; j += stride) {
-        fprintf(f, "%.6f", (double)j * r->config.dx_m);
-        for (size_t i = 0; i < nw; ++i)
-            fprintf(f, ",%.8g,%.8g", r->terrain.mu_px[i * n + j],
-                    veh->model.wheel[i].r0_m * r->terrain.r_factor[i * n + j]);
-        for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
-            if (!r->eta[d])
-                continue;
-            const int ok = r->status[d][j] == 0;
-            fprintf(f, ",%s", ok ? "ok" : r->status[d][j] == VDS_IMMOBILIZED ? "immobilized"
-                                                                              : "infeasible");
-            if (ok)
-                fprintf(f, ",%.8g,%.8g,%.8g", r->eta[d][j], r->V[d][j], r->s_da[d][j]);
-            else
-                fprintf(f, ",,,");
-            const double *cols[5] = {r->u[d], r->s[d], r->F[d], r->T[d], r->omega[d]};
-            for (size_t k = 0; k < 5; ++k)
-                for (size_t i = 0; i < nw; ++i) {
-                    if (ok)
-                        fprintf(f, ",%.8g", cols[k][i * n + j]);
-                    else
-                        fputc(',', f);
-                }
+                header_field(o, prefix, "", veh->info[i].name);
         }
-        fputc('\n', f);
     }
-    return cli_close_output("output", path, f);
+    cli_out_putc(o, '\n');
 }
 
-int out_runs_csv(const char *path, const vds_sim_result *runs, size_t nr)
+static void series_row(cli_out *o, const vds_vehicle_spec *veh, const vds_sim_result *r, size_t j)
 {
-    FILE *f = cli_open_output("output", path);
-    if (!f)
+    const size_t n = r->n_points, nw = r->n_wheels;
+    cli_out_printf(o, "%.6f", (double)j * r->config.dx_m);
+    for (size_t i = 0; i < nw; ++i) {
+        const double v[2] = {r->terrain.mu_px[i * n + j],
+                             veh->model.wheel[i].r0_m * r->terrain.r_factor[i * n + j]};
+        csv_numbers(o, v, 2, 8);
+    }
+    for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
+        if (!r->eta[d])
+            continue;
+        const int ok = r->status[d][j] == 0;
+        cli_out_printf(o, ",%s", ok ? "ok" : r->status[d][j] == VDS_IMMOBILIZED ? "immobilized"
+                                                                                  : "infeasible");
+        const double v[3] = {r->eta[d][j], r->V[d][j], r->s_da[d][j]};
+        const double *cols[PER_WHEEL_QUANTITIES] = {r->u[d], r->s[d], r->F[d], r->T[d], r->omega[d]};
+        if (ok)
+            csv_numbers(o, v, 3, 8);
+        else
+            cli_out_puts(o, ",,,");
+        for (size_t k = 0; k < PER_WHEEL_QUANTITIES; ++k)
+            for (size_t i = 0; i < nw; ++i) {
+                cli_out_putc(o, ',');
+                if (ok)
+                    out_csv_number(o, cols[k][i * n + j], 8);
+            }
+    }
+    cli_out_putc(o, '\n');
+}
+
+int out_series_csv(const char *cmd, const char *path, const vds_vehicle_spec *veh,
+                   const vds_sim_result *r, size_t j0, size_t j1, size_t stride)
+{
+    cli_out o;
+    if (cli_out_open(&o, cmd, path) != 0)
         return VDS_EXIT_IO;
-    fprintf(f, "seed,open_eta_mean,locked_eta_mean,vds_eta_mean,open_immobilized_fraction,"
-               "gain_percent\n");
+    series_header(&o, veh, r);
+    if (j1 > r->n_points)
+        j1 = r->n_points;
+    if (stride < 1)
+        stride = 1;
+    for (size_t j = j0; j < j1; j += stride)
+        series_row(&o, veh, r, j);
+    return cli_out_close(&o);
+}
+
+int out_runs_csv(const char *cmd, const char *path, const vds_sim_result *runs, size_t nr)
+{
+    cli_out o;
+    if (cli_out_open(&o, cmd, path) != 0)
+        return VDS_EXIT_IO;
+    cli_out_puts(&o, "seed");
+    for (int d = 0; d < VDS_N_DRIVELINES; ++d)
+        cli_out_printf(&o, ",%s_eta_mean", vds_driveline_name(d));
+    cli_out_puts(&o, ",open_immobilized_fraction,gain_percent\n");
     for (size_t k = 0; k < nr; ++k) {
         const vds_sim_result *r = &runs[k];
-        fprintf(f, "%lu", r->config.seed);
+        cli_out_printf(&o, "%lu", r->config.seed);
         for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
-            if (isfinite(r->stats[d].eta_mean))
-                fprintf(f, ",%.10g", r->stats[d].eta_mean);
-            else
-                fputc(',', f);
+            cli_out_putc(&o, ',');
+            out_csv_number(&o, r->stats[d].eta_mean, 10);
         }
-        if (isfinite(r->stats[0].immobilized_fraction))
-            fprintf(f, ",%.10g", r->stats[0].immobilized_fraction);
-        else
-            fputc(',', f);
-        if (isfinite(r->gain_percent))
-            fprintf(f, ",%.10g\n", r->gain_percent);
-        else
-            fprintf(f, ",\n");
+        const double tail[2] = {r->stats[VDS_DRIVELINE_OPEN].immobilized_fraction, r->gain_percent};
+        csv_numbers(&o, tail, 2, 10);
+        cli_out_putc(&o, '\n');
     }
-    return cli_close_output("output", path, f);
+    return cli_out_close(&o);
+}
+
+int out_driveline_stuck(const vds_sim_result *r, int d)
+{
+    return ((r->config.drivelines >> d) & 1u) && r->stats[d].steps > 0 && r->stats[d].mobile == 0;
 }
 
 out_progress out_progress_start(const char *label, int quiet)

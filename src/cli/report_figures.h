@@ -1,29 +1,45 @@
-/* The report's figures: gnuplot scripts next to the data, and running them. */
+/* The report's figures: gnuplot scripts next to their data, and running them.
+ *
+ * No text from an input file is ever part of a gnuplot command: the vehicle, wheel and terrain
+ * names that appear in titles and legends are written as single-quoted gnuplot strings through
+ * esc_gnuplot (gnuplot expands nothing inside single quotes; '' is its only escape; control
+ * characters, which would end the command, become spaces) and drawn "noenhanced" (no markup).
+ * Data columns are addressed by number (out_series_column), never by a header that holds a
+ * name. Passing names through data files instead (columnheader) would also keep them out of
+ * the script, but a user editing a script could not see the titles, and a name with a comma or
+ * quote would need gnuplot's CSV quoting to agree with RFC 4180; one escaper with a test that
+ * runs gnuplot on hostile names is simpler to trust. */
 #ifndef VDS_REPORT_FIGURES_H
 #define VDS_REPORT_FIGURES_H
 
 #include <stddef.h>
 
+#include "vds/simulate.h"
+
 /* What the scripts need besides the CSV files. */
 typedef struct {
+    const char *vehicle;                      /* from input: escaped */
     size_t n_wheels;
-    const char *wheel_names[16];
-    const char *terrain;
+    const char *wheel_names[VDS_MAX_WHEELS];  /* from input: escaped */
+    const char *terrain;                      /* from input: escaped */
     const char *norm;
     unsigned long seed;
+    const vds_sim_result *course;             /* the layout of course-1s.csv, course-all.csv */
     double window_m;        /* the first second at V_a* [m] */
     double eta_max, u1_opt; /* Table 2 point, for Fig. 5 */
     double eta_open, eta_vds, V_open, V_vds; /* course means, for Figs. 12-13 */
 } report_fig_ctx;
 
-/* Number of figures, and the file stem and title of figure `index`. */
+/* Number of figures, and the file stem and title of figure `index` (0, or -1 past the end). */
 size_t report_figure_count(void);
 int report_figure_info(size_t index, char *name, size_t cap, char *title, size_t tcap);
 
-/* Writes every figure's script NAME.gp into dir. 0, or -1 on I/O failure. */
-int report_write_figure_scripts(const char *dir, const report_fig_ctx *c);
+/* Writes every figure's script NAME.gp into dir (each atomically). Returns an exit code. */
+int report_write_figure_scripts(const char *cmd, const char *dir, const report_fig_ctx *c);
 
-/* Runs gnuplot NAME.gp in dir; its exit code, 127 if gnuplot is missing, -1 on failure. */
+/* Runs gnuplot NAME.gp in dir, its pictures going to temporary names that are renamed to
+ * NAME.png and NAME.svg when gnuplot succeeds (and removed when it fails). Returns gnuplot's
+ * exit code, 127 if gnuplot is missing, -1 on another failure. */
 int report_run_gnuplot(const char *dir, const char *name);
 
 #endif

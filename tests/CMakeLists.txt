@@ -12,6 +12,7 @@ endfunction()
 
 vds_test(test_model)
 vds_test(test_paper)
+vds_test(test_study)
 vds_test(test_vehicle_file)
 pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 vds_test(test_optimize reference_nlopt.c)
@@ -20,6 +21,9 @@ vds_test(test_simulate)
 vds_test(test_properties)
 vds_test(test_cli)
 add_dependencies(test_cli vds)
+vds_test(test_writers)
+target_link_libraries(test_writers PRIVATE vds_cli)
+target_include_directories(test_writers PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
 
 if(NOT VDS_SANITIZE)
   add_test(NAME install_and_pkg_config

@@ -4,6 +4,7 @@
 
 #include <gsl/gsl_errno.h>
 
+#include "vds/paper_reference.h"
 #include "vds/sweep.h"
 
 static vds_vehicle_spec spec;
@@ -15,11 +16,16 @@ static int setup(void **state)
     return vds_vehicle_preset("paper-4x4", &spec);
 }
 
-/* Rounds to the printed number of decimals and compares. */
-static void assert_printed(double value, double printed, int decimals)
+/* Rounds to the number of decimals the paper prints and compares with the printed value (the
+ * one table of them: paper_reference.h). */
+static void assert_printed(double value, vds_paper_id id)
 {
-    const double scale = pow(10.0, decimals);
-    assert_close(round(value * scale) / scale, printed, 0.5 / scale);
+    const vds_paper_value *p = vds_paper_entry(id);
+    assert_non_null(p);
+    const double scale = pow(10.0, p->decimals);
+    if (!(fabs(round(value * scale) / scale - p->value) <= 0.5 / scale))
+        fail_msg("%s (%s): ours %.10g prints as %.*f, the paper prints %.*f", p->quantity,
+                 p->source, value, p->decimals, value, p->decimals, p->value);
 }
 
 static double eta_at(double u1, double u2)
@@ -38,12 +44,12 @@ static void table2_case3_optimum(void **state)
     assert_int_equal(o.status, VDS_OK);
     assert_false(o.at_bound);
     /* printed values, Table 2 */
-    assert_printed(o.eta_vmp, 0.880, 3);
-    assert_printed(o.s_dv, 0.120, 3);
-    assert_printed(o.u1, 4.774, 3);
-    assert_printed(o.u2, 4.256, 3);
-    assert_printed(o.s1, 0.027, 3);
-    assert_printed(o.s2, 0.126, 3);
+    assert_printed(o.eta_vmp, VDS_PAPER_T2_ETA_MAX);
+    assert_printed(o.s_dv, VDS_PAPER_T2_S_DV_MIN);
+    assert_printed(o.u1, VDS_PAPER_T2_U1);
+    assert_printed(o.u2, VDS_PAPER_T2_U2);
+    assert_printed(o.s1, VDS_PAPER_T2_S1);
+    assert_printed(o.s2, VDS_PAPER_T2_S2);
     /* the reference model column, to 1e-4 */
     assert_close(o.eta_vmp, 0.87981, 1e-4);
     assert_close(o.s_dv, 0.12019, 1e-4);
@@ -73,8 +79,8 @@ static void zero_force_ratios_cases_1_and_2(void **state)
     int nz = vds_sweep_zero_forces(&spec, &sw, 381, 1e-12, z, 8);
     assert_int_equal(nz, 2);
     const double c1_front = zero_at(z, nz, 1), c1_rear = zero_at(z, nz, 2);
-    assert_printed(c1_front, 5.14, 2);
-    assert_printed(c1_rear, 2.65, 2);
+    assert_printed(c1_front, VDS_PAPER_ZERO_I_FRONT);
+    assert_printed(c1_rear, VDS_PAPER_ZERO_I_REAR);
     assert_close(c1_front, 5.13901, 1e-4);
     assert_close(c1_rear, 2.64912, 1e-4);
 
@@ -82,8 +88,8 @@ static void zero_force_ratios_cases_1_and_2(void **state)
     nz = vds_sweep_zero_forces(&spec, &sw, 381, 1e-12, z, 8);
     assert_int_equal(nz, 2);
     const double c2_rear = zero_at(z, nz, 2), c2_front = zero_at(z, nz, 1);
-    assert_printed(c2_rear, 6.98, 2);
-    assert_printed(c2_front, 3.60, 2);
+    assert_printed(c2_rear, VDS_PAPER_ZERO_II_REAR);
+    assert_printed(c2_front, VDS_PAPER_ZERO_II_FRONT);
     assert_close(c2_rear, 6.97967, 1e-4);
     assert_close(c2_front, 3.59797, 1e-4);
 
@@ -98,8 +104,14 @@ static void zero_force_ratios_cases_1_and_2(void **state)
     assert_close(eta_at(c1_rear, 4.3), 0.99627, 1e-4);
     assert_close(eta_at(4.3, c2_rear), 0.61378, 1e-4);
     assert_close(eta_at(4.3, c2_front), 1.00373, 1e-4);
-    assert_printed(100.0 * (eta_at(c1_rear, 4.3) / eta_at(c1_front, 4.3) - 1.0), 18.6, 1);
-    assert_printed(100.0 * (eta_at(4.3, c2_front) / eta_at(4.3, c2_rear) - 1.0), 63.5, 1);
+    const double inc_I = 100.0 * (eta_at(c1_rear, 4.3) / eta_at(c1_front, 4.3) - 1.0);
+    const double inc_II = 100.0 * (eta_at(4.3, c2_front) / eta_at(4.3, c2_rear) - 1.0);
+    assert_close(inc_I, 18.6, 0.05);
+    assert_printed(inc_I, VDS_PAPER_INCREASE_I); /* the paper's "19 %" */
+    /* the paper's "42 %" does not follow from its own boundaries 3.60 and 6.98 (docs/model.md):
+     * the model gives 63.5 % between them */
+    assert_close(inc_II, 63.5, 0.05);
+    assert_true(fabs(inc_II - vds_paper(VDS_PAPER_INCREASE_II)) > 20.0);
 }
 
 static void base_driveline_values(void **state)
@@ -114,7 +126,7 @@ static void base_driveline_values(void **state)
     assert_close(st.s[2], 0.079422, 1e-6);
     assert_close(st.r_a0_star_m, 0.1167146, 1e-7);
     assert_close(spec.model.omega0_rad_s, 38.3028, 1e-4);
-    assert_close(st.V_a_star_m_s, 4.4705, 1e-12);
+    assert_close(st.V_a_star_m_s, vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
     assert_close(vds_vehicle_sum_R_z(&spec.model), 84984.03, 1e-6);
 }
 

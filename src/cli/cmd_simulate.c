@@ -121,10 +121,13 @@ static void print_text(cli_out *o, const vds_vehicle_spec *veh, const vds_terrai
                        cli_fixed(vds_paper(VDS_PAPER_T3_ETA_VDS), 4).s,
                        cli_fixed(vds_paper(VDS_PAPER_T3_ETA_OPEN), 4).s,
                        cli_signed(vds_paper(VDS_PAPER_T3_GAIN), 2).s);
-    if (mc)
+    if (mc && isfinite(mc->gain_mean))
         cli_out_printf(o, "Monte Carlo, %zu runs: mean gain %s %%, 95 %% CI [%s, %s] %%\n",
                        mc->runs, cli_signed(mc->gain_mean, 3).s, cli_signed(mc->gain_ci95_lo, 3).s,
                        cli_signed(mc->gain_ci95_hi, 3).s);
+    else if (mc)
+        cli_out_printf(o, "Monte Carlo, %zu runs: no gain (the open or the vds driveline does not "
+                          "move, or was not simulated)\n", mc->runs);
 }
 
 /* The checks of the options that need each other or the vehicle. Returns an exit code. */

@@ -3,9 +3,14 @@
 #include "test_util.h"
 
 #include <cjson/cJSON.h>
+#include <dirent.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
+
+#include "vds/paper_reference.h"
+#include "vds/simulate.h"
 
 typedef struct {
     int code;
@@ -13,14 +18,14 @@ typedef struct {
     char err[4096];
 } run_result;
 
-/* Runs `vds ARGS`, capturing stdout, stderr (through a temporary file) and the exit code. */
-static void run(const char *args, run_result *r)
+/* Runs the shell command line `line` (its stdout captured, stderr through a temporary file). */
+static void run_line(const char *line, run_result *r)
 {
     char errfile[] = "/tmp/vds_test_cli_XXXXXX";
     const int fd = mkstemp(errfile);
     assert_true(fd >= 0);
-    char cmd[2048];
-    snprintf(cmd, sizeof cmd, "'%s' %s 2>'%s'", VDS_BINARY, args, errfile);
+    char cmd[8192];
+    snprintf(cmd, sizeof cmd, "%s 2>'%s'", line, errfile);
     FILE *p = popen(cmd, "r");
     assert_non_null(p);
     const size_t n = fread(r->out, 1, sizeof r->out - 1, p);
@@ -32,6 +37,14 @@ static void run(const char *args, run_result *r)
     r->err[m] = '\0';
     fclose(e);
     remove(errfile);
+}
+
+/* Runs `vds ARGS`, capturing stdout, stderr and the exit code. */
+static void run(const char *args, run_result *r)
+{
+    char line[6144];
+    snprintf(line, sizeof line, "'%s' %s", VDS_BINARY, args);
+    run_line(line, r);
 }
 
 /* This run's private folder (mkdtemp in main), so that concurrent test runs never share files. */
@@ -50,7 +63,7 @@ static const char *tmp(const char *name)
 /* run() with printf-style arguments. */
 static void runf(run_result *r, const char *fmt, ...)
 {
-    char args[2048];
+    char args[6000];
     va_list ap;
     va_start(ap, fmt);
     vsnprintf(args, sizeof args, fmt, ap);
@@ -64,6 +77,9 @@ static void remove_tree(const char *dir)
     snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
     assert_int_equal(system(cmd), 0);
 }
+
+/* What a JSON number may differ from the double it was printed from (cJSON: 1 DBL_EPSILON). */
+#define ULPS(x) (2.5e-16 * fabs(x))
 
 static double num(const cJSON *o, const char *key)
 {
@@ -288,20 +304,41 @@ static void simulate_json_keys_and_determinism(void **state)
     assert_close(num(o, "seed"), 5, 0);
     assert_close(num(o, "distance"), 30, 0);
     assert_string_equal(cJSON_GetObjectItem(o, "normalization")->valuestring, "ratio-sum");
+    /* every number is the library's own for the same course: vds_simulate in this process */
+    vds_vehicle_spec veh;
+    vds_terrain_spec ter;
+    assert_int_equal(vds_vehicle_preset("paper-4x4", &veh), VDS_OK);
+    assert_int_equal(vds_terrain_preset("nsl", &ter), 0);
+    vds_sim_config cfg = vds_sim_config_default();
+    cfg.distance_m = 30.0;
+    cfg.seed = 5;
+    vds_sim_result lib;
+    assert_int_equal(vds_simulate(&veh, &ter, &cfg, &lib), 0);
+    assert_close(num(o, "steps"), (double)lib.n_points, 0.0);
+    assert_close(num(o, "V_a_star"), vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
     const cJSON *dl = cJSON_GetObjectItem(o, "drivelines");
-    static const char *const names[] = {"open", "locked", "vds"};
-    for (int d = 0; d < 3; ++d) {
-        const cJSON *s = cJSON_GetObjectItem(dl, names[d]);
+    for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
+        const cJSON *s = cJSON_GetObjectItem(dl, vds_driveline_name(d));
+        const vds_sim_stats *x = &lib.stats[d];
         assert_non_null(s);
-        assert_true(num(s, "eta_mean") > 0.5 && num(s, "eta_mean") < 1.2);
-        (void)num(s, "eta_std");
-        (void)num(s, "V_mean");
-        (void)num(s, "immobilized_fraction");
-        (void)num(s, "slip_power_loss_mean");
+        /* cJSON prints 15 digits when they give the double back within one DBL_EPSILON */
+        assert_close(num(s, "eta_mean"), x->eta_mean, ULPS(x->eta_mean));
+        assert_close(num(s, "eta_std"), x->eta_std, ULPS(x->eta_std));
+        assert_close(num(s, "eta_min"), x->eta_min, ULPS(x->eta_min));
+        assert_close(num(s, "V_mean"), x->V_mean, ULPS(x->V_mean));
+        assert_close(num(s, "immobilized_fraction"), x->immobilized_fraction, ULPS(1.0));
+        assert_close(num(s, "slip_power_loss_mean"), x->slip_power_loss_mean_W,
+                     ULPS(x->slip_power_loss_mean_W));
+        assert_close(num(s, "V_mean"), num(s, "eta_mean") * vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
     }
-    (void)num(o, "gain_percent");
-    (void)num(o, "dF_LR_max");
-    (void)num(o, "alpha_max_deg");
+    assert_close(num(o, "gain_percent"), lib.gain_percent, ULPS(lib.gain_percent));
+    assert_close(num(o, "dF_LR_max"), lib.stats[VDS_DRIVELINE_VDS].dF_LR_max_all_N,
+                 ULPS(lib.stats[VDS_DRIVELINE_VDS].dF_LR_max_all_N));
+    assert_close(num(o, "alpha_max_deg"), lib.stats[VDS_DRIVELINE_VDS].alpha_max_deg,
+                 ULPS(lib.stats[VDS_DRIVELINE_VDS].alpha_max_deg));
+    /* the gain is the ratio of the paired means */
+    assert_close(lib.gain_percent, 100.0 * (lib.eta_vds_paired / lib.eta_open_paired - 1.0), 1e-12);
+    vds_sim_result_free(&lib);
     cJSON_Delete(o);
     run("simulate --distance 30 --seed 5 --json", &r2);
     assert_string_equal(r.out, r2.out); /* same seed, byte-identical */
@@ -577,6 +614,348 @@ static void monte_carlo_splits_across_invocations(void **state)
     remove(tmp("mc_b.csv"));
 }
 
+
+/* A message of command `cmd` that contains `what`, on the first line of stderr. */
+static void assert_message(const run_result *r, const char *cmd, const char *what)
+{
+    char prefix[64];
+    snprintf(prefix, sizeof prefix, "vds %s: ", cmd);
+    if (strncmp(r->err, prefix, strlen(prefix)) != 0 || !strstr(r->err, what))
+        fail_msg("stderr should start with '%s' and contain '%s'; it is: %s", prefix, what, r->err);
+}
+
+/* No "-0.000" (a negative zero or a value that rounds to zero, with a sign) and no nan. */
+static void assert_clean_text(const char *text)
+{
+    assert_null(strstr(text, "nan"));
+    for (const char *p = strstr(text, "-0"); p; p = strstr(p + 1, "-0")) {
+        const char *q = p + 2;
+        if (*q == '.')
+            ++q;
+        while (*q == '0')
+            ++q;
+        if (!(*q >= '1' && *q <= '9') && (q > p + 2))
+            fail_msg("a negative zero in: %.80s", p);
+    }
+}
+
+static void stdout_errors_give_exit_4(void **state)
+{
+    (void)state;
+    static run_result r;
+    static const struct {
+        const char *cmd, *args;
+    } cases[] = {
+        {"eval", "eval --ratios 4.3,4.3,4.3,4.3 --json"},
+        {"eval", "eval --ratios 4.3,4.3,4.3,4.3"},
+        {"sweep", "sweep --case III --json"},
+        {"sweep", "sweep --case I"},
+        {"optimize", "optimize --norm power --json"},
+        {"optimize", "optimize"},
+        {"simulate", "simulate --distance 5 --json"},
+        {"simulate", "simulate --distance 5"},
+        {"eval", "eval --help"},
+        {"sweep", "sweep --help"},
+        {"optimize", "optimize --help"},
+        {"simulate", "simulate --help"},
+        {"report", "report --help"},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        char args[256];
+        snprintf(args, sizeof args, "%s > /dev/full", cases[k].args);
+        run(args, &r);
+        if (r.code != 4)
+            fail_msg("vds %s > /dev/full exited %d", cases[k].args, r.code);
+        assert_message(&r, cases[k].cmd, "standard output: cannot write: No space left on device");
+    }
+    run("--help > /dev/full", &r);
+    assert_int_equal(r.code, 4);
+    assert_non_null(strstr(r.err, "vds: standard output: cannot write: No space left on device"));
+    run("report --out /dev/full/x --distance 5 --runs 1 --no-figures", &r);
+    assert_int_equal(r.code, 4);
+    assert_message(&r, "report", "--out");
+    run("sweep --case I --csv /dev/full", &r);
+    assert_int_equal(r.code, 4);
+    assert_message(&r, "sweep", "/dev/full: cannot write: No space left on device");
+}
+
+/* Every option error names the option and what is allowed, with exit code 1. */
+static void option_errors_name_the_option_and_what_is_allowed(void **state)
+{
+    (void)state;
+    static run_result r;
+    static const struct {
+        const char *cmd, *args, *what;
+    } cases[] = {
+        {"report", "report --bogus", "unknown option '--bogus'; allowed: --out, --vehicle"},
+        {"report", "report --bogus=1", "unknown option '--bogus'"},
+        {"eval", "eval --ratios", "option --ratios needs a value; allowed: one number per wheel"},
+        {"eval", "eval --ratios --json", "option --ratios needs a value (got the option '--json')"},
+        {"eval", "eval --ratios 4.3,4.3,4.3,4.3 --json=yes", "option --json takes no value (got 'yes')"},
+        {"eval", "eval --ratios 4.3,4.3,4.3,4.3 --ratios 4,4,4,4", "option --ratios is given more than once"},
+        {"eval", "eval --rat 4.3,4.3,4.3,4.3", "option '--rat' is abbreviated; write it in full: --ratios"},
+        {"eval", "eval --ratios 4.3,4.3,4.3,4.3 extra", "unexpected argument 'extra'"},
+        {"eval", "eval --ratios 4.3,4.3,4.3,4.3 -- extra", "unexpected argument 'extra'"},
+        {"eval", "eval -r 4", "unknown option '-r'; options are long"},
+        {"eval", "eval", "option --ratios is required"},
+        {"eval", "eval --vehicle x.json --preset paper-4x4 --ratios 1,1,1,1", "give --vehicle or --preset, not both"},
+        {"eval", "eval --ratios 1e-308,4.3,4.3,4.3",
+         "--ratios (item 1): value 1e-308 is out of range; allowed: one number per wheel, separated by "
+         "commas, each 1e-6 <= value <= 1e6"},
+        {"eval", "eval --ratios 4.3,4.3,4.3,1e999", "value 1e999 is out of range"},
+        {"eval", "eval --ratios 4.3,4.3,4.3,nan", "value 'nan' is not a finite number; allowed:"},
+        {"simulate", "simulate --distance 1e-320", "option --distance: value 1e-320 is out of range; allowed: 0.001 <= value <= 1e6"},
+        {"simulate", "simulate --seed 4294967296", "option --seed: value '4294967296' is not allowed; allowed: a whole number from 0 to 4294967295"},
+        {"simulate", "simulate --drivelines open,diesel", "'diesel' is not allowed; allowed: one or more of open, locked, vds"},
+        {"simulate", "simulate --terrain a.json --terrain-preset nsl", "give --terrain or --terrain-preset, not both"},
+        {"simulate", "simulate --norm none", "option --norm: value 'none' is not allowed; allowed: ratio-sum, mean-speed, power"},
+        {"simulate", "simulate --distance 1000000 --step 0.01", "steps; allowed: at most 2e7"},
+        {"optimize", "optimize --allow-skid --no-skid", "give --no-skid or --allow-skid, not both"},
+        {"sweep", "sweep --case 4", "option --case: value '4' is not allowed; allowed: I, II, III"},
+        {"sweep", "sweep --case I --points 2", "option --points: value '2' is not allowed; allowed: a whole number from 3 to 1e6"},
+        {"report", "report --runs 0", "option --runs: value '0' is not allowed"},
+        {"report", "report --quiet=1", "option --quiet takes no value"},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        run(cases[k].args, &r);
+        if (r.code != 1)
+            fail_msg("vds %s exited %d: %s", cases[k].args, r.code, r.err);
+        assert_message(&r, cases[k].cmd, cases[k].what);
+        assert_string_equal(r.out, "");
+    }
+    /* flags may repeat (they mean the same), and both forms of a value work */
+    run("optimize --no-skid --no-skid --norm=none --u-min=3 --json", &r);
+    assert_int_equal(r.code, 0);
+    /* an over-long folder: the operating system's reason, not "Success" */
+    static char args[5200];
+    char longdir[4200];
+    memset(longdir, 'a', sizeof longdir - 1);
+    longdir[sizeof longdir - 1] = '\0';
+    snprintf(args, sizeof args, "report --out %s --distance 5 --runs 1 --no-figures", longdir);
+    run(args, &r);
+    assert_int_equal(r.code, 4);
+    assert_message(&r, "report", "option --out: 'aaaa");
+    assert_non_null(strstr(r.err, "cannot create the folder: File name too long"));
+    assert_null(strstr(r.err, "Success"));
+}
+
+/* The codes each command's --help lists (its "Exit codes:" section). */
+static unsigned listed_exit_codes(const char *help)
+{
+    const char *p = strstr(help, "\nExit codes:\n");
+    assert_non_null(p);
+    unsigned mask = 0;
+    for (p = strchr(p + 1, '\n'); p && p[1]; p = strchr(p + 1, '\n'))
+        if (p[1] == ' ' && p[2] == ' ' && p[3] >= '0' && p[3] <= '9' && p[4] == ' ')
+            mask |= 1u << (p[3] - '0');
+    return mask;
+}
+
+static void help_lists_every_option_and_exit_code(void **state)
+{
+    (void)state;
+    static run_result r;
+    static const struct {
+        const char *cmd;
+        unsigned codes;
+    } cases[] = {
+        {"eval", 0x3f}, {"sweep", 0x3f}, {"optimize", 0x3f}, {"simulate", 0x1f}, {"report", 0x1f},
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        char args[64];
+        snprintf(args, sizeof args, "%s --help", cases[k].cmd);
+        run(args, &r);
+        assert_int_equal(r.code, 0);
+        assert_int_equal(listed_exit_codes(r.out), cases[k].codes);
+        /* every option of the usage lines has its own line with its meaning */
+        const char *usage_end = strstr(r.out, "\n\n");
+        assert_non_null(usage_end);
+        for (const char *p = strstr(r.out, "--"); p && p < usage_end; p = strstr(p + 2, "--")) {
+            char name[40], line[48];
+            sscanf(p, "%39[a-z-]", name);
+            snprintf(line, sizeof line, "\n  %s", name);
+            if (!strstr(usage_end, line))
+                fail_msg("vds %s --help: %s has no line of its own", cases[k].cmd, name);
+        }
+        assert_non_null(strstr(r.out, "\n  --help "));
+    }
+    /* the range and default of an option, as the parser enforces them */
+    run("simulate --help", &r);
+    assert_non_null(strstr(r.out, "--distance M"));
+    assert_non_null(strstr(r.out, "allowed: 0.001 <= value <= 1e6; default 1000"));
+}
+
+/* A driveline that cannot move anywhere on the course: exit 3, the results printed, no nan. */
+static void simulate_says_when_a_driveline_cannot_move(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("simulate --distance 10 --sum 1e12", &r); /* the VDS cannot meet U anywhere */
+    assert_int_equal(r.code, 3);
+    assert_message(&r, "simulate", "the vds driveline cannot move on this course: immobilized or "
+                                   "infeasible at every one of its 501 steps");
+    assert_non_null(strstr(r.out, "\nvds  "));
+    assert_non_null(strstr(r.out, "n/a"));
+    assert_non_null(strstr(r.out, "1.0000")); /* the whole course */
+    assert_clean_text(r.out);
+    run("simulate --distance 10 --sum 1e12 --json", &r);
+    assert_int_equal(r.code, 3);
+    cJSON *o = cJSON_Parse(r.out);
+    assert_non_null(o);
+    const cJSON *v = cJSON_GetObjectItem(cJSON_GetObjectItem(o, "drivelines"), "vds");
+    assert_true(cJSON_IsNull(cJSON_GetObjectItem(v, "eta_mean")));
+    assert_close(num(v, "immobilized_fraction"), 1.0, 0.0);
+    assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "gain_percent")));
+    cJSON_Delete(o);
+    assert_null(strstr(r.out, "nan"));
+    run("simulate --distance 10 --sum 1e12 --runs 2", &r);
+    assert_int_equal(r.code, 3);
+    assert_non_null(strstr(r.err, "in every run"));
+    assert_clean_text(r.out);
+    /* the other drivelines alone move: exit 0 */
+    run("simulate --distance 10 --sum 1e12 --drivelines open,locked", &r);
+    assert_int_equal(r.code, 0);
+    /* one step: no standard deviation, "n/a" in text and null in JSON */
+    run("simulate --distance 0.01", &r);
+    assert_int_equal(r.code, 0);
+    assert_non_null(strstr(r.out, "(1 steps)"));
+    assert_non_null(strstr(r.out, "n/a"));
+    assert_clean_text(r.out);
+    run("simulate --distance 0.01 --json", &r);
+    o = cJSON_Parse(r.out);
+    v = cJSON_GetObjectItem(cJSON_GetObjectItem(o, "drivelines"), "open");
+    assert_true(cJSON_IsNull(cJSON_GetObjectItem(v, "eta_std")));
+    cJSON_Delete(o);
+    assert_null(strstr(r.out, "nan"));
+}
+
+static void text_outputs_have_no_negative_zero(void **state)
+{
+    (void)state;
+    static run_result r;
+    static const char *const cases[] = {
+        "eval --ratios 4.3,4.3,4.3,4.3", "eval --ratios 5.13901,5.13901,4.3,4.3",
+        "optimize --norm none --u-min 3", "optimize --norm mean-speed --mu 0.3,0.5,0.6,0.5",
+        "sweep --case I", "sweep --case II", "simulate --distance 5 --runs 2",
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        run(cases[k], &r);
+        assert_int_equal(r.code, 0);
+        assert_clean_text(r.out);
+    }
+}
+
+static int count_prefixed(const char *dir, const char *prefix)
+{
+    DIR *d = opendir(dir);
+    assert_non_null(d);
+    int n = 0;
+    for (struct dirent *e; (e = readdir(d));)
+        n += strncmp(e->d_name, prefix, strlen(prefix)) == 0;
+    closedir(d);
+    return n;
+}
+
+static char *slurp(const char *path)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    static char buf[4][1 << 20];
+    static int k = 0;
+    k = (k + 1) % 4;
+    const size_t n = fread(buf[k], 1, sizeof buf[k] - 1, f);
+    buf[k][n] = '\0';
+    fclose(f);
+    return buf[k];
+}
+
+/* A write that fails half-way (a file-size limit, which binds root too) leaves the previous file
+ * as it was and no temporary beside it; a successful rerun replaces it. */
+static void failed_writes_leave_the_previous_files(void **state)
+{
+    (void)state;
+    static run_result r;
+    char line[1024];
+    const char *csv = tmp("kept.csv");
+    FILE *f = fopen(csv, "w");
+    assert_non_null(f);
+    fputs("previous\n", f);
+    fclose(f);
+    snprintf(line, sizeof line, "ulimit -f 64; '%s' simulate --distance 50 --csv '%s'", VDS_BINARY, csv);
+    run_line(line, &r);
+    assert_int_equal(r.code, 4);
+    assert_message(&r, "simulate", "kept.csv: cannot write: File too large");
+    assert_string_equal(slurp(csv), "previous\n");
+    assert_int_equal(count_prefixed(tmp_dir, ".kept.csv."), 0);
+    snprintf(line, sizeof line, "ulimit -f 64; '%s' sweep --case I --points 100000 --csv '%s'", VDS_BINARY, csv);
+    run_line(line, &r);
+    assert_int_equal(r.code, 4);
+    assert_string_equal(slurp(csv), "previous\n");
+    assert_int_equal(count_prefixed(tmp_dir, ".kept.csv."), 0);
+    run_line(line + strlen("ulimit -f 64; "), &r); /* without the limit it is replaced */
+    assert_int_equal(r.code, 0);
+    assert_non_null(strstr(slurp(csv), "p,u1,u2,status"));
+
+    /* the report folder: a rerun that fails keeps every file of the previous run */
+    char dir[256];
+    snprintf(dir, sizeof dir, "%s", tmp("kept-report"));
+    runf(&r, "report --out %s --distance 5 --runs 2 --no-figures --quiet", dir);
+    assert_int_equal(r.code, 0);
+    char md[1 << 16], sweep[1 << 16];
+    char path[512];
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    snprintf(md, sizeof md, "%s", slurp(path));
+    snprintf(path, sizeof path, "%s/sweep-case-III.csv", dir);
+    snprintf(sweep, sizeof sweep, "%.65535s", slurp(path));
+    snprintf(line, sizeof line, "ulimit -f 16; '%s' report --out '%s' --distance 8 --runs 3 "
+                                "--points 2001 --no-figures --quiet", VDS_BINARY, dir);
+    run_line(line, &r);
+    assert_int_equal(r.code, 4);
+    assert_message(&r, "report", "cannot write: File too large");
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    assert_string_equal(slurp(path), md);
+    snprintf(path, sizeof path, "%s/sweep-case-III.csv", dir);
+    assert_string_equal(slurp(path), sweep);
+    assert_int_equal(count_prefixed(dir, "."), 2); /* only . and .. */
+    remove_tree(dir);
+}
+
+/* The injection payload of issue 10 as a terrain name through vds report with gnuplot: the
+ * reader may refuse the name (exit 2); if it accepts it, the report is drawn and nothing runs. */
+static void report_runs_no_code_from_a_terrain_name(void **state)
+{
+    (void)state;
+    static run_result r;
+    char dir[256], terrain[256], pwned[300];
+    snprintf(dir, sizeof dir, "%s", tmp("hostile"));
+    snprintf(terrain, sizeof terrain, "%s", tmp("hostile.json"));
+    FILE *f = fopen(terrain, "w");
+    assert_non_null(f);
+    fputs("{\"name\": \"x\\\"\\nsystem(\\\"touch PWNED\\\")\\nset title \\\"\",\n"
+          " \"mu_px\": {\"process\": \"gauss-markov\", \"mean\": 0.5, \"std\": 0.1,"
+          " \"correlation_length_m\": 1.0, \"min\": 0.05, \"max\": 1.0},\n"
+          " \"radius_factor\": {\"process\": \"gauss-markov\", \"mean\": 1.0, \"std\": 0.01,"
+          " \"correlation_length_m\": 1.0, \"min\": 0.9, \"max\": 1.1}}\n", f);
+    fclose(f);
+    runf(&r, "report --terrain %s --out %s --distance 5 --runs 2 --quiet", terrain, dir);
+    if (r.code != 0 && r.code != 2)
+        fail_msg("vds report exited %d: %s", r.code, r.err);
+    snprintf(pwned, sizeof pwned, "%s/PWNED", dir);
+    struct stat st;
+    assert_true(stat(pwned, &st) != 0);
+    if (r.code == 0) {
+        char path[300];
+        snprintf(path, sizeof path, "%s/fig08_peak_friction_1s.png", dir);
+        assert_int_equal(stat(path, &st), 0); /* gnuplot did run the script */
+        snprintf(path, sizeof path, "%s/report.html", dir);
+        /* the name is text in the HTML: its quotes escaped, its newlines spaces */
+        assert_non_null(strstr(slurp(path), "terrain x&quot; system(&quot;touch PWNED&quot;) set title &quot;,"));
+    }
+    remove_tree(dir);
+    remove(terrain);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -593,6 +972,13 @@ int main(void)
         cmocka_unit_test(report_without_figures_and_errors),
         cmocka_unit_test(six_wheel_vehicle_through_every_command),
         cmocka_unit_test(monte_carlo_splits_across_invocations),
+        cmocka_unit_test(stdout_errors_give_exit_4),
+        cmocka_unit_test(option_errors_name_the_option_and_what_is_allowed),
+        cmocka_unit_test(help_lists_every_option_and_exit_code),
+        cmocka_unit_test(simulate_says_when_a_driveline_cannot_move),
+        cmocka_unit_test(text_outputs_have_no_negative_zero),
+        cmocka_unit_test(failed_writes_leave_the_previous_files),
+        cmocka_unit_test(report_runs_no_code_from_a_terrain_name),
     };
     snprintf(tmp_dir, sizeof tmp_dir, "/tmp/vds_test_cli_XXXXXX");
     if (!mkdtemp(tmp_dir)) {

@@ -102,8 +102,8 @@ static void eval_json_has_the_documented_keys(void **state)
     assert_close(num(o, "s_dv"), 1.0 - num(o, "eta_vmp"), 1e-15);
     assert_close(num(o, "s_da"), 0.082857, 1e-6);
     assert_close(num(o, "r_a0"), num(o, "r_a0_star"), 1e-15);
-    assert_close(num(o, "V_a_star"), 4.4705, 1e-12);
-    assert_close(num(o, "V_x"), num(o, "eta_vmp") * 4.4705, 1e-12);
+    assert_close(num(o, "V_a_star"), vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
+    assert_close(num(o, "V_x"), num(o, "eta_vmp") * vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
     const cJSON *w = cJSON_GetObjectItem(o, "wheels");
     assert_int_equal(cJSON_GetArraySize(w), 4);
     const cJSON *fl = cJSON_GetArrayItem(w, 0);
@@ -242,7 +242,7 @@ static void optimize_json_reproduces_table2_and_names_the_normalization(void **s
     assert_string_equal(cJSON_GetObjectItem(o, "normalization")->valuestring, "ratio-sum");
     assert_close(num(o, "normalization_target"), 9.03, 1e-12);
     assert_close(num(o, "eta_vmp"), 0.87981, 1e-5);
-    assert_close(num(o, "V_x"), num(o, "eta_vmp") * 4.4705, 1e-9);
+    assert_close(num(o, "V_x"), num(o, "eta_vmp") * vds_paper(VDS_PAPER_V_A_STAR), 1e-9);
     assert_true(cJSON_IsArray(cJSON_GetObjectItem(o, "active_constraints")));
     const cJSON *w = cJSON_GetObjectItem(o, "wheels");
     assert_int_equal(cJSON_GetArraySize(w), 2);
@@ -483,16 +483,23 @@ static void report_writes_every_file_and_matches_the_commands(void **state)
     md[n] = '\0';
     fclose(f);
     const cJSON *opt = cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(rep, "sweeps"), "III"), "optimum");
-    char expect[64];
-    snprintf(expect, sizeof expect, "| eta_vmp^max | 0.880 | %.5f |", num(opt, "eta_vmp"));
-    assert_non_null(strstr(md, expect));
-    snprintf(expect, sizeof expect, "| u_1^mo | 4.774 | %.5f |", num(opt, "u1"));
-    assert_non_null(strstr(md, expect));
-    const cJSON *open = cJSON_GetObjectItem(cJSON_GetObjectItem(sim, "drivelines"), "open");
-    snprintf(expect, sizeof expect, "| 0.8972 | %.6f |", num(open, "eta_mean"));
-    assert_non_null(strstr(md, expect));
-    snprintf(expect, sizeof expect, "| 16.61 | %.4f |", num(sim, "gain_percent"));
-    assert_non_null(strstr(md, expect));
+    char expect[128];
+    const struct {
+        vds_paper_id id;
+        double ours;
+    } shown[] = {
+        {VDS_PAPER_T2_ETA_MAX, num(opt, "eta_vmp")},
+        {VDS_PAPER_T2_U1, num(opt, "u1")},
+        {VDS_PAPER_T3_ETA_OPEN, num(cJSON_GetObjectItem(cJSON_GetObjectItem(sim, "drivelines"), "open"), "eta_mean")},
+        {VDS_PAPER_T3_GAIN, num(sim, "gain_percent")},
+    };
+    for (size_t k = 0; k < sizeof shown / sizeof shown[0]; ++k) {
+        const vds_paper_value *p = vds_paper_entry(shown[k].id);
+        snprintf(expect, sizeof expect, "| %s | %.*f | %.*f |", p->quantity, p->decimals, p->value,
+                 p->decimals + 2, shown[k].ours);
+        if (!strstr(md, expect))
+            fail_msg("report.md lacks the row %s", expect);
+    }
     cJSON_Delete(sim);
     cJSON_Delete(rep);
     /* the HTML is self-contained: figures inline */

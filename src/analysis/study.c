@@ -74,8 +74,8 @@ vds_study_config vds_study_config_default(void)
 /* ---- the comparison rows: each printed value beside the field of ours it compares with ---- */
 
 static const char note_increase_II[] =
-    "the paper's 42 % does not follow from its own boundaries 3.60 and 6.98: the model gives "
-    "the increase in the vds column between them";
+    "the paper's value does not follow from its own Case II boundaries (the rows above): the "
+    "model gives the increase in the vds column between them";
 static const char note_gain[] =
     "with the ratio-sum normalization (sum u_i = n u_fd); the paper's normalization is not "
     "stated, see the table of normalizations";

@@ -58,7 +58,8 @@ static const cli_exit_doc optimize_exits[] = {
     {3, "immobilized (F_sum above what the wheels or motors can give) or infeasible (no ratios "
         "meet the normalization and constraints)"},
     {4, cli_exit_io},
-    {5, cli_exit_numeric},
+    {5, "a solver did not converge, or the global search of --allow-skid reached its work "
+        "budget (the best point found is printed; please report it)"},
 };
 
 static const cli_command optimize_cmd = {

@@ -74,9 +74,9 @@ static const cli_command simulate_cmd = {
     "Drives the vehicle over a stochastic course (quasi-static, stepping along distance; every\n"
     "driveline on the same terrain) and compares open differentials, locked ratios (u_fd) and\n"
     "the VDS optimizer: the paper's Figs. 8-13, Tables 3-4 and Eq. (31). omega_0 is held at the\n"
-    "value that gives the vehicle's V_a* (4.4705 m/s for paper-4x4); eta = V_x / V_a*. The\n"
-    "output says how much of the course each driveline could not move (immobilized or\n"
-    "infeasible).\n",
+    "value that gives the vehicle's V_a* (for paper-4x4 the one the paper's Tables 3-4 imply);\n"
+    "eta = V_x / V_a*. The output says how much of the course each driveline could not move\n"
+    "(immobilized or infeasible).\n",
     simulate_opts, CLI_COUNT(simulate_opts), simulate_exits, CLI_COUNT(simulate_exits)};
 
 static void print_stats(cli_out *o, const vds_sim_result *r)

@@ -61,8 +61,9 @@ static int inline_svg(cli_out *o, const char *path)
         started = 1;
         cli_out_puts(o, at);
     }
+    const int bad = ferror(in);
     fclose(in);
-    return started ? 0 : -1;
+    return started && !bad ? 0 : -1;
 }
 
 static void figures(cli_out *o, const char *dir, const rep_doc *d)

@@ -70,9 +70,10 @@ if(NOT VDS_CORE_ONLY)
   find_package(OpenMP REQUIRED COMPONENTS C)
 
   # --- full library: files, analysis, simulation (cJSON, GSL, OpenMP) ---------------------------
-  set(VDS_SOURCES src/io/json_read.c src/io/vehicle_file.c src/io/terrain_file.c
+  set(VDS_SOURCES src/io/input_file.c src/io/json_strict.c src/io/json_read.c
+    src/io/vehicle_file.c src/io/terrain_file.c
     src/analysis/sweep.c src/analysis/paper_reference.c src/analysis/study.c
-    src/sim/terrain.c src/sim/simulate.c)
+    src/sim/terrain.c src/sim/qs_driveline.c src/sim/simulate.c)
   add_library(vds_obj OBJECT ${VDS_SOURCES})
   target_include_directories(vds_obj PRIVATE ${VDS_LIB_INCLUDE} ${VDS_CORE_INCLUDE})
   target_link_libraries(vds_obj PRIVATE PkgConfig::CJSON PkgConfig::GSL OpenMP::OpenMP_C)
@@ -149,3 +150,4 @@ endif()
 if(VDS_BUILD_BENCH AND NOT VDS_CORE_ONLY AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
+include(cmake/install_extras.cmake)

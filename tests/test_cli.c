@@ -312,15 +312,22 @@ static void simulate_json_keys_and_determinism(void **state)
     vds_sim_config cfg = vds_sim_config_default();
     cfg.distance_m = 30.0;
     cfg.seed = 5;
+    cfg.norm = VDS_NORM_RATIO_SUM; /* the command's default */
     vds_sim_result lib;
     assert_int_equal(vds_simulate(&veh, &ter, &cfg, &lib), 0);
     assert_close(num(o, "steps"), (double)lib.n_points, 0.0);
     assert_close(num(o, "V_a_star"), vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
     const cJSON *dl = cJSON_GetObjectItem(o, "drivelines");
+    int shown = 0;
     for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
         const cJSON *s = cJSON_GetObjectItem(dl, vds_driveline_name(d));
         const vds_sim_stats *x = &lib.stats[d];
+        if (!((lib.config.drivelines >> d) & 1u)) {
+            assert_null(s); /* only the requested ones */
+            continue;
+        }
         assert_non_null(s);
+        ++shown;
         /* cJSON prints 15 digits when they give the double back within one DBL_EPSILON */
         assert_close(num(s, "eta_mean"), x->eta_mean, ULPS(x->eta_mean));
         assert_close(num(s, "eta_std"), x->eta_std, ULPS(x->eta_std));
@@ -331,6 +338,8 @@ static void simulate_json_keys_and_determinism(void **state)
                      ULPS(x->slip_power_loss_mean_W));
         assert_close(num(s, "V_mean"), num(s, "eta_mean") * vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
     }
+    assert_int_equal(shown, 4); /* open, locked, equal-slip, vds */
+    assert_int_equal(cJSON_GetArraySize(dl), 4);
     assert_close(num(o, "gain_percent"), lib.gain_percent, ULPS(lib.gain_percent));
     assert_close(num(o, "dF_LR_max"), lib.stats[VDS_DRIVELINE_VDS].dF_LR_max_all_N,
                  ULPS(lib.stats[VDS_DRIVELINE_VDS].dF_LR_max_all_N));
@@ -713,7 +722,7 @@ static void option_errors_name_the_option_and_what_is_allowed(void **state)
         {"eval", "eval --ratios 4.3,4.3,4.3,nan", "value 'nan' is not a finite number; allowed:"},
         {"simulate", "simulate --distance 1e-320", "option --distance: value 1e-320 is out of range; allowed: 0.001 <= value <= 1e6"},
         {"simulate", "simulate --seed 4294967296", "option --seed: value '4294967296' is not allowed; allowed: a whole number from 0 to 4294967295"},
-        {"simulate", "simulate --drivelines open,diesel", "'diesel' is not allowed; allowed: one or more of open, locked, vds"},
+        {"simulate", "simulate --drivelines open,diesel", "'diesel' is not allowed; allowed: one or more of open, locked, equal-slip, vds"},
         {"simulate", "simulate --terrain a.json --terrain-preset nsl", "give --terrain or --terrain-preset, not both"},
         {"simulate", "simulate --norm none", "option --norm: value 'none' is not allowed; allowed: ratio-sum, mean-speed, power"},
         {"simulate", "simulate --distance 1000000 --step 0.01", "steps; allowed: at most 2e7"},
@@ -799,8 +808,8 @@ static void simulate_says_when_a_driveline_cannot_move(void **state)
     static run_result r;
     run("simulate --distance 10 --sum 1e12", &r); /* the VDS cannot meet U anywhere */
     assert_int_equal(r.code, 3);
-    assert_message(&r, "simulate", "the vds driveline cannot move on this course: immobilized or "
-                                   "infeasible at every one of its 501 steps");
+    assert_non_null(strstr(r.err, "vds simulate: the vds driveline cannot move on this course: at "
+                                  "none of its 501 steps (immobilized 0.0000, infeasible 1.0000"));
     assert_non_null(strstr(r.out, "\nvds  "));
     assert_non_null(strstr(r.out, "n/a"));
     assert_non_null(strstr(r.out, "1.0000")); /* the whole course */
@@ -811,15 +820,16 @@ static void simulate_says_when_a_driveline_cannot_move(void **state)
     assert_non_null(o);
     const cJSON *v = cJSON_GetObjectItem(cJSON_GetObjectItem(o, "drivelines"), "vds");
     assert_true(cJSON_IsNull(cJSON_GetObjectItem(v, "eta_mean")));
-    assert_close(num(v, "immobilized_fraction"), 1.0, 0.0);
+    assert_close(num(v, "immobilized_fraction") + num(v, "infeasible_fraction") +
+                 num(v, "motor_limited_fraction"), 1.0, 1e-15);
     assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "gain_percent")));
     cJSON_Delete(o);
     assert_null(strstr(r.out, "nan"));
     run("simulate --distance 10 --sum 1e12 --runs 2", &r);
     assert_int_equal(r.code, 3);
-    assert_non_null(strstr(r.err, "in every run"));
+    assert_non_null(strstr(r.err, "cannot move on this course in any run"));
     assert_clean_text(r.out);
-    /* the other drivelines alone move: exit 0 */
+    /* the drivelines without a budget alone move: exit 0 */
     run("simulate --distance 10 --sum 1e12 --drivelines open,locked", &r);
     assert_int_equal(r.code, 0);
     /* one step: no standard deviation, "n/a" in text and null in JSON */

@@ -238,7 +238,11 @@ static void series_csv_header_survives_hostile_wheel_names(void **state)
     const size_t nh = csv_record(&p, head, 256);
     const size_t nr = csv_record(&p, row, 256);
     assert_int_equal(nh, nr); /* the header has exactly one name per data column */
-    assert_int_equal(nh, 1 + 2 * 4 + 3 * (4 + 5 * 4));
+    size_t nd = 0; /* the drivelines with a series */
+    for (int d = 0; d < VDS_N_DRIVELINES; ++d)
+        nd += r.eta[d] != NULL;
+    assert_true(nd >= 3);
+    assert_int_equal(nh, 1 + 2 * 4 + nd * (4 + 5 * 4));
     assert_string_equal(head[0], "x_m");
     for (size_t i = 0; i < 4; ++i) {
         char want[160];

@@ -6,7 +6,8 @@
  * Parts:
  *   - the three sweeps of Table 1 on their grid (Figs. 2-6), the Case III optimum (Table 2) and
  *     the zero-force ratios of Cases I and II with the eta increase between them;
- *   - the course with every driveline and the per-step series (Figs. 8-13, Tables 3-4, Eq. 31);
+ *   - the course with every driveline and the per-step series (Figs. 8-13, Tables 3-4, Eq. 31),
+ *     the VDS normalized by the ratio sum as in the paper's Case III reading;
  *   - the VDS under each normalization on the same course, and at the ratio sum that gives the
  *     paper's mean eta;
  *   - a Monte Carlo of the gain over seeds;
@@ -143,8 +144,8 @@ typedef struct {
 /**
  * Runs the whole study for a vehicle with wheels on axles 1 and 2 (vds_sweep_check_axles) on a
  * terrain. progress may be NULL. Returns VDS_OK; VDS_ERR_INVALID for NULL pointers or a vehicle
- * without axles 1 and 2; VDS_ERR_NOMEM when memory runs out or a simulation fails. On success
- * free with vds_study_free; on failure nothing is left to free.
+ * without axles 1 and 2; VDS_ERR_NOMEM; or the failing simulation's status (vds_simulate). On
+ * success free with vds_study_free; on failure nothing is left to free.
  */
 vds_status vds_study_run(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                          const vds_study_config *cfg, const vds_study_progress *progress,

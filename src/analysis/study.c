@@ -193,8 +193,9 @@ static vds_status course_part(const vds_vehicle_spec *veh, const vds_terrain_spe
 {
     vds_sim_config cfg = course_config(&s->config);
     cfg.keep_series = 1;
-    if (vds_simulate(veh, ter, &cfg, &s->course) != 0)
-        return VDS_ERR_NOMEM;
+    const vds_status st = vds_simulate(veh, ter, &cfg, &s->course);
+    if (st != VDS_OK)
+        return st;
     const vds_sim_stats *so = &s->course.stats[VDS_DRIVELINE_OPEN];
     const vds_sim_stats *sv = &s->course.stats[VDS_DRIVELINE_VDS];
     vds_study_values *v = &s->values;
@@ -238,8 +239,9 @@ static vds_status norms_part(const vds_vehicle_spec *veh, const vds_terrain_spec
         if (k == 3)
             r->target = c.norm_target = n * u_fd *
                 s->norms[0].result.stats[VDS_DRIVELINE_VDS].eta_mean / vds_paper(VDS_PAPER_T3_ETA_VDS);
-        if (vds_simulate(veh, ter, &c, &r->result) != 0)
-            return VDS_ERR_NOMEM;
+        const vds_status st = vds_simulate(veh, ter, &c, &r->result);
+        if (st != VDS_OK)
+            return st;
         s->n_norms = k + 1;
     }
     return VDS_OK;
@@ -255,10 +257,8 @@ static vds_status monte_carlo_part(const vds_vehicle_spec *veh, const vds_terrai
     if (!s->mc_runs)
         return VDS_ERR_NOMEM;
     const vds_sim_config cfg = course_config(&s->config);
-    if (vds_monte_carlo(veh, ter, &cfg, s->config.runs, s->config.threads, s->mc_runs, &s->mc,
-                        p ? p->runs : NULL, p ? p->runs_ctx : NULL) != 0)
-        return VDS_ERR_NOMEM;
-    return VDS_OK;
+    return vds_monte_carlo(veh, ter, &cfg, s->config.runs, s->config.threads, s->mc_runs, &s->mc,
+                           p ? p->runs : NULL, p ? p->runs_ctx : NULL);
 }
 
 static void stage(const vds_study_progress *p, const char *what)

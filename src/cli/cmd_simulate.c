@@ -24,8 +24,11 @@ typedef struct {
 } simulate_args;
 
 static const cli_choice driveline_choices[] = {
-    {"open", VDS_DRIVELINE_OPEN, 0}, {"locked", VDS_DRIVELINE_LOCKED, 0},
-    {"vds", VDS_DRIVELINE_VDS, 0},   {NULL, 0, 0},
+    {"open", VDS_DRIVELINE_OPEN, 0},
+    {"locked", VDS_DRIVELINE_LOCKED, 0},
+    {"equal-slip", VDS_DRIVELINE_EQUAL_SLIP, 0},
+    {"vds", VDS_DRIVELINE_VDS, 0},
+    {NULL, 0, 0},
 };
 
 static const cli_choice sim_norm_choices[] = {
@@ -37,9 +40,8 @@ static const cli_opt simulate_opts[] = {
     CLI_VEHICLE_OPTIONS(simulate_args, vehicle),
     CLI_COURSE_OPTIONS(simulate_args, course),
     {.name = "drivelines", .kind = CLI_CHOICES, .offset = offsetof(simulate_args, drivelines),
-     .metavar = "LIST", .help = "the drivelines to compare", .choices = driveline_choices,
-     .ival = (1 << VDS_DRIVELINE_OPEN) | (1 << VDS_DRIVELINE_LOCKED) | (1 << VDS_DRIVELINE_VDS),
-     .deflt = "all three"},
+     .metavar = "LIST", .help = "the drivelines to compare (docs/simulation.md)",
+     .choices = driveline_choices, .ival = 0, .deflt = "all four"},
     {.name = "norm", .kind = CLI_CHOICE, .offset = offsetof(simulate_args, norm), .metavar = "NAME",
      .help = "VDS normalization (docs/optimizer.md)", .ival = VDS_NORM_RATIO_SUM,
      .choices = sim_norm_choices},
@@ -64,8 +66,8 @@ static const cli_exit_doc simulate_exits[] = {
     {0, cli_exit_ok},
     {1, cli_exit_usage},
     {2, cli_exit_input},
-    {3, "a requested driveline cannot move on the course at all: immobilized or infeasible at "
-        "every step (of every run); the results are printed"},
+    {3, "a requested driveline cannot move anywhere on the course: immobilized, infeasible or "
+        "motor-limited at every step (of every run); the results are printed"},
     {4, cli_exit_io},
 };
 
@@ -76,27 +78,31 @@ static const cli_command simulate_cmd = {
     "the VDS optimizer: the paper's Figs. 8-13, Tables 3-4 and Eq. (31). omega_0 is held at the\n"
     "value that gives the vehicle's V_a* (for paper-4x4 the one the paper's Tables 3-4 imply);\n"
     "eta = V_x / V_a*. The output says how much of the course each driveline could not move\n"
-    "(immobilized or infeasible).\n",
+    "(immobilized, infeasible or motor-limited).\n",
     simulate_opts, CLI_COUNT(simulate_opts), simulate_exits, CLI_COUNT(simulate_exits)};
 
 static void print_stats(cli_out *o, const vds_sim_result *r)
 {
-    cli_out_printf(o, "%-7s %9s %8s %8s %8s %9s %9s %9s %10s %9s\n", "", "eta mean", "eta std",
-                   "eta min", "eta max", "V [m/s]", "immob.", "loss [W]", "dF_LR [N]",
-                   "alpha [deg]");
+    cli_out_printf(o, "%-10s %9s %8s %8s %8s %9s %7s %7s %7s %9s %10s %9s\n", "", "eta mean",
+                   "eta std", "eta min", "eta max", "V [m/s]", "immob.", "infeas.", "motor",
+                   "loss [W]", "dF_LR [N]", "alpha [deg]");
     for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
         if (!((r->config.drivelines >> d) & 1u))
             continue;
         const vds_sim_stats *s = &r->stats[d];
-        cli_out_printf(o, "%-7s %9s %8s %8s %8s %9s %9s %9s %10s %9s\n", vds_driveline_name(d),
-                       cli_fixed(s->eta_mean, 4).s, cli_fixed(s->eta_std, 4).s,
-                       cli_fixed(s->eta_min, 4).s, cli_fixed(s->eta_max, 4).s,
-                       cli_fixed(s->V_mean, 4).s, cli_fixed(s->immobilized_fraction, 4).s,
+        cli_out_printf(o, "%-10s %9s %8s %8s %8s %9s %7s %7s %7s %9s %10s %9s\n",
+                       vds_driveline_name(d), cli_fixed(s->eta_mean, 4).s,
+                       cli_fixed(s->eta_std, 4).s, cli_fixed(s->eta_min, 4).s,
+                       cli_fixed(s->eta_max, 4).s, cli_fixed(s->V_mean, 4).s,
+                       cli_fixed(s->immobilized_fraction, 4).s,
+                       cli_fixed(s->infeasible_fraction, 4).s,
+                       cli_fixed(s->motor_limited_fraction, 4).s,
                        cli_fixed(s->slip_power_loss_mean_W, 0).s,
                        cli_fixed(s->dF_LR_max_all_N, 0).s, cli_fixed(s->alpha_max_deg, 4).s);
     }
-    cli_out_puts(o, "(immob.: the fraction of the steps where the driveline cannot move: "
-                    "immobilized or infeasible)\n");
+    cli_out_puts(o, "(fractions of the steps where the driveline cannot move: immob. traction cannot "
+                    "carry F_sum, infeas. no ratios meet the budget, motor the motors cannot "
+                    "deliver)\n");
 }
 
 static void print_text(cli_out *o, const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
@@ -158,9 +164,12 @@ static int stuck_drivelines(const vds_sim_result *runs, size_t n)
         for (size_t k = 0; k < n; ++k)
             stuck += (size_t)out_driveline_stuck(&runs[k], d);
         if (stuck == n) {
-            fprintf(stderr, "vds simulate: the %s driveline cannot move on this course: immobilized "
-                            "or infeasible at every one of its %zu steps%s\n",
-                    vds_driveline_name(d), runs[0].n_points, n > 1 ? " in every run" : "");
+            const vds_sim_stats *s = &runs[0].stats[d];
+            fprintf(stderr, "vds simulate: the %s driveline cannot move on this course%s: at none "
+                            "of its %zu steps (immobilized %s, infeasible %s, motor-limited %s)\n",
+                    vds_driveline_name(d), n > 1 ? " in any run" : "", runs[0].n_points,
+                    cli_fixed(s->immobilized_fraction, 4).s, cli_fixed(s->infeasible_fraction, 4).s,
+                    cli_fixed(s->motor_limited_fraction, 4).s);
             code = VDS_EXIT_PHYSICS;
         }
     }
@@ -176,9 +185,10 @@ static int run(const simulate_args *a, const vds_vehicle_spec *veh, const vds_te
     *all = NULL;
     if (runs == 1) {
         cfg->keep_series = a->csv != NULL;
-        if (vds_simulate(veh, ter, cfg, first) != 0) {
-            fprintf(stderr, "vds simulate: out of memory or invalid course\n");
-            return VDS_EXIT_IO;
+        const vds_status st = vds_simulate(veh, ter, cfg, first);
+        if (st != VDS_OK) {
+            fprintf(stderr, "vds simulate: %s\n", vds_status_message(st));
+            return cli_exit_for_status(st);
         }
         const int code = a->csv ? out_series_csv("simulate", a->csv, veh, first, 0, first->n_points, 1)
                                 : VDS_EXIT_OK;
@@ -188,12 +198,14 @@ static int run(const simulate_args *a, const vds_vehicle_spec *veh, const vds_te
     }
     out_progress prog = out_progress_start("simulate: Monte Carlo", a->quiet);
     *all = calloc((size_t)runs, sizeof **all);
-    if (!*all || vds_monte_carlo(veh, ter, cfg, (size_t)runs, (int)a->course.threads, *all, mc,
-                                 out_progress_fn(&prog), &prog) != 0) {
+    const vds_status st = *all ? vds_monte_carlo(veh, ter, cfg, (size_t)runs, (int)a->course.threads,
+                                                 *all, mc, out_progress_fn(&prog), &prog)
+                               : VDS_ERR_NOMEM;
+    if (st != VDS_OK) {
         free(*all);
         *all = NULL;
-        fprintf(stderr, "vds simulate: out of memory or invalid course\n");
-        return VDS_EXIT_IO;
+        fprintf(stderr, "vds simulate: %s\n", vds_status_message(st));
+        return cli_exit_for_status(st);
     }
     out_progress_end(&prog);
     *first = (*all)[0];
@@ -213,7 +225,8 @@ int cmd_simulate(cli_out *so, int argc, char **argv)
         return parsed == CLI_HELP ? VDS_EXIT_OK : VDS_EXIT_USAGE;
     vds_sim_config cfg = vds_sim_config_default();
     cli_course_to_config(&a.course, &cfg);
-    cfg.drivelines = a.drivelines;
+    if (a.drivelines)
+        cfg.drivelines = a.drivelines;
     cfg.norm = (vds_normalization)a.norm;
     cfg.norm_target = a.sum;
     cfg.no_skid = a.no_skid;

@@ -93,6 +93,8 @@ static void stats_json(cJSON *o, const vds_sim_stats *s, int n_axles)
 {
     cJSON_AddNumberToObject(o, "steps", (double)s->steps);
     cli_json_number(o, "immobilized_fraction", s->immobilized_fraction);
+    cli_json_number(o, "infeasible_fraction", s->infeasible_fraction);
+    cli_json_number(o, "motor_limited_fraction", s->motor_limited_fraction);
     cli_json_number(o, "eta_mean", s->eta_mean);
     cli_json_number(o, "eta_std", s->eta_std);
     cli_json_number(o, "eta_min", s->eta_min);
@@ -226,8 +228,8 @@ static void series_row(cli_out *o, const vds_vehicle_spec *veh, const vds_sim_re
         if (!r->eta[d])
             continue;
         const int ok = r->status[d][j] == 0;
-        cli_out_printf(o, ",%s", ok ? "ok" : r->status[d][j] == VDS_IMMOBILIZED ? "immobilized"
-                                                                                  : "infeasible");
+        const unsigned char st = r->status[d][j];
+        cli_out_printf(o, ",%s", ok ? "ok" : st < 9 ? vds_status_word((vds_status)st) : "error");
         const double v[3] = {r->eta[d][j], r->V[d][j], r->s_da[d][j]};
         const double *cols[PER_WHEEL_QUANTITIES] = {r->u[d], r->s[d], r->F[d], r->T[d], r->omega[d]};
         if (ok)
@@ -265,16 +267,18 @@ int out_runs_csv(const char *cmd, const char *path, const vds_sim_result *runs, 
     cli_out o;
     if (cli_out_open(&o, cmd, path) != 0)
         return VDS_EXIT_IO;
+    static const int cols[] = {VDS_DRIVELINE_OPEN, VDS_DRIVELINE_LOCKED, VDS_DRIVELINE_VDS};
+    const size_t nc = sizeof cols / sizeof cols[0];
     cli_out_puts(&o, "seed");
-    for (int d = 0; d < VDS_N_DRIVELINES; ++d)
-        cli_out_printf(&o, ",%s_eta_mean", vds_driveline_name(d));
+    for (size_t q = 0; q < nc; ++q)
+        cli_out_printf(&o, ",%s_eta_mean", vds_driveline_name(cols[q]));
     cli_out_puts(&o, ",open_immobilized_fraction,gain_percent\n");
     for (size_t k = 0; k < nr; ++k) {
         const vds_sim_result *r = &runs[k];
         cli_out_printf(&o, "%lu", r->config.seed);
-        for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
+        for (size_t q = 0; q < nc; ++q) {
             cli_out_putc(&o, ',');
-            out_csv_number(&o, r->stats[d].eta_mean, 10);
+            out_csv_number(&o, r->stats[cols[q]].eta_mean, 10);
         }
         const double tail[2] = {r->stats[VDS_DRIVELINE_OPEN].immobilized_fraction, r->gain_percent};
         csv_numbers(&o, tail, 2, 10);

@@ -59,12 +59,12 @@ static void drivelines(rep_doc *d, const vds_study *s)
                                        "V_x mean [m/s]", "immobilized", "slip loss [W]",
                                        "tractive eff.", "max dF_LR [N]", "alpha_max [deg]"};
     rep_table *t = new_table(d, "All drivelines on the same terrain", 1, 11, head);
-    snprintf(t->intro, REP_TEXT, "immobilized: the share of the course where the driveline "
-                                 "cannot move (immobilized or infeasible).");
+    snprintf(t->intro, REP_TEXT, "immobilized: the share of the course where traction cannot carry "
+                                 "the resistance; the driveline does not move there.");
     for (int dl = 0; dl < VDS_N_DRIVELINES && t->n_rows < REP_MAX_ROWS; ++dl) {
-        if (!((s->course.config.drivelines >> dl) & 1u))
-            continue;
         const vds_sim_stats *x = &s->course.stats[dl];
+        if (x->steps == 0) /* not simulated */
+            continue;
         const size_t j = t->n_rows++;
         const double v[] = {x->eta_mean, x->eta_std, x->eta_min, x->eta_max, x->V_mean};
         cell(t, j, 0, vds_driveline_name(dl));

@@ -151,6 +151,17 @@ static void gnuplot_strings_are_single_quoted(void **state)
     assert_string_equal(buf, "''''''' '' '");
 }
 
+static void terminal_text_has_no_control_characters(void **state)
+{
+    (void)state;
+    assert_string_equal(cli_text("FL").s, "FL");
+    assert_string_equal(cli_text("a\x1b[2Jb\nc\rd\x7f").s, "a?[2Jb?c?d?");
+    char longname[300];
+    memset(longname, 'n', sizeof longname - 1);
+    longname[sizeof longname - 1] = '\0';
+    assert_int_equal(strlen(cli_text(longname).s), 127);
+}
+
 static void numbers_never_show_minus_zero_or_nan(void **state)
 {
     (void)state;
@@ -418,6 +429,45 @@ static void failed_write_leaves_the_previous_file_and_no_temporary(void **state)
     assert_int_equal(count_prefixed(tmp_dir, ".big.csv."), 0);
 }
 
+/* A symbolic link stays a link: the file it leads to is replaced (atomically, in its folder), or
+ * created when the link dangles. */
+static void links_are_written_through(void **state)
+{
+    (void)state;
+    const char *target = tmp("real.csv"), *link = tmp("link.csv");
+    write_all(target, "old\n");
+    assert_int_equal(symlink(target, link), 0);
+    cli_out o;
+    assert_int_equal(cli_out_open(&o, "test", link), 0);
+    cli_out_puts(&o, "new\n");
+    assert_int_equal(cli_out_close(&o), VDS_EXIT_OK);
+    struct stat st;
+    assert_int_equal(lstat(link, &st), 0);
+    assert_true(S_ISLNK(st.st_mode));
+    char *now = read_all(target);
+    assert_string_equal(now, "new\n");
+    free(now);
+    const char *dangling = tmp("dangling.csv"), *created = tmp("created.csv");
+    assert_int_equal(symlink("created.csv", dangling), 0); /* relative to the link's folder */
+    assert_int_equal(cli_out_open(&o, "test", dangling), 0);
+    cli_out_puts(&o, "made\n");
+    assert_int_equal(cli_out_close(&o), VDS_EXIT_OK);
+    now = read_all(created);
+    assert_string_equal(now, "made\n");
+    free(now);
+    assert_int_equal(count_prefixed(tmp_dir, ".created.csv."), 0);
+    /* a file name near the file system's limit still gets a temporary */
+    char name[256];
+    memset(name, 'f', 250);
+    snprintf(name + 250, sizeof name - 250, ".csv");
+    assert_int_equal(cli_out_open(&o, "test", tmp(name)), 0);
+    cli_out_puts(&o, "long\n");
+    assert_int_equal(cli_out_close(&o), VDS_EXIT_OK);
+    now = read_all(tmp(name));
+    assert_string_equal(now, "long\n");
+    free(now);
+}
+
 static void unwritable_targets_fail_cleanly(void **state)
 {
     (void)state;
@@ -444,11 +494,13 @@ int main(void)
         cmocka_unit_test(html_escapes_markup_and_quotes),
         cmocka_unit_test(markdown_cells_stay_cells),
         cmocka_unit_test(gnuplot_strings_are_single_quoted),
+        cmocka_unit_test(terminal_text_has_no_control_characters),
         cmocka_unit_test(numbers_never_show_minus_zero_or_nan),
         cmocka_unit_test(series_csv_header_survives_hostile_wheel_names),
         cmocka_unit_test(gnuplot_runs_no_code_from_names),
         cmocka_unit_test(atomic_file_replaces_the_previous_one_whole),
         cmocka_unit_test(failed_write_leaves_the_previous_file_and_no_temporary),
+        cmocka_unit_test(links_are_written_through),
         cmocka_unit_test(unwritable_targets_fail_cleanly),
     };
     gsl_set_error_handler_off();

@@ -36,12 +36,16 @@ static void folder_of(const char *path, char *dir, size_t cap)
         snprintf(dir, cap, "%.*s", (int)(slash - path), path);
 }
 
-/* The temporary's name "DIR/.BASE.XXXXXX" for target path; -1 if too long. */
+/* The temporary's name "DIR/.BASE.XXXXXX" for target path (".vds-tmp.XXXXXX" when BASE is so
+ * long that the name would pass the file system's limit); -1 if too long. */
 static int temp_name(const char *path, char *tmp, size_t cap)
 {
     const char *slash = strrchr(path, '/');
-    const int n = slash ? snprintf(tmp, cap, "%.*s/.%s.XXXXXX", (int)(slash - path), path, slash + 1)
-                        : snprintf(tmp, cap, ".%s.XXXXXX", path);
+    const char *base = slash ? slash + 1 : path;
+    if (strlen(base) > 200)
+        base = "vds-tmp";
+    const int n = slash ? snprintf(tmp, cap, "%.*s/.%s.XXXXXX", (int)(slash - path), path, base)
+                        : snprintf(tmp, cap, ".%s.XXXXXX", base);
     return n < 0 || (size_t)n >= cap ? -1 : 0;
 }
 
@@ -52,6 +56,39 @@ static mode_t file_mode(const struct stat *existing)
     const mode_t mask = umask(0);
     umask(mask);
     return 0666 & ~mask;
+}
+
+/* Where a symbolic link leads: its target's real path when it exists, or (a dangling link) the
+ * path it names, resolved against the link's folder. 0, or -1 with errno. */
+static int follow_link(const char *path, char *out, size_t cap)
+{
+    char resolved[PATH_MAX];
+    if (realpath(path, resolved)) {
+        if (strlen(resolved) >= cap)
+            return errno = ENAMETOOLONG, -1;
+        snprintf(out, cap, "%s", resolved);
+        return 0;
+    }
+    char target[PATH_MAX];
+    const ssize_t n = readlink(path, target, sizeof target - 1);
+    if (n < 0)
+        return -1;
+    target[n] = '\0';
+    char dir[CLI_PATH_MAX];
+    folder_of(path, dir, sizeof dir);
+    const int len = target[0] == '/' ? snprintf(out, cap, "%s", target)
+                                     : snprintf(out, cap, "%s/%s", dir, target);
+    return len < 0 || (size_t)len >= cap ? (errno = ENAMETOOLONG, -1) : 0;
+}
+
+static int open_direct(cli_out *o)
+{
+    o->f = fopen(o->path, "w");
+    if (!o->f) {
+        message(o, "cannot open for writing", errno);
+        return -1;
+    }
+    return 0;
 }
 
 int cli_out_open(cli_out *o, const char *cmd, const char *path)
@@ -65,16 +102,17 @@ int cli_out_open(cli_out *o, const char *cmd, const char *path)
     }
     snprintf(o->path, sizeof o->path, "%s", path);
     struct stat st;
-    const int exists = lstat(path, &st) == 0;
-    if (exists && S_ISLNK(st.st_mode)) { /* write next to what the link points at */
-        char resolved[PATH_MAX];
-        if (!realpath(path, resolved) || strlen(resolved) >= sizeof o->path) {
-            message(o, "cannot follow the symbolic link", errno ? errno : ENAMETOOLONG);
+    int exists = lstat(path, &st) == 0;
+    if (exists && S_ISLNK(st.st_mode)) {
+        exists = stat(path, &st) == 0;
+        if (exists && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode))
+            return open_direct(o); /* e.g. /dev/stdout on a pipe */
+        if (follow_link(path, o->path, sizeof o->path) != 0) { /* write next to its target */
+            message(o, "cannot follow the symbolic link", errno);
             return -1;
         }
-        snprintf(o->path, sizeof o->path, "%s", resolved);
-        if (stat(o->path, &st) != 0) {
-            message(o, "cannot open for writing", errno);
+        if (!exists && lstat(o->path, &st) == 0) { /* a link to a link that leads nowhere */
+            message(o, "cannot follow the symbolic link", ENOENT);
             return -1;
         }
     }
@@ -82,14 +120,8 @@ int cli_out_open(cli_out *o, const char *cmd, const char *path)
         message(o, "cannot open for writing", EISDIR);
         return -1;
     }
-    if (exists && !S_ISREG(st.st_mode)) { /* a device or FIFO: no rename possible */
-        o->f = fopen(o->path, "w");
-        if (!o->f) {
-            message(o, "cannot open for writing", errno);
-            return -1;
-        }
-        return 0;
-    }
+    if (exists && !S_ISREG(st.st_mode)) /* a device or FIFO: no rename possible */
+        return open_direct(o);
     if (temp_name(o->path, o->tmp, sizeof o->tmp) != 0) {
         message(o, "cannot open for writing", ENAMETOOLONG);
         return -1;

@@ -6,6 +6,7 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "escape.h"
 #include "vds/model.h"
 
 typedef struct {
@@ -43,7 +44,7 @@ static const cli_command eval_cmd = {
 static void print_text(cli_out *o, const vds_vehicle_spec *spec, const vds_state *st)
 {
     cli_out_printf(o, "vehicle %s, %zu driven wheels, omega_0 = %s rad/s, F_sum = %s N\n",
-                   spec->name, st->n, cli_fixed(spec->model.omega0_rad_s, 6).s,
+                   cli_text(spec->name).s, st->n, cli_fixed(spec->model.omega0_rad_s, 6).s,
                    cli_fixed(spec->model.F_sum_N, 3).s);
     cli_out_printf(o, "status            %s\n", vds_status_word(st->status));
     cli_out_printf(o, "r_a0 [m]          %s   (Eq. 24)\n", cli_fixed(st->r_a0_m, 9).s);
@@ -61,7 +62,7 @@ static void print_text(cli_out *o, const vds_vehicle_spec *spec, const vds_state
     cli_out_printf(o, "\n%-8s %9s %10s %10s %12s %12s %10s\n", "wheel", "u", "m_H", "s",
                    "F_x [N]", "T [N m]", "V_t [m/s]");
     for (size_t i = 0; i < st->n; ++i)
-        cli_out_printf(o, "%-8s %9s %10s %10s %12s %12s %10s\n", spec->info[i].name,
+        cli_out_printf(o, "%-8s %9s %10s %10s %12s %12s %10s\n", cli_text(spec->info[i].name).s,
                        cli_fixed(st->u[i], 5).s, cli_fixed(st->m_H[i], 6).s,
                        ok ? cli_fixed(st->s[i], 6).s : "-", ok ? cli_fixed(st->F_x_N[i], 3).s : "-",
                        ok ? cli_fixed(st->torque_N_m[i], 3).s : "-", cli_fixed(st->V_t_m_s[i], 5).s);

@@ -6,6 +6,7 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "escape.h"
 #include "vds/optimize.h"
 
 typedef struct {
@@ -29,7 +30,7 @@ static const cli_opt optimize_opts[] = {
      .help = "peak friction coefficients, replacing the file's mu_px", .lo = 1e-3, .hi = 5.0},
     {.name = "radius", .kind = CLI_LIST, .offset = offsetof(optimize_args, radius),
      .metavar = "LIST", .help = "rolling radii in the driven mode [m], replacing the file's r0_m",
-     .lo = 1e-3, .hi = 10.0},
+     .lo = 0.01, .hi = 10.0},
     {.name = "norm", .kind = CLI_CHOICE, .offset = offsetof(optimize_args, norm), .metavar = "NAME",
      .help = "normalization (see above)", .ival = VDS_NORM_RATIO_SUM, .choices = norm_choices},
     {.name = "sum", .kind = CLI_REAL, .offset = offsetof(optimize_args, sum), .metavar = "VALUE",
@@ -131,7 +132,8 @@ static cJSON *result_json(const vds_vehicle_spec *spec, const vds_opt_problem *p
 static void print_text(cli_out *o, const vds_vehicle_spec *spec, const vds_opt_problem *p,
                        const vds_opt_result *r)
 {
-    cli_out_printf(o, "vehicle %s, %zu driven wheels, normalization %s", spec->name, spec->model.n,
+    cli_out_printf(o, "vehicle %s, %zu driven wheels, normalization %s", cli_text(spec->name).s,
+                   spec->model.n,
                    vds_normalization_name(p->norm));
     if (p->norm != VDS_NORM_NONE)
         cli_out_printf(o, " = %s", cli_general(target_of(p), 6).s);
@@ -152,7 +154,7 @@ static void print_text(cli_out *o, const vds_vehicle_spec *spec, const vds_opt_p
                 strncat(act, vds_active_name(bit), sizeof act - strlen(act) - 1);
             }
         const vds_state *st = &r->state;
-        cli_out_printf(o, "%-8s %9s %11s %11s %11s %9s %11s  %s\n", spec->info[i].name,
+        cli_out_printf(o, "%-8s %9s %11s %11s %11s %9s %11s  %s\n", cli_text(spec->info[i].name).s,
                        cli_fixed(st->u[i], 5).s, cli_fixed(st->omega_rad_s[i], 5).s,
                        cli_fixed(st->torque_N_m[i], 3).s, cli_fixed(st->power_W[i], 2).s,
                        cli_fixed(st->s[i], 6).s, cli_fixed(st->F_x_N[i], 3).s, act[0] ? act : "-");

@@ -9,6 +9,7 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "escape.h"
 #include "outputs.h"
 #include "vds/paper_reference.h"
 #include "vds/simulate.h"
@@ -110,7 +111,7 @@ static void print_text(cli_out *o, const vds_vehicle_spec *veh, const vds_terrai
 {
     const vds_sim_config *c = &r->config;
     cli_out_printf(o, "vehicle %s on terrain %s: %s m in steps of %s m (%zu steps), seed %lu%s\n",
-                   veh->name, ter->name, cli_general(c->distance_m, 6).s,
+                   cli_text(veh->name).s, cli_text(ter->name).s, cli_general(c->distance_m, 6).s,
                    cli_general(c->dx_m, 6).s, r->n_points, c->seed, mc ? " (first run)" : "");
     cli_out_printf(o, "VDS normalization %s, %s\n\n", vds_normalization_name(c->norm),
                    c->no_skid ? "no skid" : "skid allowed");

@@ -6,6 +6,7 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "escape.h"
 #include "outputs.h"
 #include "vds/study.h"
 #include "vds/sweep.h"
@@ -63,7 +64,7 @@ static void print_text(cli_out *o, const vds_vehicle_spec *spec, const vds_study
     const vds_sweep_optimum *opt = &s->optimum;
     const char *swept = which == VDS_CASE_II ? "u2" : "u1";
     cli_out_printf(o, "Case %s on vehicle %s: %s from %s to %s, %d points%s\n",
-                   out_case_name(which), spec->name, swept, cli_fixed(s->sweep.p_min, 4).s,
+                   out_case_name(which), cli_text(spec->name).s, swept, cli_fixed(s->sweep.p_min, 4).s,
                    cli_fixed(s->sweep.p_max, 4).s, s->points,
                    which == VDS_CASE_III ? " (u1 + u2 = 2.1 u_fd)" : "");
     if (opt->status == VDS_OK) {

@@ -98,6 +98,16 @@ size_t esc_gnuplot(char *dst, size_t cap, const char *s)
     return b.len;
 }
 
+cli_text_name cli_text(const char *name)
+{
+    cli_text_name t;
+    size_t k = 0;
+    for (; name[k] && k < sizeof t.s - 1; ++k)
+        t.s[k] = is_control((unsigned char)name[k]) ? '?' : name[k];
+    t.s[k] = '\0';
+    return t;
+}
+
 /* Streams: escape into a stack buffer, or a heap one for long texts. */
 typedef size_t (*escaper)(char *, size_t, const char *);
 

@@ -31,6 +31,13 @@ size_t esc_markdown(char *dst, size_t cap, const char *s);
  * control characters (newline ends a gnuplot command) replaced by spaces. */
 size_t esc_gnuplot(char *dst, size_t cap, const char *s);
 
+/* A name for plain text on a terminal: control characters (escape sequences, line breaks)
+ * become '?'; at most 127 bytes. */
+typedef struct {
+    char s[128];
+} cli_text_name;
+cli_text_name cli_text(const char *name);
+
 /* The same, written to a stream. */
 void out_csv_field(cli_out *o, const char *s);
 void out_html(cli_out *o, const char *s);

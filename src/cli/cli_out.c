@@ -150,6 +150,7 @@ void cli_out_stdout(cli_out *o, const char *cmd)
     o->cmd = cmd;
     o->f = stdout;
     o->is_stdout = 1;
+    clearerr(stdout); /* this command's writes only (the fuzzer runs many in one process) */
     snprintf(o->path, sizeof o->path, "standard output");
 }
 

@@ -29,6 +29,7 @@ endfunction()
 
 vds_test(test_model)
 vds_test(test_paper)
+vds_test(test_study)
 vds_test(test_vehicle_file)
 vds_test(test_readers_hostile)
 vds_test(test_readers_ranges)
@@ -40,6 +41,9 @@ vds_test(test_simulate)
 vds_test(test_properties)
 vds_test(test_cli)
 add_dependencies(test_cli vds)
+vds_test(test_writers)
+target_link_libraries(test_writers PRIVATE vds_cli)
+target_include_directories(test_writers PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
 
 if(NOT VDS_SANITIZE)
   add_test(NAME install_and_pkg_config

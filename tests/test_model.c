@@ -225,8 +225,11 @@ static void invalid_inputs_are_rejected(void **state)
     vds_solve_opts o = vds_solve_opts_default();
     o.max_iter = 0;
     assert_int_equal(vds_evaluate(&v, u, &o, &st), VDS_ERR_INVALID);
-    o.max_iter = 2;
+    o.max_iter = 1; /* equal wheels: the equal-slip first guess is the root itself */
+    assert_int_equal(vds_evaluate(&v, u, &o, &st), VDS_OK);
+    u[0] = 3.9; /* unequal ratios: one step is not enough */
     assert_int_equal(vds_evaluate(&v, u, &o, &st), VDS_ERR_NO_CONVERGENCE);
+    u[0] = 4.3;
     assert_string_equal(vds_status_name(VDS_IMMOBILIZED), "VDS_IMMOBILIZED");
     assert_string_equal(vds_status_word(VDS_IMMOBILIZED), "immobilized");
 }

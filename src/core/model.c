@@ -218,8 +218,9 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
     if ((st = bracket(veh, a, a_min, o.max_iter, &x_lo, &x_hi, &G_hi)) != VDS_OK)
         return out->status = st;
 
-    /* Safeguarded Newton (roots.h) on [x_lo, x_hi]. First guess: Eq. (26) linearized at
-     * s_i = 0 with equal slips, s_da = F_sum / sum dF_i/ds(0). */
+    /* Safeguarded Newton (roots.h) on [x_lo, x_hi]. First guess: equal slips s on the law with
+     * the capacity-weighted k, sum mu R_z (1 - e^{-k s}) = F_sum, exact when every ratio is u_fd
+     * on equal wheels (two or three Newton steps otherwise). */
     vds_root_opts ro = vds_root_opts_default();
     ro.tol_x_abs = o.tol_x;
     ro.tol_x_rel = o.tol_x;
@@ -227,7 +228,8 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
     vds_root r;
     vds_root_set(&r, VDS_ROOT_NEWTON, x_lo, traction_at_rest_N - veh->F_sum_N, x_hi,
                  G_hi == 0.0 ? 0.0 : -1.0, &ro);
-    double x = 1.0 - veh->F_sum_N / slope0;
+    const double k_mean = slope0 / capacity_N, share = veh->F_sum_N / capacity_N;
+    double x = share < 1.0 ? 1.0 + log1p(-share) / k_mean : 0.5 * (x_lo + x_hi);
     if (!(x > x_lo && x < x_hi))
         x = 0.5 * (x_lo + x_hi);
     vds_root_outcome outcome;

@@ -427,6 +427,7 @@ static double probe(opt_ctx *c, double V, int *fits, double *slope)
     *fits = 0;
     *slope = 0.0;
     const int side = opt_speed_side(c, V, 0, &m);
+    c->last_side = side;
     if (side == 2) {
         c->box_empty = 1; /* no speed fits at all */
         return 1.0 - m;
@@ -457,11 +458,18 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
     const double V_ref = c->veh->omega0_rad_s * c->w[0].r / c->veh->u_fd;
     const double V_small = 1e-12 * V_ref;
     double V_hi = V_top, f_hi = 1.0, V_lo = V_top, f_lo = 1.0, d_lo = 0.0;
+    int hi_side = 1;
     int fits = 0;
     c->V_fit = 0.0;
     c->box_empty = 0;
+    double d_hi = 0.0;
     for (int k = 0;; ++k) {
-        V_lo = k < 6 ? V_top * steps[k] : V_lo * 0.1;
+        /* a Newton step from a point over the budget (aimed 20 % beyond the root, so that it
+         * lands below it), else the next factor of the list */
+        const double newton = k > 0 && hi_side == 0 && d_hi > 0.0 ? exp(-1.2 * f_hi / d_hi) : 0.0;
+        V_lo = k == 0 ? V_top : newton > 0.2 ? V_hi * newton : k < 6 ? V_top * steps[k] : V_lo * 0.1;
+        if (!(V_lo < V_hi) && k > 0)
+            V_lo = V_hi * steps[k < 6 ? k : 5];
         if (V_lo < V_small)
             return VDS_INFEASIBLE;
         f_lo = probe(c, V_lo, &fits, &d_lo);
@@ -471,6 +479,8 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
             break;
         V_hi = V_lo;
         f_hi = f_lo;
+        d_hi = d_lo;
+        hi_side = c->last_side;
     }
     if (V_lo == V_top && fits) { /* the top itself fits */
         *V_out = V_top;
@@ -482,14 +492,39 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
          * lower-type margin, not by bisection on the jump; then psi there. */
         V_lo = opt_switch_speed(c, 0, 0, V_lo, V_hi);
         f_lo = probe(c, V_lo, &fits, &d_lo);
+        for (int k = 0; c->last_side < 0 && k < OPT_EDGE_STEPS && V_lo < V_hi; ++k)
+            f_lo = probe(c, V_lo *= 1.0 + 1e-15 * (double)(1 << (k < 30 ? k : 30)), &fits, &d_lo);
         if (!fits)
             return VDS_INFEASIBLE; /* over the budget at the slowest admissible speed */
     }
+    /* psi is a relative gap computed from n wheels' terms: its rounding is about n 1e-16, so
+     * |psi| <= OPT_BUDGET_TOL (the budget met to a relative 1e-12) ends the search, where a
+     * tolerance in V alone would chase the rounding */
     vds_root_opts o = c->roots;
     o.tol_x_abs = c->p->tol_rel;
     o.tol_x_rel = 0.0;
+    o.tol_f = OPT_BUDGET_TOL;
+    if (hi_side != 0) {
+        /* the upper end is too fast for the bounds: the top of the box, V_high, by regula falsi on
+         * the smooth upper-type margin; it is the answer if it fits, else the budget's root lies
+         * below it, where psi is continuous */
+        double V_high = opt_switch_speed(c, 1, 0, V_lo, V_hi), d_high;
+        double f_high = probe(c, V_high, &fits, &d_high);
+        for (int k = 0; c->last_side > 0 && k < OPT_EDGE_STEPS && V_high > V_lo; ++k)
+            /* the switch is exact to rounding: step inside it (the power caps' rounding) */
+            f_high = probe(c, V_high *= 1.0 - 1e-15 * (double)(1 << (k < 30 ? k : 30)), &fits,
+                           &d_high);
+        if (fits) {
+            *V_out = c->V_fit;
+            memcpy(c->s, c->s_fit, c->n * sizeof c->s[0]);
+            c->mu = c->mu_fit;
+            return VDS_OK;
+        }
+        V_hi = V_high;
+        f_hi = f_high;
+    }
     /* safeguarded Newton in ln V with psi's slope where the probe has one (bisection where it
-     * has none: outside the box, or a multiplier that is not unique) */
+     * has none: a multiplier that is not unique) */
     vds_root r;
     vds_root_set(&r, VDS_ROOT_NEWTON, log(V_lo), f_lo, log(V_hi), f_hi, &o);
     vds_root_take(&r, log(V_lo), f_lo, d_lo);

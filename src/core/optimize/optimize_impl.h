@@ -31,6 +31,7 @@
 /* Caps of the loops that are not 1-D root solves (those take vds_root_opts from the problem). */
 #define OPT_JOINT_NEWTON_STEPS 8   /* warm-start joint Newton steps before the safeguarded solve */
 #define OPT_EDGE_STEPS 60          /* steps inside the rounding edge of a speed interval */
+#define OPT_BUDGET_TOL 1e-12       /* the budget met to this relative accuracy ends the V search */
 
 /* Per-wheel constants of the exponential law (Eq. 25) and of the problem, once per call. */
 typedef struct {
@@ -69,6 +70,7 @@ typedef struct {
     double s_P[VDS_MAX_WHEELS];     /* speed.c: the last power-cap slip of each wheel (warm) */
     double V_fit, mu_fit, s_fit[VDS_MAX_WHEELS]; /* kkt.c: the fastest fitting speed probed */
     int box_empty;                  /* kkt.c: a probe found the speed interval empty */
+    int last_side;                  /* kkt.c: opt_speed_side of the last probe */
     /* skid.c: slips where a wheel's marginal cost turns (they depend on k only) */
     double breaks[VDS_MAX_WHEELS][2];
     int n_breaks[VDS_MAX_WHEELS];

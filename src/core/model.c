@@ -122,13 +122,17 @@ double vds_resistance_total(const vds_resistance *res, double mass_kg, double g_
  * G(x) = sum F_i(1 - a_i x) - F_sum is strictly decreasing in x. One transcendental call per
  * wheel per evaluation (vds_traction_force).
  */
-static double force_balance(const vds_vehicle *veh, const double *a, double x, double *dG_dx)
+static double force_balance(const vds_vehicle *veh, const double *a, double x, double *dG_dx,
+                            double *F_N)
 {
     double G = -veh->F_sum_N, dG = 0.0;
     for (size_t i = 0; i < veh->n; ++i) {
         double dF;
-        G += vds_traction_force(&veh->wheel[i].traction, 1.0 - a[i] * x, &dF);
+        const double F = vds_traction_force(&veh->wheel[i].traction, 1.0 - a[i] * x, &dF);
+        G += F;
         dG -= a[i] * dF;
+        if (F_N)
+            F_N[i] = F;
     }
     *dG_dx = dG;
     return G;
@@ -157,13 +161,13 @@ static vds_status bracket(const vds_vehicle *veh, const double *a, double a_min,
     double dG;
     *x_lo = 0.0;
     *x_hi = 1.0 / a_min;
-    *G_hi = veh->F_sum_N > 0.0 ? -1.0 : force_balance(veh, a, *x_hi, &dG);
+    *G_hi = veh->F_sum_N > 0.0 ? -1.0 : force_balance(veh, a, *x_hi, &dG, NULL);
     for (int it = 0; *G_hi > 0.0; ++it) {
         if (it >= max_iter)
             return VDS_ERR_NO_CONVERGENCE;
         *x_lo = *x_hi;
         *x_hi *= 2.0;
-        *G_hi = force_balance(veh, a, *x_hi, &dG);
+        *G_hi = force_balance(veh, a, *x_hi, &dG, NULL);
     }
     return VDS_OK;
 }
@@ -205,13 +209,20 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
         out->V_t_m_s[i] = out->omega_rad_s[i] * w->r0_m;  /* Eq. (3) */
         a[i] = out->r_a0_m * u[i] / w->r0_m;              /* 1 - m_Hi */
         a_min = fmin(a_min, a[i]);
-        capacity_N += w->traction.mu_px * w->traction.R_z_N;
-        traction_at_rest_N += vds_traction_force(&w->traction, 1.0, NULL); /* every s_i = 1 */
-        slope0 += w->traction.mu_px * w->traction.R_z_N * w->traction.k;  /* dF/ds at s = 0 */
+        const double F_max = w->traction.mu_px * w->traction.R_z_N, k = w->traction.k;
+        capacity_N += F_max;
+        traction_at_rest_N += F_max * k / (1.0 + k); /* <= F(1) = F_max (1 - e^-k) */
+        slope0 += F_max * k;                         /* dF/ds at s = 0 */
     }
-    /* V_x > 0 needs G(0) > 0: the wheels at s = 1 (V_x = 0) must exceed F_sum (Eq. 26) */
-    if (!(traction_at_rest_N > veh->F_sum_N))
-        return out->status = VDS_IMMOBILIZED;
+    /* V_x > 0 needs G(0) > 0: the wheels at s = 1 (V_x = 0) must exceed F_sum (Eq. 26); the
+     * bound above decides without the law unless F_sum is close to it */
+    if (!(traction_at_rest_N > veh->F_sum_N)) {
+        traction_at_rest_N = 0.0;
+        for (size_t i = 0; i < n; ++i) /* every s_i = 1 */
+            traction_at_rest_N += vds_traction_force(&veh->wheel[i].traction, 1.0, NULL);
+        if (!(traction_at_rest_N > veh->F_sum_N))
+            return out->status = VDS_IMMOBILIZED;
+    }
     if (veh->F_sum_N <= -capacity_N)
         return out->status = VDS_NO_EQUILIBRIUM;
     double x_lo, x_hi, G_hi;
@@ -233,9 +244,10 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
     if (!(x > x_lo && x < x_hi))
         x = 0.5 * (x_lo + x_hi);
     vds_root_outcome outcome;
+    double F[VDS_MAX_WHEELS], sum_F = 0.0;
     for (;;) {
         double dG;
-        const double G = force_balance(veh, a, x, &dG);
+        const double G = force_balance(veh, a, x, &dG, F);
         vds_root_take(&r, x, G, dG);
         if ((outcome = vds_root_test(&r)) != VDS_ROOT_CONTINUE)
             break;
@@ -243,7 +255,25 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
     }
     if (outcome == VDS_ROOT_CAP)
         return out->status = VDS_ERR_NO_CONVERGENCE;
-    vds_state_at_speed(veh, u, out->V_a_m_s * vds_root_x(&r), out);
+    /* the state at the last point taken (vds_root_x), whose forces F are at hand: Eqs. (12),
+     * (13), (16), (25), (29), (30) without evaluating the law again */
+    out->s_da = 1.0 - x;
+    out->V_x_m_s = out->V_a_m_s * x;
+    double sum_Kr_u = 0.0, sum_Kr = 0.0;
+    for (size_t i = 0; i < n; ++i) {
+        const vds_wheel *w = &veh->wheel[i];
+        out->s[i] = 1.0 - a[i] * x;
+        out->F_x_N[i] = F[i];
+        out->torque_N_m[i] = F[i] * w->r0_m;
+        out->power_W[i] = out->torque_N_m[i] * out->omega_rad_s[i];
+        sum_F += F[i];
+        sum_Kr_u += w->K_x_N * w->r0_m / u[i];
+        sum_Kr += w->K_x_N * w->r0_m;
+    }
+    out->residual_N = sum_F - veh->F_sum_N;
+    out->eta_vmp = x * out->r_a0_m / out->r_a0_star_m;     /* Eq. (29) */
+    out->eta_vmp_eq30 = x * veh->u_fd * sum_Kr_u / sum_Kr; /* Eq. (30) */
+    out->s_dv = 1.0 - out->eta_vmp;                        /* Eq. (22) */
     out->iterations = r.iter;
     if (!vds_state_is_finite(out)) /* cannot happen within the documented input ranges */
         return out->status = VDS_ERR_NO_CONVERGENCE;

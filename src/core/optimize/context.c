@@ -9,7 +9,13 @@
 
 void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
 {
-    memset(c, 0, sizeof *c);
+    /* field by field, not a memset of the whole context (it is several kB: a real share of a
+     * sub-microsecond call); the per-solve arrays are written before they are read */
+    c->scale_N = 0.0;
+    c->mu = 0.0;
+    c->have_mu = c->unique_mu = c->iterations = c->capped = c->budget_reached = 0;
+    c->forces_ready = c->box_empty = c->last_side = c->breaks_ready = 0;
+    c->V_fit = c->mu_fit = 0.0;
     c->veh = veh;
     c->p = p;
     c->n = veh->n;
@@ -30,8 +36,10 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
         /* the torque limit as a force bounds the slip: hi0 where F = T_max / r, or s_max */
         const double F_T = p->T_max_N_m[i] / wh->r0_m;
         w->hi0 = p->s_max;
-        if (F_T < opt_force(c, i, p->s_max, NULL))
+        if (isfinite(F_T) && F_T < opt_force(c, i, p->s_max, NULL))
             w->hi0 = vds_traction_slip(&wh->traction, F_T);
+        c->s[i] = 0.0;
+        c->s_P[i] = 0.0;
         w->lo0 = p->no_skid ? 0.0 : -HUGE_VAL;
         if (!p->no_skid && F_T < w->F_max)
             w->lo0 = vds_traction_slip(&wh->traction, -F_T);

@@ -118,16 +118,31 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
 
     opt_ctx c;
     opt_ctx_init(&c, veh, p);
-    double capacity_N = 0.0;
-    for (size_t i = 0; i < c.n; ++i)
-        capacity_N += opt_force(&c, i, c.w[i].hi0, NULL);
     if (!(veh->F_sum_N > -c.scale_N))
         return res->status = VDS_NO_EQUILIBRIUM; /* as vds_evaluate: beyond every braking limit */
-    if (!(veh->F_sum_N < capacity_N))
+    /* sum F(hi0) <= F_sum: no slips within the V-free bounds carry the load. Checked cheaply
+     * first (F(hi0) < mu R_z), with the law only when that does not decide */
+    if (!(veh->F_sum_N < c.scale_N))
         return res->status = VDS_IMMOBILIZED;
+    /* capacity sum F(hi0) > F_sum, or the vehicle cannot move: decided without the law when
+     * a lower bound of it suffices (1 - e^-x >= x / (1 + x), and F(hi0) = T_max / r at a torque
+     * cap), else with it */
+    double cap_lo = 0.0, capacity_N = 0.0;
+    for (size_t i = 0; i < c.n; ++i) {
+        const double x = c.w[i].k * p->s_max, F_T = p->T_max_N_m[i] / c.w[i].r;
+        cap_lo += fmin(c.w[i].F_max * x / (1.0 + x), F_T);
+    }
+    if (!(veh->F_sum_N < cap_lo)) {
+        for (size_t i = 0; i < c.n; ++i)
+            capacity_N += opt_force(&c, i, c.w[i].hi0, NULL);
+        if (!(veh->F_sum_N < capacity_N))
+            return res->status = VDS_IMMOBILIZED;
+    }
     if (p->no_skid && veh->F_sum_N < 0.0)
         return res->status = VDS_INFEASIBLE; /* braking needs skidding wheels */
-    if (warm && warm->valid && isfinite(warm->log_lambda)) {
+    /* warm start; not for power, whose cold start (a force split in proportion to capacity:
+     * equal slips) is the optimum itself for a common k (Wong) and never slower */
+    if (warm && warm->valid && isfinite(warm->log_lambda) && p->norm != VDS_NORM_POWER) {
         c.mu = warm->log_lambda;
         c.have_mu = 1;
         for (size_t i = 0; i < c.n; ++i)

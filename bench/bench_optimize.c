@@ -275,19 +275,29 @@ static void random_problem(size_t n, vds_normalization norm, vds_vehicle *v, vds
             p->omega_max_rad_s[i] = v->omega0_rad_s / (uni(0.75, 0.98) * v->u_fd);
 }
 
+#define RETIME 16 /* the slowest instances of a row, timed again (best of 5) */
+
+/* Worst cases. One call's time can include the machine's own interruptions (another process
+ * preempting this one for milliseconds): the slowest RETIME instances of each row are timed
+ * again, best of 5, and "worst" is the largest of those; "raw worst" is the first timing. */
 static void worst_rows(size_t count, double *t, double *work)
 {
     const vds_normalization norms[] = {VDS_NORM_RATIO_SUM, VDS_NORM_MEAN_SPEED, VDS_NORM_POWER,
                                        VDS_NORM_NONE};
     printf("\n4. Worst cases: %zu random constrained problems per row, cold calls\n", count);
-    printf("%-10s %2s  %9s %9s %10s %8s  %8s %8s  %6s\n", "norm", "n", "median", "p99", "worst",
-           "worst/med", "work med", "work max", "ok");
+    printf("%-10s %2s  %9s %9s %10s %10s %9s  %8s %8s  %6s\n", "norm", "n", "median", "p99",
+           "worst", "raw worst", "worst/med", "work med", "work max", "ok");
+    static vds_vehicle slow_v[RETIME];
+    static vds_opt_problem slow_p[RETIME];
+    double slow_t[RETIME];
     vds_vehicle v;
     vds_opt_problem p;
     vds_opt_result r;
     for (size_t ni = 0; ni < 4; ++ni)
         for (size_t n = 2; n <= 16; ++n) {
             size_t ok = 0;
+            for (int q = 0; q < RETIME; ++q)
+                slow_t[q] = -1.0;
             for (size_t k = 0; k < count; ++k) {
                 random_problem(n, norms[ni], &v, &p);
                 if (p.norm == VDS_NORM_POWER && !(p.power_W > 0.0))
@@ -297,13 +307,32 @@ static void worst_rows(size_t count, double *t, double *work)
                 t[k] = elapsed(t0);
                 work[k] = (double)r.iterations;
                 ok += st == VDS_OK;
+                int low = 0; /* keep the RETIME slowest */
+                for (int q = 1; q < RETIME; ++q)
+                    if (slow_t[q] < slow_t[low])
+                        low = q;
+                if (t[k] > slow_t[low]) {
+                    slow_t[low] = t[k];
+                    slow_v[low] = v;
+                    slow_p[low] = p;
+                }
+            }
+            double worst = 0.0;
+            for (int q = 0; q < RETIME && q < (int)count; ++q) {
+                double best = HUGE_VAL;
+                for (int rep = 0; rep < 5; ++rep) {
+                    const double t0 = now_ns();
+                    vds_optimize(&slow_v[q], &slow_p[q], NULL, &r);
+                    best = fmin(best, elapsed(t0));
+                }
+                worst = fmax(worst, best);
             }
             const double med = quantile(t, count, 0.5), p99 = quantile(t, count, 0.99);
-            const double worst = quantile(t, count, 1.0);
+            const double raw = quantile(t, count, 1.0);
             const double wmed = quantile(work, count, 0.5), wmax = quantile(work, count, 1.0);
-            printf("%-10s %2zu  %7.2fus %7.2fus %8.2fus %8.1f  %8.0f %8.0f  %5.1f%%\n",
+            printf("%-10s %2zu  %7.2fus %7.2fus %8.2fus %8.2fus %9.1f  %8.0f %8.0f  %5.1f%%\n",
                    vds_normalization_name(norms[ni]), n, med * 1e-3, p99 * 1e-3, worst * 1e-3,
-                   worst / med, wmed, wmax, 100.0 * (double)ok / (double)count);
+                   raw * 1e-3, worst / med, wmed, wmax, 100.0 * (double)ok / (double)count);
         }
 }
 

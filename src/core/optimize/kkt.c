@@ -538,9 +538,9 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
         c->capped = 1;
     /* Newton may converge from above (every point just over the budget): step down from the
      * root by its own error until a point fits */
-    double delta = fmax(r.dfx > 0.0 && r.fx > 0.0 ? 2.0 * r.fx / r.dfx : 0.0, o.tol_x_abs);
+    double delta = fmax(r.dfx > 0.0 && r.fx > 0.0 ? 2.0 * r.fx / r.dfx : 0.0, 1e-13);
     for (int k = 0; k < OPT_EDGE_STEPS && c->V_fit < exp(r.x) && exp(r.x - delta) > c->V_fit;
-         ++k, delta *= 2.0) {
+         ++k, delta *= 10.0) {
         double slope;
         probe(c, exp(r.x - delta), &fits, &slope);
         if (fits)

@@ -97,8 +97,9 @@ static double side_value(double m) { return m >= 0.0 ? -(m + 1e-300) : -m; }
  * ln V; returns the end where it holds. */
 double opt_switch_speed(opt_ctx *c, int upper, int skid, double V_a, double V_b)
 {
+    /* the switch to 1e-13 in ln V (the callers step inside the edge to rounding) */
     vds_root_opts o = c->roots;
-    o.tol_x_abs = 1e-15 * fmax(1.0, fabs(log(V_b)));
+    o.tol_x_abs = 1e-13 * fmax(1.0, fabs(log(V_b)));
     o.tol_x_rel = 0.0;
     vds_root r;
     vds_root_set(&r, VDS_ROOT_ILLINOIS, log(V_a), side_value(margin(c, V_a, skid, upper)),

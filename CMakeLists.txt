@@ -42,7 +42,7 @@ set(VDS_CORE_SOURCES src/core/status.c src/core/roots.c src/core/traction.c src/
   src/core/vehicle.c src/core/driveline.c
   src/core/optimize/context.c src/core/optimize/speed.c src/core/optimize/kkt.c
   src/core/optimize/skid.c src/core/optimize/problem.c src/core/optimize/optimize.c
-  src/core/controller.c)
+  src/core/controller.c src/core/estimator.c)
 add_library(vds_core_obj OBJECT ${VDS_CORE_SOURCES})
 target_include_directories(vds_core_obj PRIVATE ${VDS_CORE_INCLUDE})
 target_compile_options(vds_core_obj PRIVATE ${VDS_WARNINGS})

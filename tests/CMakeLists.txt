@@ -13,6 +13,7 @@ endfunction()
 
 # --- the real-time core alone (also with VDS_CORE_ONLY=ON) ------------------------------------
 vds_test_with(vds_core_static test_core)
+vds_test_with(vds_core_static test_estimator)
 if(NOT VDS_SANITIZE)
   add_test(NAME core_is_libm_only
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core_is_libm_only.sh $<TARGET_FILE:vds_core_static>)

@@ -69,7 +69,13 @@ if(NOT VDS_CORE_ONLY)
 
   # --- full library: files, analysis, simulation (cJSON, GSL, OpenMP) ---------------------------
   set(VDS_SOURCES src/io/json_read.c src/io/vehicle_file.c src/io/terrain_file.c
-    src/analysis/sweep.c src/sim/terrain.c src/sim/simulate.c)
+    src/analysis/sweep.c src/sim/terrain.c src/sim/simulate.c
+    src/sim/drive/tyre.c src/sim/drive/motor.c src/sim/drive/differential.c
+    src/sim/drive/plant.c src/sim/drive/course.c src/sim/drive/course_file.c
+    src/sim/drive/track.c src/sim/drive/steering.c src/sim/drive/driver.c
+    src/sim/drive/drivelines.c src/sim/drive/dl_mechanical.c src/sim/drive/dl_ev.c
+    src/sim/drive/dl_vds_oracle.c src/sim/drive/util.c src/sim/drive/setup.c
+    src/sim/drive/sim.c src/sim/drive/run.c src/sim/drive/montecarlo.c)
   add_library(vds_obj OBJECT ${VDS_SOURCES})
   target_include_directories(vds_obj PRIVATE ${VDS_LIB_INCLUDE} ${VDS_CORE_INCLUDE})
   target_link_libraries(vds_obj PRIVATE PkgConfig::CJSON PkgConfig::GSL OpenMP::OpenMP_C)

@@ -1,0 +1,271 @@
+/* vds drive: one driveline's run with its metrics, the steady state, all drivelines (drive.h). */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sim_impl.h"
+#include "vds/drive_plant.h"
+
+#define N_GLOBAL_COLUMNS 14
+#define N_WHEEL_COLUMNS 13
+
+static const char *const global_columns[N_GLOBAL_COLUMNS] = {
+    "t_s", "s_m", "X_m", "Y_m", "psi_rad", "V_x_m_s", "V_y_m_s", "r_rad_s", "path_offset_m",
+    "kappa_cmd_1_m", "omega0_demand_rad_s", "power_demand_W", "motor_power_W",
+    "central_motor_N_m"};
+static const char *const wheel_columns[N_WHEEL_COLUMNS] = {
+    "omega_rad_s", "s", "s_kin", "alpha", "F_x_N", "F_y_N", "R_z_N", "T_N_m", "T_cmd_N_m",
+    "brake_N_m", "mu_px", "r_m", "delta_rad"};
+
+size_t vds_drive_series_columns(size_t n_wheels) { return N_GLOBAL_COLUMNS + N_WHEEL_COLUMNS * n_wheels; }
+
+void vds_drive_series_column_name(const vds_vehicle_spec *veh, size_t j, char *buf, size_t cap)
+{
+    if (j < N_GLOBAL_COLUMNS) {
+        snprintf(buf, cap, "%s", global_columns[j]);
+        return;
+    }
+    j -= N_GLOBAL_COLUMNS;
+    const size_t i = j / N_WHEEL_COLUMNS;
+    if (i >= veh->model.n) {
+        buf[0] = '\0';
+        return;
+    }
+    snprintf(buf, cap, "%s_%s", veh->info[i].name, wheel_columns[j % N_WHEEL_COLUMNS]);
+}
+
+void vds_drive_series_free(vds_drive_series *s)
+{
+    free(s->data);
+    memset(s, 0, sizeof *s);
+}
+
+static vds_status series_add(vds_drive_series *ser, const drive_sim *s)
+{
+    const size_t n = s->plant.n;
+    if (ser->n_rows == ser->cap_rows) {
+        const size_t cap = ser->cap_rows ? 2 * ser->cap_rows : 1024;
+        double *d = realloc(ser->data, cap * ser->n_cols * sizeof(double));
+        if (!d)
+            return VDS_ERR_NOMEM;
+        ser->data = d;
+        ser->cap_rows = cap;
+    }
+    double *row = ser->data + ser->n_rows * ser->n_cols;
+    const vds_plant_state *p = &s->st;
+    const double g[N_GLOBAL_COLUMNS] = {
+        p->t_s, s->s_ref, p->X_m, p->Y_m, p->psi_rad, p->V_x_m_s, p->V_y_m_s, p->r_rad_s,
+        s->offset, s->kappa, s->driver.demand.omega0_rad_s, s->driver.demand.power_W,
+        s->P_motor_W, s->layout.individual_motors ? 0.0 : s->T_motor[0]};
+    memcpy(row, g, sizeof g);
+    for (size_t i = 0; i < n; ++i) {
+        const double Vt = p->omega_rad_s[i] * s->soil.r_m[i];
+        const double w[N_WHEEL_COLUMNS] = {
+            p->omega_rad_s[i], p->s[i], (Vt - p->v_l_m_s[i]) / fmax(fabs(Vt), 0.1), p->alpha[i],
+            p->F_x_N[i], p->F_y_N[i], p->R_z_N[i], p->T_wheel_N_m[i],
+            s->layout.individual_motors ? s->cmd.torque_cmd_N_m[i] : 0.0, s->cmd.brake_N_m[i],
+            s->soil.mu_px[i], s->soil.r_m[i], p->delta_rad[i]};
+        memcpy(row + N_GLOBAL_COLUMNS + i * N_WHEEL_COLUMNS, w, sizeof w);
+    }
+    ++ser->n_rows;
+    return VDS_OK;
+}
+
+/* Running sums of a run. */
+typedef struct {
+    double E_motor, E_slip, E_lat, E_res, E_brake, E_diff, E_circ;
+    double path_sq, path_max, stuck_s;
+    size_t stuck_events;
+} sums;
+
+static void add_step(sums *a, const drive_sim *s)
+{
+    const vds_plant_flows *f = &s->flows;
+    a->E_motor += f->motor;
+    a->E_slip += f->slip;
+    a->E_lat += f->lateral;
+    a->E_res += f->resistance;
+    a->E_brake += f->brake;
+    a->E_diff += f->differential;
+    a->E_circ += f->circulating;
+    a->path_sq += s->offset * s->offset * s->dt;
+    a->path_max = fmax(a->path_max, fabs(s->offset));
+    if (hypot(s->st.V_x_m_s, s->st.V_y_m_s) < 0.1) { /* stuck: below 0.1 m/s for over 2 s */
+        const double before = a->stuck_s;
+        a->stuck_s += s->dt;
+        if (before <= 2.0 && a->stuck_s > 2.0)
+            ++a->stuck_events;
+    } else {
+        a->stuck_s = 0.0;
+    }
+}
+
+static void finish_metrics(vds_drive_metrics *m, const sums *a, const drive_sim *s, double s0,
+                           double KE0, double V_a_star)
+{
+    const double T = s->st.t_s;
+    m->steps = s->step;
+    m->time_s = T;
+    m->distance_m = s->s_ref - s0;
+    m->V_mean_m_s = T > 0.0 ? m->distance_m / T : NAN;
+    m->eta_mean = m->V_mean_m_s / V_a_star;
+    m->motor_energy_J = a->E_motor;
+    m->energy_Wh_per_km = m->distance_m > 1.0 ? a->E_motor / 3600.0 / (m->distance_m / 1000.0) : NAN;
+    m->motor_power_mean_W = a->E_motor / T;
+    m->slip_power_loss_mean_W = a->E_slip / T;
+    m->lateral_power_loss_mean_W = a->E_lat / T;
+    m->circulating_power_mean_W = a->E_circ / T;
+    m->brake_power_loss_mean_W = a->E_brake / T;
+    m->differential_power_loss_mean_W = a->E_diff / T;
+    m->resistance_power_mean_W = a->E_res / T;
+    m->kinetic_energy_change_J = vds_plant_kinetic_energy(&s->plant, &s->st) - KE0;
+    const double residual = a->E_motor - m->kinetic_energy_change_J - a->E_res - a->E_slip -
+                            a->E_lat - a->E_brake - a->E_diff;
+    m->energy_balance_error = a->E_motor > 0.0 ? residual / a->E_motor : NAN;
+    m->stuck_events = a->stuck_events;
+    m->path_rms_m = sqrt(a->path_sq / T);
+    m->path_max_m = a->path_max;
+    m->differential_unresolved = s->tree.unresolved;
+    m->terrain_beyond_grid = s->track.beyond_grid;
+    m->n_extras = s->dl->extras ? s->dl->extras(s->dl_state, m->extra, VDS_DRIVE_MAX_EXTRAS) : 0;
+}
+
+vds_status vds_drive_run_one(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
+                             const vds_course *course, const vds_drive_config *cfg, size_t k,
+                             unsigned long seed, vds_drive_metrics *m, vds_drive_series *series,
+                             char *err)
+{
+    memset(m, 0, sizeof *m);
+    m->V_steady_m_s = NAN;
+    drive_op op;
+    vds_status st = drive_operating_point(veh, cfg, &op, err);
+    drive_sim *s = st == VDS_OK ? malloc(sizeof *s) : NULL;
+    if (st == VDS_OK && !s) {
+        snprintf(err, VDS_ERRMSG_LEN, "out of memory");
+        st = VDS_ERR_NOMEM;
+    }
+    if (st == VDS_OK)
+        st = drive_sim_init(s, veh, ter, course, cfg, k, seed, &op, err);
+    if (st != VDS_OK) {
+        if (s)
+            drive_sim_free(s);
+        free(s);
+        return m->status = st;
+    }
+    if (series) {
+        memset(series, 0, sizeof *series);
+        series->n_cols = vds_drive_series_columns(veh->model.n);
+    }
+    const long every = (long)fmax(1.0, floor(cfg->series_every_s / cfg->dt_s + 0.5));
+    const double t_max = cfg->time_limit_s > 0.0
+                             ? cfg->time_limit_s
+                             : fmax(120.0, 20.0 * cfg->distance_m / fmax(op.V_x_m_s, 0.1));
+    const double s0 = s->s_ref, KE0 = vds_plant_kinetic_energy(&s->plant, &s->st);
+    sums a;
+    memset(&a, 0, sizeof a);
+    while (st == VDS_OK) {
+        if (series && s->step % every == 0 && (st = series_add(series, s)) != VDS_OK)
+            break;
+        if ((st = drive_sim_step(s)) != VDS_OK)
+            break;
+        add_step(&a, s);
+        if (s->s_ref - s0 >= cfg->distance_m) {
+            m->completed = 1;
+            break;
+        }
+        if (a.stuck_s >= cfg->stuck_abort_s) {
+            m->ended_stuck = 1;
+            break;
+        }
+        if (s->st.t_s >= t_max)
+            break;
+    }
+    if (st != VDS_OK)
+        snprintf(err, VDS_ERRMSG_LEN, "driveline %s: %s", s->dl->name, vds_status_message(st));
+    const double V_a_star = veh->model.omega0_rad_s * vds_rolling_radius_base(&veh->model);
+    finish_metrics(m, &a, s, s0, KE0, V_a_star);
+    m->status = st;
+    drive_sim_free(s);
+    free(s);
+    return st;
+}
+
+vds_status vds_drive_steady(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
+                            const vds_course *course, const vds_drive_config *cfg, size_t k,
+                            double *V, int *converged, double *s_out, double *F_out, char *err)
+{
+    *V = NAN;
+    *converged = 0;
+    vds_terrain_spec uniform;
+    vds_track_uniform_spec(ter, veh, &uniform);
+    drive_op op;
+    vds_status st = drive_operating_point(veh, cfg, &op, err);
+    drive_sim *s = st == VDS_OK ? malloc(sizeof *s) : NULL;
+    if (st == VDS_OK && !s)
+        st = VDS_ERR_NOMEM;
+    if (st == VDS_OK)
+        st = drive_sim_init(s, veh, &uniform, course, cfg, k, cfg->seed, &op, err);
+    if (st != VDS_OK) {
+        if (s)
+            drive_sim_free(s);
+        free(s);
+        return st;
+    }
+    const long per_second = (long)floor(1.0 / cfg->dt_s + 0.5);
+    double V_before = NAN;
+    double end = course->length_m - 10.0;
+    while (st == VDS_OK && s->st.t_s < cfg->steady_max_s && s->s_ref < end) {
+        if ((st = drive_sim_step(s)) != VDS_OK)
+            break;
+        if (s->step % per_second == 0) {
+            const double Vn = hypot(s->st.V_x_m_s, s->st.V_y_m_s);
+            if (s->st.t_s >= 5.0 && fabs(Vn - V_before) <= 1e-6 * Vn) {
+                *converged = 1;
+                break;
+            }
+            V_before = Vn;
+        }
+    }
+    *V = hypot(s->st.V_x_m_s, s->st.V_y_m_s);
+    for (size_t i = 0; i < veh->model.n; ++i) {
+        if (s_out)
+            s_out[i] = s->st.s[i];
+        if (F_out)
+            F_out[i] = s->st.F_x_N[i];
+    }
+    drive_sim_free(s);
+    free(s);
+    return st;
+}
+
+vds_status vds_drive_run(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
+                         const vds_course *course, const vds_drive_config *cfg,
+                         vds_drive_result *res, char *err)
+{
+    memset(res, 0, sizeof *res);
+    res->config = *cfg;
+    vds_drivelines(&res->n_drivelines);
+    res->V_a_star_m_s = veh->model.omega0_rad_s * vds_rolling_radius_base(&veh->model);
+    vds_status st = vds_drive_check_config(cfg, err);
+    if (st != VDS_OK)
+        return st;
+    for (size_t k = 0; k < res->n_drivelines; ++k) {
+        if (!((cfg->drivelines >> k) & 1u))
+            continue;
+        st = vds_drive_run_one(veh, ter, course, cfg, k, cfg->seed, &res->metrics[k],
+                               cfg->keep_series ? &res->series[k] : NULL, err);
+        if (st == VDS_OK && cfg->steady)
+            st = vds_drive_steady(veh, ter, course, cfg, k, &res->metrics[k].V_steady_m_s,
+                                  &res->metrics[k].steady_converged, NULL, NULL, err);
+        if (st != VDS_OK)
+            return st;
+    }
+    return VDS_OK;
+}
+
+void vds_drive_result_free(vds_drive_result *res)
+{
+    for (size_t k = 0; k < VDS_DRIVE_MAX_DRIVELINES; ++k)
+        vds_drive_series_free(&res->series[k]);
+}

@@ -1,0 +1,48 @@
+/* Small helpers of the time-domain vehicle (drive_impl.h). */
+#include <math.h>
+#include <stdlib.h>
+
+#include "drive_impl.h"
+
+long drive_period_steps(double period_s, double dt_s)
+{
+    const long k = lround(period_s / dt_s);
+    return k < 1 ? 1 : k;
+}
+
+double drive_pi_update(drive_pi *pi, double ff, double e, double dt_s)
+{
+    const double u = ff + pi->kp * e + pi->integral;
+    /* integrate only while the output is inside its limits or the error drives it back */
+    if ((u < pi->hi || e < 0.0) && (u > pi->lo || e > 0.0))
+        pi->integral += pi->ki * e * dt_s;
+    pi->integral = fmax(pi->lo - ff, fmin(pi->hi - ff, pi->integral));
+    const double v = ff + pi->kp * e + pi->integral;
+    return fmax(pi->lo, fmin(pi->hi, v));
+}
+
+int drive_delay_init(drive_delay *d, size_t len, double initial)
+{
+    d->len = len < 1 ? 1 : len;
+    d->pos = 0;
+    d->buf = malloc(d->len * sizeof(double));
+    if (!d->buf)
+        return -1;
+    for (size_t k = 0; k < d->len; ++k)
+        d->buf[k] = initial;
+    return 0;
+}
+
+double drive_delay_put(drive_delay *d, double x)
+{
+    const double old = d->buf[d->pos];
+    d->buf[d->pos] = x;
+    d->pos = (d->pos + 1) % d->len;
+    return old;
+}
+
+void drive_delay_free(drive_delay *d)
+{
+    free(d->buf);
+    d->buf = NULL;
+}

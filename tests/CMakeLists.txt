@@ -18,6 +18,8 @@ vds_test(test_optimize reference_nlopt.c)
 target_link_libraries(test_optimize PRIVATE PkgConfig::NLOPT)
 vds_test(test_simulate)
 vds_test(test_properties)
+vds_test(test_drive_parts)
+vds_test(test_drive)
 vds_test(test_cli)
 add_dependencies(test_cli vds)
 

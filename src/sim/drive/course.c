@@ -46,9 +46,9 @@ void course_integrate(vds_course *c, double (*kappa)(const void *ctx, double s),
         c->x_m[j] = s;
         c->y_m[j] = 0.0;
         c->psi_rad[j] = 0.0;
-        c->kappa_1_m[j] = 0.0;
+        c->kappa_1_m[j] = j == j0 ? kappa(ctx, 0.0) : 0.0; /* the start is on the course */
     }
-    c->kappa_max_1_m = 0.0;
+    c->kappa_max_1_m = fabs(c->kappa_1_m[j0]);
     for (size_t j = j0 + 1; j < c->n; ++j) {
         const double s = (double)(j - j0) * c->ds_m;
         const double k = kappa(ctx, s - 0.5 * c->ds_m); /* mid-step curvature */
@@ -148,19 +148,20 @@ static double dist2(const vds_course *c, size_t j, double x, double y)
 
 double vds_course_project(const vds_course *c, double x, double y, size_t *hint, double *offset)
 {
-    size_t j;
-    if (*hint >= c->n) { /* whole table */
-        j = 0;
+    size_t j = 0;
+    if (*hint >= c->n) { /* whole table: the first place (lowest s) as near as the nearest
+                           * within a table step (a circle's laps cover the same ground) */
         double best = HUGE_VAL;
-        for (size_t k = 0; k < c->n; ++k) {
-            const double d2 = dist2(c, k, x, y);
-            if (d2 < best) {
-                best = d2;
-                j = k;
-            }
-        }
-    } else { /* downhill from the hint (the path is locally the nearest) */
-        j = *hint;
+        for (size_t k = 0; k < c->n; ++k)
+            best = fmin(best, dist2(c, k, x, y));
+        const double reach = (sqrt(best) + c->ds_m) * (sqrt(best) + c->ds_m);
+        j = 0;
+        while (j + 1 < c->n && dist2(c, j, x, y) > reach)
+            ++j;
+        *hint = j;
+    }
+    j = *hint; /* downhill from the hint (the path is locally the nearest) */
+    {
         double d = dist2(c, j, x, y);
         for (int moved = 1; moved;) {
             moved = 0;

@@ -8,3 +8,7 @@ endif()
 add_executable(bench_simulate bench_simulate.c)
 target_link_libraries(bench_simulate PRIVATE vds_static m)
 target_compile_options(bench_simulate PRIVATE ${VDS_WARNINGS} -O2)
+
+add_executable(bench_drive bench_drive.c)
+target_link_libraries(bench_drive PRIVATE vds_static m)
+target_compile_options(bench_drive PRIVATE ${VDS_WARNINGS} -O2)

@@ -259,11 +259,12 @@ static void course_files(void **state)
          "curvature[1].s_m"},
         {"{\"curvature\": [{\"s_m\": 1, \"kappa_1_m\": 0}]}", "curvature[0].s_m"},
         {"{\"curvature\": [{\"s_m\": 0, \"kappa_1_m\": 0.9}]}", "kappa_1_m"},
-        {"{\"curvature\": [{\"s_m\": 0, \"kappa_1_m\": 0, \"kappa_1_m\": 0}]}", "twice"},
-        {"{\"name\": \"a\\\"b\", \"curvature\": [{\"s_m\": 0, \"kappa_1_m\": 0}]}", "character"},
+        {"{\"curvature\": [{\"s_m\": 0, \"kappa_1_m\": 0, \"kappa_1_m\": 0}]}", "repeats"},
+        {"{\"name\": \"a;b\", \"curvature\": [{\"s_m\": 0, \"kappa_1_m\": 0}]}", "character"},
         {"{\"waypoints\": [{\"x_m\": 0, \"y_m\": 0}, {\"x_m\": 0, \"y_m\": 0.01}]}", "waypoints[1]"},
         {"{\"waypoints\": [{\"x_m\": 0, \"y_m\": 0}]}", "waypoints"},
-        {"[1, 2]", "not a JSON object"},
+        {"[1, 2]", "must be a JSON object"},
+        {"{\"curvature\": [{\"s_m\": 0, \"kappa_1_m\": 0}]", "line 1"},
     };
     for (size_t k = 0; k < sizeof bad / sizeof bad[0]; ++k) {
         assert_int_equal(vds_course_parse(bad[k].json, "bad.json", 100.0, 10.0, &a, err),

@@ -1,13 +1,15 @@
 /* Course tables, projection and look-up (drive_course.h). */
 #include "vds/drive_course.h"
 
+#include "vds/vehicle_file.h" /* VDS_INPUT_FILE_MAX_BYTES */
+
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include "../../io/json_read.h"
+#include "../../io/input_file.h"
 #include "drive_impl.h"
 
 void vds_course_free(vds_course *c)
@@ -113,13 +115,17 @@ vds_status vds_course_make(const char *text, double length_m, double margin_m, v
             course_integrate(c, kappa_circle, &c->radius_m);
         return st;
     }
-    char *json = jr_slurp(text);
-    if (!json) {
-        snprintf(err, VDS_ERRMSG_LEN, "%.300s: cannot be read (not 'straight', 'circle:R' or a "
-                                      "readable course file)", text);
-        return VDS_ERR_IO;
+    char *json;
+    size_t len;
+    vds_status st = input_file_read(text, VDS_INPUT_FILE_MAX_BYTES, &json, &len, err);
+    if (st != VDS_OK)
+        return st; /* "PATH: cannot open the file: ..." (escaped) */
+    if (strlen(json) != len) {
+        snprintf(err, VDS_ERRMSG_LEN, "course file: holds a NUL byte; allowed: JSON text");
+        free(json);
+        return VDS_ERR_INPUT;
     }
-    const vds_status st = vds_course_parse(json, text, length_m, margin_m, c, err);
+    st = vds_course_parse(json, text, length_m, margin_m, c, err);
     free(json);
     return st;
 }

@@ -12,29 +12,6 @@
 #define COURSE_MAX_POINTS 10000
 #define PI 3.14159265358979323846
 
-/* A key given twice in one object is an error, as an unknown one is. */
-static int no_repeats(jr_ctx *c, const cJSON *obj, const char *path)
-{
-    for (const cJSON *a = obj->child; a; a = a->next)
-        for (const cJSON *b = a->next; b; b = b->next)
-            if (a->string && b->string && strcmp(a->string, b->string) == 0) {
-                char p[256];
-                jr_path(p, sizeof p, path, a->string);
-                jr_fail(c, p, "is given twice; allowed: each key once");
-                return 0;
-            }
-    return 1;
-}
-
-static int name_ok(const char *s)
-{
-    for (; *s; ++s)
-        if (!((*s >= 'A' && *s <= 'Z') || (*s >= 'a' && *s <= 'z') || (*s >= '0' && *s <= '9') ||
-              strchr(" _.,()+-:", *s)))
-            return 0;
-    return 1;
-}
-
 typedef struct {
     size_t n;
     double *s, *kappa;
@@ -82,7 +59,7 @@ static int read_pairs(jr_ctx *c, const cJSON *arr, const char *key, const char *
             jr_fail(c, p, "must be an object {%s, %s}", ka, kb);
             return 0;
         }
-        if (!jr_known_keys(c, o, p, keys) || !no_repeats(c, o, p) ||
+        if (!jr_known_keys(c, o, p, keys) ||
             !jr_number(c, o, p, ka, 1, 0, lo_a, 0, hi_a, 0, &a[k]) ||
             !jr_number(c, o, p, kb, 1, 0, lo_b, 0, hi_b, 0, &b[k]))
             return 0;
@@ -189,25 +166,21 @@ vds_status vds_course_parse(const char *json, const char *source, double length_
                             double margin_m, vds_course *c, char *err)
 {
     memset(c, 0, sizeof *c);
-    err[0] = '\0';
-    jr_ctx jc = {source, err, 0};
-    cJSON *root = cJSON_Parse(json);
-    if (!root || !cJSON_IsObject(root)) {
-        snprintf(err, VDS_ERRMSG_LEN, "%.300s: not a JSON object (syntax error%s)", source,
-                 root ? " or not an object" : "");
-        cJSON_Delete(root);
-        return VDS_ERR_INPUT;
-    }
+    jr_ctx jc;
+    jr_init(&jc, source, err);
+    cJSON *root;
+    vds_status st = jr_parse(&jc, json, strlen(json), &root); /* strict: no repeated keys */
+    if (st != VDS_OK)
+        return st;
+    st = VDS_ERR_INPUT;
     static const char *const keys[] = {"name", "curvature", "waypoints", NULL};
-    vds_status st = VDS_ERR_INPUT;
-    const cJSON *curv = cJSON_GetObjectItemCaseSensitive(root, "curvature");
-    const cJSON *wp = cJSON_GetObjectItemCaseSensitive(root, "waypoints");
-    if (jr_known_keys(&jc, root, "", keys) && no_repeats(&jc, root, "") &&
-        jr_string(&jc, root, "", "name", 0, "course", c->name, sizeof c->name)) {
-        if (!name_ok(c->name))
-            jr_fail(&jc, "name", "value \"%.40s\" has a character outside [A-Za-z0-9 _.,()+-:]",
-                    c->name);
-        else if ((curv != NULL) == (wp != NULL))
+    if (!cJSON_IsObject(root)) {
+        jr_fail(&jc, "", "the course must be a JSON object {name, curvature | waypoints}");
+    } else if (jr_known_keys(&jc, root, "", keys) &&
+               jr_name(&jc, root, "", "name", 0, "course", JR_TITLE, c->name, sizeof c->name)) {
+        const cJSON *curv = cJSON_GetObjectItemCaseSensitive(root, "curvature");
+        const cJSON *wp = cJSON_GetObjectItemCaseSensitive(root, "waypoints");
+        if ((curv != NULL) == (wp != NULL))
             jr_fail(&jc, "", "needs exactly one of 'curvature' and 'waypoints'");
         else
             st = curv ? from_curvature(&jc, curv, length_m, margin_m, c)

@@ -43,15 +43,13 @@ static vds_status oracle_init(void *state, const vds_drive_setup *su, vds_drive_
     vds_opt_problem p;
     vds_opt_problem_default(&veh->model, norm, &p);
     p.no_skid = 1;
-    double P0 = 0.0;
     for (size_t i = 0; i < o->n; ++i) {
         p.T_max_N_m[i] = veh->info[i].T_max_N_m;
         p.omega_max_rad_s[i] = veh->info[i].omega_max_rad_s;
         p.P_max_W[i] = veh->info[i].P_max_W;
-        P0 += su->T_wheel0_N_m[i] * veh->model.omega0_rad_s / veh->model.u_fd;
     }
     if (o->power_norm)
-        p.power_W = fmax(P0, 1.0); /* replaced by the demand at every update */
+        p.power_W = 0.0; /* a budget per step: the driver's demand (input power_W) */
     if (vds_controller_init(&o->ctrl, &veh->model, &p) != VDS_OK) {
         snprintf(err, VDS_ERRMSG_LEN, "vds-oracle: the controller refused the vehicle");
         return VDS_ERR_INVALID;
@@ -69,28 +67,27 @@ static vds_status oracle_init(void *state, const vds_drive_setup *su, vds_drive_
 }
 
 /*
- * The controller's inputs from the truth. The loads and k go through the controller's nominal
- * vehicle (a caller-owned field it copies at every update), so load transfer and the true k
- * reach the optimizer. Each wheel's rolling radius is scaled by V_x / v_l,i: the optimizer's one
- * vehicle speed then stands for the centre of mass while each wheel keeps its own path (in a
- * turn the outer wheels travel faster), the reference's quasi-static treatment of turns.
+ * The controller's inputs from the truth: soil, loads (load transfer) and k under each wheel.
+ * Each wheel's rolling radius is scaled by V_x / v_l,i: the optimizer's one vehicle speed then
+ * stands for the centre of mass while each wheel keeps its own path (in a turn the outer wheels
+ * travel faster), the reference's quasi-static treatment of turns.
  */
 static void oracle_input(oracle_state *o, const vds_drive_view *v, vds_controller_input *in)
 {
     const vds_plant_state *s = v->state;
+    vds_controller_input_nominal(&o->ctrl.nominal, in);
     for (size_t i = 0; i < o->n; ++i) {
         in->mu_px[i] = v->soil->mu_px[i];
         double path = 1.0;
         if (s->V_x_m_s > 0.5 && s->v_l_m_s[i] > 0.5)
             path = fmax(0.5, fmin(2.0, s->V_x_m_s / s->v_l_m_s[i]));
         in->r0_m[i] = v->soil->r_m[i] * path;
-        o->ctrl.nominal.wheel[i].traction.R_z_N = s->R_z_N[i];
-        o->ctrl.nominal.wheel[i].traction.k = v->soil->k[i];
+        in->R_z_N[i] = s->R_z_N[i];
+        in->k[i] = v->soil->k[i];
     }
     in->F_sum_N = o->F_sum_N;
     in->omega0_rad_s = v->demand.omega0_rad_s;
-    if (o->power_norm)
-        o->ctrl.problem.power_W = fmax(v->demand.power_W, 1.0);
+    in->power_W = o->power_norm ? fmax(v->demand.power_W, 1.0) : 0.0;
 }
 
 static void oracle_step(void *state, const vds_drive_view *v, vds_drive_command *cmd)

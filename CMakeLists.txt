@@ -106,7 +106,7 @@ if(NOT VDS_CORE_ONLY)
   # --- command line ----------------------------------------------------------------------------
   set(VDS_CLI_SOURCES src/cli/dispatch.c src/cli/cli_common.c src/cli/outputs.c
     src/cli/cmd_eval.c src/cli/cmd_sweep.c src/cli/cmd_optimize.c src/cli/cmd_simulate.c
-    src/cli/cmd_report.c src/cli/report_figures.c)
+    src/cli/cmd_report.c src/cli/report_figures.c src/cli/cmd_drive.c)
   add_library(vds_cli STATIC ${VDS_CLI_SOURCES})
   target_include_directories(vds_cli PRIVATE ${VDS_LIB_INCLUDE} ${VDS_CORE_INCLUDE})
   target_link_libraries(vds_cli PUBLIC vds_static PkgConfig::CJSON PkgConfig::GSL)

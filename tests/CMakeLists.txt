@@ -41,6 +41,8 @@ vds_test(test_properties)
 vds_test(test_drive_parts)
 vds_test(test_drive)
 vds_test(test_cli)
+vds_test(test_drive_cli)
+add_dependencies(test_drive_cli vds)
 add_dependencies(test_cli vds)
 
 if(NOT VDS_SANITIZE)

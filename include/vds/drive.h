@@ -45,6 +45,10 @@ extern "C" {
 
 #define VDS_DRIVE_MAX_DRIVELINES 16
 
+/** Progress of one run: the fraction of its distance covered and the simulated time [s]
+ *  (called every 1000 steps). */
+typedef void (*vds_drive_run_progress_fn)(double fraction, double t_s, void *ctx);
+
 typedef struct {
     vds_drive_mode mode;       /**< default fixed-omega0 */
     double speed_m_s;          /**< speed mode: target (> 0) */
@@ -62,6 +66,8 @@ typedef struct {
     double time_limit_s;       /**< 0: max(120 s, 20 distance / V_start) */
     double series_every_s;     /**< time series sampling when keep_series; default 0.01 */
     int keep_series;
+    vds_drive_run_progress_fn progress; /**< single runs only (not Monte Carlo); may be NULL */
+    void *progress_ctx;
 } vds_drive_config;
 
 vds_drive_config vds_drive_config_default(void);
@@ -82,7 +88,7 @@ typedef struct {
     double energy_balance_error;
     size_t stuck_events;
     double path_rms_m, path_max_m;
-    double V_steady_m_s;       /**< NAN unless computed */
+    double V_steady_m_s;       /**< NAN unless computed and converged */
     int steady_converged;
     unsigned differential_unresolved; /**< steps whose differential states did not settle */
     unsigned terrain_beyond_grid;     /**< terrain samples beyond the grid (should be 0) */
@@ -114,6 +120,14 @@ typedef struct {
 vds_status vds_drive_prepare_vehicle(const vds_vehicle_spec *in, int reference_dynamics,
                                      vds_vehicle_spec *out, char *err);
 
+/**
+ * What the configuration's mode holds equal, in one line for every output, e.g. "fixed-omega0:
+ * transfer-case speed omega_0 = 38.27 rad/s held for every driveline, resistance F_sum =
+ * 13828 N (the paper's setting); compare speed".
+ */
+void vds_drive_mode_describe(const vds_drive_config *cfg, const vds_vehicle_spec *veh, char *buf,
+                             size_t cap);
+
 /** Checks a configuration: VDS_OK or VDS_ERR_CONFIG (message in err). */
 vds_status vds_drive_check_config(const vds_drive_config *cfg, char *err);
 
@@ -137,7 +151,8 @@ vds_status vds_drive_run_one(const vds_vehicle_spec *veh, const vds_terrain_spec
 
 /**
  * Steady state of driveline k on uniform soil (every process at its mean): runs until the speed
- * changes by less than 1e-7 of itself over a second (converged = 1) or cfg->steady_max_s.
+ * changes by less than 1e-6 of itself over a second (converged = 1), cfg->steady_max_s, or the
+ * end of the course (a straight or a circle is made long enough; a course file is as given).
  * The final state's wheel slips and forces go to s_out / F_out (n values each; may be NULL).
  */
 vds_status vds_drive_steady(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,

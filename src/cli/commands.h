@@ -10,5 +10,6 @@ int cmd_sweep(int argc, char **argv);
 int cmd_optimize(int argc, char **argv);
 int cmd_simulate(int argc, char **argv);
 int cmd_report(int argc, char **argv);
+int cmd_drive(int argc, char **argv);
 
 #endif

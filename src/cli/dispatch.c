@@ -61,6 +61,8 @@ int vds_cli_main(int argc, char **argv)
         return cmd_optimize(argc - 2, argv + 2);
     if (strcmp(cmd, "simulate") == 0)
         return cmd_simulate(argc - 2, argv + 2);
+    if (strcmp(cmd, "drive") == 0)
+        return cmd_drive(argc - 2, argv + 2);
     if (strcmp(cmd, "report") == 0)
         return cmd_report(argc - 2, argv + 2);
     fprintf(stderr, "vds: unknown command '%s'; allowed: eval, sweep, optimize, simulate, report (see vds --help)\n", cmd);

@@ -118,6 +118,7 @@ vds_status vds_drive_monte_carlo(const vds_vehicle_spec *veh, const vds_terrain_
     memset(all, 0, runs * n_dl * sizeof *all);
     vds_drive_config c = *cfg;
     c.keep_series = 0;
+    c.progress = NULL; /* per task instead (one thread at a time) */
     const long long n_tasks = (long long)(runs * n_sel);
     size_t done = 0;
     int failed = 0;

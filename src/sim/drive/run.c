@@ -170,6 +170,9 @@ vds_status vds_drive_run_one(const vds_vehicle_spec *veh, const vds_terrain_spec
         if ((st = drive_sim_step(s)) != VDS_OK)
             break;
         add_step(&a, s);
+        if (cfg->progress && s->step % 1000 == 0)
+            cfg->progress(fmin(1.0, fmax(0.0, (s->s_ref - s0) / cfg->distance_m)), s->st.t_s,
+                          cfg->progress_ctx);
         if (s->s_ref - s0 >= cfg->distance_m) {
             m->completed = 1;
             break;
@@ -201,6 +204,18 @@ vds_status vds_drive_steady(const vds_vehicle_spec *veh, const vds_terrain_spec 
     vds_track_uniform_spec(ter, veh, &uniform);
     drive_op op;
     vds_status st = drive_operating_point(veh, cfg, &op, err);
+    /* a straight or a circle long enough for steady_max_s (a course file: as given) */
+    vds_course own;
+    memset(&own, 0, sizeof own);
+    if (st == VDS_OK && course->kind != VDS_COURSE_FILE) {
+        char text[64];
+        snprintf(text, sizeof text, course->kind == VDS_COURSE_CIRCLE ? "circle:%.17g" : "straight",
+                 course->radius_m);
+        const double len = fmin(VDS_COURSE_MAX_M, 2.0 * cfg->steady_max_s * op.V_x_m_s + 100.0);
+        st = vds_course_make(text, len, 100.0, &own, err);
+        if (st == VDS_OK)
+            course = &own;
+    }
     drive_sim *s = st == VDS_OK ? malloc(sizeof *s) : NULL;
     if (st == VDS_OK && !s)
         st = VDS_ERR_NOMEM;
@@ -210,6 +225,7 @@ vds_status vds_drive_steady(const vds_vehicle_spec *veh, const vds_terrain_spec 
         if (s)
             drive_sim_free(s);
         free(s);
+        vds_course_free(&own);
         return st;
     }
     const long per_second = (long)floor(1.0 / cfg->dt_s + 0.5);
@@ -236,6 +252,18 @@ vds_status vds_drive_steady(const vds_vehicle_spec *veh, const vds_terrain_spec 
     }
     drive_sim_free(s);
     free(s);
+    vds_course_free(&own);
+    return st;
+}
+
+vds_status drive_steady_metric(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
+                               const vds_course *course, const vds_drive_config *cfg, size_t k,
+                               vds_drive_metrics *m, char *err)
+{
+    double V;
+    const vds_status st = vds_drive_steady(veh, ter, course, cfg, k, &V, &m->steady_converged,
+                                           NULL, NULL, err);
+    m->V_steady_m_s = m->steady_converged ? V : NAN;
     return st;
 }
 
@@ -256,8 +284,7 @@ vds_status vds_drive_run(const vds_vehicle_spec *veh, const vds_terrain_spec *te
         st = vds_drive_run_one(veh, ter, course, cfg, k, cfg->seed, &res->metrics[k],
                                cfg->keep_series ? &res->series[k] : NULL, err);
         if (st == VDS_OK && cfg->steady)
-            st = vds_drive_steady(veh, ter, course, cfg, k, &res->metrics[k].V_steady_m_s,
-                                  &res->metrics[k].steady_converged, NULL, NULL, err);
+            st = drive_steady_metric(veh, ter, course, cfg, k, &res->metrics[k], err);
         if (st != VDS_OK)
             return st;
     }

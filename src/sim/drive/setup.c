@@ -27,6 +27,8 @@ vds_drive_config vds_drive_config_default(void)
     c.time_limit_s = 0.0;
     c.series_every_s = 0.01;
     c.keep_series = 0;
+    c.progress = NULL;
+    c.progress_ctx = NULL;
     return c;
 }
 
@@ -133,4 +135,30 @@ vds_status vds_drive_check_config(const vds_drive_config *c, char *err)
         return VDS_ERR_CONFIG;
     }
     return VDS_OK;
+}
+
+void vds_drive_mode_describe(const vds_drive_config *c, const vds_vehicle_spec *veh, char *buf,
+                             size_t cap)
+{
+    switch (c->mode) {
+    case VDS_DRIVE_FIXED_OMEGA0:
+        snprintf(buf, cap, "fixed-omega0: transfer-case speed omega_0 = %.4g rad/s held for every "
+                 "driveline (mean wheel speed omega_0/u_fd; the VDS's ratio sum n u_fd), resistance "
+                 "F_sum = %.6g N (the paper's setting); compare speed", veh->model.omega0_rad_s,
+                 veh->model.F_sum_N);
+        return;
+    case VDS_DRIVE_SPEED:
+        snprintf(buf, cap, "speed: a driver holds the vehicle speed at %.4g m/s for every driveline "
+                 "(the VDS optimizes for the power it asks), resistance F_sum = %.6g N; compare "
+                 "energy per km, slip loss, stuck events",
+                 c->speed_m_s, veh->model.F_sum_N);
+        return;
+    case VDS_DRIVE_POWER:
+        snprintf(buf, cap, "power: a driver holds the motors' total power at %.6g W for every "
+                 "driveline (the VDS optimizes for that power), resistance F_sum = %.6g N; compare "
+                 "speed", c->power_W,
+                 veh->model.F_sum_N);
+        return;
+    }
+    snprintf(buf, cap, "unknown mode");
 }

@@ -1,7 +1,7 @@
 /*
  * Benchmark of vds drive against the quasi-static course in the same run: 1000 m of nsl
  * (paper-4x4-ev, fixed-omega0, dt 1 ms, seed 1) with every driveline, each on one core, beside
- * vds_simulate's 1000 m course (open, locked and VDS, dx 0.02 m). Prints per driveline the wall
+ * vds_simulate's 1000 m course in its default configuration (dx 0.02 m, its default drivelines). Prints per driveline the wall
  * time (best of 3), the simulated time, the real-time factor (simulated / wall) and the ratio to
  * the quasi-static course; then all drivelines together. Goals (issue 13): all drivelines
  * <= 30 x the quasi-static course, real-time factor >= 500 per driveline.
@@ -45,7 +45,12 @@ int main(void)
         vds_sim_result_free(&res);
         t_qs = t < t_qs ? t : t_qs;
     }
-    printf("quasi-static vds_simulate, 1000 m, open+locked+vds: %.4f s (best of %d)\n\n", t_qs, reps);
+    const vds_sim_config qs = vds_sim_config_default();
+    printf("quasi-static vds_simulate, 1000 m, default drivelines (");
+    for (int d = 0; d < VDS_N_DRIVELINES; ++d)
+        if ((qs.drivelines >> d) & 1u)
+            printf("%s%s", vds_driveline_name(d), (qs.drivelines >> (d + 1)) ? " " : "");
+    printf("), dx %.3g m: %.4f s (best of %d)\n\n", qs.dx_m, t_qs, reps);
     vds_course course;
     if (vds_course_make("straight", 1000.0, 100.0, &course, err) != VDS_OK) {
         fprintf(stderr, "%s\n", err);

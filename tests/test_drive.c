@@ -49,11 +49,14 @@ static vds_drive_metrics run(const vds_vehicle_spec *v, const vds_terrain_spec *
 static void steady(const vds_vehicle_spec *v, const vds_course *c, const vds_drive_config *cfg,
                    const char *name, double *V, double *s, double *F)
 {
-    int conv;
-    if (vds_drive_steady(v, &nsl, c, cfg, dl(name), V, &conv, s, F, err) != VDS_OK)
+    vds_drive_steady_state q;
+    if (vds_drive_steady(v, &nsl, c, cfg, dl(name), &q, err) != VDS_OK)
         fail_msg("%s: %s", name, err);
-    if (!conv)
+    if (!q.converged)
         fail_msg("%s: no steady state", name);
+    *V = q.V_m_s;
+    memcpy(s, q.s, sizeof q.s);
+    memcpy(F, q.F_x_N, sizeof q.F_x_N);
 }
 
 /* On uniform soil in fixed-omega0 the time-domain steady state is the quasi-static one: Eq. (26)

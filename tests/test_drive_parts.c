@@ -274,6 +274,32 @@ static void course_files(void **state)
     }
 }
 
+/* The example course files: the s-bend turns left by 1.75 rad (a 10 m ramp and a 30 m arc of
+ * curvature 0.05) and right back to its start heading; the lane change is 3.5 m to the left at
+ * 50 to 75 m along x. */
+static void course_examples(void **state)
+{
+    (void)state;
+    vds_course c;
+    char err[VDS_ERRMSG_LEN];
+    assert_int_equal(vds_course_make(VDS_SOURCE_DIR "/data/course-s-bend.json", 200.0, 10.0, &c, err),
+                     VDS_OK);
+    double psi;
+    vds_course_at(&c, 60.0, NULL, NULL, &psi, NULL);
+    assert_close(psi, 0.5 * 10.0 * 0.05 + 30.0 * 0.05, 1e-6); /* ramp, then arc */
+    vds_course_at(&c, 150.0, NULL, NULL, &psi, NULL);
+    assert_close(psi, 0.0, 1e-9);
+    vds_course_free(&c);
+    assert_int_equal(vds_course_make(VDS_SOURCE_DIR "/data/course-lane-change.json", 200.0, 10.0,
+                                     &c, err), VDS_OK);
+    size_t hint = SIZE_MAX;
+    double off;
+    const double s = vds_course_project(&c, 60.0, 3.5, &hint, &off);
+    assert_close(off, 0.0, 1e-9);
+    assert_close(s, 30.0 + hypot(20.0, 3.5) + 10.0, 1e-9);
+    vds_course_free(&c);
+}
+
 /* Tracks: deterministic by seed, independent of the sampling order; a patch is a place on the
  * course; a follower meets its leader's ground where the leader was at the same course point. */
 static void tracks(void **state)
@@ -368,6 +394,7 @@ int main(void)
         cmocka_unit_test(differential_six_wheels),
         cmocka_unit_test(course_circle_and_projection),
         cmocka_unit_test(course_files),
+        cmocka_unit_test(course_examples),
         cmocka_unit_test(tracks),
         cmocka_unit_test(steering_on_circle),
     };

@@ -27,7 +27,8 @@
  *   stuck_events          episodes with |V| < 0.1 m/s for more than 2 s
  *   time_s, path_rms_m    time taken; RMS offset of the reference point from the path
  *   energy_balance_error  (E_motor - dKE - W_res - W_slip - W_lat - W_brake - W_diff) / E_motor
- *   V_steady_m_s          steady speed on uniform soil (the terrain's means), same course
+ *   V_steady_m_s          steady speed on uniform soil (the terrain's means): on the same circle,
+ *                         else on a straight
  *
  * Not part of the real-time core (allocates, uses GSL and OpenMP).
  */
@@ -72,6 +73,22 @@ typedef struct {
 
 vds_drive_config vds_drive_config_default(void);
 
+/** The steady state on uniform soil (vds_drive_steady). */
+typedef struct {
+    int converged;             /**< the speed changed by < 1e-6 of itself over the last second */
+    double t_s;                /**< time it took */
+    double V_m_s;              /**< speed of the centre of mass */
+    double yaw_rate_rad_s;
+    double motor_power_W;
+    double circulating_power_W;
+    double s[VDS_MAX_WHEELS];          /**< slip states (the paper's slippage at steady state) */
+    double F_x_N[VDS_MAX_WHEELS];      /**< along each wheel */
+    double F_y_N[VDS_MAX_WHEELS];      /**< across each wheel */
+    double R_z_N[VDS_MAX_WHEELS];      /**< loads (with transfer) */
+    double T_N_m[VDS_MAX_WHEELS];      /**< wheel torques */
+    double omega_rad_s[VDS_MAX_WHEELS];
+} vds_drive_steady_state;
+
 /** One driveline's run. */
 typedef struct {
     vds_status status;         /**< VDS_OK, or the error that stopped it */
@@ -90,6 +107,7 @@ typedef struct {
     double path_rms_m, path_max_m;
     double V_steady_m_s;       /**< NAN unless computed and converged */
     int steady_converged;
+    vds_drive_steady_state steady; /**< when computed (cfg->steady) */
     unsigned differential_unresolved; /**< steps whose differential states did not settle */
     unsigned terrain_beyond_grid;     /**< terrain samples beyond the grid (should be 0) */
     size_t n_extras;
@@ -151,14 +169,18 @@ vds_status vds_drive_run_one(const vds_vehicle_spec *veh, const vds_terrain_spec
 
 /**
  * Steady state of driveline k on uniform soil (every process at its mean): runs until the speed
- * changes by less than 1e-6 of itself over a second (converged = 1), cfg->steady_max_s, or the
- * end of the course (a straight or a circle is made long enough; a course file is as given).
- * The final state's wheel slips and forces go to s_out / F_out (n values each; may be NULL).
+ * changes by less than 1e-6 of itself over a second (converged = 1) or cfg->steady_max_s, on a
+ * straight or a circle of the course's radius long enough for it (for a course file: a straight,
+ * as a varying course has no steady state).
  */
 vds_status vds_drive_steady(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                             const vds_course *course, const vds_drive_config *cfg, size_t k,
-                            double *V_m_s, int *converged, double *s_out, double *F_out,
-                            char *err);
+                            vds_drive_steady_state *out, char *err);
+
+/** vds_drive_steady into m->steady, m->V_steady_m_s (NAN unless converged), m->steady_converged. */
+vds_status vds_drive_steady_metrics(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
+                                    const vds_course *course, const vds_drive_config *cfg,
+                                    size_t k, vds_drive_metrics *m, char *err);
 
 /** Number of columns of a time series for n wheels; name of column j ("" past the end). */
 size_t vds_drive_series_columns(size_t n_wheels);

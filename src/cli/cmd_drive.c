@@ -279,7 +279,29 @@ static void progress_end(const progress *p)
 
 /* ---- outputs ----------------------------------------------------------------------------- */
 
-static void json_metrics(cJSON *o, const vds_drive_metrics *m)
+/* The steady state on uniform soil, per wheel by name. */
+static void json_steady(cJSON *o, const vds_vehicle_spec *veh, const vds_drive_steady_state *s)
+{
+    cJSON_AddBoolToObject(o, "converged", s->converged);
+    cli_json_number(o, "t_s", s->t_s);
+    cli_json_number(o, "V_m_s", s->V_m_s);
+    cli_json_number(o, "yaw_rate_rad_s", s->yaw_rate_rad_s);
+    cli_json_number(o, "motor_power_W", s->motor_power_W);
+    cli_json_number(o, "circulating_power_W", s->circulating_power_W);
+    cJSON *w = cJSON_AddObjectToObject(o, "wheels");
+    for (size_t i = 0; i < veh->model.n; ++i) {
+        cJSON *e = cJSON_AddObjectToObject(w, veh->info[i].name);
+        cli_json_number(e, "s", s->s[i]);
+        cli_json_number(e, "F_x_N", s->F_x_N[i]);
+        cli_json_number(e, "F_y_N", s->F_y_N[i]);
+        cli_json_number(e, "R_z_N", s->R_z_N[i]);
+        cli_json_number(e, "T_N_m", s->T_N_m[i]);
+        cli_json_number(e, "omega_rad_s", s->omega_rad_s[i]);
+    }
+}
+
+static void json_metrics(cJSON *o, const vds_vehicle_spec *veh, const vds_drive_metrics *m,
+                         int with_steady)
 {
     cJSON_AddStringToObject(o, "status", vds_status_word(m->status));
     cJSON_AddBoolToObject(o, "completed", m->completed);
@@ -311,6 +333,8 @@ static void json_metrics(cJSON *o, const vds_drive_metrics *m)
     for (size_t k = 0; k < sizeof f / sizeof f[0]; ++k)
         cli_json_number(o, f[k].key, f[k].v);
     cJSON_AddBoolToObject(o, "steady_converged", m->steady_converged);
+    if (with_steady)
+        json_steady(cJSON_AddObjectToObject(o, "steady"), veh, &m->steady);
     cJSON *x = cJSON_AddObjectToObject(o, "extra");
     for (size_t k = 0; k < m->n_extras; ++k)
         cli_json_number(x, m->extra[k].name, m->extra[k].value);
@@ -381,7 +405,8 @@ static cJSON *json_all(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
     cJSON *d = cJSON_AddObjectToObject(o, "drivelines");
     for (size_t k = 0; k < n; ++k)
         if ((cfg->drivelines >> k) & 1u)
-            json_metrics(cJSON_AddObjectToObject(d, all[k]->name), &res->metrics[k]);
+            json_metrics(cJSON_AddObjectToObject(d, all[k]->name), veh, &res->metrics[k],
+                         cfg->steady);
     if (mc)
         cJSON_AddItemToObject(o, "monte_carlo", json_mc(mc, cfg->drivelines));
     return o;
@@ -544,16 +569,18 @@ static int run_single(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
         vds_drive_metrics *m = &res->metrics[k];
         st = vds_drive_run_one(veh, ter, course, cfg, k, cfg->seed, m,
                                cfg->keep_series ? &res->series[k] : NULL, err);
-        double V;
-        if (st == VDS_OK && cfg->steady) {
-            st = vds_drive_steady(veh, ter, course, cfg, k, &V, &m->steady_converged, NULL, NULL,
-                                  err);
-            m->V_steady_m_s = m->steady_converged ? V : NAN; /* null in JSON, "-" in text */
-        }
+        if (st == VDS_OK && cfg->steady) /* V_steady_m_s: null in JSON, "-" in text unless converged */
+            st = vds_drive_steady_metrics(veh, ter, course, cfg, k, m, err);
         ++p->done;
         p->simulated_s += m->time_s;
     }
     cfg->progress = NULL;
+    if (p->enabled) {
+        char rate[64];
+        snprintf(rate, sizeof rate, "%zu drivelines, %.0f s simulated", p->total, p->simulated_s);
+        p->last = 0.0;
+        progress_show(p, 1.0, rate);
+    }
     progress_end(p);
     if (st != VDS_OK) {
         fprintf(stderr, "vds drive: %s\n", err);

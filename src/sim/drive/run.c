@@ -196,18 +196,19 @@ vds_status vds_drive_run_one(const vds_vehicle_spec *veh, const vds_terrain_spec
 
 vds_status vds_drive_steady(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                             const vds_course *course, const vds_drive_config *cfg, size_t k,
-                            double *V, int *converged, double *s_out, double *F_out, char *err)
+                            vds_drive_steady_state *out, char *err)
 {
-    *V = NAN;
-    *converged = 0;
+    memset(out, 0, sizeof *out);
+    out->V_m_s = NAN;
     vds_terrain_spec uniform;
     vds_track_uniform_spec(ter, veh, &uniform);
     drive_op op;
     vds_status st = drive_operating_point(veh, cfg, &op, err);
-    /* a straight or a circle long enough for steady_max_s (a course file: as given) */
+    /* a straight or a circle long enough for steady_max_s; for a course file (no steady state
+     * along a varying course) a straight */
     vds_course own;
     memset(&own, 0, sizeof own);
-    if (st == VDS_OK && course->kind != VDS_COURSE_FILE) {
+    if (st == VDS_OK) {
         char text[64];
         snprintf(text, sizeof text, course->kind == VDS_COURSE_CIRCLE ? "circle:%.17g" : "straight",
                  course->radius_m);
@@ -237,18 +238,25 @@ vds_status vds_drive_steady(const vds_vehicle_spec *veh, const vds_terrain_spec 
         if (s->step % per_second == 0) {
             const double Vn = hypot(s->st.V_x_m_s, s->st.V_y_m_s);
             if (s->st.t_s >= 5.0 && fabs(Vn - V_before) <= 1e-6 * Vn) {
-                *converged = 1;
+                out->converged = 1;
                 break;
             }
             V_before = Vn;
         }
     }
-    *V = hypot(s->st.V_x_m_s, s->st.V_y_m_s);
+    const vds_plant_state *p = &s->st;
+    out->t_s = p->t_s;
+    out->V_m_s = hypot(p->V_x_m_s, p->V_y_m_s);
+    out->yaw_rate_rad_s = p->r_rad_s;
+    out->motor_power_W = s->P_motor_W;
+    out->circulating_power_W = s->flows.circulating / s->dt;
     for (size_t i = 0; i < veh->model.n; ++i) {
-        if (s_out)
-            s_out[i] = s->st.s[i];
-        if (F_out)
-            F_out[i] = s->st.F_x_N[i];
+        out->s[i] = p->s[i];
+        out->F_x_N[i] = p->F_x_N[i];
+        out->F_y_N[i] = p->F_y_N[i];
+        out->R_z_N[i] = p->R_z_N[i];
+        out->T_N_m[i] = p->T_wheel_N_m[i];
+        out->omega_rad_s[i] = p->omega_rad_s[i];
     }
     drive_sim_free(s);
     free(s);
@@ -256,14 +264,13 @@ vds_status vds_drive_steady(const vds_vehicle_spec *veh, const vds_terrain_spec 
     return st;
 }
 
-vds_status drive_steady_metric(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
-                               const vds_course *course, const vds_drive_config *cfg, size_t k,
-                               vds_drive_metrics *m, char *err)
+vds_status vds_drive_steady_metrics(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
+                                    const vds_course *course, const vds_drive_config *cfg,
+                                    size_t k, vds_drive_metrics *m, char *err)
 {
-    double V;
-    const vds_status st = vds_drive_steady(veh, ter, course, cfg, k, &V, &m->steady_converged,
-                                           NULL, NULL, err);
-    m->V_steady_m_s = m->steady_converged ? V : NAN;
+    const vds_status st = vds_drive_steady(veh, ter, course, cfg, k, &m->steady, err);
+    m->steady_converged = m->steady.converged;
+    m->V_steady_m_s = m->steady.converged ? m->steady.V_m_s : NAN;
     return st;
 }
 
@@ -284,7 +291,7 @@ vds_status vds_drive_run(const vds_vehicle_spec *veh, const vds_terrain_spec *te
         st = vds_drive_run_one(veh, ter, course, cfg, k, cfg->seed, &res->metrics[k],
                                cfg->keep_series ? &res->series[k] : NULL, err);
         if (st == VDS_OK && cfg->steady)
-            st = drive_steady_metric(veh, ter, course, cfg, k, &res->metrics[k], err);
+            st = vds_drive_steady_metrics(veh, ter, course, cfg, k, &res->metrics[k], err);
         if (st != VDS_OK)
             return st;
     }

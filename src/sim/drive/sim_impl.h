@@ -54,9 +54,4 @@ void drive_sim_free(drive_sim *s);
 /* Mean wheel speed (the differential tree's input for a mechanical layout). */
 double drive_sim_root_speed(const drive_sim *s);
 
-/* V_steady_m_s and steady_converged of m (NAN unless converged). */
-vds_status drive_steady_metric(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
-                               const vds_course *course, const vds_drive_config *cfg, size_t k,
-                               vds_drive_metrics *m, char *err);
-
 #endif

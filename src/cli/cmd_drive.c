@@ -329,6 +329,8 @@ static void json_metrics(cJSON *o, const vds_vehicle_spec *veh, const vds_drive_
         {"path_max_m", m->path_max_m},
         {"V_steady_m_s", m->V_steady_m_s},
         {"steps", (double)m->steps},
+        {"differential_unresolved", (double)m->differential_unresolved},
+        {"terrain_beyond_grid", (double)m->terrain_beyond_grid},
     };
     for (size_t k = 0; k < sizeof f / sizeof f[0]; ++k)
         cli_json_number(o, f[k].key, f[k].v);

@@ -1,6 +1,7 @@
 /* vds drive: the time-domain vehicle on a course, every driveline on the same terrain. */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,86 +12,102 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "escape.h"
 #include "vds/drive.h"
 
-static const char *const drive_help =
-    "usage: vds drive [--vehicle FILE | --preset NAME] [--terrain FILE | --terrain-preset nsl]\n"
-    "                 [--course straight | circle:R | FILE] [--mode fixed-omega0 | speed | power:P]\n"
-    "                 [--speed V] [--distance M] [--dt S] [--drivelines LIST] [--seed S]\n"
-    "                 [--runs N] [--threads T] [--csv FILE] [--csv-every S] [--json] [--quiet]\n"
-    "                 [--reference-dynamics] [--tcs-response S] [--no-steady]\n"
-    "\n"
+typedef struct {
+    cli_vehicle_opt vehicle;
+    const char *terrain_file, *terrain_preset, *course, *mode, *csv;
+    double speed, distance, dt, csv_every, tcs_response;
+    unsigned drivelines;
+    long seed, runs, threads;
+    int json, quiet, reference_dynamics, no_steady;
+} drive_args;
+
+/* The registry's names with their indices (checked against vds_drivelines() at run time). */
+static const cli_choice driveline_choices[] = {
+    {"open", 0, 0},      {"locked", 1, 0},  {"lsd", 2, 0},        {"tcs", 3, 0},
+    {"ev-torque", 4, 0}, {"ev-slip", 5, 0}, {"vds-oracle", 6, 0}, {NULL, 0, 0},
+};
+
+static const cli_opt drive_opts[] = {
+    {.name = "vehicle", .kind = CLI_TEXT, .offset = offsetof(drive_args, vehicle.file),
+     .metavar = "FILE", .help = "vehicle description (JSON, docs/vehicle-file.md); needs its "
+     "geometry and dynamics", .allowed = "a readable regular file", .group = "vehicle"},
+    {.name = "preset", .kind = CLI_TEXT, .offset = offsetof(drive_args, vehicle.preset),
+     .metavar = "NAME", .help = "built-in vehicle", .sval = "paper-4x4-ev",
+     .names = vds_vehicle_preset_names, .group = "vehicle"},
+    {.name = "reference-dynamics", .kind = CLI_SET,
+     .offset = offsetof(drive_args, reference_dynamics),
+     .help = "fill missing dynamics fields with the reference values of docs/dynamics.md "
+             "(otherwise a missing field is an error)"},
+    {.name = "terrain", .kind = CLI_TEXT, .offset = offsetof(drive_args, terrain_file),
+     .metavar = "FILE", .help = "terrain description (JSON, docs/terrain-file.md)",
+     .allowed = "a readable regular file", .group = "terrain"},
+    {.name = "terrain-preset", .kind = CLI_TEXT, .offset = offsetof(drive_args, terrain_preset),
+     .metavar = "NAME", .help = "built-in terrain", .sval = "nsl",
+     .names = vds_terrain_preset_names, .group = "terrain"},
+    {.name = "course", .kind = CLI_TEXT, .offset = offsetof(drive_args, course),
+     .metavar = "C", .help = "the path of the rear axle centre: straight, circle:R (a left turn, "
+     "R in m) or a course file (docs/dynamics.md)", .sval = "straight",
+     .allowed = "straight, circle:R with 2 <= R <= 1e6, or a readable course file"},
+    {.name = "mode", .kind = CLI_TEXT, .offset = offsetof(drive_args, mode), .metavar = "M",
+     .help = "what is held equal: fixed-omega0 (omega_0, the paper's setting), speed (a driver "
+             "holds --speed), power:P (the motors' total power held at P W)",
+     .sval = "fixed-omega0", .allowed = "fixed-omega0, speed, power:P with 0 < P <= 1e7"},
+    {.name = "speed", .kind = CLI_REAL, .offset = offsetof(drive_args, speed), .metavar = "V",
+     .help = "target speed of --mode speed [m/s]", .dval = NAN, .deflt = "none", .lo = 0.0,
+     .lo_open = 1, .hi = 30.0},
+    {.name = "distance", .kind = CLI_REAL, .offset = offsetof(drive_args, distance),
+     .metavar = "M", .help = "course distance [m]", .dval = 1000.0, .lo = 0.0, .lo_open = 1,
+     .hi = 1e5},
+    {.name = "dt", .kind = CLI_REAL, .offset = offsetof(drive_args, dt), .metavar = "S",
+     .help = "plant step [s]", .dval = 0.001, .lo = 1e-5, .hi = 0.01},
+    {.name = "drivelines", .kind = CLI_CHOICES, .offset = offsetof(drive_args, drivelines),
+     .metavar = "LIST", .help = "the drivelines to compare (docs/dynamics.md)",
+     .choices = driveline_choices, .ival = 0, .deflt = "all seven"},
+    {.name = "seed", .kind = CLI_WHOLE, .offset = offsetof(drive_args, seed), .metavar = "S",
+     .help = "terrain seed", .dval = 1, .lo = 0, .hi = 4294967295.0},
+    {.name = "runs", .kind = CLI_WHOLE, .offset = offsetof(drive_args, runs), .metavar = "N",
+     .help = "Monte Carlo over seeds S .. S+N-1, every driveline on each seed's terrain",
+     .dval = 1, .lo = 1, .hi = 100000},
+    {.name = "threads", .kind = CLI_WHOLE, .offset = offsetof(drive_args, threads),
+     .metavar = "T", .help = "threads for the Monte Carlo (OpenMP); results do not depend on it",
+     .dval = 0, .deflt = "all cores", .lo = 1, .hi = 1024},
+    {.name = "csv", .kind = CLI_TEXT, .offset = offsetof(drive_args, csv), .metavar = "FILE",
+     .help = "one run: the time series of every driveline; several runs: one row per run and "
+             "driveline (written whole or not at all)"},
+    {.name = "csv-every", .kind = CLI_REAL, .offset = offsetof(drive_args, csv_every),
+     .metavar = "S", .help = "time between series rows [s], at least --dt", .dval = 0.01,
+     .lo = 1e-5, .hi = 10.0},
+    {.name = "tcs-response", .kind = CLI_REAL, .offset = offsetof(drive_args, tcs_response),
+     .metavar = "S", .help = "response time of the tcs driveline [s]", .dval = 0.110,
+     .lo = 0.0, .lo_open = 1, .hi = 1.0},
+    {.name = "no-steady", .kind = CLI_SET, .offset = offsetof(drive_args, no_steady),
+     .help = "skip the steady state on uniform soil (V_steady_m_s)"},
+    {.name = "json", .kind = CLI_SET, .offset = offsetof(drive_args, json),
+     .help = "print one JSON object (docs/dynamics.md, \"Metrics and output\")"},
+    {.name = "quiet", .kind = CLI_SET, .offset = offsetof(drive_args, quiet),
+     .help = "no progress on the terminal (there is none when stderr is not one)"},
+};
+
+static const cli_exit_doc drive_exits[] = {
+    {0, cli_exit_ok},
+    {1, cli_exit_usage},
+    {2, "invalid vehicle, terrain or course file, or a vehicle without the geometry and dynamics "
+        "vds drive needs"},
+    {3, "the vehicle cannot move on the nominal soil: no state to start from"},
+    {4, cli_exit_io},
+};
+
+static const cli_command drive_cmd = {
+    "drive",
     "Drives the time-domain vehicle (docs/dynamics.md: planar body, wheel spin, relaxed tyre\n"
     "slips with Eq. 25 under combined slip, load transfer, motors with lag and limits) along a\n"
     "course with each driveline, every driveline on the same terrain realization, and reports\n"
     "speed, energy, slip and circulating power, stuck events, path error, the energy balance and\n"
-    "the steady speed on uniform soil. Every output says what the mode holds equal.\n"
-    "\n"
-    "  --vehicle FILE        vehicle description (docs/vehicle-file.md; needs geometry and\n"
-    "                        dynamics)\n"
-    "  --preset NAME         built-in vehicle; default paper-4x4-ev\n"
-    "  --reference-dynamics  fill missing dynamics fields with the reference values of\n"
-    "                        docs/dynamics.md (otherwise a missing field is an error)\n"
-    "  --terrain FILE        terrain description (docs/terrain-file.md)\n"
-    "  --terrain-preset NAME built-in terrain; default nsl\n"
-    "  --course C            straight, circle:R (left turn of radius R m at the rear axle,\n"
-    "                        2 <= R <= 1e6) or a course file (docs/dynamics.md); default straight\n"
-    "  --mode M              fixed-omega0 (omega_0 held, the paper's setting), speed (a driver\n"
-    "                        holds --speed), power:P (the motors' total power held at P W);\n"
-    "                        default fixed-omega0\n"
-    "  --speed V             target speed of --mode speed [m/s], 0 < V <= 30\n"
-    "  --distance M          course distance [m], 0 < M <= 1e5; default 1000\n"
-    "  --dt S                plant step [s], 1e-5 < S <= 0.01; default 0.001\n"
-    "  --drivelines LIST     comma-separated, any of open, locked, lsd, tcs, ev-torque, ev-slip,\n"
-    "                        vds-oracle; default all\n"
-    "  --seed S              terrain seed, 0 to 4294967295; default 1\n"
-    "  --runs N              Monte Carlo over seeds S .. S+N-1 (1 to 100000); default 1\n"
-    "  --threads T           threads for --runs (OpenMP); default all cores; results do not\n"
-    "                        depend on it\n"
-    "  --csv FILE            one run: the time series of every driveline; several runs: one\n"
-    "                        row per run and driveline\n"
-    "  --csv-every S         time between series rows [s], dt <= S <= 10; default 0.01\n"
-    "  --tcs-response S      response time of tcs [s], 0 < S <= 1; default 0.110\n"
-    "  --no-steady           skip the steady state on uniform soil (V_steady_m_s)\n"
-    "  --json                print one JSON object (docs/dynamics.md, \"Output\")\n"
-    "  --quiet               no progress on the terminal (there is none when stderr is not one)\n"
-    "  --help                this text\n"
-    "\n"
-    "Exit codes: 0 ok, 1 usage, 2 invalid input, 3 cannot move, 4 I/O.\n";
-
-typedef struct {
-    const char *vehicle_file, *preset, *terrain_file, *terrain_preset, *course, *mode;
-    const char *csv;
-    int json, quiet, reference_dynamics;
-    long runs, threads, seed;
-    double speed;
-} drive_opts;
-
-static int parse_drivelines(const char *text, unsigned *mask)
-{
-    size_t n;
-    const vds_driveline *const *all = vds_drivelines(&n);
-    *mask = 0;
-    for (const char *p = text;;) {
-        const char *comma = strchr(p, ',');
-        const size_t len = comma ? (size_t)(comma - p) : strlen(p);
-        int found = -1;
-        for (size_t k = 0; k < n; ++k)
-            if (strlen(all[k]->name) == len && strncmp(p, all[k]->name, len) == 0)
-                found = (int)k;
-        if (found < 0) {
-            fprintf(stderr, "vds drive: option --drivelines: '%.*s' is not allowed; allowed: ",
-                    (int)(len > 40 ? 40 : len), p);
-            for (size_t k = 0; k < n; ++k)
-                fprintf(stderr, "%s%s", all[k]->name, k + 1 < n ? ", " : "\n");
-            return 0;
-        }
-        *mask |= 1u << found;
-        if (!comma)
-            return 1;
-        p = comma + 1;
-    }
-}
+    "the steady speed on uniform soil. Every output says what the mode holds equal.\n",
+    drive_opts, CLI_COUNT(drive_opts), drive_exits, CLI_COUNT(drive_exits)};
 
 static int parse_mode(const char *text, vds_drive_config *cfg)
 {
@@ -103,123 +120,61 @@ static int parse_mode(const char *text, vds_drive_config *cfg)
         return 1;
     }
     if (strncmp(text, "power:", 6) == 0) {
-        cfg->mode = VDS_DRIVE_POWER;
-        return cli_parse_double("drive", "--mode power:P", text + 6, 0.0, 1e7, &cfg->power_W);
+        char *end;
+        const double P = strtod(text + 6, &end);
+        if (end != text + 6 && *end == '\0' && P > 0.0 && P <= 1e7) {
+            cfg->mode = VDS_DRIVE_POWER;
+            cfg->power_W = P;
+            return 1;
+        }
     }
-    fprintf(stderr, "vds drive: option --mode: value '%.40s' is not allowed; allowed: "
-                    "fixed-omega0, speed, power:P (P in W, 0 < P <= 1e7)\n", text);
+    fprintf(stderr, "vds drive: option --mode: value '%s' is not allowed; allowed: fixed-omega0, "
+                    "speed, power:P with 0 < P <= 1e7 (P in W)\n", cli_text(text).s);
     return 0;
 }
 
-/* One option with its value; 1 handled, 0 unknown, -1 bad value. */
-static int value_option(cli_args *a, const char *val, drive_opts *o, vds_drive_config *cfg)
+/* The options into the configuration, with the checks across options; returns an exit code. */
+static int configure(const drive_args *a, vds_drive_config *cfg)
 {
-    if (cli_is(a, "--terrain"))
-        o->terrain_file = val;
-    else if (cli_is(a, "--terrain-preset"))
-        o->terrain_preset = val;
-    else if (cli_is(a, "--course"))
-        o->course = val;
-    else if (cli_is(a, "--mode"))
-        o->mode = val;
-    else if (cli_is(a, "--csv"))
-        o->csv = val;
-    else if (cli_is(a, "--speed"))
-        return cli_parse_double("drive", "--speed", val, 0.0, 30.0, &o->speed) ? 1 : -1;
-    else if (cli_is(a, "--distance"))
-        return cli_parse_double("drive", "--distance", val, 0.0, 1e5, &cfg->distance_m) ? 1 : -1;
-    else if (cli_is(a, "--dt"))
-        return cli_parse_double("drive", "--dt", val, 1e-5, 0.01, &cfg->dt_s) ? 1 : -1;
-    else if (cli_is(a, "--csv-every"))
-        return cli_parse_double("drive", "--csv-every", val, 1e-5, 10.0, &cfg->series_every_s) ? 1 : -1;
-    else if (cli_is(a, "--tcs-response"))
-        return cli_parse_double("drive", "--tcs-response", val, 0.0, 1.0,
-                                &cfg->params.tcs_response_s) ? 1 : -1;
-    else if (cli_is(a, "--drivelines"))
-        return parse_drivelines(val, &cfg->drivelines) ? 1 : -1;
-    else if (cli_is(a, "--seed"))
-        return cli_parse_int("drive", "--seed", val, 0, 4294967295L, &o->seed) ? 1 : -1;
-    else if (cli_is(a, "--runs"))
-        return cli_parse_int("drive", "--runs", val, 1, 100000, &o->runs) ? 1 : -1;
-    else if (cli_is(a, "--threads"))
-        return cli_parse_int("drive", "--threads", val, 1, 1024, &o->threads) ? 1 : -1;
-    else
-        return 0;
-    return 1;
-}
-
-/* Parses the command line; returns -1 to go on, else the exit code. */
-static int parse(int argc, char **argv, drive_opts *o, vds_drive_config *cfg)
-{
-    cli_args a;
-    cli_vehicle_opt vo = {NULL, NULL};
-    int r;
-    cli_args_init(&a, "drive", argc, argv);
-    while ((r = cli_next(&a)) > 0) {
-        const int v = cli_common_option(&a, &vo, drive_help);
-        if (v < 0)
-            return VDS_EXIT_USAGE;
-        if (v == 2)
-            return VDS_EXIT_OK;
-        if (v > 0)
-            continue;
-        if (cli_is(&a, "--json") || cli_is(&a, "--quiet") || cli_is(&a, "--reference-dynamics") ||
-            cli_is(&a, "--no-steady")) {
-            if (!cli_no_value(&a))
-                return VDS_EXIT_USAGE;
-            if (cli_is(&a, "--json"))
-                o->json = 1;
-            else if (cli_is(&a, "--quiet"))
-                o->quiet = 1;
-            else if (cli_is(&a, "--no-steady"))
-                cfg->steady = 0;
-            else
-                o->reference_dynamics = 1;
-            continue;
+    size_t n;
+    const vds_driveline *const *all = vds_drivelines(&n);
+    for (size_t k = 0; k < n; ++k) /* the choices table must be the registry */
+        if (!driveline_choices[k].name || strcmp(driveline_choices[k].name, all[k]->name) != 0) {
+            fprintf(stderr, "vds drive: internal error: driveline %s is not in the option table\n",
+                    all[k]->name);
+            return VDS_EXIT_NUMERIC;
         }
-        const char *val = cli_value(&a);
-        if (!val)
-            return VDS_EXIT_USAGE;
-        const int h = value_option(&a, val, o, cfg);
-        if (h < 0)
-            return VDS_EXIT_USAGE;
-        if (h == 0)
-            return cli_unknown(&a);
-    }
-    if (r < 0)
+    if (!parse_mode(a->mode, cfg))
         return VDS_EXIT_USAGE;
-    o->vehicle_file = vo.file;
-    o->preset = vo.preset;
-    return -1;
-}
-
-/* The checks across options; returns -1 to go on, else the exit code. */
-static int check(drive_opts *o, vds_drive_config *cfg)
-{
-    if (o->mode && !parse_mode(o->mode, cfg))
-        return VDS_EXIT_USAGE;
-    if (cfg->mode == VDS_DRIVE_SPEED && !(o->speed > 0.0)) {
+    if (cfg->mode == VDS_DRIVE_SPEED && isnan(a->speed)) {
         fprintf(stderr, "vds drive: --mode speed needs --speed V (the speed the driver holds)\n");
         return VDS_EXIT_USAGE;
     }
-    if (cfg->mode != VDS_DRIVE_SPEED && o->speed > 0.0) {
-        fprintf(stderr, "vds drive: --speed is the target of --mode speed; the mode is %s\n",
-                vds_drive_mode_name(cfg->mode));
+    if (cfg->mode != VDS_DRIVE_SPEED && !isnan(a->speed)) {
+        fprintf(stderr, "vds drive: option --speed: it is the target of --mode speed; the mode is "
+                        "%s\n", vds_drive_mode_name(cfg->mode));
         return VDS_EXIT_USAGE;
     }
-    if (cfg->series_every_s < cfg->dt_s) {
-        fprintf(stderr, "vds drive: --csv-every %g is below the step --dt %g\n",
-                cfg->series_every_s, cfg->dt_s);
+    if (a->csv_every < a->dt) {
+        fprintf(stderr, "vds drive: option --csv-every: value %s is below the step --dt %s\n",
+                cli_general(a->csv_every, 6).s, cli_general(a->dt, 6).s);
         return VDS_EXIT_USAGE;
     }
-    cfg->speed_m_s = o->speed;
-    cfg->seed = (unsigned long)o->seed;
+    cfg->speed_m_s = a->speed;
+    cfg->distance_m = a->distance;
+    cfg->dt_s = a->dt;
+    cfg->seed = (unsigned long)a->seed;
+    cfg->series_every_s = a->csv_every;
+    cfg->params.tcs_response_s = a->tcs_response;
+    cfg->steady = !a->no_steady;
+    if (a->drivelines)
+        cfg->drivelines = a->drivelines;
     char err[VDS_ERRMSG_LEN];
     if (vds_drive_check_config(cfg, err) != VDS_OK) {
         fprintf(stderr, "vds drive: %s\n", err);
         return VDS_EXIT_USAGE;
     }
-    return -1;
+    return VDS_EXIT_OK;
 }
 
 /* ---- progress on a terminal ------------------------------------------------------------ */
@@ -414,55 +369,51 @@ static cJSON *json_all(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
     return o;
 }
 
-/* A number in a fixed format, or "-" when it is not finite (never "nan" in output). */
-static void fixed_or_dash(char *buf, size_t cap, const char *fmt, double v)
-{
-    if (isfinite(v))
-        snprintf(buf, cap, fmt, v);
-    else
-        snprintf(buf, cap, "%8s", "-");
-}
-
-static void print_text(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
+static void print_text(cli_out *o, const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                        const vds_course *course, const vds_drive_config *cfg,
                        const vds_drive_result *res, const vds_drive_mc_summary *mc)
 {
     char mode[400];
     vds_drive_mode_describe(cfg, veh, mode, sizeof mode);
-    printf("vehicle %s on terrain %s, course %s: %.6g m, dt %.3g s, seed %lu%s\n", veh->name,
-           ter->name, course->name, cfg->distance_m, cfg->dt_s, cfg->seed,
-           mc ? " (first run)" : "");
-    printf("mode %s\n\n", mode);
-    printf("%-10s %4s %8s %7s %8s %8s %8s %8s %5s %7s %8s %9s\n", "", "done", "V [m/s]", "eta",
-           "Wh/km", "slip [W]", "circ [W]", "lat [W]", "stuck", "path[m]", "V_steady", "balance");
+    cli_out_printf(o, "vehicle %s on terrain %s, course %s: %s m, dt %s s, seed %lu%s\n",
+                   cli_text(veh->name).s, cli_text(ter->name).s, cli_text(course->name).s,
+                   cli_general(cfg->distance_m, 6).s, cli_general(cfg->dt_s, 3).s, cfg->seed,
+                   mc ? " (first run)" : "");
+    cli_out_printf(o, "mode %s\n\n", mode);
+    cli_out_printf(o, "%-10s %4s %8s %7s %8s %8s %8s %8s %5s %7s %8s %9s\n", "", "done",
+                   "V [m/s]", "eta", "Wh/km", "slip [W]", "circ [W]", "lat [W]", "stuck",
+                   "path[m]", "V_steady", "balance");
     size_t n;
     const vds_driveline *const *all = vds_drivelines(&n);
     for (size_t k = 0; k < n; ++k) {
         if (!((cfg->drivelines >> k) & 1u))
             continue;
         const vds_drive_metrics *m = &res->metrics[k];
-        char Wh[32], Vs[32];
-        fixed_or_dash(Wh, sizeof Wh, "%8.1f", m->energy_Wh_per_km);
-        fixed_or_dash(Vs, sizeof Vs, "%8.4f", m->V_steady_m_s);
-        printf("%-10s %4s %8.4f %7.4f %8s %8.0f %8.0f %8.0f %5zu %7.3f %8s %9.1e\n",
-               all[k]->name, m->completed ? "yes" : "no", m->V_mean_m_s, m->eta_mean, Wh,
-               m->slip_power_loss_mean_W, m->circulating_power_mean_W,
-               m->lateral_power_loss_mean_W, m->stuck_events, m->path_rms_m, Vs,
-               m->energy_balance_error);
+        cli_out_printf(o, "%-10s %4s %8s %7s %8s %8s %8s %8s %5zu %7s %8s %9s\n", all[k]->name,
+                       m->completed ? "yes" : "no", cli_fixed(m->V_mean_m_s, 4).s,
+                       cli_fixed(m->eta_mean, 4).s, cli_fixed(m->energy_Wh_per_km, 1).s,
+                       cli_fixed(m->slip_power_loss_mean_W, 0).s,
+                       cli_fixed(m->circulating_power_mean_W, 0).s,
+                       cli_fixed(m->lateral_power_loss_mean_W, 0).s, m->stuck_events,
+                       cli_fixed(m->path_rms_m, 3).s, cli_fixed(m->V_steady_m_s, 4).s,
+                       cli_general(m->energy_balance_error, 2).s);
     }
     if (!mc)
         return;
-    printf("\nMonte Carlo, %zu runs (means, 95 %% intervals; paired against %s):\n", mc->runs,
-           all[mc->reference]->name);
+    cli_out_printf(o, "\nMonte Carlo, %zu runs (means, 95 %% intervals; paired against %s):\n",
+                   mc->runs, all[mc->reference]->name);
     for (size_t k = 0; k < n; ++k) {
         if (!((cfg->drivelines >> k) & 1u))
             continue;
         const vds_drive_mc_stats *s = &mc->dl[k];
-        printf("%-10s V %.4f [%.4f, %.4f] m/s, gain %+.3f [%+.3f, %+.3f] %%, %.1f Wh/km, "
-               "stuck %.2f, completed %.0f %%\n", all[k]->name, s->V_mean_m_s.mean,
-               s->V_mean_m_s.ci95_lo, s->V_mean_m_s.ci95_hi, s->V_gain_percent.mean,
-               s->V_gain_percent.ci95_lo, s->V_gain_percent.ci95_hi, s->energy_Wh_per_km.mean,
-               s->stuck_events.mean, 100.0 * s->completed_fraction);
+        cli_out_printf(o, "%-10s V %s [%s, %s] m/s, gain %s [%s, %s] %%, %s Wh/km, stuck %s, "
+                          "completed %s %%\n", all[k]->name, cli_fixed(s->V_mean_m_s.mean, 4).s,
+                       cli_fixed(s->V_mean_m_s.ci95_lo, 4).s, cli_fixed(s->V_mean_m_s.ci95_hi, 4).s,
+                       cli_signed(s->V_gain_percent.mean, 3).s,
+                       cli_signed(s->V_gain_percent.ci95_lo, 3).s,
+                       cli_signed(s->V_gain_percent.ci95_hi, 3).s,
+                       cli_fixed(s->energy_Wh_per_km.mean, 1).s, cli_fixed(s->stuck_events.mean, 2).s,
+                       cli_fixed(100.0 * s->completed_fraction, 0).s);
     }
 }
 
@@ -470,17 +421,18 @@ static void print_text(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
 static int series_csv(const char *path, const vds_vehicle_spec *veh, const vds_drive_config *cfg,
                       const vds_drive_result *res)
 {
-    FILE *f = cli_open_output("drive", path);
-    if (!f)
+    cli_out f;
+    if (cli_out_open(&f, "drive", path) != 0)
         return VDS_EXIT_IO;
     const size_t nc = vds_drive_series_columns(veh->model.n);
-    fprintf(f, "driveline,mode");
+    cli_out_puts(&f, "driveline,mode");
     for (size_t j = 0; j < nc; ++j) {
         char name[96];
         vds_drive_series_column_name(veh, j, name, sizeof name);
-        fprintf(f, ",%s", name);
+        cli_out_putc(&f, ',');
+        out_csv_field(&f, name); /* wheel names come from the vehicle file */
     }
-    fputc('\n', f);
+    cli_out_putc(&f, '\n');
     size_t n;
     const vds_driveline *const *all = vds_drivelines(&n);
     for (size_t k = 0; k < n; ++k) {
@@ -488,28 +440,33 @@ static int series_csv(const char *path, const vds_vehicle_spec *veh, const vds_d
         if (!((cfg->drivelines >> k) & 1u))
             continue;
         for (size_t r = 0; r < s->n_rows; ++r) {
-            fprintf(f, "%s,%s", all[k]->name, vds_drive_mode_name(cfg->mode));
-            for (size_t j = 0; j < nc; ++j)
-                fprintf(f, ",%.9g", s->data[r * nc + j]);
-            fputc('\n', f);
+            cli_out_printf(&f, "%s,%s", all[k]->name, vds_drive_mode_name(cfg->mode));
+            for (size_t j = 0; j < nc; ++j) {
+                const double v = s->data[r * nc + j];
+                if (isfinite(v))
+                    cli_out_printf(&f, ",%.9g", v);
+                else
+                    cli_out_putc(&f, ',');
+            }
+            cli_out_putc(&f, '\n');
         }
     }
-    return cli_close_output("drive", path, f);
+    return cli_out_close(&f);
 }
 
 /* Several runs: one row per run and driveline. */
 static int runs_csv(const char *path, const vds_drive_config *cfg, const vds_drive_metrics *all_m,
                     size_t runs)
 {
-    FILE *f = cli_open_output("drive", path);
-    if (!f)
+    cli_out f;
+    if (cli_out_open(&f, "drive", path) != 0)
         return VDS_EXIT_IO;
     size_t n;
     const vds_driveline *const *all = vds_drivelines(&n);
-    fprintf(f, "seed,driveline,mode,completed,distance_m,time_s,V_mean_m_s,eta_mean,"
-               "energy_Wh_per_km,motor_power_mean_W,slip_power_loss_mean_W,"
-               "lateral_power_loss_mean_W,circulating_power_mean_W,brake_power_loss_mean_W,"
-               "stuck_events,path_rms_m,energy_balance_error\n");
+    cli_out_puts(&f, "seed,driveline,mode,completed,distance_m,time_s,V_mean_m_s,eta_mean,"
+                     "energy_Wh_per_km,motor_power_mean_W,slip_power_loss_mean_W,"
+                     "lateral_power_loss_mean_W,circulating_power_mean_W,brake_power_loss_mean_W,"
+                     "path_rms_m,energy_balance_error,stuck_events\n");
     for (size_t r = 0; r < runs; ++r)
         for (size_t k = 0; k < n; ++k) {
             if (!((cfg->drivelines >> k) & 1u))
@@ -518,36 +475,40 @@ static int runs_csv(const char *path, const vds_drive_config *cfg, const vds_dri
             const double v[] = {m->distance_m, m->time_s, m->V_mean_m_s, m->eta_mean,
                                 m->energy_Wh_per_km, m->motor_power_mean_W,
                                 m->slip_power_loss_mean_W, m->lateral_power_loss_mean_W,
-                                m->circulating_power_mean_W, m->brake_power_loss_mean_W};
-            fprintf(f, "%lu,%s,%s,%d", cfg->seed + r, all[k]->name, vds_drive_mode_name(cfg->mode),
-                    m->completed);
-            for (size_t j = 0; j < sizeof v / sizeof v[0]; ++j)
-                isfinite(v[j]) ? fprintf(f, ",%.9g", v[j]) : fprintf(f, ",");
-            fprintf(f, ",%zu,%.9g,%.9g\n", m->stuck_events, m->path_rms_m,
-                    m->energy_balance_error);
+                                m->circulating_power_mean_W, m->brake_power_loss_mean_W,
+                                m->path_rms_m, m->energy_balance_error};
+            cli_out_printf(&f, "%lu,%s,%s,%d", cfg->seed + r, all[k]->name,
+                           vds_drive_mode_name(cfg->mode), m->completed);
+            for (size_t j = 0; j < sizeof v / sizeof v[0]; ++j) {
+                if (isfinite(v[j]))
+                    cli_out_printf(&f, ",%.9g", v[j]);
+                else
+                    cli_out_putc(&f, ',');
+            }
+            cli_out_printf(&f, ",%zu\n", m->stuck_events);
         }
-    return cli_close_output("drive", path, f);
+    return cli_out_close(&f);
 }
 
 /* ---- the command ------------------------------------------------------------------------- */
 
-static int load(const drive_opts *o, vds_vehicle_spec *veh, vds_terrain_spec *ter)
+static int load(const drive_args *a, vds_vehicle_spec *veh, vds_terrain_spec *ter)
 {
-    cli_vehicle_opt vo = {o->vehicle_file, o->preset};
-    if (!vo.file && !vo.preset)
-        vo.preset = "paper-4x4-ev";
     vds_vehicle_spec raw;
-    int code = cli_load_vehicle("drive", &vo, &raw);
+    int code = cli_load_vehicle("drive", &a->vehicle, &raw);
     if (code != VDS_EXIT_OK)
         return code;
     char err[VDS_ERRMSG_LEN];
-    if (vds_drive_prepare_vehicle(&raw, o->reference_dynamics, veh, err) != VDS_OK) {
+    if (vds_drive_prepare_vehicle(&raw, a->reference_dynamics, veh, err) != VDS_OK) {
         fprintf(stderr, "vds drive: %s\n", err);
         return VDS_EXIT_INPUT;
     }
-    cli_course_opt co = cli_course_defaults(1);
-    co.terrain_file = o->terrain_file;
-    co.terrain_preset = o->terrain_preset;
+    cli_course_opt co;
+    memset(&co, 0, sizeof co);
+    co.terrain_file = a->terrain_file;
+    co.terrain_preset = a->terrain_file ? NULL : a->terrain_preset;
+    co.distance_m = a->distance;
+    co.dx_m = 0.02;
     return cli_load_course("drive", &co, veh, ter);
 }
 
@@ -571,7 +532,7 @@ static int run_single(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
         vds_drive_metrics *m = &res->metrics[k];
         st = vds_drive_run_one(veh, ter, course, cfg, k, cfg->seed, m,
                                cfg->keep_series ? &res->series[k] : NULL, err);
-        if (st == VDS_OK && cfg->steady) /* V_steady_m_s: null in JSON, "-" in text unless converged */
+        if (st == VDS_OK && cfg->steady) /* V_steady_m_s: null in JSON, "n/a" in text unless converged */
             st = vds_drive_steady_metrics(veh, ter, course, cfg, k, m, err);
         ++p->done;
         p->simulated_s += m->time_s;
@@ -591,28 +552,46 @@ static int run_single(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
     return VDS_EXIT_OK;
 }
 
-int cmd_drive(int argc, char **argv)
+/* The Monte Carlo after the first run; returns an exit code. */
+static int run_many(const drive_args *a, const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
+                    const vds_course *course, const vds_drive_config *cfg, progress *p,
+                    vds_drive_metrics **per_run, vds_drive_mc_summary *mc)
 {
-    drive_opts o;
-    memset(&o, 0, sizeof o);
-    o.runs = 1;
-    o.seed = 1;
-    o.course = "straight";
+    size_t n_dl;
+    vds_drivelines(&n_dl);
+    *per_run = calloc((size_t)a->runs * n_dl, sizeof **per_run);
+    p->done = 0;
+    p->t0 = wall_s();
+    char err[VDS_ERRMSG_LEN] = "out of memory";
+    vds_status st = *per_run ? VDS_OK : VDS_ERR_NOMEM;
+    if (st == VDS_OK)
+        st = vds_drive_monte_carlo(veh, ter, course, cfg, (size_t)a->runs, (int)a->threads,
+                                   *per_run, mc, p->enabled ? mc_progress : NULL, p, err);
+    progress_end(p);
+    if (st != VDS_OK) {
+        fprintf(stderr, "vds drive: %s\n", err);
+        return cli_exit_for_status(st);
+    }
+    return VDS_EXIT_OK;
+}
+
+int cmd_drive(cli_out *so, int argc, char **argv)
+{
+    drive_args a;
+    const int parsed = cli_parse(&drive_cmd, so, argc, argv, &a);
+    if (parsed != CLI_PARSED)
+        return parsed == CLI_HELP ? VDS_EXIT_OK : VDS_EXIT_USAGE;
     vds_drive_config cfg = vds_drive_config_default();
-    int code = parse(argc, argv, &o, &cfg);
-    if (code < 0)
-        code = check(&o, &cfg);
-    if (code >= 0)
-        return code;
+    int code = configure(&a, &cfg);
     vds_vehicle_spec veh;
     vds_terrain_spec ter;
-    if ((code = load(&o, &veh, &ter)) != VDS_EXIT_OK)
+    if (code != VDS_EXIT_OK || (code = load(&a, &veh, &ter)) != VDS_EXIT_OK)
         return code;
     gsl_set_error_handler_off();
     vds_course course;
     char err[VDS_ERRMSG_LEN];
-    const vds_status cst = vds_course_make(o.course, cfg.distance_m, 100.0 + 40.0 * cfg.steering.lookahead_time_s,
-                                           &course, err);
+    const vds_status cst = vds_course_make(a.course, cfg.distance_m,
+                                           100.0 + 40.0 * cfg.steering.lookahead_time_s, &course, err);
     if (cst != VDS_OK) {
         fprintf(stderr, "vds drive: option --course: %s\n", err);
         return cst == VDS_ERR_CONFIG ? VDS_EXIT_USAGE : cli_exit_for_status(cst);
@@ -621,7 +600,7 @@ int cmd_drive(int argc, char **argv)
     vds_drivelines(&n_dl);
     for (size_t k = 0; k < n_dl; ++k)
         n_sel += (cfg.drivelines >> k) & 1u;
-    progress p = {!o.quiet && isatty(STDERR_FILENO), wall_s(), 0.0, 0, n_sel, 0.0};
+    progress p = {!a.quiet && isatty(STDERR_FILENO), wall_s(), 0.0, 0, n_sel, 0.0};
     vds_drive_result *res = calloc(1, sizeof *res);
     vds_drive_metrics *per_run = NULL;
     vds_drive_mc_summary mc;
@@ -630,31 +609,19 @@ int cmd_drive(int argc, char **argv)
         fprintf(stderr, "vds drive: out of memory\n");
         return VDS_EXIT_IO;
     }
-    cfg.keep_series = o.csv && o.runs == 1;
+    cfg.keep_series = a.csv && a.runs == 1;
     code = run_single(&veh, &ter, &course, &cfg, res, &p);
-    if (code == VDS_EXIT_OK && o.runs > 1) {
-        per_run = calloc((size_t)o.runs * n_dl, sizeof *per_run);
-        p.done = 0;
-        p.t0 = wall_s();
-        vds_status st = per_run ? VDS_OK : VDS_ERR_NOMEM;
-        if (st == VDS_OK)
-            st = vds_drive_monte_carlo(&veh, &ter, &course, &cfg, (size_t)o.runs, (int)o.threads,
-                                       per_run, &mc, p.enabled ? mc_progress : NULL, &p, err);
-        progress_end(&p);
-        if (st != VDS_OK) {
-            fprintf(stderr, "vds drive: %s\n", st == VDS_ERR_NOMEM ? "out of memory" : err);
-            code = cli_exit_for_status(st);
-        }
-    }
-    const vds_drive_mc_summary *mcp = o.runs > 1 ? &mc : NULL;
-    if (code == VDS_EXIT_OK && o.csv)
-        code = o.runs > 1 ? runs_csv(o.csv, &cfg, per_run, (size_t)o.runs)
-                          : series_csv(o.csv, &veh, &cfg, res);
+    if (code == VDS_EXIT_OK && a.runs > 1)
+        code = run_many(&a, &veh, &ter, &course, &cfg, &p, &per_run, &mc);
+    const vds_drive_mc_summary *mcp = a.runs > 1 ? &mc : NULL;
+    if (code == VDS_EXIT_OK && a.csv)
+        code = a.runs > 1 ? runs_csv(a.csv, &cfg, per_run, (size_t)a.runs)
+                          : series_csv(a.csv, &veh, &cfg, res);
     if (code == VDS_EXIT_OK) {
-        if (o.json)
-            code = cli_print_json(json_all(&veh, &ter, &course, &cfg, res, mcp));
+        if (a.json)
+            code = cli_print_json("drive", so, json_all(&veh, &ter, &course, &cfg, res, mcp));
         else
-            print_text(&veh, &ter, &course, &cfg, res, mcp);
+            print_text(so, &veh, &ter, &course, &cfg, res, mcp);
     }
     free(per_run);
     vds_drive_result_free(res);

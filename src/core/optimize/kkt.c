@@ -29,20 +29,18 @@
 
 #include "optimize_impl.h"
 
-/* Forces, slopes and ln m at the bounds; dF_lo/dF_hi into the arrays given (may be NULL). */
-static void bound_values(opt_ctx *c, double *dF_lo, double *dF_hi)
+/* Forces, slopes (unless opt_speed_side left them) and ln m at the bounds, into c. */
+static void bound_values(opt_ctx *c)
 {
     for (size_t i = 0; i < c->n; ++i) {
-        double a, b;
-        c->F_lo[i] = opt_force(c, i, c->lo[i], &a);
-        c->F_hi[i] = opt_force(c, i, c->hi[i], &b);
+        if (!c->forces_ready) {
+            c->F_lo[i] = opt_force(c, i, c->lo[i], &c->dF_lo[i]);
+            c->F_hi[i] = opt_force(c, i, c->hi[i], &c->dF_hi[i]);
+        }
         c->L_lo[i] = opt_ln_m(c, i, c->lo[i], NULL);
         c->L_hi[i] = opt_ln_m(c, i, c->hi[i], NULL);
-        if (dF_lo)
-            dF_lo[i] = a;
-        if (dF_hi)
-            dF_hi[i] = b;
     }
+    c->forces_ready = 1;
 }
 
 /* ratio-sum with every wheel free: the closed form; 0 if a slip leaves its bounds. */
@@ -53,6 +51,7 @@ static int ratio_sum_all_free(opt_ctx *c)
         A += c->w[i].F_max;
         B += c->w[i].r / c->w[i].k;
     }
+    c->iterations += (int)c->n; /* one closed-form slip per wheel */
     const double e = (A - c->veh->F_sum_N) / B; /* e^{-mu} = 1 / lambda */
     if (!(e > 0.0))
         return 0;
@@ -118,7 +117,6 @@ static double wheel_slip_at(opt_ctx *c, size_t i, double mu, double *ds)
         s = fmin(fmax((mu + w->log_r + w->log_slope0) / (w->k + 2.0), c->lo[i]), c->hi[i]);
     for (;;) {
         const double g = opt_ln_m(c, i, s, &d) - mu;
-        ++c->iterations;
         vds_root_take(&r, s, g, d);
         const vds_root_outcome o = vds_root_test(&r);
         if (o == VDS_ROOT_CAP)
@@ -189,10 +187,12 @@ static void ratio_sum_sweep(opt_ctx *c, const double *dF_lo, const double *dF_hi
 }
 
 /*
- * Joint Newton on (s_free, mu) with the active set of mu: ln m_i(s_i) = mu for the free wheels
- * and sum F_i = F_sum, linearized together (one law evaluation per wheel per step). Accepted
- * only if it converges with every free wheel strictly inside its bounds and the KKT signs of
- * the wheels at bounds hold; otherwise 0 and the safeguarded method runs (same KKT point).
+ * Active-set Newton on (s_free, mu): ln m_i(s_i) = mu for the free wheels and sum F_i = F_sum,
+ * linearized together (one law evaluation per wheel per step). A free wheel that a step takes
+ * past a bound is fixed there; at convergence a fixed wheel whose KKT sign is wrong (mu above
+ * L_lo at its lower bound, below L_hi at its upper one) is freed again. Accepted only when it
+ * converges with every sign right, within OPT_JOINT_NEWTON_STEPS + 2n steps; otherwise 0 and
+ * the safeguarded method runs (the same KKT point).
  */
 static int joint_newton(opt_ctx *c, double mu)
 {
@@ -206,10 +206,11 @@ static int joint_newton(opt_ctx *c, double mu)
         if (!fixed[i] && !(s[i] > c->lo[i] && s[i] < c->hi[i]))
             s[i] = wheel_slip_at(c, i, mu, &ds);
     }
-    for (int it = 0; it < OPT_JOINT_NEWTON_STEPS; ++it) {
+    const int steps = OPT_JOINT_NEWTON_STEPS + 2 * (int)c->n;
+    for (int it = 0; it < steps; ++it) {
         double G = -F_sum, A = 0.0, B = 0.0, g[VDS_MAX_WHEELS], d[VDS_MAX_WHEELS], worst = 0.0;
         for (size_t i = 0; i < c->n; ++i) {
-            double dF;
+            double dF = 0.0;
             G += fixed[i] < 0 ? c->F_lo[i] : fixed[i] > 0 ? c->F_hi[i] : opt_force(c, i, s[i], &dF);
             if (fixed[i])
                 continue;
@@ -217,16 +218,21 @@ static int joint_newton(opt_ctx *c, double mu)
             A += dF / d[i]; /* d(sum F)/d(mu) along the linearized slips */
             B += dF * g[i] / d[i];
             worst = fmax(worst, fabs(g[i]));
-            ++c->iterations;
         }
         if (fabs(G) <= c->ftol_N && worst <= 4.0 * c->p->tol_rel * (1.0 + fabs(mu))) {
+            int freed = 0;
             for (size_t i = 0; i < c->n; ++i) /* KKT signs of the wheels at bounds */
-                if ((fixed[i] < 0 && mu > c->L_lo[i]) || (fixed[i] > 0 && mu < c->L_hi[i]))
-                    return 0;
-            memcpy(c->s, s, c->n * sizeof s[0]);
-            c->mu = mu;
-            c->have_mu = 1;
-            return 1;
+                if ((fixed[i] < 0 && mu > c->L_lo[i]) || (fixed[i] > 0 && mu < c->L_hi[i])) {
+                    fixed[i] = 0;
+                    freed = 1;
+                }
+            if (!freed) {
+                memcpy(c->s, s, c->n * sizeof s[0]);
+                c->mu = mu;
+                c->have_mu = 1;
+                return 1;
+            }
+            continue;
         }
         if (!(A > 0.0))
             return 0;
@@ -237,8 +243,13 @@ static int joint_newton(opt_ctx *c, double mu)
             if (fixed[i])
                 continue;
             s[i] += (dmu - g[i]) / d[i];
-            if (!(s[i] > c->lo[i] && s[i] < c->hi[i]))
-                return 0;
+            if (!(s[i] > c->lo[i])) { /* past a bound: fixed there */
+                s[i] = c->lo[i];
+                fixed[i] = -1;
+            } else if (!(s[i] < c->hi[i])) {
+                s[i] = c->hi[i];
+                fixed[i] = 1;
+            }
         }
     }
     return 0;
@@ -306,13 +317,13 @@ static double cold_mu(opt_ctx *c)
 
 vds_status opt_kkt_inner(opt_ctx *c)
 {
+    c->unique_mu = 1;
     for (size_t i = 0; i < c->n; ++i)
         if (!(c->lo[i] <= c->hi[i]))
             return VDS_INFEASIBLE;
     if (c->cost == VDS_NORM_RATIO_SUM && ratio_sum_all_free(c))
         return VDS_OK;
-    double dF_lo[VDS_MAX_WHEELS], dF_hi[VDS_MAX_WHEELS];
-    bound_values(c, dF_lo, dF_hi);
+    bound_values(c);
     const double F_sum = c->veh->F_sum_N;
     double F_lo = 0.0, F_hi = 0.0, mu_a = HUGE_VAL, mu_b = -HUGE_VAL;
     for (size_t i = 0; i < c->n; ++i) {
@@ -325,6 +336,7 @@ vds_status opt_kkt_inner(opt_ctx *c)
         return VDS_INFEASIBLE;
     if (F_sum <= F_lo || F_sum >= F_hi) { /* every wheel at one of its bounds */
         const int low = F_sum <= F_lo;
+        c->unique_mu = 0;
         for (size_t i = 0; i < c->n; ++i)
             c->s[i] = low ? c->lo[i] : c->hi[i];
         c->mu = low ? mu_a : mu_b;
@@ -332,7 +344,7 @@ vds_status opt_kkt_inner(opt_ctx *c)
         return VDS_OK;
     }
     if (c->cost == VDS_NORM_RATIO_SUM) {
-        ratio_sum_sweep(c, dF_lo, dF_hi);
+        ratio_sum_sweep(c, c->dF_lo, c->dF_hi);
         return VDS_OK;
     }
     const double mu0 = c->have_mu && c->mu > mu_a && c->mu < mu_b ? c->mu : cold_mu(c);
@@ -357,43 +369,196 @@ static int speed_bounds_hold(opt_ctx *c, double V)
     return 1;
 }
 
-/* Inner solve at speed V with that speed's bounds; psi(V) (+HUGE_VAL if infeasible). */
-static vds_status solve_at_speed(opt_ctx *c, double V, double *psi)
+/* d psi / d ln V at the inner solution in c->s, by the envelope theorem: only the bounds that
+ * move with V change the minimum, d(min sum phi) = sum over wheels on such a bound of
+ * (phi_i' - lambda F_i') db_i (the bound's multiplier), with db_i / d ln V = -u_max x_i (lower
+ * ratio bound), -u_lo x_i (upper ratio or motor-speed bound) or -F_i V / (F_i' V + P_max,i)
+ * (the power cap: F V = P_max (1 - s)). 0 when the multiplier is not unique (every wheel at a
+ * bound): the root search bisects then. */
+static double psi_slope(opt_ctx *c, double V)
 {
-    opt_bounds_at_speed(c, V, 0);
-    const vds_status st = opt_kkt_inner(c);
-    *psi = st == VDS_OK ? opt_budget_gap(c, V) : HUGE_VAL;
-    return st;
+    if (!c->unique_mu)
+        return 0.0;
+    const double lambda = exp(c->mu), w0 = c->veh->omega0_rad_s;
+    double dPhi = 0.0, Phi = 0.0;
+    for (size_t i = 0; i < c->n; ++i) {
+        const opt_wheel *w = &c->w[i];
+        const double si = c->s[i], x = V / (w0 * w->r), q = 1.0 - si;
+        Phi += opt_phi(c, i, si);
+        double db = 0.0;
+        if (si == c->lo[i] && c->lo[i] > fmax(w->lo0, 0.0))
+            db = -w->u_max * x;
+        else if (si == c->hi[i] && c->hi[i] < w->hi0) {
+            if (c->hi[i] == 1.0 - w->u_lo * x)
+                db = -w->u_lo * x;
+            else { /* the power cap */
+                double dF;
+                const double F = opt_force(c, i, si, &dF);
+                db = -F * V / (dF * V + w->P_max);
+            }
+        }
+        if (db == 0.0)
+            continue;
+        double dF;
+        const double F = opt_force(c, i, si, &dF);
+        double dphi; /* phi_i'(s) */
+        switch (c->cost) {
+        case VDS_NORM_MEAN_SPEED: dphi = 1.0 / (w->r * q * q); break;
+        case VDS_NORM_POWER: dphi = (dF * q + F) / (q * q); break;
+        default: dphi = w->r; break;
+        }
+        dPhi += (dphi - lambda * dF) * db;
+    }
+    switch (c->p->norm) { /* the derivatives of opt_budget_gap's scaled forms */
+    case VDS_NORM_RATIO_SUM: return (dPhi + c->p->ratio_sum * V / w0) / c->p->ratio_sum;
+    case VDS_NORM_MEAN_SPEED: return (V * dPhi + Phi * V) / w0;
+    case VDS_NORM_POWER: return (V * dPhi + Phi * V) / fmax(c->p->power_W, 1e-300);
+    case VDS_NORM_NONE: break;
+    }
+    return 0.0;
 }
 
-/* The largest V in [V_low, V_high] with psi(V) <= 0, psi(V_low) <= 0 < psi(V_high): regula falsi
- * in ln V (roots.h); the feasible end of the final bracket. */
-static double budget_root(opt_ctx *c, double V_low, double f_low, double V_high, double f_high)
+/* The search value at speed V: negative at or below the optimum speed, positive above it
+ * (too fast for the bounds, or over the budget); never zero. Leaves V's solution in c->s when
+ * *fits is set (the bounds admit F_sum and the inner minimum fits the budget). */
+static double probe(opt_ctx *c, double V, int *fits, double *slope)
 {
+    double m;
+    *fits = 0;
+    *slope = 0.0;
+    const int side = opt_speed_side(c, V, 0, &m);
+    c->last_side = side;
+    if (side == 2) {
+        c->box_empty = 1; /* no speed fits at all */
+        return 1.0 - m;
+    }
+    if (side < 0)
+        return m - 1.0; /* too slow for the ratio bounds: the optimum is faster */
+    if (side > 0)
+        return 1.0 - m;
+    if (opt_kkt_inner(c) != VDS_OK)
+        return 1.0; /* the edge of the box, to rounding: treat as too fast */
+    const double psi = c->p->norm == VDS_NORM_NONE ? -1.0 : opt_budget_gap(c, V);
+    *fits = psi <= 0.0;
+    if (c->p->norm != VDS_NORM_NONE)
+        *slope = psi_slope(c, V);
+    if (*fits && V > c->V_fit) { /* the fastest fitting point so far: the answer's candidate */
+        c->V_fit = V;
+        c->mu_fit = c->mu;
+        memcpy(c->s_fit, c->s, c->n * sizeof c->s[0]);
+    }
+    return psi <= 0.0 ? psi - 1e-300 : psi;
+}
+
+/* The largest V with probe <= 0, below V_top: a bracket from V_top down (the bounds usually cut
+ * the V-free optimum by little), then regula falsi in ln V (roots.h). */
+static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
+{
+    static const double steps[] = {1.0, 1.0 - 1e-3, 1.0 - 3e-2, 0.8, 0.5, 0.2};
+    const double V_ref = c->veh->omega0_rad_s * c->w[0].r / c->veh->u_fd;
+    const double V_small = 1e-12 * V_ref;
+    double V_hi = V_top, f_hi = 1.0, V_lo = V_top, f_lo = 1.0, d_lo = 0.0;
+    int hi_side = 1;
+    int fits = 0;
+    c->V_fit = 0.0;
+    c->box_empty = 0;
+    double d_hi = 0.0;
+    for (int k = 0;; ++k) {
+        /* a Newton step from a point over the budget (aimed 20 % beyond the root, so that it
+         * lands below it), else the next factor of the list */
+        const double newton = k > 0 && hi_side == 0 && d_hi > 0.0 ? exp(-1.2 * f_hi / d_hi) : 0.0;
+        V_lo = k == 0 ? V_top : newton > 0.2 ? V_hi * newton : k < 6 ? V_top * steps[k] : V_lo * 0.1;
+        if (!(V_lo < V_hi) && k > 0)
+            V_lo = V_hi * steps[k < 6 ? k : 5];
+        if (V_lo < V_small)
+            return VDS_INFEASIBLE;
+        f_lo = probe(c, V_lo, &fits, &d_lo);
+        if (c->box_empty)
+            return VDS_INFEASIBLE;
+        if (f_lo < 0.0)
+            break;
+        V_hi = V_lo;
+        f_hi = f_lo;
+        d_hi = d_lo;
+        hi_side = c->last_side;
+    }
+    if (V_lo == V_top && fits) { /* the top itself fits */
+        *V_out = V_top;
+        return VDS_OK;
+    }
+    if (!fits) {
+        /* the bracket jumped from above the budget (or too fast) to too slow: the slowest speed
+         * the ratio bounds admit, V_low, decides. Its switch by regula falsi on the smooth
+         * lower-type margin, not by bisection on the jump; then psi there. */
+        V_lo = opt_switch_speed(c, 0, 0, V_lo, V_hi);
+        f_lo = probe(c, V_lo, &fits, &d_lo);
+        for (int k = 0; c->last_side < 0 && k < OPT_EDGE_STEPS && V_lo < V_hi; ++k)
+            f_lo = probe(c, V_lo *= 1.0 + 1e-15 * (double)(1 << (k < 30 ? k : 30)), &fits, &d_lo);
+        if (!fits)
+            return VDS_INFEASIBLE; /* over the budget at the slowest admissible speed */
+    }
+    /* psi is a relative gap computed from n wheels' terms: its rounding is about n 1e-16, so
+     * |psi| <= OPT_BUDGET_TOL (the budget met to a relative 1e-12) ends the search, where a
+     * tolerance in V alone would chase the rounding */
     vds_root_opts o = c->roots;
     o.tol_x_abs = c->p->tol_rel;
     o.tol_x_rel = 0.0;
+    o.tol_f = OPT_BUDGET_TOL;
+    if (hi_side != 0) {
+        /* the upper end is too fast for the bounds: the top of the box, V_high, by regula falsi on
+         * the smooth upper-type margin; it is the answer if it fits, else the budget's root lies
+         * below it, where psi is continuous */
+        double V_high = opt_switch_speed(c, 1, 0, V_lo, V_hi), d_high;
+        double f_high = probe(c, V_high, &fits, &d_high);
+        for (int k = 0; c->last_side > 0 && k < OPT_EDGE_STEPS && V_high > V_lo; ++k)
+            /* the switch is exact to rounding: step inside it (the power caps' rounding) */
+            f_high = probe(c, V_high *= 1.0 - 1e-15 * (double)(1 << (k < 30 ? k : 30)), &fits,
+                           &d_high);
+        if (fits) {
+            *V_out = c->V_fit;
+            memcpy(c->s, c->s_fit, c->n * sizeof c->s[0]);
+            c->mu = c->mu_fit;
+            return VDS_OK;
+        }
+        V_hi = V_high;
+        f_hi = f_high;
+    }
+    /* safeguarded Newton in ln V with psi's slope where the probe has one (bisection where it
+     * has none: a multiplier that is not unique) */
     vds_root r;
-    /* feasible points (psi <= 0) are negative values, never zero */
-    vds_root_set(&r, VDS_ROOT_ILLINOIS, log(V_low), f_low - 1e-300, log(V_high), f_high, &o);
-    for (;;) {
+    vds_root_set(&r, VDS_ROOT_NEWTON, log(V_lo), f_lo, log(V_hi), f_hi, &o);
+    vds_root_take(&r, log(V_lo), f_lo, d_lo);
+    while (vds_root_test(&r) == VDS_ROOT_CONTINUE && !c->box_empty) {
         const double t = vds_root_next(&r);
-        double f;
-        if (solve_at_speed(c, exp(t), &f) != VDS_OK)
-            f = HUGE_VAL;
-        vds_root_take(&r, t, f <= 0.0 ? f - 1e-300 : f, 0.0);
-        const vds_root_outcome out = vds_root_test(&r);
-        if (out == VDS_ROOT_CAP)
-            c->capped = 1;
-        if (out != VDS_ROOT_CONTINUE)
+        double slope;
+        const double f = probe(c, exp(t), &fits, &slope);
+        vds_root_take(&r, t, f, slope);
+    }
+    if (vds_root_test(&r) == VDS_ROOT_CAP)
+        c->capped = 1;
+    /* Newton may converge from above (every point just over the budget): step down from the
+     * root by its own error until a point fits */
+    double delta = fmax(r.dfx > 0.0 && r.fx > 0.0 ? 2.0 * r.fx / r.dfx : 0.0, o.tol_x_abs);
+    for (int k = 0; k < OPT_EDGE_STEPS && c->V_fit < exp(r.x) && exp(r.x - delta) > c->V_fit;
+         ++k, delta *= 2.0) {
+        double slope;
+        probe(c, exp(r.x - delta), &fits, &slope);
+        if (fits)
             break;
     }
-    return exp(r.fa < 0.0 ? r.a : r.b);
+    /* the fastest point that fitted (the bracket's negative end, or below it): its own slips,
+     * not a new solve there, whose rounding could fall on the other side of psi = 0 */
+    if (!(c->V_fit > 0.0))
+        return VDS_INFEASIBLE; /* the slowest speed the bounds admit is over the budget */
+    memcpy(c->s, c->s_fit, c->n * sizeof c->s[0]);
+    c->mu = c->mu_fit;
+    *V_out = c->V_fit;
+    return VDS_OK;
 }
 
 vds_status opt_kkt_solve(opt_ctx *c, double *V_out, int *speed_bounded)
 {
-    double V_top = HUGE_VAL, psi;
+    double V_top = HUGE_VAL;
     *speed_bounded = 1;
     if (c->p->norm != VDS_NORM_NONE) {
         /* fast path: the bounds that do not depend on V, then V from the budget */
@@ -401,12 +566,13 @@ vds_status opt_kkt_solve(opt_ctx *c, double *V_out, int *speed_bounded)
             c->lo[i] = fmax(c->w[i].lo0, 0.0);
             c->hi[i] = c->w[i].hi0;
         }
+        c->forces_ready = 0;
         const vds_status st = opt_kkt_inner(c);
         if (st != VDS_OK)
             return st;
         const double V = opt_speed_from_budget(c);
         if (c->p->norm == VDS_NORM_POWER && c->p->power_W == 0.0 && c->veh->F_sum_N <= 0.0) {
-            V_top = HUGE_VAL; /* no load, no power: the budget never binds, the bounds decide */
+            /* no load, no power: the budget never binds, the bounds decide */
         } else if (!(V > 0.0) || !isfinite(V)) {
             return VDS_INFEASIBLE;
         } else if (speed_bounds_hold(c, V)) {
@@ -417,25 +583,10 @@ vds_status opt_kkt_solve(opt_ctx *c, double *V_out, int *speed_bounded)
             V_top = V; /* the V-free optimum bounds the speed from above */
         }
     }
-    double V_low, V_high;
-    vds_status st = opt_speed_interval(c, V_top, 0, &V_low, &V_high);
-    if (st != VDS_OK)
-        return st;
-    st = solve_at_speed(c, V_high, &psi);
-    for (int it = 0; st != VDS_OK && it < OPT_EDGE_STEPS; ++it) /* step inside the rounding edge */
-        st = solve_at_speed(c, V_high *= 1.0 - 1e-15 * (double)(1 << (it < 30 ? it : 30)), &psi);
-    if (st != VDS_OK)
-        return st;
-    if (c->p->norm == VDS_NORM_NONE || psi <= 0.0) {
-        *V_out = V_high; /* the top speed fits the budget: a bound depending on V decides */
-        return VDS_OK;
-    }
-    double psi_low;
-    if (solve_at_speed(c, V_low, &psi_low) != VDS_OK || !(psi_low <= 0.0))
+    /* without skid V = omega_i r_i (1 - s_i) <= omega_0 r_i / u_lo,i for every wheel */
+    for (size_t i = 0; i < c->n; ++i)
+        V_top = fmin(V_top, c->veh->omega0_rad_s * c->w[i].r / c->w[i].u_lo);
+    if (!isfinite(V_top)) /* no lower ratio bound (none needs one; a budget bounds V_top) */
         return VDS_INFEASIBLE;
-    const double V = budget_root(c, V_low, psi_low, V_high, psi);
-    if (solve_at_speed(c, V, &psi) != VDS_OK)
-        return VDS_ERR_NO_CONVERGENCE;
-    *V_out = V;
-    return VDS_OK;
+    return outer_search(c, V_top, V_out);
 }

@@ -73,7 +73,13 @@ if(NOT VDS_CORE_ONLY)
   set(VDS_SOURCES src/io/input_file.c src/io/json_strict.c src/io/json_read.c
     src/io/vehicle_file.c src/io/terrain_file.c
     src/analysis/sweep.c src/analysis/paper_reference.c src/analysis/study.c
-    src/sim/terrain.c src/sim/qs_driveline.c src/sim/simulate.c)
+    src/sim/terrain.c src/sim/qs_driveline.c src/sim/simulate.c
+    src/sim/drive/tyre.c src/sim/drive/motor.c src/sim/drive/differential.c
+    src/sim/drive/plant.c src/sim/drive/course.c src/sim/drive/course_file.c
+    src/sim/drive/track.c src/sim/drive/steering.c src/sim/drive/driver.c
+    src/sim/drive/drivelines.c src/sim/drive/dl_mechanical.c src/sim/drive/dl_ev.c
+    src/sim/drive/dl_vds_oracle.c src/sim/drive/util.c src/sim/drive/setup.c
+    src/sim/drive/sim.c src/sim/drive/run.c src/sim/drive/montecarlo.c)
   add_library(vds_obj OBJECT ${VDS_SOURCES})
   target_include_directories(vds_obj PRIVATE ${VDS_LIB_INCLUDE} ${VDS_CORE_INCLUDE})
   target_link_libraries(vds_obj PRIVATE PkgConfig::CJSON PkgConfig::GSL OpenMP::OpenMP_C)
@@ -103,7 +109,7 @@ if(NOT VDS_CORE_ONLY)
     src/cli/cli_out.c src/cli/escape.c src/cli/outputs.c
     src/cli/cmd_eval.c src/cli/cmd_sweep.c src/cli/cmd_optimize.c src/cli/cmd_simulate.c
     src/cli/cmd_report.c src/cli/report_figures.c src/cli/report_doc.c src/cli/report_md.c
-    src/cli/report_html.c src/cli/report_json.c)
+    src/cli/report_html.c src/cli/report_json.c src/cli/cmd_drive.c)
   add_library(vds_cli STATIC ${VDS_CLI_SOURCES})
   target_include_directories(vds_cli PRIVATE ${VDS_LIB_INCLUDE} ${VDS_CORE_INCLUDE})
   target_link_libraries(vds_cli PUBLIC vds_static PkgConfig::CJSON PkgConfig::GSL)

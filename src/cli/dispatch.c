@@ -44,6 +44,7 @@ static const struct {
 } commands[] = {
     {"eval", cmd_eval},         {"sweep", cmd_sweep},   {"optimize", cmd_optimize},
     {"simulate", cmd_simulate}, {"report", cmd_report},
+    {"drive", cmd_drive},
 };
 
 int vds_cli_main(int argc, char **argv)

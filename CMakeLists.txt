@@ -78,7 +78,7 @@ if(NOT VDS_CORE_ONLY)
     src/sim/drive/plant.c src/sim/drive/course.c src/sim/drive/course_file.c
     src/sim/drive/track.c src/sim/drive/steering.c src/sim/drive/driver.c
     src/sim/drive/drivelines.c src/sim/drive/dl_mechanical.c src/sim/drive/dl_ev.c
-    src/sim/drive/dl_vds_oracle.c src/sim/drive/util.c src/sim/drive/setup.c
+    src/sim/drive/dl_vds_oracle.c src/sim/drive/dl_vds.c src/sim/drive/util.c src/sim/drive/setup.c
     src/sim/drive/sim.c src/sim/drive/run.c src/sim/drive/montecarlo.c)
   add_library(vds_obj OBJECT ${VDS_SOURCES})
   target_include_directories(vds_obj PRIVATE ${VDS_LIB_INCLUDE} ${VDS_CORE_INCLUDE})

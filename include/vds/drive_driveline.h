@@ -39,6 +39,9 @@ typedef enum {
 /** "fixed-omega0", "speed", "power". */
 const char *vds_drive_mode_name(vds_drive_mode mode);
 
+/** The vds driveline's largest sense-to-actuate latency [s] (its queue holds 50 periods). */
+#define VDS_DRIVE_LATENCY_MAX_S 0.5
+
 /** Settings of the drivelines' controllers; vds_drive_params_default gives the documented ones. */
 typedef struct {
     double speed_loop_rate_hz;       /**< motor speed loops (inverters); 1000 */
@@ -47,7 +50,9 @@ typedef struct {
     double tcs_response_s;           /**< tcs: delay from slip to brake action; 0.110 */
     double ev_slip_response_s;       /**< ev-slip: delay from slip to torque cut; 0.010 */
     double brake_max_N_m;            /**< tcs: largest brake torque per wheel; 10000 */
-    double vds_rate_hz;              /**< vds-oracle: control rate; 100 */
+    double vds_rate_hz;              /**< vds-oracle, vds: control rate; 100 */
+    double latency_s;                /**< vds: sense-to-actuate latency [s]; 0.010, at most
+                                          VDS_DRIVE_LATENCY_MAX_S */
     int vds_norm_auto;               /**< 1: ratio-sum in fixed-omega0, power otherwise */
     vds_normalization vds_norm;      /**< used when vds_norm_auto is 0 */
 } vds_drive_params;
@@ -99,7 +104,7 @@ typedef struct {
     double value;
 } vds_drive_extra;
 
-#define VDS_DRIVE_MAX_EXTRAS 16
+#define VDS_DRIVE_MAX_EXTRAS 32
 
 typedef struct {
     const char *name;     /**< [a-z0-9-] */
@@ -123,7 +128,8 @@ int vds_driveline_index(const char *name);
 
 /* The registered drivelines (drivelines.c lists them). */
 extern const vds_driveline vds_driveline_open, vds_driveline_locked, vds_driveline_lsd,
-    vds_driveline_tcs, vds_driveline_ev_torque, vds_driveline_ev_slip, vds_driveline_vds_oracle;
+    vds_driveline_tcs, vds_driveline_ev_torque, vds_driveline_ev_slip, vds_driveline_vds_oracle,
+    vds_driveline_vds;
 
 #ifdef __cplusplus
 }

@@ -15,20 +15,29 @@
 #include "escape.h"
 #include "vds/drive.h"
 
+/* The latency sweep: the vds driveline at each latency, tcs at these response times beside. */
+#define SWEEP_MAX 16
+static const double sweep_tcs_response_s[] = {0.100, 0.120};
+#define SWEEP_TCS (sizeof sweep_tcs_response_s / sizeof sweep_tcs_response_s[0])
+
 typedef struct {
     cli_vehicle_opt vehicle;
-    const char *terrain_file, *terrain_preset, *course, *mode, *csv;
+    const char *terrain_file, *terrain_preset, *course, *mode, *csv, *latency_ms;
     double speed, distance, dt, csv_every, tcs_response;
     unsigned drivelines;
     long seed, runs, threads;
     int json, quiet, reference_dynamics, no_steady;
+    double latency_s[SWEEP_MAX]; /* from --latency-ms, in s */
+    size_t n_latency;
 } drive_args;
 
 /* The registry's names with their indices (checked against vds_drivelines() at run time). */
 static const cli_choice driveline_choices[] = {
     {"open", 0, 0},      {"locked", 1, 0},  {"lsd", 2, 0},        {"tcs", 3, 0},
-    {"ev-torque", 4, 0}, {"ev-slip", 5, 0}, {"vds-oracle", 6, 0}, {NULL, 0, 0},
+    {"ev-torque", 4, 0}, {"ev-slip", 5, 0}, {"vds-oracle", 6, 0}, {"vds", 7, 0},
+    {NULL, 0, 0},
 };
+
 
 static const cli_opt drive_opts[] = {
     {.name = "vehicle", .kind = CLI_TEXT, .offset = offsetof(drive_args, vehicle.file),
@@ -65,7 +74,7 @@ static const cli_opt drive_opts[] = {
      .help = "plant step [s]", .dval = 0.001, .lo = 1e-5, .hi = 0.01},
     {.name = "drivelines", .kind = CLI_CHOICES, .offset = offsetof(drive_args, drivelines),
      .metavar = "LIST", .help = "the drivelines to compare (docs/dynamics.md)",
-     .choices = driveline_choices, .ival = 0, .deflt = "all seven"},
+     .choices = driveline_choices, .ival = 0, .deflt = "all eight"},
     {.name = "seed", .kind = CLI_WHOLE, .offset = offsetof(drive_args, seed), .metavar = "S",
      .help = "terrain seed", .dval = 1, .lo = 0, .hi = 4294967295.0},
     {.name = "runs", .kind = CLI_WHOLE, .offset = offsetof(drive_args, runs), .metavar = "N",
@@ -83,6 +92,10 @@ static const cli_opt drive_opts[] = {
     {.name = "tcs-response", .kind = CLI_REAL, .offset = offsetof(drive_args, tcs_response),
      .metavar = "S", .help = "response time of the tcs driveline [s]", .dval = 0.110,
      .lo = 0.0, .lo_open = 1, .hi = 1.0},
+    {.name = "latency-ms", .kind = CLI_TEXT, .offset = offsetof(drive_args, latency_ms),
+     .metavar = "LIST", .help = "sense-to-actuate latency of the vds driveline [ms]; several "
+     "values (0,25,50,100,150) add a latency sweep: vds at each, tcs at 100 and 120 ms beside "
+     "(one run only)", .sval = "10", .allowed = "1 to 16 comma-separated values 0 <= L <= 500"},
     {.name = "no-steady", .kind = CLI_SET, .offset = offsetof(drive_args, no_steady),
      .help = "skip the steady state on uniform soil (V_steady_m_s)"},
     {.name = "json", .kind = CLI_SET, .offset = offsetof(drive_args, json),
@@ -133,8 +146,30 @@ static int parse_mode(const char *text, vds_drive_config *cfg)
     return 0;
 }
 
+/* --latency-ms: comma-separated milliseconds, each 0 <= L <= 500, into seconds. */
+static int parse_latencies(drive_args *a)
+{
+    const char *p = a->latency_ms;
+    a->n_latency = 0;
+    for (;;) {
+        char *end;
+        const double L = strtod(p, &end);
+        if (end == p || !(L >= 0.0 && L <= 1000.0 * VDS_DRIVE_LATENCY_MAX_S) ||
+            (*end != ',' && *end != '\0') || a->n_latency == SWEEP_MAX)
+            break;
+        a->latency_s[a->n_latency++] = 1e-3 * L;
+        if (*end == '\0')
+            return 1;
+        p = end + 1;
+    }
+    fprintf(stderr, "vds drive: option --latency-ms: value '%s' is not allowed; allowed: 1 to %d "
+                    "comma-separated numbers 0 <= L <= %g (ms)\n", cli_text(a->latency_ms).s,
+            SWEEP_MAX, 1000.0 * VDS_DRIVE_LATENCY_MAX_S);
+    return 0;
+}
+
 /* The options into the configuration, with the checks across options; returns an exit code. */
-static int configure(const drive_args *a, vds_drive_config *cfg)
+static int configure(drive_args *a, vds_drive_config *cfg)
 {
     size_t n;
     const vds_driveline *const *all = vds_drivelines(&n);
@@ -144,8 +179,13 @@ static int configure(const drive_args *a, vds_drive_config *cfg)
                     all[k]->name);
             return VDS_EXIT_NUMERIC;
         }
-    if (!parse_mode(a->mode, cfg))
+    if (!parse_mode(a->mode, cfg) || !parse_latencies(a))
         return VDS_EXIT_USAGE;
+    if (a->n_latency > 1 && a->runs > 1) {
+        fprintf(stderr, "vds drive: option --latency-ms: a sweep (%zu values) needs --runs 1\n",
+                a->n_latency);
+        return VDS_EXIT_USAGE;
+    }
     if (cfg->mode == VDS_DRIVE_SPEED && isnan(a->speed)) {
         fprintf(stderr, "vds drive: --mode speed needs --speed V (the speed the driver holds)\n");
         return VDS_EXIT_USAGE;
@@ -166,6 +206,7 @@ static int configure(const drive_args *a, vds_drive_config *cfg)
     cfg->seed = (unsigned long)a->seed;
     cfg->series_every_s = a->csv_every;
     cfg->params.tcs_response_s = a->tcs_response;
+    cfg->params.latency_s = a->latency_s[0];
     cfg->steady = !a->no_steady;
     if (a->drivelines)
         cfg->drivelines = a->drivelines;
@@ -255,6 +296,36 @@ static void json_steady(cJSON *o, const vds_vehicle_spec *veh, const vds_drive_s
     }
 }
 
+/* A driveline's own figures under "extra"; the estimator's (names "estimator_...") under
+ * "estimator", those of wheel i ("estimator_wheel<i>_...") under estimator.wheels.<name>. */
+static void json_extras(cJSON *o, const vds_vehicle_spec *veh, const vds_drive_metrics *m)
+{
+    cJSON *x = cJSON_AddObjectToObject(o, "extra"), *est = NULL, *wheels = NULL;
+    static const char pre[] = "estimator_", wpre[] = "estimator_wheel";
+    for (size_t k = 0; k < m->n_extras; ++k) {
+        const char *name = m->extra[k].name;
+        if (strncmp(name, pre, sizeof pre - 1) != 0) {
+            cli_json_number(x, name, m->extra[k].value);
+            continue;
+        }
+        if (!est)
+            est = cJSON_AddObjectToObject(o, "estimator");
+        char *end;
+        const unsigned long i = strncmp(name, wpre, sizeof wpre - 1) == 0
+                                    ? strtoul(name + sizeof wpre - 1, &end, 10) : 0;
+        if (strncmp(name, wpre, sizeof wpre - 1) != 0 || i >= veh->model.n || *end != '_') {
+            cli_json_number(est, name + sizeof pre - 1, m->extra[k].value);
+            continue;
+        }
+        if (!wheels)
+            wheels = cJSON_AddObjectToObject(est, "wheels");
+        cJSON *w = cJSON_GetObjectItemCaseSensitive(wheels, veh->info[i].name);
+        if (!w)
+            w = cJSON_AddObjectToObject(wheels, veh->info[i].name);
+        cli_json_number(w, end + 1, m->extra[k].value);
+    }
+}
+
 static void json_metrics(cJSON *o, const vds_vehicle_spec *veh, const vds_drive_metrics *m,
                          int with_steady)
 {
@@ -292,9 +363,7 @@ static void json_metrics(cJSON *o, const vds_vehicle_spec *veh, const vds_drive_
     cJSON_AddBoolToObject(o, "steady_converged", m->steady_converged);
     if (with_steady)
         json_steady(cJSON_AddObjectToObject(o, "steady"), veh, &m->steady);
-    cJSON *x = cJSON_AddObjectToObject(o, "extra");
-    for (size_t k = 0; k < m->n_extras; ++k)
-        cli_json_number(x, m->extra[k].name, m->extra[k].value);
+    json_extras(o, veh, m);
 }
 
 static void json_stat(cJSON *o, const char *key, const vds_drive_stat *s)
@@ -357,6 +426,7 @@ static cJSON *json_all(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
     cli_json_number(o, "dt_s", cfg->dt_s);
     cli_json_number(o, "seed", (double)cfg->seed);
     cli_json_number(o, "V_a_star_m_s", res->V_a_star_m_s);
+    cli_json_number(o, "vds_latency_ms", 1e3 * cfg->params.latency_s);
     size_t n;
     const vds_driveline *const *all = vds_drivelines(&n);
     cJSON *d = cJSON_AddObjectToObject(o, "drivelines");
@@ -575,6 +645,83 @@ static int run_many(const drive_args *a, const vds_vehicle_spec *veh, const vds_
     return VDS_EXIT_OK;
 }
 
+/* ---- the latency sweep ------------------------------------------------------------------ */
+
+typedef struct {
+    size_t n;                              /* latencies; 0: no sweep */
+    double latency_s[SWEEP_MAX];
+    vds_drive_metrics vds[SWEEP_MAX];      /* the vds driveline at each latency */
+    vds_drive_metrics tcs[SWEEP_TCS];      /* tcs at sweep_tcs_response_s */
+} latency_sweep;
+
+/* Every latency on the first run's terrain (steady states are not part of the sweep). */
+static int run_sweep(const drive_args *a, const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
+                     const vds_course *course, const vds_drive_config *cfg, latency_sweep *sw)
+{
+    char err[VDS_ERRMSG_LEN];
+    const int k_vds = vds_driveline_index("vds"), k_tcs = vds_driveline_index("tcs");
+    vds_status st = k_vds >= 0 && k_tcs >= 0 ? VDS_OK : VDS_ERR_CONFIG;
+    snprintf(err, sizeof err, "internal error: the vds and tcs drivelines are not registered");
+    sw->n = a->n_latency;
+    for (size_t j = 0; j < sw->n && st == VDS_OK; ++j) {
+        vds_drive_config c = *cfg;
+        c.params.latency_s = sw->latency_s[j] = a->latency_s[j];
+        st = vds_drive_run_one(veh, ter, course, &c, (size_t)k_vds, c.seed, &sw->vds[j], NULL, err);
+    }
+    for (size_t j = 0; j < SWEEP_TCS && st == VDS_OK; ++j) {
+        vds_drive_config c = *cfg;
+        c.params.tcs_response_s = sweep_tcs_response_s[j];
+        st = vds_drive_run_one(veh, ter, course, &c, (size_t)k_tcs, c.seed, &sw->tcs[j], NULL, err);
+    }
+    if (st != VDS_OK) {
+        fprintf(stderr, "vds drive: latency sweep: %s\n", err);
+        return cli_exit_for_status(st);
+    }
+    return VDS_EXIT_OK;
+}
+
+static cJSON *json_sweep(const vds_vehicle_spec *veh, const latency_sweep *sw)
+{
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddStringToObject(o, "note", "the vds driveline at each sense-to-actuate latency and "
+                            "the reactive brake traction control (tcs) at its response times, "
+                            "on the first run's terrain and mode");
+    cJSON *v = cJSON_AddArrayToObject(o, "vds");
+    for (size_t j = 0; j < sw->n; ++j) {
+        cJSON *e = cJSON_CreateObject();
+        cli_json_number(e, "latency_ms", 1e3 * sw->latency_s[j]);
+        json_metrics(e, veh, &sw->vds[j], 0);
+        cJSON_AddItemToArray(v, e);
+    }
+    cJSON *t = cJSON_AddArrayToObject(o, "tcs");
+    for (size_t j = 0; j < SWEEP_TCS; ++j) {
+        cJSON *e = cJSON_CreateObject();
+        cli_json_number(e, "response_ms", 1e3 * sweep_tcs_response_s[j]);
+        json_metrics(e, veh, &sw->tcs[j], 0);
+        cJSON_AddItemToArray(t, e);
+    }
+    return o;
+}
+
+static void sweep_row(cli_out *o, const char *what, double ms, const vds_drive_metrics *m)
+{
+    cli_out_printf(o, "%-4s %6s ms %4s %8s %7s %8s %8s %5zu\n", what, cli_fixed(ms, 0).s,
+                   m->completed ? "yes" : "no", cli_fixed(m->V_mean_m_s, 4).s,
+                   cli_fixed(m->eta_mean, 4).s, cli_fixed(m->energy_Wh_per_km, 1).s,
+                   cli_fixed(m->slip_power_loss_mean_W, 0).s, m->stuck_events);
+}
+
+static void print_sweep(cli_out *o, const latency_sweep *sw)
+{
+    cli_out_printf(o, "\nlatency sweep (vds at each sense-to-actuate latency; tcs at its response "
+                      "times):\n%-4s %9s %4s %8s %7s %8s %8s %5s\n", "", "latency", "done",
+                   "V [m/s]", "eta", "Wh/km", "slip [W]", "stuck");
+    for (size_t j = 0; j < sw->n; ++j)
+        sweep_row(o, "vds", 1e3 * sw->latency_s[j], &sw->vds[j]);
+    for (size_t j = 0; j < SWEEP_TCS; ++j)
+        sweep_row(o, "tcs", 1e3 * sweep_tcs_response_s[j], &sw->tcs[j]);
+}
+
 int cmd_drive(cli_out *so, int argc, char **argv)
 {
     drive_args a;
@@ -613,16 +760,28 @@ int cmd_drive(cli_out *so, int argc, char **argv)
     code = run_single(&veh, &ter, &course, &cfg, res, &p);
     if (code == VDS_EXIT_OK && a.runs > 1)
         code = run_many(&a, &veh, &ter, &course, &cfg, &p, &per_run, &mc);
+    latency_sweep *sw = calloc(1, sizeof *sw);
+    if (!sw)
+        code = VDS_EXIT_IO;
+    else if (code == VDS_EXIT_OK && a.n_latency > 1)
+        code = run_sweep(&a, &veh, &ter, &course, &cfg, sw);
     const vds_drive_mc_summary *mcp = a.runs > 1 ? &mc : NULL;
     if (code == VDS_EXIT_OK && a.csv)
         code = a.runs > 1 ? runs_csv(a.csv, &cfg, per_run, (size_t)a.runs)
                           : series_csv(a.csv, &veh, &cfg, res);
     if (code == VDS_EXIT_OK) {
-        if (a.json)
-            code = cli_print_json("drive", so, json_all(&veh, &ter, &course, &cfg, res, mcp));
-        else
+        if (a.json) {
+            cJSON *j = json_all(&veh, &ter, &course, &cfg, res, mcp);
+            if (j && sw->n)
+                cJSON_AddItemToObject(j, "latency_sweep", json_sweep(&veh, sw));
+            code = cli_print_json("drive", so, j);
+        } else {
             print_text(so, &veh, &ter, &course, &cfg, res, mcp);
+            if (sw->n)
+                print_sweep(so, sw);
+        }
     }
+    free(sw);
     free(per_run);
     vds_drive_result_free(res);
     free(res);

@@ -32,7 +32,10 @@ vds_status vds_estimator_params_default(const vds_vehicle_spec *spec, double dt_
     p->sigma_free_m_s = 0.05;
     p->forgetting = 0.99;
     p->linear_y_max = 0.5;
-    p->sigma_r_rel = 0.003;
+    p->r0_std_prior_rel = 0.005;
+    p->f_sum_tau_s = 0.3;
+    p->slope_std_prior_rel = 0.5;
+    p->sigma_r_rel = 0.03;
     p->traction_every = (int)lround(0.01 / dt_s) > 0 ? (int)lround(0.01 / dt_s) : 1;
     p->sigma_y = 0.02;
     p->mu_prior = w0->traction.mu_px;
@@ -53,6 +56,8 @@ static vds_status check_params(const vds_estimator_params *p)
         p->ground_delay_samples >= VDS_EST_MAX_DELAY || !(p->free_torque_N_m >= 0.0) ||
         !finite_pos(p->sigma_free_m_s) || !(p->forgetting > 0.5 && p->forgetting <= 1.0) ||
         !(p->linear_y_max > 0.0 && p->linear_y_max < 1.0) || !finite_pos(p->sigma_r_rel) ||
+        !finite_pos(p->r0_std_prior_rel) || !finite_pos(p->slope_std_prior_rel) ||
+        !(p->f_sum_tau_s >= 0.0 && p->f_sum_tau_s <= 100.0) ||
         p->traction_every < 1 || !finite_pos(p->sigma_y) || !finite_pos(p->mu_prior) ||
         !finite_pos(p->k_prior) || !finite_pos(p->mu_std_prior) || !finite_pos(p->mu_std_max) ||
         !finite_pos(p->mu_fallback))
@@ -123,13 +128,17 @@ vds_status vds_estimator_init(vds_estimator *e, const vds_vehicle_spec *spec,
         const double C = p->mu_prior * p->k_prior * w->traction.R_z_N, b = w->r0_m / C;
         e->lin[i][0] = w->r0_m;
         e->lin[i][1] = b;
-        e->linP[i][0][0] = 0.02 * w->r0_m * 0.02 * w->r0_m;
-        e->linP[i][1][1] = 0.25 * b * b;
-        e->linP[i][0][1] = e->linP[i][1][0] = 0.0;
+        const double sr = p->r0_std_prior_rel * w->r0_m, sb = p->slope_std_prior_rel * b;
+        e->lin_info[i][0][0] = 1.0 / (sr * sr); /* the prior's information */
+        e->lin_info[i][1][1] = 1.0 / (sb * sb);
+        e->lin_info[i][0][1] = e->lin_info[i][1][0] = 0.0;
+        e->lin_eta[i][0] = e->lin_info[i][0][0] * w->r0_m;
+        e->lin_eta[i][1] = e->lin_info[i][1][1] * b;
         e->mu[i] = p->mu_prior;
         e->muP[i] = p->mu_std_prior * p->mu_std_prior;
     }
     e->V = initial_speed_m_s;
+    e->F_sum_gain = p->f_sum_tau_s > 0.0 ? fmin(1.0, p->dt_s / p->f_sum_tau_s) : 1.0;
     e->b = 0.0;
     e->P[0][0] = 1.0;
     e->P[1][1] = 0.05 * 0.05;
@@ -217,6 +226,13 @@ static void speed_predict(vds_estimator *e, double a_x)
     e->V_hist[e->hist_pos] = e->V;
 }
 
+/* The speed of wheel i's centre along the body axis, V_x - side r B / 2 (a left wheel, side
+ * +1, is the inner one in a left turn, yaw rate r > 0): each wheel's own path in a turn. */
+static double wheel_path_speed(const vds_estimator *e, size_t i, double V_x, double yaw_rate)
+{
+    return V_x - (double)e->side[i] * yaw_rate * 0.5 * e->tread_m;
+}
+
 /* The slip stiffness C = mu k R_z of wheel i from its linear-regime estimate (r0, r0 / C). */
 static double wheel_slope(const vds_estimator *e, size_t i)
 {
@@ -225,37 +241,40 @@ static double wheel_slope(const vds_estimator *e, size_t i)
 
 /* Step a of estimator.h (5): (r0, r0 / C) from V / omega = r0 (1 - s) with the law's slip for
  * F, s = g / C, g = -mu R_z ln(1 - F / (mu R_z)) (F itself at small forces, the current mu
- * otherwise): linear in (r0, r0 / C); recursive least squares with forgetting, the covariance
- * capped at the prior. */
+ * otherwise): linear in x = (r0, r0 / C). Least squares with forgetting lambda in information
+ * form, the prior kept at its full weight:
+ *   Lambda <- lambda Lambda + (1 - lambda) Lambda_0 + H^T H / R,
+ *   eta    <- lambda eta    + (1 - lambda) Lambda_0 x_0 + H^T y / R,   x = Lambda^-1 eta,
+ * so Lambda >= Lambda_0 always: when the recent samples span a narrow range of g (the wheel
+ * works at one slip), they fix only r0 - (r0 / C) g there and the prior fixes the rest. */
 static void radius_slope_update(vds_estimator *e, size_t i, double V, double omega, double F,
                                 double R_z)
 {
     const vds_estimator_params *p = &e->p;
-    double *x = e->lin[i], (*P)[2] = e->linP[i];
+    double *x = e->lin[i], (*L)[2] = e->lin_info[i], *eta = e->lin_eta[i];
     const double r = e->r_nom_m[i], b0 = r / (p->mu_prior * p->k_prior * e->R_z0_N[i]);
-    const double cap[2] = {0.02 * r * 0.02 * r, 0.25 * b0 * b0};
-    for (int a = 0; a < 2; ++a)
+    const double sr = p->r0_std_prior_rel * r, sb = p->slope_std_prior_rel * b0;
+    const double L0[2] = {1.0 / (sr * sr), 1.0 / (sb * sb)}, x0[2] = {r, b0};
+    const double lam = p->forgetting;
+    /* the regressor: the slip the law gives for F, times C (F itself at small forces), with
+     * the estimated mu when it is identifiable, else the larger of it and the prior (an
+     * unidentified mu drifts down to its lower bound, and a low mu would bend g up and bias
+     * the slope high: a factor 1.7 at 0.5-3 % slip) */
+    const double s0 = p->mu_std_prior, mu_std = 1.0 / sqrt(e->mu_info[i] + 1.0 / (s0 * s0));
+    const double mu_g = mu_std <= p->mu_std_max ? e->mu[i] : fmax(e->mu[i], p->mu_prior);
+    const double q = fmin(F / (mu_g * R_z), 0.9);
+    const double g = -mu_g * R_z * log1p(-q);
+    const double H[2] = {1.0, -g}, R = p->sigma_r_rel * r * p->sigma_r_rel * r, y = V / omega;
+    for (int a = 0; a < 2; ++a) {
         for (int c = 0; c < 2; ++c)
-            P[a][c] /= p->forgetting;
-    for (int a = 0; a < 2; ++a)
-        if (P[a][a] > cap[a]) {
-            const double f = sqrt(cap[a] / P[a][a]);
-            P[a][0] *= f;
-            P[a][1] *= f;
-            P[0][a] *= f;
-            P[1][a] *= f;
-        }
-    /* the regressor: the slip the law gives for F, times C (F itself at small forces) */
-    const double q = fmin(F / (e->mu[i] * R_z), 0.9);
-    const double g = -e->mu[i] * R_z * log1p(-q);
-    const double H[2] = {1.0, -g}, R = p->sigma_r_rel * r * p->sigma_r_rel * r;
-    const double PH[2] = {P[0][0] * H[0] + P[0][1] * H[1], P[1][0] * H[0] + P[1][1] * H[1]};
-    const double S = H[0] * PH[0] + H[1] * PH[1] + R, nu = V / omega - (x[0] + H[1] * x[1]);
-    for (int a = 0; a < 2; ++a)
-        x[a] += PH[a] / S * nu;
-    for (int a = 0; a < 2; ++a)
-        for (int c = 0; c < 2; ++c)
-            P[a][c] -= PH[a] * PH[c] / S;
+            L[a][c] = lam * L[a][c] + (a == c ? (1.0 - lam) * L0[a] : 0.0) + H[a] * H[c] / R;
+        eta[a] = lam * eta[a] + (1.0 - lam) * L0[a] * x0[a] + H[a] * y / R;
+    }
+    const double det = L[0][0] * L[1][1] - L[0][1] * L[1][0];
+    if (!(det > 0.0))
+        return; /* cannot happen with Lambda_0 > 0; keeps the previous estimate */
+    x[0] = (L[1][1] * eta[0] - L[0][1] * eta[1]) / det;
+    x[1] = (L[0][0] * eta[1] - L[1][0] * eta[0]) / det;
     x[0] = fmin(fmax(x[0], 0.8 * r), 1.2 * r);
     x[1] = fmin(fmax(x[1], 0.2 * b0), 5.0 * b0); /* the slope within a factor 5 of the prior */
 }
@@ -333,10 +352,12 @@ static void fill_estimate(vds_estimator *e, const vds_sensor_sample *z, vds_esti
         const double s0 = e->p.mu_std_prior;
         o->mu_std[i] = 1.0 / sqrt(e->mu_info[i] + 1.0 / (s0 * s0));
         o->identifiable[i] = o->mu_std[i] <= e->p.mu_std_max;
+        o->v_path_m_s[i] = wheel_path_speed(e, i, e->V, z->yaw_rate_rad_s);
         const double Vt = o->omega_rad_s[i] * o->r0_m[i];
-        o->s[i] = Vt > 1e-6 ? 1.0 - e->V / Vt : 0.0;
+        o->s[i] = Vt > 1e-6 ? 1.0 - o->v_path_m_s[i] / Vt : 0.0;
     }
-    o->F_sum_N = sum_F - e->mass_kg * a_x; /* Eq. (2): F_a = m a on the other side */
+    /* Eq. (2) with F_a = m a moved to the other side; low-passed in vds_estimator_update */
+    o->F_sum_N = sum_F - e->mass_kg * a_x;
 }
 
 vds_status vds_estimator_update(vds_estimator *e, const vds_sensor_sample *z, vds_estimate *out)
@@ -371,16 +392,39 @@ vds_status vds_estimator_update(vds_estimator *e, const vds_sensor_sample *z, vd
     for (size_t i = 0; i < e->n; ++i) /* a free-rolling wheel (no torque, no force) measures V */
         if (fabs(z->torque_N_m[i]) < e->p.free_torque_N_m &&
             fabs(e->w_x[i][2]) * e->r_nom_m[i] < e->p.free_torque_N_m)
-            speed_correct(e, e->w_x[i][1] * e->lin[i][0] - e->V,
+            speed_correct(e, e->w_x[i][1] * e->lin[i][0] -
+                                 wheel_path_speed(e, i, e->V, z->yaw_rate_rad_s),
                           e->p.sigma_free_m_s * e->p.sigma_free_m_s);
     ++e->last.samples;
     vds_estimate *o = &e->last;
     fill_estimate(e, z, o);
-    if (o->samples % (unsigned)e->p.traction_every == 0 && e->V > 0.3)
-        for (size_t i = 0; i < e->n; ++i)
-            if (e->w_x[i][1] * e->r_nom_m[i] > 0.3)
-                traction_update(e, i, e->V, e->w_x[i][1], o->F_x_N[i], o->R_z_N[i]);
+    /* the traction step on the means over its period (a boxcar decimation: it divides the
+     * force observer's noise in the regressor, which would otherwise bias the slope, by the
+     * square root of traction_every; a mean of a linear relation keeps it) */
+    e->acc_n += 1.0;
+    e->acc_V += e->V;
+    e->acc_yaw += z->yaw_rate_rad_s;
+    for (size_t i = 0; i < e->n; ++i) {
+        e->acc_omega[i] += e->w_x[i][1];
+        e->acc_F[i] += o->F_x_N[i];
+        e->acc_R[i] += o->R_z_N[i];
+    }
+    if (o->samples % (unsigned)e->p.traction_every == 0) {
+        const double m = 1.0 / e->acc_n, V = m * e->acc_V, yaw = m * e->acc_yaw;
+        for (size_t i = 0; i < e->n; ++i) {
+            const double v_i = wheel_path_speed(e, i, V, yaw);
+            if (v_i > 0.3 && m * e->acc_omega[i] * e->r_nom_m[i] > 0.3)
+                traction_update(e, i, v_i, m * e->acc_omega[i], m * e->acc_F[i], m * e->acc_R[i]);
+            e->acc_omega[i] = e->acc_F[i] = e->acc_R[i] = 0.0;
+        }
+        e->acc_n = e->acc_V = e->acc_yaw = 0.0;
+    }
     fill_estimate(e, z, o);
+    /* the resistance low-passed with f_sum_tau_s: the force observers' sum and the IMU's m a_x
+     * are each noisy by kilonewtons per sample, and the optimizer would chase that noise */
+    e->F_sum_f = e->F_sum_n++ > 0 ? e->F_sum_f + e->F_sum_gain * (o->F_sum_N - e->F_sum_f)
+                                  : o->F_sum_N;
+    o->F_sum_N = e->F_sum_f;
     *out = *o;
     return VDS_OK;
 }
@@ -400,7 +444,12 @@ vds_status vds_estimate_to_input(const vds_estimator *e, const vds_estimate *est
             in->k[i] = fmin(fmax(est->slope_N[i] / (e->p.mu_fallback * est->R_z_N[i]), VDS_K_MIN),
                             VDS_K_MAX);
         }
-        in->r0_m[i] = est->r0_m[i];
+        /* the optimizer has one vehicle speed: each wheel's radius scaled by V_x / v_i keeps
+         * its own path in a turn (what vds-oracle does with the true speeds) */
+        const double path = est->V_x_m_s > 0.5 && est->v_path_m_s[i] > 0.5
+                                ? fmin(fmax(est->V_x_m_s / est->v_path_m_s[i], 0.5), 2.0)
+                                : 1.0;
+        in->r0_m[i] = fmin(fmax(est->r0_m[i] * path, VDS_R0_MIN_M), VDS_R0_MAX_M);
         in->R_z_N[i] = fmin(fmax(est->R_z_N[i], VDS_R_Z_MIN_N), VDS_R_Z_MAX_N);
     }
     in->F_sum_N = fmin(fmax(est->F_sum_N, -VDS_F_SUM_MAX_N), VDS_F_SUM_MAX_N);

@@ -39,10 +39,23 @@ vds_status vds_side_parse(const char *name, vds_side *side)
     return VDS_ERR_UNKNOWN_NAME;
 }
 
+#define SENSORS_DEFAULT                                                                     \
+    {.encoder_counts_per_rev = 1024.0, .encoder_rate_hz = 1000.0, .torque_noise_rel = 0.03,    \
+     .torque_bias_rel = 0.02, .imu_accel_noise_m_s2 = 0.05, .imu_accel_bias_m_s2 = 0.02,       \
+     .imu_yaw_noise_rad_s = 0.002, .ground_rate_hz = 10.0, .ground_noise_m_s = 0.05,           \
+     .ground_latency_s = 0.1}
+
+vds_sensors vds_sensors_default(void)
+{
+    const vds_sensors s = SENSORS_DEFAULT;
+    return s;
+}
+
 void vds_vehicle_spec_init(vds_vehicle_spec *spec)
 {
     memset(spec, 0, sizeof *spec);
     spec->g_m_s2 = 9.81;
+    spec->sensors = vds_sensors_default();
     for (size_t i = 0; i < VDS_MAX_WHEELS; ++i) {
         spec->info[i].T_max_N_m = HUGE_VAL;
         spec->info[i].omega_max_rad_s = HUGE_VAL;
@@ -102,6 +115,15 @@ vds_status vds_vehicle_spec_check(const vds_vehicle_spec *spec)
         !nonneg_finite(d->torque_bias_ratio) ||
         (d->torque_bias_ratio != 0.0 && d->torque_bias_ratio < 1.0))
         return VDS_ERR_INVALID;
+    const vds_sensors *z = &spec->sensors;
+    if (!(z->encoder_counts_per_rev >= 1.0) || !(z->encoder_rate_hz > 0.0) ||
+        !nonneg_finite(z->torque_noise_rel) || !nonneg_finite(z->torque_bias_rel) ||
+        !nonneg_finite(z->imu_accel_noise_m_s2) || !nonneg_finite(z->imu_accel_bias_m_s2) ||
+        !nonneg_finite(z->imu_yaw_noise_rad_s) || !(z->ground_rate_hz > 0.0) ||
+        !nonneg_finite(z->ground_noise_m_s) || !nonneg_finite(z->ground_latency_s) ||
+        !isfinite(z->encoder_counts_per_rev) || !isfinite(z->encoder_rate_hz) ||
+        !isfinite(z->ground_rate_hz))
+        return VDS_ERR_INVALID;
     for (size_t i = 0; i < spec->model.n; ++i) {
         const vds_wheel_info *w = &spec->info[i];
         if (w->axle < 1 || w->axle > g->n_axles || !vds_side_name(w->side) ||
@@ -160,6 +182,7 @@ int vds_vehicle_wheel_at(const vds_vehicle_spec *spec, int axle, vds_side side)
         .dynamics = {.h_cg_m = 1.1, .yaw_inertia_kg_m2 = 14000.0, .wheel_inertia_kg_m2 = 12.0, \
                      .sigma_x_m = 0.4, .sigma_y_m = 0.6, .motor_time_constant_s = 0.005,     \
                      .torque_bias_ratio = 2.5},                                             \
+        .sensors = SENSORS_DEFAULT,                                                         \
         .info = {P4_INFO("FL", 1, VDS_SIDE_LEFT, T, w, P),                                  \
                  P4_INFO("FR", 1, VDS_SIDE_RIGHT, T, w, P),                                 \
                  P4_INFO("RL", 2, VDS_SIDE_LEFT, T, w, P),                                  \

@@ -208,6 +208,42 @@ static int read_geometry(jr_ctx *c, const cJSON *g, vds_vehicle_spec *spec)
     return 1;
 }
 
+/* The sensors section: every key optional, the defaults of vds_vehicle_spec_init otherwise. */
+static int read_sensors(jr_ctx *c, const cJSON *o, vds_vehicle_spec *spec)
+{
+    static const char *const keys[] = {"encoder_counts_per_rev", "encoder_rate_hz",
+                                       "torque_noise_rel", "torque_bias_rel",
+                                       "imu_accel_noise_m_s2", "imu_accel_bias_m_s2",
+                                       "imu_yaw_noise_rad_s", "ground_rate_hz",
+                                       "ground_noise_m_s", "ground_latency_s", NULL};
+    vds_sensors *z = &spec->sensors;
+    if (!cJSON_IsObject(o)) {
+        jr_fail(c, "sensors", "must be an object (docs/vehicle-file.md)");
+        return 0;
+    }
+    return jr_known_keys(c, o, "sensors", keys) &&
+           jr_number(c, o, "sensors", "encoder_counts_per_rev", 0, z->encoder_counts_per_rev,
+                     1.0, 0, 1e7, 0, &z->encoder_counts_per_rev) &&
+           jr_number(c, o, "sensors", "encoder_rate_hz", 0, z->encoder_rate_hz, 1.0, 0, 1e6, 0,
+                     &z->encoder_rate_hz) &&
+           jr_number(c, o, "sensors", "torque_noise_rel", 0, z->torque_noise_rel, 0.0, 0, 1.0, 0,
+                     &z->torque_noise_rel) &&
+           jr_number(c, o, "sensors", "torque_bias_rel", 0, z->torque_bias_rel, 0.0, 0, 1.0, 0,
+                     &z->torque_bias_rel) &&
+           jr_number(c, o, "sensors", "imu_accel_noise_m_s2", 0, z->imu_accel_noise_m_s2, 0.0, 0,
+                     10.0, 0, &z->imu_accel_noise_m_s2) &&
+           jr_number(c, o, "sensors", "imu_accel_bias_m_s2", 0, z->imu_accel_bias_m_s2, 0.0, 0,
+                     10.0, 0, &z->imu_accel_bias_m_s2) &&
+           jr_number(c, o, "sensors", "imu_yaw_noise_rad_s", 0, z->imu_yaw_noise_rad_s, 0.0, 0,
+                     1.0, 0, &z->imu_yaw_noise_rad_s) &&
+           jr_number(c, o, "sensors", "ground_rate_hz", 0, z->ground_rate_hz, 0.01, 0, 1e4, 0,
+                     &z->ground_rate_hz) &&
+           jr_number(c, o, "sensors", "ground_noise_m_s", 0, z->ground_noise_m_s, 0.0, 0, 10.0, 0,
+                     &z->ground_noise_m_s) &&
+           jr_number(c, o, "sensors", "ground_latency_s", 0, z->ground_latency_s, 0.0, 0, 10.0, 0,
+                     &z->ground_latency_s);
+}
+
 static int read_dynamics(jr_ctx *c, const cJSON *o, vds_vehicle_spec *spec)
 {
     static const char *const keys[] = {"h_cg_m", "yaw_inertia_kg_m2", "wheel_inertia_kg_m2",
@@ -252,7 +288,7 @@ static int read_vehicle(jr_ctx *c, const cJSON *root, vds_vehicle_spec *spec)
 {
     static const char *const keys[] = {"name",          "mass_kg",    "g_m_s2", "u_fd",
                                        "V_a_star_m_s",  "omega_0_rad_s", "resistance",
-                                       "geometry",      "dynamics",   "wheels",     NULL};
+                                       "geometry",      "dynamics",   "sensors",    "wheels",     NULL};
     if (!cJSON_IsObject(root)) {
         jr_fail(c, "(top level)", "must be a JSON object describing a vehicle");
         return 0;
@@ -320,6 +356,9 @@ static int read_vehicle(jr_ctx *c, const cJSON *root, vds_vehicle_spec *spec)
     vds_vehicle_finish_geometry(spec);
     const cJSON *dyn = cJSON_GetObjectItemCaseSensitive(root, "dynamics");
     if (dyn && !read_dynamics(c, dyn, spec))
+        return 0;
+    const cJSON *sen = cJSON_GetObjectItemCaseSensitive(root, "sensors");
+    if (sen && !read_sensors(c, sen, spec))
         return 0;
     const vds_status st = vds_vehicle_spec_check(spec);
     if (st != VDS_OK) /* the checks above cover it: a failure here is a bug of the reader */

@@ -77,6 +77,10 @@ typedef struct {
     double sigma_free_m_s;       /**< a free-rolling wheel's speed as a measurement of V (default 0.05) */
     double forgetting;           /**< traction least squares: forgetting factor per update (default 0.99) */
     double linear_y_max;         /**< F / (mu R_z) below which a sample feeds step a (default 0.5) */
+    double r0_std_prior_rel;     /**< step a: prior std of r0, relative to the nominal (default 0.02) */
+    double slope_std_prior_rel;  /**< step a: prior std of r0 / C, relative (default 0.5) */
+    double f_sum_tau_s;          /**< time constant of the resistance's low-pass [s] (default 0.3;
+                                      0: none) */
     double sigma_r_rel;          /**< noise of V / omega relative to r0 (default 0.003) */
     int traction_every;          /**< a traction update every this many samples (default 10: 100 Hz) */
     double sigma_y;              /**< traction least squares: noise of y = F / R_z [-] (default 0.02) */
@@ -102,7 +106,8 @@ typedef struct {
     double a_x_bias_m_s2;              /**< accelerometer bias */
     double omega_rad_s[VDS_MAX_WHEELS];/**< wheel speeds */
     double F_x_N[VDS_MAX_WHEELS];      /**< circumferential forces */
-    double s[VDS_MAX_WHEELS];          /**< slips s = 1 - V / (omega r0) */
+    double v_path_m_s[VDS_MAX_WHEELS]; /**< each wheel centre's speed: V_x - side yaw_rate B / 2 */
+    double s[VDS_MAX_WHEELS];          /**< slips s = 1 - v_path / (omega r0) */
     double R_z_N[VDS_MAX_WHEELS];      /**< normal loads */
     double F_sum_N;                    /**< resistance to motion */
     double mu_px[VDS_MAX_WHEELS], k[VDS_MAX_WHEELS], r0_m[VDS_MAX_WHEELS];
@@ -131,7 +136,10 @@ typedef struct {
     double V_hist[VDS_EST_MAX_DELAY];
     unsigned hist_pos;
     /* traction per wheel: the linear regime's (r0, r0 / C) and covariance; mu and its variance */
-    double lin[VDS_MAX_WHEELS][2], linP[VDS_MAX_WHEELS][2][2];
+    double lin[VDS_MAX_WHEELS][2], lin_info[VDS_MAX_WHEELS][2][2], lin_eta[VDS_MAX_WHEELS][2];
+    double F_sum_f, F_sum_gain;        /* the low-passed resistance */
+    unsigned long F_sum_n;
+    double acc_n, acc_V, acc_yaw, acc_omega[VDS_MAX_WHEELS], acc_F[VDS_MAX_WHEELS], acc_R[VDS_MAX_WHEELS];
     double mu[VDS_MAX_WHEELS], muP[VDS_MAX_WHEELS];
     double y_peak[VDS_MAX_WHEELS];     /* the largest F / R_z seen lately (a lower bound of mu) */
     double mu_info[VDS_MAX_WHEELS];    /* information on mu lately, at max(mu, mu_prior) */

@@ -73,6 +73,21 @@ typedef struct {
     double torque_bias_ratio;      /**< limited-slip (Torsen) differentials [-], >= 1 */
 } vds_dynamics;
 
+/** The sensors of a vehicle computer (vds drive's estimated VDS; docs/estimation.md). Files
+ *  without a `sensors` section get the defaults of vds_vehicle_spec_init, listed here. */
+typedef struct {
+    double encoder_counts_per_rev; /**< wheel encoders, counts per revolution (1024) */
+    double encoder_rate_hz;        /**< encoder sampling (1000) */
+    double torque_noise_rel;       /**< motor torque from current: noise, relative 1 sigma (0.03) */
+    double torque_bias_rel;        /**< and a bias per motor, drawn within +- this (0.02) */
+    double imu_accel_noise_m_s2;   /**< a_x, a_y noise (0.05) */
+    double imu_accel_bias_m_s2;    /**< a_x, a_y bias (0.02) */
+    double imu_yaw_noise_rad_s;    /**< yaw-rate noise (0.002) */
+    double ground_rate_hz;         /**< ground speed (GNSS or radar) rate (10) */
+    double ground_noise_m_s;       /**< its noise (0.05) */
+    double ground_latency_s;       /**< its latency (0.1) */
+} vds_sensors;
+
 /** A vehicle: the model's wheels and everything else a user gives. */
 typedef struct {
     char name[64];              /**< characters [A-Za-z0-9 _.,()+-] (docs/vehicle-file.md) */
@@ -85,10 +100,14 @@ typedef struct {
     vds_resistance resistance;  /**< the parts, when given */
     vds_geometry geometry;
     vds_dynamics dynamics;
+    vds_sensors sensors;
     vds_wheel_info info[VDS_MAX_WHEELS];
 } vds_vehicle_spec;
 
-/** An empty vehicle: zeros, no motor limits (HUGE_VAL), g = 9.81. */
+/** The sensors' defaults (the table above). */
+vds_sensors vds_sensors_default(void);
+
+/** An empty vehicle: zeros, no motor limits (HUGE_VAL), g = 9.81, the default sensors. */
 void vds_vehicle_spec_init(vds_vehicle_spec *spec);
 
 /**

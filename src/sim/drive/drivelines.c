@@ -25,6 +25,7 @@ vds_drive_params vds_drive_params_default(void)
     p.ev_slip_response_s = 0.010;
     p.brake_max_N_m = 10000.0;
     p.vds_rate_hz = 100.0;
+    p.latency_s = 0.010;
     p.vds_norm_auto = 1;
     p.vds_norm = VDS_NORM_RATIO_SUM;
     return p;
@@ -34,7 +35,7 @@ vds_drive_params vds_drive_params_default(void)
 static const vds_driveline *const registry[] = {
     &vds_driveline_open,      &vds_driveline_locked,  &vds_driveline_lsd,
     &vds_driveline_tcs,       &vds_driveline_ev_torque, &vds_driveline_ev_slip,
-    &vds_driveline_vds_oracle,
+    &vds_driveline_vds_oracle, &vds_driveline_vds,
 };
 
 const vds_driveline *const *vds_drivelines(size_t *count)

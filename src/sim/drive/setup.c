@@ -127,6 +127,8 @@ vds_status vds_drive_check_config(const vds_drive_config *c, char *err)
                c->params.tcs_response_s >= 0.0 && c->params.ev_slip_response_s >= 0.0 &&
                c->params.brake_max_N_m >= 0.0))
         bad = "controller settings must be positive";
+    else if (!(c->params.latency_s >= 0.0 && c->params.latency_s <= VDS_DRIVE_LATENCY_MAX_S))
+        bad = "latency: allowed 0 <= latency <= 0.5 s";
     else if (!(c->steering.lookahead_min_m > 0.0 && c->steering.lookahead_time_s >= 0.0 &&
                c->steering.delta_max_rad > 0.0 && c->steering.delta_max_rad < 1.5))
         bad = "steering settings out of range";

@@ -165,7 +165,8 @@ static void circle(void **state)
 
 /* The mud patch (mu 0.12 under the left wheels for 12 m): an open driveline is limited by its
  * weakest wheel, 4 mu R_z (1 - e^-k) of the front-left wheel, below F_sum: it stops and stays.
- * Locked and the oracle VDS carry the load on the other wheels and never stop. */
+ * Locked and both VDS (oracle and estimated) carry the load on the other wheels and never
+ * stop. */
 static void mud_patch(void **state)
 {
     (void)state;
@@ -182,8 +183,8 @@ static void mud_patch(void **state)
     const vds_drive_metrics open = run(&ev, &mud, &c, &cfg, "open");
     assert_true(open.stuck_events >= 1 && open.ended_stuck && !open.completed);
     assert_true(open.distance_m > 95.0 && open.distance_m < 112.0); /* stopped in the patch */
-    const char *through[] = {"locked", "lsd", "vds-oracle"};
-    for (size_t k = 0; k < 3; ++k) {
+    const char *through[] = {"locked", "lsd", "vds-oracle", "vds"};
+    for (size_t k = 0; k < 4; ++k) {
         const vds_drive_metrics m = run(&ev, &mud, &c, &cfg, through[k]);
         if (!(m.completed && m.stuck_events == 0))
             fail_msg("%s: completed %d, stuck events %zu", through[k], m.completed, m.stuck_events);
@@ -211,10 +212,18 @@ static void dt_convergence(void **state)
         const double dV = fabs(mb.V_mean_m_s / ma.V_mean_m_s - 1.0);
         const double dE = fabs(mb.energy_Wh_per_km / ma.energy_Wh_per_km - 1.0);
         const double dS = fabs(mb.slip_power_loss_mean_W / ma.slip_power_loss_mean_W - 1.0);
-        if (!(dV < 2e-3 && dE < 2e-3 && dS < 2e-3))
+        /* the estimated VDS's noisy sensors and encoder quantization are drawn at its sample
+         * times, which move with dt: its slip loss (a sum of small differences) moves by up to
+         * 2.5 % (measured), its speed and energy as the others' */
+        const double tol_S = strcmp(all[k]->name, "vds") == 0 ? 4e-2 : 2e-3;
+        const double tol_E = strcmp(all[k]->name, "vds") == 0 ? 5e-3 : 2e-3;
+        if (!(dV < 2e-3 && dE < tol_E && dS < tol_S))
             fail_msg("%s: halving dt changes V by %.2e, energy by %.2e, slip loss by %.2e",
                      all[k]->name, dV, dE, dS);
-        if (!(mc.completed && fabs(mc.V_mean_m_s / ma.V_mean_m_s - 1.0) < 0.01))
+        /* at dt = 10 ms the estimated VDS samples its sensors at 100 Hz instead of 1 kHz (the
+         * plant's step bounds the rate): another, slower estimator, 1.3 % slower (measured) */
+        const double tol_c = strcmp(all[k]->name, "vds") == 0 ? 0.02 : 0.01;
+        if (!(mc.completed && fabs(mc.V_mean_m_s / ma.V_mean_m_s - 1.0) < tol_c))
             fail_msg("%s at dt = 10 ms: V %g against %g", all[k]->name, mc.V_mean_m_s, ma.V_mean_m_s);
     }
     vds_course_free(&c);

@@ -226,7 +226,7 @@ def _json_text(data, source):
         _raise(_ERR_INPUT, f"{source}: not representable as JSON: {e}")
 
 
-def vehicle_from_dict(data, source="<dict>"):
+def vehicle_from_dict(data, source="vds.vehicle_from_dict()"):
     """A vehicle from a dict in the vehicle file format, checked as a file would be."""
     if not isinstance(source, str):
         raise TypeError("vds.vehicle_from_dict(): source must be a str")
@@ -295,7 +295,7 @@ def load_terrain(path, vehicle):
     return Terrain(_vds.terrain_read(_os.fspath(path), _c_vehicle(vehicle, "vds.load_terrain()")))
 
 
-def terrain_from_dict(data, vehicle, source="<dict>"):
+def terrain_from_dict(data, vehicle, source="vds.terrain_from_dict()"):
     """A terrain from a dict in the terrain file format, checked as a file would be."""
     c = _c_vehicle(vehicle, "vds.terrain_from_dict()")
     return Terrain(_vds.terrain_parse(_json_text(data, source), source, c))

@@ -148,7 +148,7 @@ static int check_range(double v, const char *context, const char *what, double l
 {
     if (isfinite(v) && v >= lo && v <= hi)
         return 0;
-    vdspy_raisef(st, context, "%s: value %.10g is out of range; allowed: %.10g to %.10g", what, v,
+    vdspy_raisef(st, context, "%s: value %.10g is out of range; allowed: %.10g <= value <= %.10g", what, v,
                  lo, hi);
     return -1;
 }

@@ -100,7 +100,7 @@ PyObject *vdspy_sweep(PyObject *self, PyObject *args)
     if (which < 1 || which > 3)
         return vdspy_raisef(VDS_ERR_UNKNOWN_NAME, ctx, "case %d is unknown; allowed: I, II, III", which);
     if (points < 3 || points > 1000000)
-        return vdspy_raisef(VDS_ERR_CONFIG, ctx, "points: value %d is out of range; allowed: 3 to 1000000",
+        return vdspy_raisef(VDS_ERR_CONFIG, ctx, "points: value %d is out of range; allowed: 3 <= value <= 1000000",
                             points);
     if (vds_sweep_check_axles(&v->spec) != 0)
         return vdspy_raise(VDS_ERR_INPUT, ctx,
@@ -426,11 +426,11 @@ PyObject *vdspy_monte_carlo(PyObject *self, PyObject *args)
     if (!t || course_config(v, ctx, distance, dx, seed, drivelines, norm, target, no_skid, &cfg) < 0)
         return NULL;
     if (runs < 1 || runs > 100000)
-        return vdspy_raisef(VDS_ERR_CONFIG, ctx, "runs: value %zd is out of range; allowed: 1 to 100000",
+        return vdspy_raisef(VDS_ERR_CONFIG, ctx, "runs: value %zd is out of range; allowed: 1 <= value <= 100000",
                             runs);
     if (threads < 0 || threads > 1024)
         return vdspy_raisef(VDS_ERR_CONFIG, ctx,
-                            "threads: value %d is out of range; allowed: 0 (all cores) to 1024", threads);
+                            "threads: value %d is out of range; allowed: 0 (all cores) <= value <= 1024", threads);
     vds_sim_result *all = calloc((size_t)runs, sizeof *all);
     if (!all)
         return PyErr_NoMemory();

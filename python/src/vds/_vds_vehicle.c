@@ -220,7 +220,7 @@ PyObject *vdspy_vehicle_parse(PyObject *self, PyObject *args)
     vds_vehicle_spec spec;
     char err[VDS_ERRMSG_LEN] = "";
     const vds_status st = vds_vehicle_parse_buffer(text, (size_t)len, source, &spec, err);
-    return vehicle_or_raise(st, &spec, err, "vds.vehicle_from_dict()");
+    return vehicle_or_raise(st, &spec, err, ""); /* err starts with the source */
 }
 
 /* --- Terrain -------------------------------------------------------------------------------- */
@@ -375,7 +375,7 @@ PyObject *vdspy_terrain_read(PyObject *self, PyObject *args)
 PyObject *vdspy_terrain_parse(PyObject *self, PyObject *args)
 {
     (void)self;
-    static const char ctx[] = "vds.terrain_from_dict()";
+    static const char ctx[] = ""; /* the reader's message starts with the source */
     const char *text, *source;
     Py_ssize_t len;
     PyObject *vo;

@@ -3,8 +3,8 @@
 A thin binding of the C library vds (libvds and its real-time core libvds-core): the driveline
 model of the paper "A Virtual Driveline Concept to Maximize Mobility Performance of Autonomous
 Electric Vehicles" (Eqs. 3-30), the optimizer of the virtual gear ratios, the paper's Table 1
-sweeps, the stochastic 1000 m course with its Monte Carlo, and the controller step a vehicle
-computer runs. Every number comes from the C library; this module only converts.
+sweeps, the stochastic 1000 m course with its Monte Carlo, the time-domain vehicle (`vds drive`)
+and the controller step a vehicle computer runs. Every number comes from the C library; this module only converts.
 
 Conventions (docs/python.md):
   - SI units, in the keys: "V_x_m_s" [m/s], "F_x_N" [N], "torque_N_m" [N m], "power_W" [W];
@@ -31,7 +31,7 @@ __all__ = [
     "Error", "Vehicle", "Terrain", "Controller", "statuses", "preset", "preset_names",
     "load_vehicle", "vehicle_from_dict", "terrain_preset", "terrain_preset_names", "load_terrain",
     "terrain_from_dict", "evaluate", "open_differential", "optimize", "sweep", "simulate",
-    "monte_carlo", "DRIVELINES", "NORMALIZATIONS", "MAX_WHEELS",
+    "monte_carlo", "drive", "DRIVELINES", "DRIVE_DRIVELINES", "NORMALIZATIONS", "MAX_WHEELS",
 ]
 
 MAX_WHEELS = _vds.MAX_WHEELS
@@ -477,11 +477,64 @@ def monte_carlo(vehicle, terrain=None, runs=20, threads=0, distance_m=1000.0, dx
     return r
 
 
-# --- drive -----------------------------------------------------------------------------------
-# vds.drive(vehicle, terrain, ...): the time-domain simulation (`vds drive`, include/vds/drive.h)
-# is being written in the C library and is not in this version. Its binding goes here and in
-# _vds.c (the methods table), with the conventions above: a dict with units in the keys, the
-# series as NumPy arrays of shape (n_points,) or (n_wheels, n_points).
+# --- drive: the time-domain vehicle ----------------------------------------------------------
+
+DRIVE_DRIVELINES = ("open", "locked", "lsd", "tcs", "ev-torque", "ev-slip", "vds-oracle")
+
+
+def drive(vehicle, terrain=None, course="straight", mode="fixed-omega0", speed_m_s=None,
+          power_W=None, distance_m=1000.0, dt_s=0.001, drivelines=None, seed=1, steady=True,
+          reference_dynamics=False, tcs_response_s=0.110, series=False, series_every_s=0.01,
+          runs=1, threads=0):
+    """The time-domain vehicle on a course (`vds drive`, docs/dynamics.md).
+
+    Every driveline of DRIVE_DRIVELINES (or those named) drives the same terrain realization
+    (seed) from the same start until it has covered distance_m. course: "straight",
+    "circle:R" (a left turn of radius R [m]) or the path of a course file (read by the
+    library). mode: "fixed-omega0" (omega_0 held, the paper's setting), "speed" (a driver holds
+    speed_m_s) or "power" (the motors' total power held at power_W). The vehicle needs its
+    geometry and dynamics (reference_dynamics=True fills missing dynamics with the reference
+    values); steady=True also finds the steady speed on uniform soil.
+    Returns {vehicle, terrain, course, mode {name, holds_equal, omega0_rad_s, speed_m_s,
+    power_W, F_sum_N}, distance_m, dt_s, seed, V_a_star_m_s, drivelines {name: metrics},
+    series, monte_carlo}. The metrics: status, completed, ended_stuck, steps, distance_m,
+    time_s, V_mean_m_s, eta_mean, energy_Wh_per_km, motor_energy_J, motor_power_mean_W, the
+    power losses (slip, lateral, circulating, brake, differential) and resistance power [W],
+    kinetic_energy_change_J, energy_balance_error, stuck_events, path_rms_m, path_max_m,
+    V_steady_m_s, steady_converged, steady {converged, t_s, V_m_s, yaw_rate_rad_s,
+    motor_power_W, circulating_power_W, per wheel s, F_x_N, F_y_N, R_z_N, T_N_m, omega_rad_s},
+    extra {driveline-specific numbers}. series=True (runs=1): series[name] is {column: array}
+    sampled every series_every_s. runs > 1 adds monte_carlo {runs, paired_reference,
+    drivelines {name: {V_mean_m_s, eta_mean, ...: {n, mean, std, ci95_lo, ci95_hi},
+    completed_fraction, energy_balance_error_max}}, per_run {name: {V_mean_m_s, eta_mean,
+    energy_Wh_per_km, completed: arrays over the seeds}}}; the numbers do not depend on threads.
+    """
+    for name, x in (("runs", runs), ("threads", threads)):
+        if isinstance(x, bool) or not isinstance(x, int):
+            raise TypeError(f"vds.drive(): {name} must be an int")
+    if drivelines is not None:
+        drivelines = _drivelines(drivelines)
+    r = _vds.drive(_c_vehicle(vehicle, "vds.drive()"), _c_terrain(terrain, "vds.drive()"),
+                   _name(course, "course"), _name(mode, "mode"), speed_m_s, power_W, distance_m,
+                   dt_s, drivelines, seed, bool(steady), bool(reference_dynamics), tcs_response_s,
+                   bool(series), series_every_s, runs, threads)
+    raw_series, raw_mc = r.pop("series"), r.pop("monte_carlo")
+    r = _arrays(r)
+    if raw_series is not None:
+        r["series"] = {}
+        for name, s in raw_series.items():
+            table = _doubles(s["data"], (s["n_rows"], s["n_cols"]))
+            r["series"][name] = {c: table[:, j] for j, c in enumerate(s["columns"])}
+    else:
+        r["series"] = None
+    if raw_mc is not None:
+        per_run = {name: {k: _doubles(v) for k, v in d.items()}
+                   for name, d in raw_mc.pop("per_run").items()}
+        for d in per_run.values():
+            d["completed"] = d["completed"] == 1.0
+        raw_mc["per_run"] = per_run
+    r["monte_carlo"] = raw_mc
+    return r
 
 
 # --- the controller --------------------------------------------------------------------------

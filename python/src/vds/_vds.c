@@ -496,7 +496,9 @@ static PyMethodDef methods[] = {
     {"monte_carlo", vdspy_monte_carlo, METH_VARARGS,
      "monte_carlo(vehicle, terrain, runs, threads, distance_m, dx_m, seed, drivelines, norm, "
      "target, no_skid)"},
-    /* drive: the time-domain simulation (include/vds/drive.h) goes here once it is on main */
+    {"drive", vdspy_drive, METH_VARARGS,
+     "drive(vehicle, terrain, course, mode, speed_m_s, power_W, distance_m, dt_s, drivelines, "
+     "seed, steady, reference_dynamics, tcs_response_s, series, series_every_s, runs, threads)"},
     {NULL, NULL, 0, NULL},
 };
 

@@ -6,7 +6,8 @@
  *
  * Files: _vds.c (module, errors, statuses, evaluate, open differentials, optimize),
  * _vds_vehicle.c (the Vehicle and Terrain types), _vds_study.c (sweeps, simulation, Monte
- * Carlo, terrain samples), _vds_controller.c (the Controller type).
+ * Carlo, terrain samples), _vds_drive.c (the time-domain vehicle, `vds drive`), _vds_controller.c
+ * (the Controller type).
  */
 #ifndef VDS_PY_VDS_H
 #define VDS_PY_VDS_H
@@ -96,5 +97,6 @@ PyObject *vdspy_terrain_sample(PyObject *self, PyObject *args);
 PyObject *vdspy_sweep(PyObject *self, PyObject *args);
 PyObject *vdspy_simulate(PyObject *self, PyObject *args);
 PyObject *vdspy_monte_carlo(PyObject *self, PyObject *args);
+PyObject *vdspy_drive(PyObject *self, PyObject *args);
 
 #endif

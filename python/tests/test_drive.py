@@ -1,0 +1,125 @@
+"""drive() against `vds drive --json` and its CSV: the time-domain vehicle, its metrics, the
+steady state, the series and the Monte Carlo; determinism; errors."""
+import csv
+
+import numpy as np
+import pytest
+
+import vds
+from conftest import same
+
+METRICS = ["distance_m", "time_s", "V_mean_m_s", "eta_mean", "energy_Wh_per_km",
+           "motor_power_mean_W", "slip_power_loss_mean_W", "lateral_power_loss_mean_W",
+           "circulating_power_mean_W", "brake_power_loss_mean_W", "differential_power_loss_mean_W",
+           "resistance_power_mean_W", "kinetic_energy_change_J", "energy_balance_error",
+           "path_rms_m", "path_max_m", "V_steady_m_s"]
+
+
+def assert_same_as_drive(r, j, vehicle):
+    assert r["course"] == j["course"] and r["mode"]["name"] == j["mode"]["name"]
+    assert r["mode"]["holds_equal"] == j["mode"]["holds_equal"]
+    assert same(r["V_a_star_m_s"], j["V_a_star_m_s"]) and r["seed"] == j["seed"]
+    assert set(r["drivelines"]) == set(j["drivelines"])
+    for name, m in r["drivelines"].items():
+        c = j["drivelines"][name]
+        assert m["status"] == c["status"] and m["completed"] == c["completed"]
+        assert m["steps"] == c["steps"] and m["stuck_events"] == c["stuck_events"]
+        for k in METRICS:
+            assert same(m[k], c[k]), (name, k, m[k], c[k])
+        assert {k: v for k, v in m["extra"].items()} == pytest.approx(c["extra"], rel=1e-15)
+        if c.get("steady"):
+            for i, w in enumerate(vehicle.wheel_names):
+                for k in ("s", "F_x_N", "R_z_N", "T_N_m", "omega_rad_s"):
+                    assert same(m["steady"][k][i], c["steady"]["wheels"][w][k]), (name, w, k)
+
+
+@pytest.mark.parametrize("kw,args", [
+    ({}, []),
+    ({"course": "circle:40", "drivelines": ["open", "vds-oracle"]},
+     ["--course", "circle:40", "--drivelines", "open,vds-oracle"]),
+    ({"mode": "speed", "speed_m_s": 3.0, "steady": False, "seed": 4},
+     ["--mode", "speed", "--speed", 3, "--no-steady", "--seed", 4]),
+    ({"mode": "power", "power_W": 50000.0, "drivelines": "locked,ev-slip"},
+     ["--mode", "power:50000", "--drivelines", "locked,ev-slip"]),
+])
+def test_matches_the_cli(cli, kw, args):
+    v = vds.preset("paper-4x4-ev")
+    r = vds.drive(v, distance_m=15.0, **kw)
+    j = cli.run("drive", "--preset", "paper-4x4-ev", "--distance", 15, *args, "--json", "--quiet")
+    assert_same_as_drive(r, j, v)
+
+
+def test_series_match_the_cli_csv(cli, tmp_path):
+    v = vds.preset("paper-4x4-ev")
+    r = vds.drive(v, distance_m=8.0, drivelines=["open", "vds-oracle"], steady=False, series=True,
+                  series_every_s=0.05)
+    path = tmp_path / "drive.csv"
+    cli.run("drive", "--preset", "paper-4x4-ev", "--distance", 8, "--drivelines",
+            "open,vds-oracle", "--no-steady", "--csv", path, "--csv-every", 0.05, "--quiet")
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
+    for name in ("open", "vds-oracle"):
+        s = r["series"][name]
+        mine = [x for x in rows if x["driveline"] == name]
+        assert len(mine) == len(s["t_s"]) > 10
+        for col, values in s.items():
+            printed = np.array([float(x[col]) if x[col] else np.nan for x in mine])
+            assert np.allclose(values, printed, rtol=1e-8, atol=1e-9, equal_nan=True), (name, col)
+
+
+def test_same_seed_same_series():
+    v = vds.preset("paper-4x4-ev")
+    kw = dict(distance_m=6.0, drivelines=["ev-torque"], steady=False, series=True)
+    a, b = vds.drive(v, seed=2, **kw), vds.drive(v, seed=2, **kw)
+    c = vds.drive(v, seed=3, **kw)
+    sa, sb, sc = a["series"]["ev-torque"], b["series"]["ev-torque"], c["series"]["ev-torque"]
+    assert all(sa[k].tobytes() == sb[k].tobytes() for k in sa)
+    assert sa["V_x_m_s"].tobytes() != sc["V_x_m_s"].tobytes()
+
+
+def test_monte_carlo_matches_the_cli(cli):
+    v = vds.preset("paper-4x4-ev")
+    kw = dict(distance_m=8.0, drivelines=["locked", "vds-oracle"], steady=False, runs=3, seed=2)
+    m1 = vds.drive(v, threads=1, **kw)["monte_carlo"]
+    m2 = vds.drive(v, threads=2, **kw)["monte_carlo"]
+    j = cli.run("drive", "--preset", "paper-4x4-ev", "--distance", 8, "--drivelines",
+                "locked,vds-oracle", "--no-steady", "--runs", 3, "--seed", 2, "--json",
+                "--quiet")["monte_carlo"]
+    assert m1["runs"] == 3 and m1["paired_reference"] == j["paired_reference"] == "locked"
+    for name in ("locked", "vds-oracle"):
+        for key in ("V_mean_m_s", "eta_mean", "energy_Wh_per_km", "V_gain_percent_vs_reference"):
+            for q in ("mean", "std", "ci95_lo", "ci95_hi"):
+                assert same(m1["drivelines"][name][key][q], j["drivelines"][name][key][q]), \
+                    (name, key, q)
+                assert m1["drivelines"][name][key][q] == m2["drivelines"][name][key][q]
+        runs = m1["per_run"][name]
+        assert runs["V_mean_m_s"].shape == (3,) and runs["completed"].all()
+        assert np.mean(runs["V_mean_m_s"]) == pytest.approx(
+            m1["drivelines"][name]["V_mean_m_s"]["mean"], rel=1e-12)
+
+
+def test_errors(data):
+    v = vds.preset("paper-4x4-ev")
+    cases = [({"mode": "speed"}, "invalid_configuration"),
+             ({"power_W": 1000.0}, "invalid_configuration"),
+             ({"mode": "fly"}, "unknown_name"), ({"dt_s": 1.0}, "invalid_configuration"),
+             ({"distance_m": 0.0}, "invalid_configuration"),
+             ({"drivelines": ["vds"]}, "unknown_name"),
+             ({"course": "circle:1"}, "invalid_configuration"),
+             ({"course": str(data / "missing-course.json")}, "io_error"),
+             ({"series": True, "series_every_s": 1e-5}, "invalid_configuration")]
+    for kw, status in cases:
+        with pytest.raises(vds.Error) as e:
+            vds.drive(v, **{"distance_m": 5.0, **kw})
+        assert e.value.status == status, kw
+    # a vehicle without the dynamics the time-domain model needs: named, unless filled in
+    d = v.to_dict()
+    del d["dynamics"]
+    bare = vds.vehicle_from_dict(d)
+    with pytest.raises(vds.Error) as e:
+        vds.drive(bare, distance_m=5.0, drivelines=["open"], steady=False)
+    assert "dynamics" in str(e.value)
+    r = vds.drive(bare, distance_m=5.0, drivelines=["open"], steady=False, reference_dynamics=True)
+    assert r["drivelines"]["open"]["completed"]
+    with pytest.raises(TypeError):
+        vds.drive(v, runs=2.0)

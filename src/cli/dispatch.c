@@ -5,6 +5,7 @@
 
 #include "cli_common.h"
 #include "commands.h"
+#include "escape.h"
 
 #ifndef VDS_VERSION
 #define VDS_VERSION "unknown"
@@ -21,9 +22,12 @@ static const char *const main_help =
     "  optimize  optimal virtual gear ratios (the VDS, Eqs. 23-30)\n"
     "  simulate  the 1000 m stochastic course: open differentials, locked, VDS (Tables 3-4)\n"
     "  report    the whole paper in one folder: CSV, figures (gnuplot), report.md/.html\n"
+    "  drive     the time-domain vehicle on a course: every driveline, the VDS on an oracle\n"
+    "            and on estimates from simulated sensors, with latency (docs/dynamics.md)\n"
     "\n"
     "Vehicles: --vehicle FILE (JSON, docs/vehicle-file.md) or --preset NAME;\n"
-    "built-in presets: paper-4x4 (the default). Terrains: --terrain FILE\n"
+    "built-in presets: paper-4x4 (the default; drive: paper-4x4-ev), paper-4x4-ev (with\n"
+    "motor limits). Terrains: --terrain FILE\n"
     "(docs/terrain-file.md) or --terrain-preset nsl (the default).\n"
     "\n"
     "Exit codes:\n"
@@ -71,7 +75,7 @@ int vds_cli_main(int argc, char **argv)
             code = VDS_EXIT_OK;
         } else {
             fprintf(stderr, "vds: unknown command '%s'; allowed: eval, sweep, optimize, simulate, "
-                            "report (see vds --help)\n", cmd);
+                            "report, drive (see vds --help)\n", cli_text(cmd).s);
             code = VDS_EXIT_USAGE;
         }
     }

@@ -27,6 +27,13 @@ def assert_same_as_drive(r, j, vehicle):
         for k in METRICS:
             assert same(m[k], c[k]), (name, k, m[k], c[k])
         assert {k: v for k, v in m["extra"].items()} == pytest.approx(c["extra"], rel=1e-15)
+        assert ("estimator" in m) == ("estimator" in c)
+        if "estimator" in c:
+            wm, wc = m["estimator"].pop("wheels"), c["estimator"].pop("wheels")
+            assert m["estimator"] == pytest.approx(c["estimator"], rel=1e-15)
+            assert set(wm) == set(wc) == set(vehicle.wheel_names)
+            for w in wc:
+                assert wm[w] == pytest.approx(wc[w], rel=1e-15)
         if c.get("steady"):
             for i, w in enumerate(vehicle.wheel_names):
                 for k in ("s", "F_x_N", "R_z_N", "T_N_m", "omega_rad_s"):
@@ -41,6 +48,8 @@ def assert_same_as_drive(r, j, vehicle):
      ["--mode", "speed", "--speed", 3, "--no-steady", "--seed", 4]),
     ({"mode": "power", "power_W": 50000.0, "drivelines": "locked,ev-slip"},
      ["--mode", "power:50000", "--drivelines", "locked,ev-slip"]),
+    ({"drivelines": ["vds"], "latency_s": 0.05, "steady": False},
+     ["--drivelines", "vds", "--latency-ms", 50, "--no-steady"]),
 ])
 def test_matches_the_cli(cli, kw, args):
     v = vds.preset("paper-4x4-ev")
@@ -104,7 +113,7 @@ def test_errors(data):
              ({"power_W": 1000.0}, "invalid_configuration"),
              ({"mode": "fly"}, "unknown_name"), ({"dt_s": 1.0}, "invalid_configuration"),
              ({"distance_m": 0.0}, "invalid_configuration"),
-             ({"drivelines": ["vds"]}, "unknown_name"),
+             ({"drivelines": ["vds-estimated"]}, "unknown_name"),
              ({"course": "circle:1"}, "invalid_configuration"),
              ({"course": str(data / "missing-course.json")}, "io_error"),
              ({"series": True, "series_every_s": 1e-5}, "invalid_configuration")]

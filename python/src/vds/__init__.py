@@ -479,13 +479,32 @@ def monte_carlo(vehicle, terrain=None, runs=20, threads=0, distance_m=1000.0, dx
 
 # --- drive: the time-domain vehicle ----------------------------------------------------------
 
-DRIVE_DRIVELINES = ("open", "locked", "lsd", "tcs", "ev-torque", "ev-slip", "vds-oracle")
+def _group_estimator(m, wheel_names):
+    """As `vds drive --json`: extras "estimator_X" under estimator[X], "estimator_wheel<i>_X"
+    under estimator["wheels"][name of wheel i][X]."""
+    extra, est = {}, {}
+    for k, v in m["extra"].items():
+        if not k.startswith("estimator_"):
+            extra[k] = v
+            continue
+        rest = k[len("estimator_"):]
+        head, _, tail = rest.partition("_")
+        if head.startswith("wheel") and head[5:].isdigit() and int(head[5:]) < len(wheel_names) and tail:
+            est.setdefault("wheels", {}).setdefault(wheel_names[int(head[5:])], {})[tail] = v
+        else:
+            est[rest] = v
+    m["extra"] = extra
+    if est:
+        m["estimator"] = est
+
+
+DRIVE_DRIVELINES = ("open", "locked", "lsd", "tcs", "ev-torque", "ev-slip", "vds-oracle", "vds")
 
 
 def drive(vehicle, terrain=None, course="straight", mode="fixed-omega0", speed_m_s=None,
           power_W=None, distance_m=1000.0, dt_s=0.001, drivelines=None, seed=1, steady=True,
           reference_dynamics=False, tcs_response_s=0.110, series=False, series_every_s=0.01,
-          runs=1, threads=0):
+          runs=1, threads=0, latency_s=0.010):
     """The time-domain vehicle on a course (`vds drive`, docs/dynamics.md).
 
     Every driveline of DRIVE_DRIVELINES (or those named) drives the same terrain realization
@@ -503,7 +522,9 @@ def drive(vehicle, terrain=None, course="straight", mode="fixed-omega0", speed_m
     kinetic_energy_change_J, energy_balance_error, stuck_events, path_rms_m, path_max_m,
     V_steady_m_s, steady_converged, steady {converged, t_s, V_m_s, yaw_rate_rad_s,
     motor_power_W, circulating_power_W, per wheel s, F_x_N, F_y_N, R_z_N, T_N_m, omega_rad_s},
-    extra {driveline-specific numbers}. series=True (runs=1): series[name] is {column: array}
+    extra {driveline-specific numbers}; the vds driveline (the VDS on estimates, latency_s
+    its sense-to-actuate latency, 0 to 0.5 s) also has estimator {mu_rms_error, ...,
+    wheels {name: {mu_rms_error}}}, as `vds drive --json`. series=True (runs=1): series[name] is {column: array}
     sampled every series_every_s. runs > 1 adds monte_carlo {runs, paired_reference,
     drivelines {name: {V_mean_m_s, eta_mean, ...: {n, mean, std, ci95_lo, ci95_hi},
     completed_fraction, energy_balance_error_max}}, per_run {name: {V_mean_m_s, eta_mean,
@@ -517,8 +538,11 @@ def drive(vehicle, terrain=None, course="straight", mode="fixed-omega0", speed_m
     r = _vds.drive(_c_vehicle(vehicle, "vds.drive()"), _c_terrain(terrain, "vds.drive()"),
                    _name(course, "course"), _name(mode, "mode"), speed_m_s, power_W, distance_m,
                    dt_s, drivelines, seed, bool(steady), bool(reference_dynamics), tcs_response_s,
-                   bool(series), series_every_s, runs, threads)
+                   bool(series), series_every_s, runs, threads, latency_s)
     raw_series, raw_mc = r.pop("series"), r.pop("monte_carlo")
+    wheel_names = _c_vehicle(vehicle, "vds.drive()").wheel_names
+    for m in r["drivelines"].values():
+        _group_estimator(m, wheel_names)
     r = _arrays(r)
     if raw_series is not None:
         r["series"] = {}

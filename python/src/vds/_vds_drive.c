@@ -41,7 +41,7 @@ static int drivelines_arg(PyObject *o, const char *ctx, unsigned *mask)
             PyErr_Clear();
             vdspy_raise(VDS_ERR_UNKNOWN_NAME, ctx,
                         "drivelines: unknown driveline; allowed: open, locked, lsd, tcs, "
-                        "ev-torque, ev-slip, vds-oracle", NULL);
+                        "ev-torque, ev-slip, vds-oracle, vds", NULL);
             return -1;
         }
         *mask |= 1u << k;
@@ -86,7 +86,7 @@ static int mode_arg(const char *mode, PyObject *speed, PyObject *power, const ch
 
 typedef struct {
     PyObject *vehicle, *terrain, *speed, *power, *distance, *dt, *drivelines, *seed, *tcs,
-        *every;
+        *every, *latency;
     const char *course, *mode;
     int steady, reference_dynamics, series, threads;
     Py_ssize_t runs;
@@ -118,6 +118,8 @@ static int drive_config(const drive_args *a, const char *ctx, vds_drive_config *
         vdspy_number(a->dt, ctx, "dt_s", 1e-5, 0.01, VDS_ERR_CONFIG, &cfg->dt_s) < 0 ||
         vdspy_number(a->tcs, ctx, "tcs_response_s", 1e-9, 1.0, VDS_ERR_CONFIG,
                      &cfg->params.tcs_response_s) < 0 ||
+        vdspy_number(a->latency, ctx, "latency_s", 0.0, VDS_DRIVE_LATENCY_MAX_S, VDS_ERR_CONFIG,
+                     &cfg->params.latency_s) < 0 ||
         vdspy_number(a->every, ctx, "series_every_s", 1e-5, 10.0, VDS_ERR_CONFIG,
                      &cfg->series_every_s) < 0 ||
         seed_value(a->seed, ctx, &cfg->seed) < 0 || drivelines_arg(a->drivelines, ctx, &cfg->drivelines) < 0)
@@ -368,10 +370,10 @@ PyObject *vdspy_drive(PyObject *self, PyObject *args)
     (void)self;
     static const char ctx[] = "vds.drive()";
     drive_args a;
-    if (!PyArg_ParseTuple(args, "OOssOOOOOOppOpOni", &a.vehicle, &a.terrain, &a.course, &a.mode,
+    if (!PyArg_ParseTuple(args, "OOssOOOOOOppOpOniO", &a.vehicle, &a.terrain, &a.course, &a.mode,
                           &a.speed, &a.power, &a.distance, &a.dt, &a.drivelines, &a.seed,
                           &a.steady, &a.reference_dynamics, &a.tcs, &a.series, &a.every, &a.runs,
-                          &a.threads))
+                          &a.threads, &a.latency))
         return NULL;
     vdspy_Vehicle *v = vdspy_vehicle_arg(a.vehicle, ctx);
     vdspy_Terrain *t = v ? vdspy_terrain_arg(a.terrain, v, ctx) : NULL;

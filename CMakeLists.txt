@@ -13,6 +13,7 @@ option(VDS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(VDS_CORE_ONLY "Build and test only the real-time core (libm alone: no cJSON, GSL, OpenMP)" OFF)
 option(VDS_BUILD_TESTS "Build the tests" ON)
 option(VDS_BUILD_BENCH "Build the benchmarks" ON)
+option(VDS_BUILD_EXAMPLES "Build the example programs (examples/)" ON)
 option(VDS_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
 
 set(VDS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
@@ -62,6 +63,13 @@ set_target_properties(vds_core_static PROPERTIES EXPORT_NAME core_static)
 add_library(vds::core ALIAS vds_core_shared)
 add_library(vds::core_static ALIAS vds_core_static)
 set(VDS_INSTALL_TARGETS vds_core_static vds_core_shared)
+
+# the vehicle computer's loop (estimator and controller), on the core alone
+if(VDS_BUILD_EXAMPLES)
+  add_executable(vehicle_computer examples/vehicle_computer.c)
+  target_compile_options(vehicle_computer PRIVATE ${VDS_WARNINGS})
+  target_link_libraries(vehicle_computer PRIVATE vds_core_static)
+endif()
 
 if(NOT VDS_CORE_ONLY)
   find_package(PkgConfig REQUIRED)

@@ -14,6 +14,12 @@ endfunction()
 # --- the real-time core alone (also with VDS_CORE_ONLY=ON) ------------------------------------
 vds_test_with(vds_core_static test_core)
 vds_test_with(vds_core_static test_estimator)
+if(TARGET vehicle_computer) # the example runs 8 s and its mu estimates reach 0.42-0.47 (true 0.45)
+  add_test(NAME example_vehicle_computer COMMAND vehicle_computer 8)
+  set(mu_ " 0[.]4[2-7][0-9][?]?")
+  set_tests_properties(example_vehicle_computer PROPERTIES PASS_REGULAR_EXPRESSION
+    "t  8[.]00 s  V [0-9.]+ m/s  mu${mu_}${mu_}${mu_}${mu_}  omega[^\n]*\ncontrol steps: 800, held: 0")
+endif()
 if(NOT VDS_SANITIZE)
   add_test(NAME core_is_libm_only
     COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/core_is_libm_only.sh $<TARGET_FILE:vds_core_static>)

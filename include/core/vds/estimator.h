@@ -24,14 +24,20 @@
  *      over the axles as a rigid beam (by each axle's distance from the mean axle position),
  *      plus lateral transfer m a_y h_cg / B, shared by the axles as their static loads.
  *   4. Resistance from the force balance: F_sum = sum F_i - m a_x (Eq. 2 with the
- *      acceleration force moved to the left).
- *   5. Traction parameters per wheel, in two decoupled steps (the slip-slope method):
+ *      acceleration force moved to the left), low-passed with f_sum_tau_s (0.3 s).
+ *   5. Traction parameters per wheel, every traction_every samples on the means of the
+ *      samples since the last step (a boxcar), each wheel at its own path speed
+ *      v_i = V_x - side r B / 2 (r the IMU's yaw rate: in a turn the outer wheels travel
+ *      faster), in two decoupled steps (the slip-slope method):
  *      a. the rolling radius r0 and the slip stiffness C = mu k R_z from the lower part of the
- *         law (samples with F / (mu R_z) below linear_y_max): V / omega = r0 (1 - s) with
- *         s = g / C, g = -mu R_z ln(1 - F / (mu R_z)) (F itself at small forces), linear in
- *         (r0, r0 / C): recursive least squares with forgetting;
+ *         law (samples with F / (mu R_z) below linear_y_max): v_i / omega = r0 (1 - s) with
+ *         s = g / C, g = -mu R_z ln(1 - F / (mu R_z)) (F itself at small forces; mu the
+ *         estimate when identifiable, else the larger of it and the prior), linear in
+ *         (r0, r0 / C): least squares with forgetting in information form, the prior kept at
+ *         full weight (Lambda <- lambda Lambda + (1 - lambda) Lambda_0 + H^T H / R), so a
+ *         wheel that works at one slip fixes only r0 - (r0 / C) g and the prior the rest;
  *      b. the peak friction mu from every sample, with k = C / (mu R_z) tied to the slope:
- *         y = F / R_z = mu (1 - e^{-C s / (mu R_z)}), s = 1 - V / (omega r0), a scalar
+ *         y = F / R_z = mu (1 - e^{-C s / (mu R_z)}), s = 1 - v_i / (omega r0), a scalar
  *         recursive Gauss-Newton step with forgetting; mu kept at or above the largest
  *         normalized force seen lately (less 2 sigma_y) and at or above C / (5 k_prior R_z), the
  *         slope C within a factor 5 of the prior's.
@@ -42,7 +48,8 @@
  *      deviation it gives with the prior is reported, and the soil is "identifiable" when it is
  *      at most mu_std_max. Otherwise the controller input uses the fallback
  *      rule: mu = mu_fallback (a conservative prior), k = C / (mu_fallback R_z) (the observed
- *      slope kept), r0 as estimated.
+ *      slope kept), r0 as estimated. The controller input's r0 is scaled by V_x / v_i (the
+ *      optimizer has one vehicle speed; each wheel keeps its own path).
  *
  * Real-time core: libm only, caller-owned fixed-size structs, no allocation, no globals, a
  * bounded number of operations per sample (O(n), 3x3 matrices).

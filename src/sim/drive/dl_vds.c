@@ -161,6 +161,7 @@ static void score(est_state *o, const vds_drive_view *v)
 {
     const vds_plant_soil *soil = v->soil;
     ++o->samples;
+    o->V_err2 += (o->e.V_x_m_s - v->state->V_x_m_s) * (o->e.V_x_m_s - v->state->V_x_m_s);
     for (size_t i = 0; i < o->n; ++i) {
         const double mu = soil->mu_px[i], d = o->e.mu_px[i] - mu;
         o->mu_err2 += d * d / (double)o->n;

@@ -126,6 +126,8 @@ if(NOT VDS_CORE_ONLY)
   add_executable(vds src/cli/main.c)
   target_link_libraries(vds PRIVATE vds_cli)
   target_compile_options(vds PRIVATE ${VDS_WARNINGS})
+  # exported as vds::program (vds::vds is the library)
+  set_target_properties(vds PROPERTIES EXPORT_NAME program)
   list(APPEND VDS_INSTALL_TARGETS vds)
 endif()
 

@@ -1,6 +1,9 @@
 #!/usr/bin/env bash
 # Installs the build into a temporary prefix and builds examples/eval_paper.c against it with
-# pkg-config, statically and dynamically; both must print the base driveline's eta_vmp. The man
+# pkg-config, statically (the archives by hand, and what pkg-config --static lists) and
+# dynamically; each must print the base driveline's eta_vmp. examples/vehicle_computer.c is
+# built against vds-core alone, and both examples by a CMake project with find_package(vds)
+# and the targets vds::core and vds::vds. The man
 # page vds(1) must be installed and render without a warning; the documentation (README.md,
 # LICENSE, every docs/*.md, the examples) must be installed under share/doc/vds.
 set -euo pipefail
@@ -21,6 +24,32 @@ out1=$("$prefix/ex_static")
 out2=$(LD_LIBRARY_PATH="$(pkg-config --variable=libdir vds)" "$prefix/ex_shared")
 echo "$out1 / $out2"
 [ "$out1" = "eta_vmp = 0.91714" ] && [ "$out2" = "eta_vmp = 0.91714" ]
+# pkg-config --static gives everything a static link needs (OpenMP, GSL, cJSON in Libs.private)
+cc -std=c11 $(pkg-config --cflags vds) "$src/examples/eval_paper.c" -o "$prefix/ex_pc_static" \
+  -Wl,-Bstatic $(pkg-config --libs-only-L vds) -lvds -lvds-core -Wl,-Bdynamic \
+  $(pkg-config --static --libs-only-other vds) \
+  $(pkg-config --static --libs vds | tr ' ' '\n' | grep -v -e '^-lvds$' -e '^-lvds-core$' | tr '\n' ' ')
+[ "$("$prefix/ex_pc_static")" = "eta_vmp = 0.91714" ]
+# the vehicle computer's loop against the real-time core alone (vds-core: libm)
+cc -std=c11 $(pkg-config --cflags vds-core) "$src/examples/vehicle_computer.c" -o "$prefix/vc" \
+  $(pkg-config --variable=libdir vds-core)/libvds-core.a -lm
+"$prefix/vc" 2 | grep -q "control steps: 200, held: 0"
+# a CMake project: find_package(vds) and the exported targets vds::core and vds::vds
+mkdir -p "$prefix/consumer"
+cat > "$prefix/consumer/CMakeLists.txt" <<'CMAKE'
+cmake_minimum_required(VERSION 3.16)
+project(consumer C)
+find_package(vds REQUIRED)
+add_executable(vc vehicle_computer.c)
+target_link_libraries(vc PRIVATE vds::core)
+add_executable(ev eval_paper.c)
+target_link_libraries(ev PRIVATE vds::vds)
+CMAKE
+cp "$src/examples/vehicle_computer.c" "$src/examples/eval_paper.c" "$prefix/consumer/"
+cmake -S "$prefix/consumer" -B "$prefix/consumer/build" -DCMAKE_PREFIX_PATH="$prefix" >/dev/null
+cmake --build "$prefix/consumer/build" >/dev/null
+LD_LIBRARY_PATH="$(pkg-config --variable=libdir vds)" "$prefix/consumer/build/vc" 1 | grep -q "control steps: 100, held: 0"
+[ "$(LD_LIBRARY_PATH="$(pkg-config --variable=libdir vds)" "$prefix/consumer/build/ev")" = "eta_vmp = 0.91714" ]
 "$prefix/bin/vds" eval --vehicle "$prefix/share/vds/paper-4x4.json" --ratios 4.3,4.3,4.3,4.3 | grep -q "eta_vmp           0.917143"
 
 # the man page and the documentation

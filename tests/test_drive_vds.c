@@ -140,6 +140,16 @@ static void latency_is_a_setting(void **state)
     cfg.params.latency_s = 0.6;
     assert_int_equal(vds_drive_check_config(&cfg, err), VDS_ERR_CONFIG);
     assert_non_null(strstr(err, "latency"));
+    /* a ground speed later than the estimator's history: refused, the field named */
+    vds_vehicle_spec late = ev;
+    late.sensors.ground_latency_s = 0.3;
+    assert_int_equal(vds_drive_check_sensors(&late, &cfg, err), VDS_ERR_INPUT);
+    assert_non_null(strstr(err, "sensors.ground_latency_s"));
+    late.sensors.ground_latency_s = 0.25;
+    assert_int_equal(vds_drive_check_sensors(&late, &cfg, err), VDS_OK);
+    cfg.drivelines = 1u << vds_driveline_index("locked"); /* not the vds driveline: no limit */
+    late.sensors.ground_latency_s = 5.0;
+    assert_int_equal(vds_drive_check_sensors(&late, &cfg, err), VDS_OK);
     vds_course_free(&c);
 }
 

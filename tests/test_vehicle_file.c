@@ -80,6 +80,33 @@ static void good_file_parses(void **state)
     assert_close(spec.V_a_star_m_s, 30.0 * 0.4 / 4.0, 1e-15);
 }
 
+/* The sensors section: given keys read, the others at their defaults; bad ones named. */
+static void sensors_section(void **state)
+{
+    (void)state;
+    char text[2048], err[VDS_ERRMSG_LEN];
+    const char *at = strstr(good, "\"wheels\"");
+    assert_non_null(at);
+    snprintf(text, sizeof text, "%.*s\"sensors\":{\"encoder_counts_per_rev\":2048,"
+             "\"ground_latency_s\":0.05},%s", (int)(at - good), good, at);
+    vds_vehicle_spec spec;
+    assert_int_equal(vds_vehicle_parse(text, "t", &spec, err), VDS_OK);
+    const vds_sensors d = vds_sensors_default();
+    assert_close(spec.sensors.encoder_counts_per_rev, 2048.0, 0.0);
+    assert_close(spec.sensors.ground_latency_s, 0.05, 0.0);
+    assert_close(spec.sensors.imu_accel_noise_m_s2, d.imu_accel_noise_m_s2, 0.0);
+    assert_close(spec.sensors.ground_rate_hz, d.ground_rate_hz, 0.0);
+    assert_int_equal(vds_vehicle_parse(good, "t", &spec, err), VDS_OK); /* no section: defaults */
+    assert_memory_equal(&spec.sensors, &d, sizeof d);
+    expect_error("\"wheels\"", "\"sensors\":{\"encoder_rate_hz\":0},\"wheels\"",
+                 "sensors.encoder_rate_hz", "out of range");
+    expect_error("\"wheels\"", "\"sensors\":{\"lidar\":1},\"wheels\"", "sensors.lidar",
+                 "unknown key");
+    expect_error("\"wheels\"", "\"sensors\":[1],\"wheels\"", "sensors", "object");
+    expect_error("\"wheels\"", "\"sensors\":{\"torque_noise_rel\":\"low\"},\"wheels\"",
+                 "sensors.torque_noise_rel", "a number is required");
+}
+
 static void bad_values_are_named(void **state)
 {
     (void)state;
@@ -140,6 +167,7 @@ int main(void)
         cmocka_unit_test(shipped_files_equal_presets),
         cmocka_unit_test(good_file_parses),
         cmocka_unit_test(bad_values_are_named),
+        cmocka_unit_test(sensors_section),
         cmocka_unit_test(wheel_count_is_checked),
         cmocka_unit_test(resistance_from_parts),
     };

@@ -146,6 +146,14 @@ vds_status vds_drive_prepare_vehicle(const vds_vehicle_spec *in, int reference_d
 void vds_drive_mode_describe(const vds_drive_config *cfg, const vds_vehicle_spec *veh, char *buf,
                              size_t cap);
 
+/**
+ * Checks the vehicle's sensors section against what the vds driveline's estimator can take at
+ * cfg's dt (the ground speed's latency at most VDS_EST_MAX_DELAY - 1 estimator samples).
+ * VDS_OK (also when cfg does not select vds) or VDS_ERR_INPUT, the message naming the field.
+ */
+vds_status vds_drive_check_sensors(const vds_vehicle_spec *veh, const vds_drive_config *cfg,
+                                   char *err);
+
 /** Checks a configuration: VDS_OK or VDS_ERR_CONFIG (message in err). */
 vds_status vds_drive_check_config(const vds_drive_config *cfg, char *err);
 

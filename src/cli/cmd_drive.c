@@ -734,6 +734,12 @@ int cmd_drive(cli_out *so, int argc, char **argv)
     vds_terrain_spec ter;
     if (code != VDS_EXIT_OK || (code = load(&a, &veh, &ter)) != VDS_EXIT_OK)
         return code;
+    char serr[VDS_ERRMSG_LEN];
+    if (vds_drive_check_sensors(&veh, &cfg, serr) != VDS_OK) {
+        fprintf(stderr, "vds drive: %s: %s\n",
+                a.vehicle.file ? cli_text(a.vehicle.file).s : "the preset", serr);
+        return VDS_EXIT_INPUT;
+    }
     gsl_set_error_handler_off();
     vds_course course;
     char err[VDS_ERRMSG_LEN];

@@ -25,6 +25,7 @@
 
 #include "drive_impl.h"
 #include "vds/controller.h"
+#include "vds/drive.h"
 #include "vds/drive_driveline.h"
 #include "vds/estimator.h"
 
@@ -278,6 +279,24 @@ static void vds_finish(void *state)
     gsl_rng_free(o->rng);
     o->rng = NULL;
     drive_delay_free(&o->ground);
+}
+
+vds_status vds_drive_check_sensors(const vds_vehicle_spec *veh, const vds_drive_config *cfg,
+                                   char *err)
+{
+    const int k = vds_driveline_index("vds");
+    if (k < 0 || !((cfg->drivelines >> k) & 1u))
+        return VDS_OK;
+    const double dt_est =
+        (double)drive_period_steps(1.0 / veh->sensors.encoder_rate_hz, cfg->dt_s) * cfg->dt_s;
+    const long samples = lround(veh->sensors.ground_latency_s / dt_est);
+    if (samples < VDS_EST_MAX_DELAY)
+        return VDS_OK;
+    snprintf(err, VDS_ERRMSG_LEN, "field 'sensors.ground_latency_s': value %.6g s is %ld samples "
+             "of the estimator (%.6g s each); allowed: at most %d samples (%.6g s) for the vds "
+             "driveline", veh->sensors.ground_latency_s, samples, dt_est, VDS_EST_MAX_DELAY - 1,
+             (VDS_EST_MAX_DELAY - 1) * dt_est);
+    return VDS_ERR_INPUT;
 }
 
 const vds_driveline vds_driveline_vds = {

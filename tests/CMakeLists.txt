@@ -68,5 +68,7 @@ add_test(NAME slurm_example_scripts
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_example_test.sh $<TARGET_FILE:vds> ${PROJECT_SOURCE_DIR})
 
 # every option of vds --help and vds CMD --help is documented under its command in man/vds.1
+add_test(NAME layers_point_down
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layers_test.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME man_page_matches_help
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/man_page_test.sh $<TARGET_FILE:vds> ${PROJECT_SOURCE_DIR}/man/vds.1)

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "escape.h"
 #include "vds/terrain_file.h"
 
 const char cli_exit_ok[] = "success";
@@ -39,7 +40,7 @@ int cli_load_course(const char *cmd, const cli_course_opt *c, const vds_vehicle_
         }
     } else if (vds_terrain_preset(c->terrain_preset, ter) != 0) {
         fprintf(stderr, "vds %s: option --terrain-preset: unknown preset '%s'; allowed: %s\n", cmd,
-                c->terrain_preset, vds_terrain_preset_names());
+                cli_text(c->terrain_preset).s, vds_terrain_preset_names());
         return VDS_EXIT_USAGE;
     }
     return VDS_EXIT_OK;
@@ -58,7 +59,7 @@ int cli_load_vehicle(const char *cmd, const cli_vehicle_opt *v, vds_vehicle_spec
     }
     if (vds_vehicle_preset(v->preset, spec) != VDS_OK) {
         fprintf(stderr, "vds %s: option --preset: unknown preset '%s'; allowed: %s\n", cmd,
-                v->preset, vds_vehicle_preset_names());
+                cli_text(v->preset).s, vds_vehicle_preset_names());
         return VDS_EXIT_USAGE;
     }
     return VDS_EXIT_OK;

@@ -1,5 +1,6 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cli_opt.h"
+#include "escape.h"
 
 #include <errno.h>
 #include <getopt.h>
@@ -109,7 +110,7 @@ int cli_parse_real(const char *cmd, const char *label, const char *text, const c
     const int range_err = errno == ERANGE;
     if (end == text || *end != '\0' || isnan(v) || (isinf(v) && !range_err)) {
         fprintf(stderr, "vds %s: option %s: value '%s' is not a finite number; allowed: %s\n", cmd,
-                label, text, allowed);
+                label, cli_text(text).s, allowed);
         return 0;
     }
     /* ERANGE: overflow (|v| = HUGE_VAL) or underflow (|v| below the smallest normal double);
@@ -117,7 +118,7 @@ int cli_parse_real(const char *cmd, const char *label, const char *text, const c
     const int in = (o->lo_open ? v > o->lo : v >= o->lo) && v <= o->hi;
     if (!in || (range_err && (isinf(v) || o->lo != 0.0))) {
         fprintf(stderr, "vds %s: option %s: value %s is out of range; allowed: %s\n", cmd, label,
-                text, allowed);
+                cli_text(text).s, allowed);
         return 0;
     }
     *out = v;
@@ -133,7 +134,7 @@ static int parse_whole(const char *cmd, const cli_opt *o, const char *text, long
         char allowed[128];
         cli_allowed_text(o, allowed, sizeof allowed);
         fprintf(stderr, "vds %s: option --%s: value '%s' is not allowed; allowed: %s\n", cmd,
-                o->name, text, allowed);
+                o->name, cli_text(text).s, allowed);
         return 0;
     }
     *out = v;
@@ -185,7 +186,7 @@ int cli_parse_list(const char *cmd, const cli_opt *o, const char *text, size_t n
         const size_t len = comma ? (size_t)(comma - p) : strlen(p);
         if (len == 0 || len >= sizeof item) {
             fprintf(stderr, "vds %s: option --%s: '%s' is not a list of %zu numbers; allowed: %s\n",
-                    cmd, o->name, text, n, allowed);
+                    cmd, o->name, cli_text(text).s, n, allowed);
             return 0;
         }
         memcpy(item, p, len);
@@ -279,21 +280,22 @@ static void reject(const cli_command *c, const char *arg)
     snprintf(name, sizeof name, "%.*s", (int)(len < sizeof name ? len : sizeof name - 1), arg);
     const cli_opt *o = strncmp(name, "--", 2) == 0 ? cli_find(c, name + 2) : NULL;
     if (o && eq && is_flag(o)) {
-        fprintf(stderr, "vds %s: option --%s takes no value (got '%s')\n", cmd, o->name, eq + 1);
+        fprintf(stderr, "vds %s: option --%s takes no value (got '%s')\n", cmd, o->name,
+                cli_text(eq + 1).s);
         return;
     }
     if (strcmp(name, "--help") == 0 && eq) {
-        fprintf(stderr, "vds %s: option --help takes no value (got '%s')\n", cmd, eq + 1);
+        fprintf(stderr, "vds %s: option --help takes no value (got '%s')\n", cmd, cli_text(eq + 1).s);
         return;
     }
     char all[1024];
     list_options(c, all, sizeof all);
     if (arg[0] == '-' && arg[1] != '-')
         fprintf(stderr, "vds %s: unknown option '%s'; options are long (--name); allowed: %s\n",
-                cmd, name, all);
+                cmd, cli_text(name).s, all);
     else
         fprintf(stderr, "vds %s: unknown option '%s'; allowed: %s (see vds %s --help)\n", cmd,
-                name, all, cmd);
+                cli_text(name).s, all, cmd);
 }
 
 /* After the options: the required ones given, at most one of each exclusive group. */
@@ -372,7 +374,7 @@ int cli_parse(const cli_command *c, cli_out *so, int argc, char **argv, void *de
             char allowed[256];
             cli_allowed_text(o, allowed, sizeof allowed);
             fprintf(stderr, "vds %s: option --%s needs a value (got the option '%s'); allowed: %s\n",
-                    c->name, o->name, optarg, allowed);
+                    c->name, o->name, cli_text(optarg).s, allowed);
             return CLI_BAD;
         }
         if (given[r - 256]++ && !is_flag(o) && !(o->flags & CLI_REPEATABLE)) {
@@ -386,7 +388,7 @@ int cli_parse(const cli_command *c, cli_out *so, int argc, char **argv, void *de
     if (optind < argc) {
         fprintf(stderr, "vds %s: unexpected argument '%s'; options start with -- and take their "
                         "value as --name VALUE or --name=VALUE (see vds %s --help)\n",
-                c->name, argv[optind], c->name);
+                c->name, cli_text(argv[optind]).s, c->name);
         return CLI_BAD;
     }
     return check_given(c, given) ? CLI_PARSED : CLI_BAD;

@@ -12,6 +12,7 @@
 #include <string.h>
 
 #include "cli_common.h"
+#include "escape.h"
 #include "commands.h"
 #include "outputs.h"
 #include "report_doc.h"
@@ -208,10 +209,10 @@ int cmd_report(cli_out *so, int argc, char **argv)
         const int err = errno;
         if (strlen(a.out) > 200)
             fprintf(stderr, "vds report: option --out: '%.60s...' (%zu characters): cannot create "
-                            "the folder: %s\n", a.out, strlen(a.out), strerror(err));
+                            "the folder: %s\n", cli_text(a.out).s, strlen(a.out), strerror(err));
         else
-            fprintf(stderr, "vds report: option --out: '%s': cannot create the folder: %s\n", a.out,
-                    strerror(err));
+            fprintf(stderr, "vds report: option --out: '%s': cannot create the folder: %s\n",
+                    cli_text(a.out).s, strerror(err));
         return VDS_EXIT_IO;
     }
     gsl_set_error_handler_off();

@@ -81,8 +81,13 @@ static void same_seed_same_terrain(void **state)
     assert_memory_equal(a.mu_px, b.mu_px, bytes);
     assert_memory_equal(a.r_factor, b.r_factor, bytes);
     assert_memory_not_equal(a.mu_px, c.mu_px, bytes);
-    /* the first values are fixed by GSL's MT19937: the same on every machine */
-    assert_true(a.mu_px[0] >= 0.05 && a.mu_px[0] <= 1.0);
+    /* the values are fixed by GSL's MT19937 and the process (docs/terrain-nsl.md): pinned, so a
+     * change of the generator, the seeding or the process fails here (the last digits may move
+     * with the compiler's floating-point contraction, hence 1e-12) */
+    assert_close(a.mu_px[0], 0.53363602856143777, 1e-12);
+    assert_close(a.mu_px[1], 0.5535772834313224, 1e-12);
+    assert_close(a.mu_px[a.n_points + 5], 0.44975636106575589, 1e-12);
+    assert_close(a.r_factor[0], 1.000034582627743, 1e-12);
     vds_terrain_free(&a);
     vds_terrain_free(&b);
     vds_terrain_free(&c);
@@ -231,7 +236,19 @@ static void open_split_and_vds_versus_locked(void **state)
         }
     }
     assert_true(compared > 100);
-    assert_close(r.gain_percent, 100.0 * (r.eta_vds_paired / r.eta_open_paired - 1.0), 1e-9);
+    /* the paired gain from the series: the mean speed of each over the steps where both move
+     * (eta = V_x / V_a*, V_a* constant) */
+    double eta_v = 0.0, eta_o = 0.0;
+    size_t both = 0;
+    for (size_t j = 0; j < n; ++j)
+        if (r.status[VDS_DRIVELINE_OPEN][j] == 0 && r.status[VDS_DRIVELINE_VDS][j] == 0 &&
+            r.V[VDS_DRIVELINE_OPEN][j] > 0.0 && r.V[VDS_DRIVELINE_VDS][j] > 0.0) {
+            eta_v += r.V[VDS_DRIVELINE_VDS][j];
+            eta_o += r.V[VDS_DRIVELINE_OPEN][j];
+            ++both;
+        }
+    assert_int_equal(both, r.paired_steps);
+    assert_close(r.gain_percent, 100.0 * (eta_v / eta_o - 1.0), 1e-9);
     assert_close(r.gain_V_percent, r.gain_percent, 1e-9); /* V_a* is constant */
     vds_sim_result_free(&r);
 }

@@ -27,6 +27,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "../tests/random_problem.h"
 #include "../tests/reference_nlopt.h"
 #include "vds/optimize.h"
 #include "vds/vehicle.h"
@@ -60,15 +61,8 @@ static double mean_of(const double *v, size_t n)
     return s;
 }
 
-static unsigned long long rng_state = 0x9E3779B97F4A7C15ULL;
-static double uniform(void)
-{
-    rng_state ^= rng_state >> 12;
-    rng_state ^= rng_state << 25;
-    rng_state ^= rng_state >> 27;
-    return (double)((rng_state * 2685821657736338717ULL) >> 11) / 9007199254740992.0;
-}
-static double uni(double lo, double hi) { return lo + (hi - lo) * uniform(); }
+static uint64_t rng_state = 0x9E3779B97F4A7C15ULL; /* tests/test_rng.h's generator */
+static double uniform(void) { return test_uniform(&rng_state, 0.0, 1.0); }
 
 static double timer_cost_ns;
 
@@ -237,42 +231,10 @@ static void floor_rows(size_t steps, vds_vehicle *course, double *t, double *t2)
            quantile(t, steps, 0.5) * 1e-3, quantile(t, steps, 0.99) * 1e-3);
 }
 
-/* A random vehicle and constrained problem (the ranges of tests/test_optimize.c). */
+/* A random vehicle and constrained problem (tests/random_problem.h), from the bench's stream. */
 static void random_problem(size_t n, vds_normalization norm, vds_vehicle *v, vds_opt_problem *p)
 {
-    memset(v, 0, sizeof *v);
-    v->n = n;
-    v->u_fd = uni(3.0, 6.0);
-    double cap = 0.0, r_mean = 0.0;
-    for (size_t i = 0; i < n; ++i) {
-        vds_wheel *w = &v->wheel[i];
-        w->r0_m = uni(0.45, 0.55);
-        w->K_x_N = uni(1e5, 5e5);
-        w->traction.law = VDS_TRACTION_EXPONENTIAL;
-        w->traction.mu_px = uni(0.2, 0.9);
-        w->traction.R_z_N = uni(5e3, 3e4);
-        w->traction.k = uni(2.0, 12.0);
-        cap += w->traction.mu_px * w->traction.R_z_N;
-        r_mean += w->r0_m / (double)n;
-    }
-    v->omega0_rad_s = uni(4.0, 10.0) * v->u_fd / r_mean;
-    v->F_sum_N = uni(0.05, 0.7) * cap;
-    vds_opt_problem_default(v, norm, p);
-    if (uniform() < 0.5)
-        for (size_t i = 0; i < n; ++i) {
-            p->u_min[i] = uni(0.6, 0.97) * v->u_fd;
-            p->u_max[i] = uni(1.03, 1.5) * v->u_fd;
-        }
-    if (uniform() < 0.3)
-        for (size_t i = 0; i < n; ++i)
-            p->T_max_N_m[i] = uni(0.8, 2.5) * v->F_sum_N / (double)n * v->wheel[i].r0_m;
-    if (uniform() < 0.2)
-        for (size_t i = 0; i < n; ++i)
-            p->P_max_W[i] = uni(0.8, 3.0) * v->F_sum_N / (double)n * v->omega0_rad_s *
-                            v->wheel[i].r0_m / v->u_fd;
-    if (uniform() < 0.2)
-        for (size_t i = 0; i < n; ++i)
-            p->omega_max_rad_s[i] = v->omega0_rad_s / (uni(0.75, 0.98) * v->u_fd);
+    test_random_problem(&rng_state, n, norm, v, p);
 }
 
 #define RETIME 16 /* the slowest instances of a row, timed again (best of 5) */

@@ -1,6 +1,7 @@
 /* The VDS optimizer against the paper (Table 2), its own optimality conditions, NLopt's SLSQP on
  * random constrained instances, and every feasible fixed-ratio configuration. */
 #include "test_util.h"
+#include "random_problem.h"
 
 #include <stdlib.h>
 #include <string.h>
@@ -302,6 +303,48 @@ static void optimum_beats_feasible_fixed_ratios(void **state)
 }
 
 /* U times c: eta divided by c, same slippages (scale invariance carried by the normalization). */
+/* The work of a call (one-wheel law evaluations, vds_opt_result.iterations) is bounded: over
+ * 1000 random constrained problems per n = 2..16 and normalization (tests/random_problem.h,
+ * cold calls), the worst stays within WORK_PER_WHEEL n + WORK_BASE (docs/optimizer.md, "Bounds
+ * on the work"). Deterministic: counts, not timings. */
+#define WORK_PER_WHEEL 1000
+#define WORK_BASE 2000
+static void work_is_bounded(void **state)
+{
+    (void)state;
+    uint64_t rng = 0x5EEDB0B0ULL;
+    const vds_normalization norms[] = {VDS_NORM_RATIO_SUM, VDS_NORM_MEAN_SPEED, VDS_NORM_POWER,
+                                       VDS_NORM_NONE};
+    for (size_t ni = 0; ni < 4; ++ni)
+        for (size_t n = 2; n <= 16; ++n) {
+            int worst = 0;
+            long sum = 0;
+            int solved = 0;
+            for (int k = 0; k < 1000; ++k) {
+                vds_vehicle v;
+                vds_opt_problem p;
+                test_random_problem(&rng, n, norms[ni], &v, &p);
+                vds_opt_result r;
+                const vds_status st = vds_optimize(&v, &p, NULL, &r);
+                if (st != VDS_OK && st != VDS_INFEASIBLE && st != VDS_IMMOBILIZED)
+                    fail_msg("n = %zu, %s: status %s", n, vds_normalization_name(norms[ni]),
+                             vds_status_name(st));
+                solved += st == VDS_OK;
+                worst = r.iterations > worst ? r.iterations : worst;
+                sum += r.iterations;
+            }
+            if (getenv("VDS_PRINT_WORK"))
+                printf("%-10s n %2zu: work mean %6.1f worst %5d (bound %d), %d solved\n",
+                       vds_normalization_name(norms[ni]), n, (double)sum / 1000.0, worst,
+                       WORK_PER_WHEEL * (int)n + WORK_BASE, solved);
+            if (worst > WORK_PER_WHEEL * (int)n + WORK_BASE)
+                fail_msg("n = %zu, %s: work %d above the bound %d", n,
+                         vds_normalization_name(norms[ni]), worst,
+                         WORK_PER_WHEEL * (int)n + WORK_BASE);
+            assert_true(solved > 250);
+        }
+}
+
 static void ratio_sum_scales(void **state)
 {
     (void)state;
@@ -438,6 +481,7 @@ int main(void)
         cmocka_unit_test(ratio_sum_equalizes_slope_over_radius),
         cmocka_unit_test(random_instances_against_nlopt),
         cmocka_unit_test(optimum_beats_feasible_fixed_ratios),
+        cmocka_unit_test(work_is_bounded),
         cmocka_unit_test(ratio_sum_scales),
         cmocka_unit_test(warm_start_same_answer),
         cmocka_unit_test(bad_problems_and_impossible_states),

@@ -11,6 +11,7 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "test_rng.h"
 #include "vds/model.h"
 
 /* |a - b| <= tol, with both values in the failure message. */
@@ -21,18 +22,6 @@
             fail_msg("%s = %.17g, %s = %.17g: |diff| = %.3g > %.3g", #a, a_, #b, b_,        \
                      fabs(a_ - b_), t_);                                                     \
     } while (0)
-
-/* Deterministic uniform numbers in [lo, hi) for "high entropy" test inputs (xorshift64*). */
-static inline double test_uniform(uint64_t *state, double lo, double hi)
-{
-    uint64_t x = *state;
-    x ^= x >> 12;
-    x ^= x << 25;
-    x ^= x >> 27;
-    *state = x;
-    const uint64_t r = x * 2685821657736338717ULL;
-    return lo + (hi - lo) * ((double)(r >> 11) * (1.0 / 9007199254740992.0));
-}
 
 /* Ranges [lo, hi) of a random vehicle's parameters. omega_0 is drawn through the theoretical
  * speed V = omega_0 r_mean / u_fd, F_sum as a fraction of sum mu R_z. */

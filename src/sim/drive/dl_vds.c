@@ -86,6 +86,7 @@ static vds_status vds_init(void *state, const vds_drive_setup *su, vds_drive_lay
     if (vds_estimator_params_default(veh, dt_est, &ep) != VDS_OK)
         return VDS_ERR_INVALID;
     ep.counts_per_rev = o->sens.encoder_counts_per_rev;
+    ep.traction_every = (int)fmax(1.0, (double)lround(0.01 / dt_est)); /* traction at 100 Hz */
     ep.wheel_inertia_kg_m2 = su->plant->J_kg_m2;
     ep.sigma_ax_m_s2 = fmax(o->sens.imu_accel_noise_m_s2, 1e-6);
     ep.sigma_ground_m_s = fmax(o->sens.ground_noise_m_s, 1e-4);
@@ -123,7 +124,7 @@ static vds_status vds_init(void *state, const vds_drive_setup *su, vds_drive_lay
         snprintf(err, VDS_ERRMSG_LEN, "out of memory");
         return VDS_ERR_NOMEM;
     }
-    gsl_rng_set(o->rng, su->seed);
+    gsl_rng_set(o->rng, drive_rng_seed(su->seed, 0x5E45u)); /* the sensors' own stream */
     o->ax_bias = gsl_ran_flat(o->rng, -1.0, 1.0) * o->sens.imu_accel_bias_m_s2;
     o->ay_bias = gsl_ran_flat(o->rng, -1.0, 1.0) * o->sens.imu_accel_bias_m_s2;
     o->out = o->ctrl.last;

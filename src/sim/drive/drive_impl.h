@@ -10,6 +10,11 @@
 vds_status course_alloc(vds_course *c, double length_m, double margin_m);
 void course_integrate(vds_course *c, double (*kappa)(const void *ctx, double s), const void *ctx);
 
+/* A 32-bit generator seed from a run's seed (splitmix64's finalizer): GSL's MT19937 keeps only
+ * the low 32 bits of its seed and maps 0 to 4357, so the raw seed would give seeds 0, 4357 and
+ * 2^32 one stream. */
+unsigned long drive_rng_seed(unsigned long seed, unsigned long stream);
+
 /* How many plant steps of dt make a controller period (at least 1). */
 long drive_period_steps(double period_s, double dt_s);
 

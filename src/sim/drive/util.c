@@ -1,4 +1,5 @@
 /* Small helpers of the time-domain vehicle (drive_impl.h). */
+#include <stdint.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -45,4 +46,14 @@ void drive_delay_free(drive_delay *d)
 {
     free(d->buf);
     d->buf = NULL;
+}
+
+unsigned long drive_rng_seed(unsigned long seed, unsigned long stream)
+{
+    uint64_t x = (uint64_t)seed * 0x100000001B3ULL ^ (uint64_t)stream;
+    x += 0x9E3779B97F4A7C15ULL;
+    x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+    x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+    x ^= x >> 31;
+    return (unsigned long)(x >> 32);
 }

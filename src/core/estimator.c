@@ -83,8 +83,25 @@ static void load_transfer_setup(vds_estimator *e, const vds_vehicle_spec *spec)
         R_axle[a] += spec->model.wheel[i].traction.R_z_N;
         W += spec->model.wheel[i].traction.R_z_N;
     }
+    /* the wheels' positions from the centre of mass (x forward, y left) and the unsteered
+     * axles' mean position x_ref (every axle but the first, as the plant steers) */
+    double Wx = 0.0, x_unsteered = 0.0;
+    int n_unsteered = 0;
+    for (size_t i = 0; i < n; ++i)
+        Wx += spec->model.wheel[i].traction.R_z_N * spec->geometry.axle_x_m[spec->info[i].axle - 1];
+    const double x_cg = Wx / W;
+    for (int a = 1; a < na; ++a)
+        if (on_axle[a] > 0) {
+            x_unsteered += x_cg - spec->geometry.axle_x_m[a];
+            ++n_unsteered;
+        }
+    e->x_ref_m = n_unsteered > 0 ? x_unsteered / n_unsteered : 0.0;
+    const double B = spec->geometry.tread_m > 0.0 ? spec->geometry.tread_m : 1.0;
     for (size_t i = 0; i < n; ++i) {
         const int a = spec->info[i].axle - 1;
+        e->x_m[i] = x_cg - spec->geometry.axle_x_m[a];
+        e->y_m[i] = spec->info[i].side == VDS_SIDE_LEFT ? 0.5 * B
+                    : spec->info[i].side == VDS_SIDE_RIGHT ? -0.5 * B : 0.0;
         /* a wheel carries its axle's share divided among the axle's wheels */
         e->x_rel_m[i] = (spec->geometry.axle_x_m[a] - x_mean) / (double)on_axle[a];
         e->side[i] = spec->info[i].side == VDS_SIDE_LEFT ? 1 : spec->info[i].side == VDS_SIDE_RIGHT ? -1 : 0;
@@ -226,11 +243,17 @@ static void speed_predict(vds_estimator *e, double a_x)
     e->V_hist[e->hist_pos] = e->V;
 }
 
-/* The speed of wheel i's centre along the body axis, V_x - side r B / 2 (a left wheel, side
- * +1, is the inner one in a left turn, yaw rate r > 0): each wheel's own path in a turn. */
-static double wheel_path_speed(const vds_estimator *e, size_t i, double V_x, double yaw_rate)
+/* The speed of wheel i's centre along its own heading: with the wheel at (x_i, y_i) from the
+ * centre of mass (x forward, y left), steered by delta_i, and the body's lateral speed taken
+ * from the unsteered axles rolling without sideslip (V_y = -r x_ref, the kinematic turn):
+ *   v_i = (V_x - r y_i) cos delta_i + r (x_i - x_ref) sin delta_i.
+ * In a left turn (r > 0) the left wheels are the inner ones; a steered wheel on a tight turn
+ * travels faster than its axle's centre (1 / cos delta). */
+static double wheel_path_speed(const vds_estimator *e, size_t i, double V_x, double yaw_rate,
+                               double delta)
 {
-    return V_x - (double)e->side[i] * yaw_rate * 0.5 * e->tread_m;
+    return (V_x - yaw_rate * e->y_m[i]) * cos(delta) +
+           yaw_rate * (e->x_m[i] - e->x_ref_m) * sin(delta);
 }
 
 /* The slip stiffness C = mu k R_z of wheel i from its linear-regime estimate (r0, r0 / C). */
@@ -323,7 +346,8 @@ static int sample_ok(const vds_estimator *e, const vds_sensor_sample *z)
         return 0;
     for (size_t i = 0; i < e->n; ++i)
         if (!isfinite(z->counts[i]) || z->counts[i] != floor(z->counts[i]) ||
-            fabs(z->counts[i]) > 9e15 || !isfinite(z->torque_N_m[i]))
+            fabs(z->counts[i]) > 9e15 || !isfinite(z->torque_N_m[i]) ||
+            !(fabs(z->steer_rad[i]) < 1.4))
             return 0;
     return 1;
 }
@@ -352,7 +376,7 @@ static void fill_estimate(vds_estimator *e, const vds_sensor_sample *z, vds_esti
         const double s0 = e->p.mu_std_prior;
         o->mu_std[i] = 1.0 / sqrt(e->mu_info[i] + 1.0 / (s0 * s0));
         o->identifiable[i] = o->mu_std[i] <= e->p.mu_std_max;
-        o->v_path_m_s[i] = wheel_path_speed(e, i, e->V, z->yaw_rate_rad_s);
+        o->v_path_m_s[i] = wheel_path_speed(e, i, e->V, z->yaw_rate_rad_s, z->steer_rad[i]);
         const double Vt = o->omega_rad_s[i] * o->r0_m[i];
         o->s[i] = Vt > 1e-6 ? 1.0 - o->v_path_m_s[i] / Vt : 0.0;
     }
@@ -392,8 +416,9 @@ vds_status vds_estimator_update(vds_estimator *e, const vds_sensor_sample *z, vd
     for (size_t i = 0; i < e->n; ++i) /* a free-rolling wheel (no torque, no force) measures V */
         if (fabs(z->torque_N_m[i]) < e->p.free_torque_N_m &&
             fabs(e->w_x[i][2]) * e->r_nom_m[i] < e->p.free_torque_N_m)
-            speed_correct(e, e->w_x[i][1] * e->lin[i][0] -
-                                 wheel_path_speed(e, i, e->V, z->yaw_rate_rad_s),
+            speed_correct(e, (e->w_x[i][1] * e->lin[i][0] -
+                              wheel_path_speed(e, i, e->V, z->yaw_rate_rad_s, z->steer_rad[i])) /
+                                 cos(z->steer_rad[i]),
                           e->p.sigma_free_m_s * e->p.sigma_free_m_s);
     ++e->last.samples;
     vds_estimate *o = &e->last;
@@ -402,22 +427,21 @@ vds_status vds_estimator_update(vds_estimator *e, const vds_sensor_sample *z, vd
      * force observer's noise in the regressor, which would otherwise bias the slope, by the
      * square root of traction_every; a mean of a linear relation keeps it) */
     e->acc_n += 1.0;
-    e->acc_V += e->V;
-    e->acc_yaw += z->yaw_rate_rad_s;
     for (size_t i = 0; i < e->n; ++i) {
+        e->acc_v[i] += o->v_path_m_s[i];
         e->acc_omega[i] += e->w_x[i][1];
         e->acc_F[i] += o->F_x_N[i];
         e->acc_R[i] += o->R_z_N[i];
     }
     if (o->samples % (unsigned)e->p.traction_every == 0) {
-        const double m = 1.0 / e->acc_n, V = m * e->acc_V, yaw = m * e->acc_yaw;
+        const double m = 1.0 / e->acc_n;
         for (size_t i = 0; i < e->n; ++i) {
-            const double v_i = wheel_path_speed(e, i, V, yaw);
+            const double v_i = m * e->acc_v[i];
             if (v_i > 0.3 && m * e->acc_omega[i] * e->r_nom_m[i] > 0.3)
                 traction_update(e, i, v_i, m * e->acc_omega[i], m * e->acc_F[i], m * e->acc_R[i]);
-            e->acc_omega[i] = e->acc_F[i] = e->acc_R[i] = 0.0;
+            e->acc_v[i] = e->acc_omega[i] = e->acc_F[i] = e->acc_R[i] = 0.0;
         }
-        e->acc_n = e->acc_V = e->acc_yaw = 0.0;
+        e->acc_n = 0.0;
     }
     fill_estimate(e, z, o);
     /* the resistance low-passed with f_sum_tau_s: the force observers' sum and the IMU's m a_x

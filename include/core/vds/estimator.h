@@ -26,9 +26,11 @@
  *   4. Resistance from the force balance: F_sum = sum F_i - m a_x (Eq. 2 with the
  *      acceleration force moved to the left), low-passed with f_sum_tau_s (0.3 s).
  *   5. Traction parameters per wheel, every traction_every samples on the means of the
- *      samples since the last step (a boxcar), each wheel at its own path speed
- *      v_i = V_x - side r B / 2 (r the IMU's yaw rate: in a turn the outer wheels travel
- *      faster), in two decoupled steps (the slip-slope method):
+ *      samples since the last step (a boxcar), each wheel at its own path speed along its
+ *      heading, v_i = (V_x - r y_i) cos delta_i + r (x_i - x_ref) sin delta_i (r the IMU's yaw
+ *      rate, delta_i the measured steering angle, x_ref the unsteered axles' mean position,
+ *      where the body's lateral speed is taken as zero: in a turn the outer and the steered
+ *      wheels travel faster), in two decoupled steps (the slip-slope method):
  *      a. the rolling radius r0 and the slip stiffness C = mu k R_z from the lower part of the
  *         law (samples with F / (mu R_z) below linear_y_max): v_i / omega = r0 (1 - s) with
  *         s = g / C, g = -mu R_z ln(1 - F / (mu R_z)) (F itself at small forces; mu the
@@ -103,6 +105,8 @@ typedef struct {
     double torque_N_m[VDS_MAX_WHEELS]; /**< measured motor torque at the wheel [N m] */
     double a_x_m_s2, a_y_m_s2;         /**< IMU accelerations [m/s^2] */
     double yaw_rate_rad_s;             /**< IMU yaw rate [rad/s] */
+    double steer_rad[VDS_MAX_WHEELS];  /**< each wheel's steering angle [rad] (0: unsteered),
+                                            |delta| < 1.4 */
     int ground_valid;                  /**< 1: ground_speed_m_s is a new (delayed) measurement */
     double ground_speed_m_s;           /**< ground speed [m/s], measured ground_delay_samples ago */
 } vds_sensor_sample;
@@ -113,7 +117,7 @@ typedef struct {
     double a_x_bias_m_s2;              /**< accelerometer bias */
     double omega_rad_s[VDS_MAX_WHEELS];/**< wheel speeds */
     double F_x_N[VDS_MAX_WHEELS];      /**< circumferential forces */
-    double v_path_m_s[VDS_MAX_WHEELS]; /**< each wheel centre's speed: V_x - side yaw_rate B / 2 */
+    double v_path_m_s[VDS_MAX_WHEELS]; /**< each wheel centre's speed along its heading (5.) */
     double s[VDS_MAX_WHEELS];          /**< slips s = 1 - v_path / (omega r0) */
     double R_z_N[VDS_MAX_WHEELS];      /**< normal loads */
     double F_sum_N;                    /**< resistance to motion */
@@ -146,7 +150,10 @@ typedef struct {
     double lin[VDS_MAX_WHEELS][2], lin_info[VDS_MAX_WHEELS][2][2], lin_eta[VDS_MAX_WHEELS][2];
     double F_sum_f, F_sum_gain;        /* the low-passed resistance */
     unsigned long F_sum_n;
-    double acc_n, acc_V, acc_yaw, acc_omega[VDS_MAX_WHEELS], acc_F[VDS_MAX_WHEELS], acc_R[VDS_MAX_WHEELS];
+    double acc_n, acc_v[VDS_MAX_WHEELS], acc_omega[VDS_MAX_WHEELS], acc_F[VDS_MAX_WHEELS],
+        acc_R[VDS_MAX_WHEELS];
+    double x_m[VDS_MAX_WHEELS], y_m[VDS_MAX_WHEELS]; /* wheel positions from the centre of mass */
+    double x_ref_m;                    /* the unsteered axles' mean x (no sideslip there) */
     double mu[VDS_MAX_WHEELS], muP[VDS_MAX_WHEELS];
     double y_peak[VDS_MAX_WHEELS];     /* the largest F / R_z seen lately (a lower bound of mu) */
     double mu_info[VDS_MAX_WHEELS];    /* information on mu lately, at max(mu, mu_prior) */

@@ -156,6 +156,8 @@ static void sense(est_state *o, const vds_drive_view *v, vds_sensor_sample *z)
     z->a_x_m_s2 = s->a_x_m_s2 + o->ax_bias + gsl_ran_gaussian(o->rng, o->sens.imu_accel_noise_m_s2);
     z->a_y_m_s2 = s->a_y_m_s2 + o->ay_bias + gsl_ran_gaussian(o->rng, o->sens.imu_accel_noise_m_s2);
     z->yaw_rate_rad_s = s->r_rad_s + gsl_ran_gaussian(o->rng, o->sens.imu_yaw_noise_rad_s);
+    for (size_t i = 0; i < o->n; ++i) /* the steering angles, as the steering system knows them */
+        z->steer_rad[i] = s->delta_rad[i];
 }
 
 /* The estimator against the truth, and the convergence after patch edges. */

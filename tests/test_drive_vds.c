@@ -48,7 +48,7 @@ static double extra(const vds_drive_metrics *m, const char *name)
 }
 
 /* On nsl at fixed omega_0 (the paper's setting): within 1 % of the oracle's mean speed and not
- * below locked (measured over 500 m: vds 4.1220, oracle 4.1359, locked 4.1017 m/s). */
+ * below locked (measured over 500 m: vds 4.1207, oracle 4.1359, locked 4.1017 m/s). */
 static void nsl_fixed_omega0_close_to_the_oracle(void **state)
 {
     (void)state;
@@ -72,8 +72,8 @@ static void nsl_fixed_omega0_close_to_the_oracle(void **state)
 }
 
 /* On a circle of 30 m at equal power (50 kW): less slip loss than locked, and faster (measured
- * over 500 m: slip 4349 W against 4732 W; 3.2918 against 3.2653 m/s); at equal speed (3.5 m/s)
- * less slip loss and less energy per km (4583 W against 5075 W; 4218.5 against 4256.9 Wh/km). */
+ * over 500 m: slip 4346 W against 4732 W; 3.2916 against 3.2653 m/s); at equal speed (3.5 m/s)
+ * less slip loss and less energy per km (4584 W against 5075 W; 4218.4 against 4256.9 Wh/km). */
 static void circle_loses_less_to_slip_than_locked(void **state)
 {
     (void)state;
@@ -96,6 +96,30 @@ static void circle_loses_less_to_slip_than_locked(void **state)
     printf("speed 3.5 m/s: slip loss vds %.0f W, locked %.0f W; %.1f and %.1f Wh/km\n",
            vds.slip_power_loss_mean_W, locked.slip_power_loss_mean_W, vds.energy_Wh_per_km,
            locked.energy_Wh_per_km);
+    assert_true(vds.slip_power_loss_mean_W < locked.slip_power_loss_mean_W);
+    assert_true(vds.energy_Wh_per_km < locked.energy_Wh_per_km);
+    vds_course_free(&c);
+}
+
+/* A tight turn (12 m circle, fixed omega_0, 300 m): the wheels' own paths differ by several
+ * percent; the estimated VDS (steering angles and yaw rate in its path speeds) is faster than
+ * locked by more than 2 % with less slip loss and less energy per km, and within 1 % of the
+ * oracle (measured: 4.0221 against 3.8686 and 4.0320 m/s; 6977 against 9331 W). */
+static void tight_turn_beats_locked(void **state)
+{
+    (void)state;
+    vds_course c;
+    assert_int_equal(vds_course_make("circle:12", 300.0, 50.0, &c, err), VDS_OK);
+    vds_drive_config cfg = vds_drive_config_default();
+    cfg.distance_m = 300.0;
+    const vds_drive_metrics vds = run(&nsl, &c, &cfg, "vds");
+    const vds_drive_metrics oracle = run(&nsl, &c, &cfg, "vds-oracle");
+    const vds_drive_metrics locked = run(&nsl, &c, &cfg, "locked");
+    printf("circle 12 m: V vds %.4f, oracle %.4f, locked %.4f m/s; slip %.0f, %.0f, %.0f W\n",
+           vds.V_mean_m_s, oracle.V_mean_m_s, locked.V_mean_m_s, vds.slip_power_loss_mean_W,
+           oracle.slip_power_loss_mean_W, locked.slip_power_loss_mean_W);
+    assert_true(vds.V_mean_m_s > 1.02 * locked.V_mean_m_s);
+    assert_true(vds.V_mean_m_s >= 0.99 * oracle.V_mean_m_s);
     assert_true(vds.slip_power_loss_mean_W < locked.slip_power_loss_mean_W);
     assert_true(vds.energy_Wh_per_km < locked.energy_Wh_per_km);
     vds_course_free(&c);
@@ -158,6 +182,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(nsl_fixed_omega0_close_to_the_oracle),
         cmocka_unit_test(circle_loses_less_to_slip_than_locked),
+        cmocka_unit_test(tight_turn_beats_locked),
         cmocka_unit_test(mud_patch_never_stuck),
         cmocka_unit_test(latency_is_a_setting),
     };

@@ -65,7 +65,7 @@ static void table2_case3_optimum(void **state)
 static double zero_at(const vds_zero_force *z, int nz, int axle)
 {
     for (int i = 0; i < nz; ++i)
-        if (z[i].axle == axle)
+        if (z[i].group == axle)
             return z[i].p;
     fail_msg("no zero-force ratio for axle %d", axle);
     return NAN;

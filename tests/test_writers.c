@@ -281,16 +281,15 @@ static void series_csv_header_survives_hostile_wheel_names(void **state)
 
 static int have_gnuplot(void) { return system("command -v gnuplot >/dev/null 2>&1") == 0; }
 
-static void write_sweeps(const vds_vehicle_spec *veh, const char *dir)
+/* The three sweeps into sw[3] (the caller frees them) and their CSV files into dir. */
+static void write_sweeps(const vds_vehicle_spec *veh, const char *dir, vds_study_sweep *sw)
 {
     for (int k = 1; k <= 3; ++k) {
-        vds_study_sweep sw;
-        assert_int_equal(vds_study_sweep_run(veh, (vds_sweep_case)k, 21, 1e-8, &sw), VDS_OK);
+        assert_int_equal(vds_study_sweep_run(veh, (vds_sweep_case)k, 21, 1e-8, &sw[k - 1]), VDS_OK);
         char name[64], path[512];
         snprintf(name, sizeof name, "sweep-case-%s.csv", out_case_name((vds_sweep_case)k));
         snprintf(path, sizeof path, "%s/%s", dir, name);
-        assert_int_equal(out_sweep_csv("test", path, &sw), 0);
-        vds_study_sweep_free(&sw);
+        assert_int_equal(out_sweep_csv("test", path, &sw[k - 1]), 0);
     }
 }
 
@@ -317,9 +316,10 @@ static void gnuplot_runs_no_code_from_names(void **state)
     char path[512];
     snprintf(path, sizeof path, "%s/course-1s.csv", dir);
     assert_int_equal(out_series_csv("test", path, &veh, &r, 0, r.n_points, 1), 0);
-    snprintf(path, sizeof path, "%s/course-all.csv", dir);
-    assert_int_equal(out_series_csv("test", path, &veh, &r, 0, r.n_points, 1), 0);
-    write_sweeps(&veh, dir);
+    snprintf(path, sizeof path, "%s/course-envelope.csv", dir);
+    assert_int_equal(out_envelope_csv("test", path, &veh, &r, 20), 0);
+    vds_study_sweep sweeps[3];
+    write_sweeps(&veh, dir, sweeps);
     report_fig_ctx fc;
     memset(&fc, 0, sizeof fc);
     fc.vehicle = veh.name;
@@ -331,10 +331,14 @@ static void gnuplot_runs_no_code_from_names(void **state)
     fc.seed = 1;
     fc.course = &r;
     fc.window_m = 1.0;
-    fc.eta_max = 0.88;
-    fc.u1_opt = 4.77;
-    fc.eta_open = fc.eta_vds = 0.9;
-    fc.V_open = fc.V_vds = 4.0;
+    fc.sweeps = sweeps;
+    for (size_t i = 0; i < 4; ++i)
+        fc.r0_m[i] = veh.model.wheel[i].r0_m;
+    fc.eta_max = sweeps[2].optimum.eta_vmp;
+    fc.u1_opt = sweeps[2].optimum.u1;
+    fc.s_dv_min = sweeps[2].optimum.s_dv;
+    fc.eta_I_from = fc.eta_II_from = 0.6;
+    fc.eta_I_to = fc.eta_II_to = 1.0;
     assert_int_equal(report_write_figure_scripts("test", dir, &fc), 0);
     for (size_t k = 0; k < report_figure_count(); ++k) {
         char name[128], title[160];
@@ -365,6 +369,8 @@ static void gnuplot_runs_no_code_from_names(void **state)
     snprintf(path, sizeof path, "%s/PWNED", dir);
     assert_true(exists(path));
     vds_sim_result_free(&r);
+    for (int k = 0; k < 3; ++k)
+        vds_study_sweep_free(&sweeps[k]);
 }
 
 /* ---- atomic files ------------------------------------------------------------------------------ */

@@ -14,6 +14,8 @@
 #ifndef VDS_PAPER_REFERENCE_H
 #define VDS_PAPER_REFERENCE_H
 
+#include "vds/vehicle.h"
+
 #ifdef __cplusplus
 extern "C" {
 #endif
@@ -57,6 +59,20 @@ const vds_paper_value *vds_paper_entry(vds_paper_id id);
 
 /** The printed value of id; NAN for an id outside the list. */
 double vds_paper(vds_paper_id id);
+
+/** 1 if |ours - printed| is at most half a unit of the last printed decimal (the printed value
+ *  is ours rounded), else 0 (also for a value that is not finite). */
+int vds_paper_reproduced(const vds_paper_value *p, double ours);
+
+/**
+ * 1 if spec is the paper's vehicle: equal to the preset paper-4x4 in every quantity the study
+ * uses (wheel count, axles and sides, r0, K_x, traction law, mu_px, R_z, k, u_fd, omega_0,
+ * F_sum, mass, g, tread, wheelbase, C_alpha, axle positions, and no motor limits), each to a
+ * relative 1e-9. Names and the time-domain parameters are not compared: data/paper-4x4.json
+ * is the paper's vehicle, paper-4x4-ev (with motor limits) and the axle-equivalent
+ * data/paper-2x-axle.json are not. 0 for NULL.
+ */
+int vds_is_paper_vehicle(const vds_vehicle_spec *spec);
 
 #ifdef __cplusplus
 }

@@ -41,3 +41,44 @@ double vds_paper(vds_paper_id id)
     const vds_paper_value *p = vds_paper_entry(id);
     return p ? p->value : NAN;
 }
+
+int vds_paper_reproduced(const vds_paper_value *p, double ours)
+{
+    if (!p || !isfinite(ours))
+        return 0;
+    const double half = 0.5 * pow(10.0, -p->decimals);
+    return fabs(ours - p->value) <= half * (1.0 + 1e-9);
+}
+
+static int same(double a, double b)
+{
+    if (a == b) /* also two infinities (no motor limit) */
+        return 1;
+    return isfinite(a) && isfinite(b) && fabs(a - b) <= 1e-9 * fmax(fabs(a), fabs(b));
+}
+
+int vds_is_paper_vehicle(const vds_vehicle_spec *spec)
+{
+    vds_vehicle_spec p;
+    if (!spec || vds_vehicle_preset("paper-4x4", &p) != VDS_OK || spec->model.n != p.model.n)
+        return 0;
+    const vds_vehicle *a = &spec->model, *b = &p.model;
+    int eq = same(a->u_fd, b->u_fd) && same(a->omega0_rad_s, b->omega0_rad_s) &&
+             same(a->F_sum_N, b->F_sum_N) && same(spec->mass_kg, p.mass_kg) &&
+             same(spec->g_m_s2, p.g_m_s2) && same(spec->geometry.tread_m, p.geometry.tread_m) &&
+             same(spec->geometry.wheelbase_m, p.geometry.wheelbase_m) &&
+             same(spec->geometry.cornering_stiffness_N_rad, p.geometry.cornering_stiffness_N_rad) &&
+             spec->geometry.n_axles == p.geometry.n_axles;
+    for (int k = 0; eq && k < p.geometry.n_axles && k < VDS_MAX_AXLES; ++k)
+        eq = same(spec->geometry.axle_x_m[k], p.geometry.axle_x_m[k]);
+    for (size_t i = 0; eq && i < b->n; ++i) {
+        const vds_wheel *x = &a->wheel[i], *y = &b->wheel[i];
+        const vds_wheel_info *s = &spec->info[i], *t = &p.info[i];
+        eq = same(x->r0_m, y->r0_m) && same(x->K_x_N, y->K_x_N) &&
+             x->traction.law == y->traction.law && same(x->traction.mu_px, y->traction.mu_px) &&
+             same(x->traction.R_z_N, y->traction.R_z_N) && same(x->traction.k, y->traction.k) &&
+             s->axle == t->axle && s->side == t->side && same(s->T_max_N_m, t->T_max_N_m) &&
+             same(s->omega_max_rad_s, t->omega_max_rad_s) && same(s->P_max_W, t->P_max_W);
+    }
+    return eq;
+}

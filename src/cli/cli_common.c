@@ -15,6 +15,50 @@ const char cli_exit_io[] =
     "a file cannot be read or written (standard output included), or out of memory";
 const char cli_exit_numeric[] = "a solver did not converge (a bug: please report it)";
 
+int cli_apply_overrides(const char *cmd, const cli_command *c, const cli_override_opt *o,
+                        vds_vehicle_spec *spec, double *grade_deg)
+{
+    const size_t n = spec->model.n;
+    double vals[VDS_MAX_WHEELS];
+    *grade_deg = NAN;
+    if (o->mu) {
+        if (!cli_parse_list(cmd, cli_find(c, "mu"), o->mu, n, vals))
+            return VDS_EXIT_USAGE;
+        for (size_t i = 0; i < n; ++i)
+            spec->model.wheel[i].traction.mu_px = vals[i];
+    }
+    if (o->radius) {
+        if (!cli_parse_list(cmd, cli_find(c, "radius"), o->radius, n, vals))
+            return VDS_EXIT_USAGE;
+        for (size_t i = 0; i < n; ++i)
+            spec->model.wheel[i].r0_m = vals[i];
+        if (spec->speed_from_V_a_star) /* keep V_a* as the file gives it */
+            spec->model.omega0_rad_s = vds_omega0_for_V_a_star(&spec->model, spec->V_a_star_m_s);
+    }
+    if (!isnan(o->F_sum_N)) /* at the file's grade: --grade then changes the grade part */
+        spec->model.F_sum_N = o->F_sum_N;
+    if (!isnan(o->grade_deg)) {
+        const double old = spec->resistance_from_parts ? spec->resistance.grade_deg : 0.0;
+        const double rad = 3.14159265358979323846 / 180.0;
+        const double F = spec->model.F_sum_N +
+                         spec->mass_kg * spec->g_m_s2 * (sin(o->grade_deg * rad) - sin(old * rad));
+        if (!(fabs(F) <= VDS_F_SUM_MAX_N)) {
+            fprintf(stderr, "vds %s: option --grade: value %.10g gives F_sum = %.6g N; allowed: "
+                            "|F_sum| <= 1e9 N\n", cmd, o->grade_deg, F);
+            return VDS_EXIT_USAGE;
+        }
+        spec->model.F_sum_N = F;
+        spec->resistance.grade_deg = o->grade_deg;
+        *grade_deg = o->grade_deg;
+    }
+    if (vds_vehicle_check(&spec->model) != VDS_OK) {
+        fprintf(stderr, "vds %s: the vehicle with --mu, --radius, --F-sum or --grade is outside the "
+                        "model's domain (docs/vehicle-file.md)\n", cmd);
+        return VDS_EXIT_USAGE;
+    }
+    return VDS_EXIT_OK;
+}
+
 void cli_course_to_config(const cli_course_opt *c, vds_sim_config *cfg)
 {
     cfg->seed = (unsigned long)c->seed;

@@ -69,6 +69,33 @@ typedef struct {
      .metavar = "T", .help = "threads for the Monte Carlo (OpenMP); results do not depend on it", \
      .dval = 0, .deflt = "all cores", .lo = 1, .hi = 1024}
 
+/* Parametric overrides of the vehicle's conditions (vds eval, vds optimize). */
+typedef struct {
+    const char *mu, *radius; /* lists, one value per wheel or one for all */
+    double F_sum_N;          /* NAN: the file's */
+    double grade_deg;        /* NAN: the file's */
+} cli_override_opt;
+
+#define CLI_OVERRIDE_OPTIONS(type, member)                                                       \
+    {.name = "mu", .kind = CLI_LIST, .offset = offsetof(type, member.mu), .metavar = "LIST",     \
+     .help = "peak friction coefficients mu_px, replacing the file's", .lo = 1e-3, .hi = 5.0},   \
+    {.name = "radius", .kind = CLI_LIST, .offset = offsetof(type, member.radius),                \
+     .metavar = "LIST", .help = "rolling radii in the driven mode r0 [m], replacing the file's "  \
+     "(omega_0 follows when the file gives V_a*)", .lo = 0.01, .hi = 10.0},                       \
+    {.name = "F-sum", .kind = CLI_REAL, .offset = offsetof(type, member.F_sum_N), .metavar = "N", \
+     .help = "total resistance to motion F_sum [N] (Eq. 2), replacing the file's", .dval = NAN,  \
+     .deflt = "the file's", .lo = -1e9, .hi = 1e9},                                              \
+    {.name = "grade", .kind = CLI_REAL, .offset = offsetof(type, member.grade_deg),              \
+     .metavar = "DEG", .help = "road grade [deg], negative downhill: F_sum changes by m g "      \
+     "(sin(grade) - sin(the file's grade, 0 unless given by Eq. 2's parts)); loads unchanged",   \
+     .dval = NAN, .deflt = "the file's", .lo = -89.0, .hi = 89.0}
+
+/* Applies the overrides in the order mu, radius, F_sum, grade (docs/simulation.md, "Parametric
+ * overrides"). *grade_deg gets the grade the vehicle is on afterwards (NAN: the file's). Returns
+ * an exit code after a message naming the option. */
+int cli_apply_overrides(const char *cmd, const cli_command *c, const cli_override_opt *o,
+                        vds_vehicle_spec *spec, double *grade_deg);
+
 /* Copies distance, step and seed into a simulation configuration. */
 void cli_course_to_config(const cli_course_opt *c, vds_sim_config *cfg);
 /* Checks the course and loads its terrain for the vehicle; returns an exit code. */

@@ -72,8 +72,8 @@ void cli_allowed_text(const cli_opt *o, char *buf, size_t cap)
         snprintf(buf, cap, "%s %s value <= %s", lo, o->lo_open ? "<" : "<=", hi);
         return;
     case CLI_LIST:
-        snprintf(buf, cap, "one number per wheel, separated by commas, each %s %s value <= %s", lo,
-                 o->lo_open ? "<" : "<=", hi);
+        snprintf(buf, cap, "one number per wheel, separated by commas, or one number for every "
+                 "wheel; each %s %s value <= %s", lo, o->lo_open ? "<" : "<=", hi);
         return;
     case CLI_WHOLE:
         snprintf(buf, cap, "a whole number from %s to %s", lo, hi);
@@ -201,9 +201,14 @@ int cli_parse_list(const char *cmd, const cli_opt *o, const char *text, size_t n
             break;
         p = comma + 1;
     }
+    if (count == 1 && n > 1) { /* one value for every wheel */
+        for (size_t i = 1; i < n; ++i)
+            out[i] = out[0];
+        return 1;
+    }
     if (count != n) {
-        fprintf(stderr, "vds %s: option --%s: %zu values given; the vehicle has %zu wheels, one "
-                        "value each\n", cmd, o->name, count, n);
+        fprintf(stderr, "vds %s: option --%s: %zu values given; the vehicle has %zu wheels: one "
+                        "value each, or one value for every wheel\n", cmd, o->name, count, n);
         return 0;
     }
     return 1;

@@ -7,11 +7,14 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "escape.h"
+#include "outputs.h"
+#include "vds/fair.h"
 #include "vds/optimize.h"
+#include "vds/warnings.h"
 
 typedef struct {
     cli_vehicle_opt vehicle;
-    const char *mu, *radius;
+    cli_override_opt over;
     int norm;
     double sum, u_min, u_max;
     int no_skid;
@@ -26,13 +29,9 @@ static const cli_choice norm_choices[] = {
 
 static const cli_opt optimize_opts[] = {
     CLI_VEHICLE_OPTIONS(optimize_args, vehicle),
-    {.name = "mu", .kind = CLI_LIST, .offset = offsetof(optimize_args, mu), .metavar = "LIST",
-     .help = "peak friction coefficients, replacing the file's mu_px", .lo = 1e-3, .hi = 5.0},
-    {.name = "radius", .kind = CLI_LIST, .offset = offsetof(optimize_args, radius),
-     .metavar = "LIST", .help = "rolling radii in the driven mode [m], replacing the file's r0_m",
-     .lo = 0.01, .hi = 10.0},
+    CLI_OVERRIDE_OPTIONS(optimize_args, over),
     {.name = "norm", .kind = CLI_CHOICE, .offset = offsetof(optimize_args, norm), .metavar = "NAME",
-     .help = "normalization (see above)", .ival = VDS_NORM_RATIO_SUM, .choices = norm_choices},
+     .help = "normalization (see above)", .ival = VDS_NORM_POWER, .choices = norm_choices},
     {.name = "sum", .kind = CLI_REAL, .offset = offsetof(optimize_args, sum), .metavar = "VALUE",
      .help = "the normalization's target: U, K or P [W] (see above)", .dval = NAN,
      .deflt = "as above", .lo = 1e-6, .hi = 1e12},
@@ -66,13 +65,17 @@ static const cli_exit_doc optimize_exits[] = {
 static const cli_command optimize_cmd = {
     "optimize",
     "Finds the virtual gear ratios u_i (Eq. 23) that maximize eta_vmp (Eq. 30). eta is\n"
-    "unbounded under u -> c u, so the problem is normalized (docs/optimizer.md):\n"
-    "  ratio-sum   sum u_i = U            default U = n u_fd\n"
-    "  mean-speed  sum 1/u_i = K          default K = n / u_fd\n"
+    "unbounded under u -> c u, so the problem is normalized (docs/optimizer.md), which says\n"
+    "what is held equal against the base drivelines:\n"
     "  power       sum T_i omega_i = P    default P = the open-differential wheel power [W]\n"
-    "  none        bounds only\n"
+    "                                     (the default: equal power)\n"
+    "  mean-speed  sum 1/u_i = K          default K = n / u_fd (equal mean wheel speed)\n"
+    "  ratio-sum   sum u_i = U            default U = n u_fd (the paper's Case III reading;\n"
+    "                                     the mean wheel speed may rise)\n"
+    "  none        bounds only (eta then measures the bounds; a warning says so)\n"
     "Constraints: u_min <= u_i <= u_max (default 0.1 u_fd .. 2 u_fd), no skid F_i >= 0\n"
-    "(default), and the motor limits of the vehicle file (T_max_N_m, omega_max_rad_s, P_max_W).\n",
+    "(default), and the motor limits of the vehicle file (T_max_N_m, omega_max_rad_s, P_max_W).\n"
+    "--mu, --radius, --F-sum and --grade change the conditions. Warnings go to stderr.\n",
     optimize_opts, CLI_COUNT(optimize_opts), optimize_exits, CLI_COUNT(optimize_exits)};
 
 static double target_of(const vds_opt_problem *p)
@@ -87,20 +90,25 @@ static double target_of(const vds_opt_problem *p)
 }
 
 static cJSON *result_json(const vds_vehicle_spec *spec, const vds_opt_problem *p,
-                          const vds_opt_result *r)
+                          const vds_opt_result *r, double grade, const vds_warnings *w)
 {
     const int ok = r->status == VDS_OK;
-    cJSON *o = cJSON_CreateObject();
+    cJSON *o = out_json_object();
     cJSON_AddStringToObject(o, "status", vds_status_word(r->status));
     cJSON_AddStringToObject(o, "vehicle", spec->name);
     cJSON_AddStringToObject(o, "normalization", vds_normalization_name(p->norm));
     cli_json_number(o, "normalization_target", target_of(p));
+    char held[320];
+    cJSON_AddStringToObject(o, "held_equal",
+                            vds_fair_held_equal(p->norm, target_of(p), VDS_DRIVELINE_OPEN,
+                                                spec->model.n, spec->model.u_fd, held, sizeof held));
     cJSON_AddBoolToObject(o, "no_skid", p->no_skid);
-    cli_json_number(o, "omega_0", spec->model.omega0_rad_s);
-    cli_json_number(o, "F_sum", spec->model.F_sum_N);
+    cli_json_number(o, "omega_0_rad_s", spec->model.omega0_rad_s);
+    cli_json_number(o, "F_sum_N", spec->model.F_sum_N);
+    cli_json_number(o, "grade_deg", grade);
     cli_json_number(o, "eta_vmp", ok ? r->state.eta_vmp : NAN);
-    cli_json_number(o, "V_x", ok ? r->state.V_x_m_s : NAN);
-    cli_json_number(o, "V_a_star", spec->model.omega0_rad_s * vds_rolling_radius_base(&spec->model));
+    cli_json_number(o, "V_x_m_s", ok ? r->state.V_x_m_s : NAN);
+    cli_json_number(o, "V_a_star_m_s", spec->model.omega0_rad_s * vds_rolling_radius_base(&spec->model));
     cli_json_number(o, "s_da", ok ? r->state.s_da : NAN);
     cli_json_number(o, "s_dv", ok ? r->state.s_dv : NAN);
     cJSON_AddBoolToObject(o, "speed_bounded", ok && r->speed_bounded);
@@ -115,17 +123,18 @@ static cJSON *result_json(const vds_vehicle_spec *spec, const vds_opt_problem *p
                 cJSON_AddStringToObject(a, "constraint", vds_active_name(bit));
                 cJSON_AddItemToArray(act, a);
             }
-        cJSON *w = cJSON_CreateObject();
-        cJSON_AddStringToObject(w, "name", spec->info[i].name);
-        cli_json_number(w, "u", r->state.u[i]);
-        cli_json_number(w, "omega", r->state.omega_rad_s[i]);
-        cli_json_number(w, "torque", r->state.torque_N_m[i]);
-        cli_json_number(w, "power", r->state.power_W[i]);
-        cli_json_number(w, "s", r->state.s[i]);
-        cli_json_number(w, "F_x", r->state.F_x_N[i]);
-        cli_json_number(w, "m_H", r->state.m_H[i]);
-        cJSON_AddItemToArray(wheels, w);
+        cJSON *x = cJSON_CreateObject();
+        cJSON_AddStringToObject(x, "name", spec->info[i].name);
+        cli_json_number(x, "u", r->state.u[i]);
+        cli_json_number(x, "omega_rad_s", r->state.omega_rad_s[i]);
+        cli_json_number(x, "torque_N_m", r->state.torque_N_m[i]);
+        cli_json_number(x, "power_W", r->state.power_W[i]);
+        cli_json_number(x, "s", r->state.s[i]);
+        cli_json_number(x, "F_x_N", r->state.F_x_N[i]);
+        cli_json_number(x, "m_H", r->state.m_H[i]);
+        cJSON_AddItemToArray(wheels, x);
     }
+    out_warnings_json(o, w);
     return o;
 }
 
@@ -138,6 +147,9 @@ static void print_text(cli_out *o, const vds_vehicle_spec *spec, const vds_opt_p
     if (p->norm != VDS_NORM_NONE)
         cli_out_printf(o, " = %s", cli_general(target_of(p), 6).s);
     cli_out_printf(o, ", %s\n", p->no_skid ? "no skid" : "skid allowed");
+    char held[320];
+    cli_out_printf(o, "held equal: %s\n", vds_fair_held_equal(p->norm, target_of(p),
+                   VDS_DRIVELINE_OPEN, spec->model.n, spec->model.u_fd, held, sizeof held));
     cli_out_printf(o, "status   %s\n", vds_status_word(r->status));
     if (r->status != VDS_OK)
         return;
@@ -208,28 +220,6 @@ static int set_up(const optimize_args *a, const vds_vehicle_spec *spec, vds_opt_
     return VDS_EXIT_OK;
 }
 
-/* --mu and --radius replace the vehicle's values. Returns an exit code. */
-static int apply_lists(const optimize_args *a, vds_vehicle_spec *spec)
-{
-    const size_t n = spec->model.n;
-    double vals[VDS_MAX_WHEELS];
-    if (a->mu) {
-        if (!cli_parse_list("optimize", cli_find(&optimize_cmd, "mu"), a->mu, n, vals))
-            return VDS_EXIT_USAGE;
-        for (size_t i = 0; i < n; ++i)
-            spec->model.wheel[i].traction.mu_px = vals[i];
-    }
-    if (a->radius) {
-        if (!cli_parse_list("optimize", cli_find(&optimize_cmd, "radius"), a->radius, n, vals))
-            return VDS_EXIT_USAGE;
-        for (size_t i = 0; i < n; ++i)
-            spec->model.wheel[i].r0_m = vals[i];
-    }
-    if ((a->mu || a->radius) && spec->speed_from_V_a_star) /* keep V_a* as the file gives it */
-        spec->model.omega0_rad_s = vds_omega0_for_V_a_star(&spec->model, spec->V_a_star_m_s);
-    return VDS_EXIT_OK;
-}
-
 int cmd_optimize(cli_out *so, int argc, char **argv)
 {
     optimize_args a;
@@ -237,18 +227,25 @@ int cmd_optimize(cli_out *so, int argc, char **argv)
     if (parsed != CLI_PARSED)
         return parsed == CLI_HELP ? VDS_EXIT_OK : VDS_EXIT_USAGE;
     vds_vehicle_spec spec;
+    double grade = NAN;
     int code = cli_load_vehicle("optimize", &a.vehicle, &spec);
-    if (code != VDS_EXIT_OK || (code = apply_lists(&a, &spec)) != VDS_EXIT_OK)
+    if (code != VDS_EXIT_OK ||
+        (code = cli_apply_overrides("optimize", &optimize_cmd, &a.over, &spec, &grade)) != VDS_EXIT_OK)
         return code;
     vds_opt_problem p;
     if ((code = set_up(&a, &spec, &p)) != VDS_EXIT_OK)
         return code;
     vds_opt_result res;
     const vds_status st = vds_optimize(&spec.model, &p, NULL, &res);
+    vds_warnings w;
+    vds_warnings_init(&w);
+    vds_check_vehicle(&spec, grade, &w);
+    vds_check_optimum(&spec, &p, &res, &w);
     if (a.json)
-        code = cli_print_json("optimize", so, result_json(&spec, &p, &res));
+        code = cli_print_json("optimize", so, result_json(&spec, &p, &res, grade, &w));
     else
         print_text(so, &spec, &p, &res);
+    out_warnings_print("optimize", &w);
     if (st != VDS_OK)
         fprintf(stderr, "vds optimize: %s\n", vds_status_message(st));
     return code != VDS_EXIT_OK ? code : cli_exit_for_status(st);

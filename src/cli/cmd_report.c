@@ -24,8 +24,17 @@ typedef struct {
     cli_course_opt course;
     const char *out;
     long points;
-    int no_figures, quiet;
+    int norm;
+    const char *axles;
+    int no_figures, quiet, compare_paper;
 } report_args;
+
+static const cli_choice report_norm_choices[] = {
+    {"power", VDS_NORM_POWER, 0}, {"mean-speed", VDS_NORM_MEAN_SPEED, 0},
+    {"ratio-sum", VDS_NORM_RATIO_SUM, 0}, {NULL, 0, 0},
+};
+
+enum { ENVELOPE_BINS = 1000 };
 
 static const cli_opt report_opts[] = {
     {.name = "out", .kind = CLI_TEXT, .offset = offsetof(report_args, out), .metavar = "DIR",
@@ -38,6 +47,15 @@ static const cli_opt report_opts[] = {
     CLI_THREADS_OPTION(report_args, course),
     {.name = "points", .kind = CLI_WHOLE, .offset = offsetof(report_args, points), .metavar = "N",
      .help = "grid points of the sweeps", .dval = 381, .lo = 3, .hi = 1000000},
+    {.name = "norm", .kind = CLI_CHOICE, .offset = offsetof(report_args, norm), .metavar = "NAME",
+     .help = "the budget of the course, its figures and the Monte Carlo (every budget is in the "
+             "fair comparison)", .ival = VDS_NORM_POWER, .choices = report_norm_choices},
+    {.name = "axles", .kind = CLI_TEXT, .offset = offsetof(report_args, axles), .metavar = "GROUPS",
+     .help = "the sweeps' axle groups for u1 and u2 (as vds sweep --axles)", .sval = "1:2",
+     .allowed = "two groups A[,A...]:B[,B...] of the vehicle's axle numbers, no axle in both"},
+    {.name = "compare-paper", .kind = CLI_SET, .offset = offsetof(report_args, compare_paper),
+     .help = "set the paper's values beside ours for any vehicle (default: only for the paper's "
+             "vehicle, the preset paper-4x4 or a file equal to it)"},
     {.name = "no-figures", .kind = CLI_SET, .offset = offsetof(report_args, no_figures),
      .help = "do not run gnuplot (the scripts are still written)"},
     {.name = "quiet", .kind = CLI_SET, .offset = offsetof(report_args, quiet),
@@ -56,13 +74,16 @@ static const cli_exit_doc report_exits[] = {
 
 static const cli_command report_cmd = {
     "report",
-    "Runs the paper's whole study on the built-in defaults (paper-4x4 on nsl): the Table 1\n"
-    "cases and Figs. 2-6, Table 2, the course with Figs. 8-13 (the first second and the\n"
-    "whole course), Tables 3-4 and Eq. (31), the VDS for every normalization, and a Monte Carlo\n"
-    "of the gain. Writes into DIR: every data set as CSV, every figure as a gnuplot script (edit\n"
-    "and rerun it there), SVG and PNG, report.md, a self-contained report.html (figures inline)\n"
-    "and report.json; each paper value stands beside ours with the deviation. Every file is\n"
-    "written whole or not at all.\n",
+    "Runs the paper's whole study for a vehicle (default paper-4x4 on nsl), fair comparisons\n"
+    "first: a summary; the VDS's gain over open differentials, locked ratios and equal slip for\n"
+    "every normalization (power: equal power, the default; mean-speed; ratio-sum, the paper's\n"
+    "Case III reading); the cap at equal mean wheel speed; the Table 1 cases with Figs. 2-6 and\n"
+    "Table 2; the course with Figs. 8-13 (the first second, and the whole course as envelopes),\n"
+    "Tables 3-4 and Eq. (31) both ways; a Monte Carlo of the gains; the warnings. For the paper's\n"
+    "vehicle (or with --compare-paper) each paper value stands beside ours, with what is\n"
+    "reproduced, what is not and why. Writes into DIR: every data set as CSV, every figure as a\n"
+    "gnuplot script (edit and rerun it there), SVG and PNG, report.md, a self-contained\n"
+    "report.html (figures inline) and report.json. Every file is written whole or not at all.\n",
     report_opts, CLI_COUNT(report_opts), report_exits, CLI_COUNT(report_exits)};
 
 static void stage(const char *what, void *ctx) { out_progress_step(ctx, what); }
@@ -78,7 +99,7 @@ static int path_in(const char *dir, const char *name, char *path, size_t cap)
 
 /* Every CSV file of the folder. */
 static int write_data(const char *dir, const vds_study *s, const vds_vehicle_spec *veh,
-                      size_t n_window, size_t stride)
+                      size_t n_window)
 {
     char path[CLI_PATH_MAX], name[64];
     int code = VDS_EXIT_OK;
@@ -89,8 +110,9 @@ static int write_data(const char *dir, const vds_study *s, const vds_vehicle_spe
     }
     if (code == VDS_EXIT_OK && (code = path_in(dir, "course-1s.csv", path, sizeof path)) == VDS_EXIT_OK)
         code = out_series_csv("report", path, veh, &s->course, 0, n_window, 1);
-    if (code == VDS_EXIT_OK && (code = path_in(dir, "course-all.csv", path, sizeof path)) == VDS_EXIT_OK)
-        code = out_series_csv("report", path, veh, &s->course, 0, s->course.n_points, stride);
+    if (code == VDS_EXIT_OK &&
+        (code = path_in(dir, "course-envelope.csv", path, sizeof path)) == VDS_EXIT_OK)
+        code = out_envelope_csv("report", path, veh, &s->course, ENVELOPE_BINS);
     if (code == VDS_EXIT_OK && s->mc_runs &&
         (code = path_in(dir, "monte-carlo-runs.csv", path, sizeof path)) == VDS_EXIT_OK)
         code = out_runs_csv("report", path, s->mc_runs, s->config.runs);
@@ -107,19 +129,23 @@ static int write_figures(const char *dir, const vds_study *s, const vds_vehicle_
     memset(&fc, 0, sizeof fc);
     fc.vehicle = veh->name;
     fc.n_wheels = veh->model.n;
-    for (size_t i = 0; i < veh->model.n && i < VDS_MAX_WHEELS; ++i)
+    for (size_t i = 0; i < veh->model.n && i < VDS_MAX_WHEELS; ++i) {
         fc.wheel_names[i] = veh->info[i].name;
+        fc.r0_m[i] = veh->model.wheel[i].r0_m;
+    }
     fc.terrain = ter->name;
-    fc.norm = "ratio-sum";
+    fc.norm = vds_normalization_name(s->config.norm);
     fc.seed = s->course.config.seed;
     fc.course = &s->course;
+    fc.sweeps = s->sweeps;
     fc.window_m = window_m;
     fc.eta_max = s->values.eta_max;
     fc.u1_opt = s->values.u1_mo;
-    fc.eta_open = s->values.eta_open;
-    fc.eta_vds = s->values.eta_vds;
-    fc.V_open = s->values.V_open_m_s;
-    fc.V_vds = s->values.V_vds_m_s;
+    fc.s_dv_min = s->values.s_dv_min;
+    fc.eta_I_from = s->explain.eta_I_from;
+    fc.eta_I_to = s->explain.eta_I_to;
+    fc.eta_II_from = s->explain.eta_II_from;
+    fc.eta_II_to = s->explain.eta_II_to;
     *drawn = *failed = 0;
     const int code = report_write_figure_scripts("report", dir, &fc);
     if (code != VDS_EXIT_OK || no_figures)
@@ -149,9 +175,8 @@ static int write_report(const report_args *a, const vds_study *s, const vds_vehi
     const char *dir = a->out;
     const double window_m = s->values.V_a_star_m_s * 1.0; /* the first second */
     const size_t n_window = (size_t)ceil(window_m / s->course.config.dx_m) + 1;
-    const size_t n = s->course.n_points, stride = n > 2000 ? (n + 1999) / 2000 : 1;
     *drawn = *failed = 0;
-    int code = write_data(dir, s, veh, n_window, stride);
+    int code = write_data(dir, s, veh, n_window);
     if (code == VDS_EXIT_OK)
         code = write_figures(dir, s, veh, ter, window_m, a->no_figures, prog, drawn, failed);
     if (code != VDS_EXIT_OK)
@@ -161,10 +186,12 @@ static int write_report(const report_args *a, const vds_study *s, const vds_vehi
         fprintf(stderr, "vds report: out of memory\n");
         return VDS_EXIT_IO;
     }
-    rep_doc_build(doc, s, veh, ter, stride, *drawn);
+    const size_t bins = s->course.n_points < ENVELOPE_BINS ? s->course.n_points : ENVELOPE_BINS;
+    const rep_context ctx = {veh, ter, bins, *drawn};
+    rep_doc_build(doc, s, &ctx);
     char path[CLI_PATH_MAX];
     if ((code = path_in(dir, "report.json", path, sizeof path)) == VDS_EXIT_OK)
-        code = report_write_json("report", path, s, veh, ter);
+        code = report_write_json("report", path, s, doc, veh, ter);
     if (code == VDS_EXIT_OK && (code = path_in(dir, "report.md", path, sizeof path)) == VDS_EXIT_OK)
         code = report_write_md("report", path, doc);
     if (code == VDS_EXIT_OK && (code = path_in(dir, "report.html", path, sizeof path)) == VDS_EXIT_OK)
@@ -198,9 +225,18 @@ int cmd_report(cli_out *so, int argc, char **argv)
     int code = cli_load_vehicle("report", &a.vehicle, &veh);
     if (code != VDS_EXIT_OK)
         return code;
-    if (vds_sweep_check_axles(&veh) != 0) {
-        fprintf(stderr, "vds report: the vehicle needs wheels on axles 1 and 2 (field wheels[].axle)\n");
-        return VDS_EXIT_INPUT;
+    vds_sweep groups = vds_sweep_paper(&veh, VDS_CASE_I);
+    char why[256];
+    if (vds_sweep_parse_groups(a.axles, veh.geometry.n_axles, groups.group, why, sizeof why) != 0) {
+        fprintf(stderr, "vds report: option --axles: '%s': %s; allowed: two groups A[,A...]:B[,B...] "
+                        "of axle numbers 1 to %d (e.g. 1:2, 1,2:3,4), no axle in both\n",
+                a.axles, why, veh.geometry.n_axles);
+        return VDS_EXIT_USAGE;
+    }
+    if (vds_sweep_check_groups(&veh, &groups) != 0) {
+        fprintf(stderr, "vds report: option --axles: '%s': every axle of a group needs a wheel of "
+                        "the vehicle (field wheels[].axle)\n", a.axles);
+        return VDS_EXIT_USAGE;
     }
     if ((code = cli_load_course("report", &a.course, &veh, &ter)) != VDS_EXIT_OK)
         return code;
@@ -220,6 +256,10 @@ int cmd_report(cli_out *so, int argc, char **argv)
     cfg.runs = (size_t)a.course.runs;
     cfg.threads = (int)a.course.threads;
     cfg.points = (int)a.points;
+    cfg.norm = (vds_normalization)a.norm;
+    cfg.compare_paper = a.compare_paper ? 1 : -1;
+    cfg.group[0] = groups.group[0];
+    cfg.group[1] = groups.group[1];
     out_progress prog = out_progress_start("report", a.quiet);
     out_progress mc = out_progress_start("report: Monte Carlo", a.quiet);
     const vds_study_progress progress = {stage, &prog, out_progress_fn(&mc), &mc};
@@ -231,6 +271,7 @@ int cmd_report(cli_out *so, int argc, char **argv)
     }
     if (s.mc_runs)
         out_progress_end(&mc);
+    out_warnings_print("report", &s.warnings);
     int drawn = 0, gnuplot_failed = 0;
     code = write_report(&a, &s, &veh, &ter, &prog, &drawn, &gnuplot_failed);
     const int physics = stuck(&s);

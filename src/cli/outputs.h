@@ -1,9 +1,10 @@
-/* What the commands write: CSV files, JSON objects, progress on the terminal. Shared by the
- * commands and by vds report, so that the report's numbers are the commands' numbers.
+/* What the commands write: CSV files, JSON objects, warnings, progress on the terminal. Shared
+ * by the commands and by vds report, so that the report's numbers are the commands' numbers.
  *
- * CSV follows RFC 4180: a field holding a comma, a double quote, CR or LF is quoted (wheel
- * names are part of the series' column names); a number that is not finite is an empty cell;
- * no "-0". */
+ * Every JSON object carries "schema_version" (OUT_SCHEMA_VERSION) and every key with a unit
+ * names it (docs/json-output.md lists the keys and the mapping from version 1). CSV follows
+ * RFC 4180: a field holding a comma, a double quote, CR or LF is quoted (wheel names are part of
+ * the series' column names); a number that is not finite is an empty cell; no "-0". */
 #ifndef VDS_OUTPUTS_H
 #define VDS_OUTPUTS_H
 
@@ -14,15 +15,31 @@
 #include "vds/simulate.h"
 #include "vds/study.h"
 #include "vds/sweep.h"
+#include "vds/warnings.h"
+
+/* The version of every JSON output's keys (1: before units were in every key). */
+#define OUT_SCHEMA_VERSION 2
+
+/* A new JSON object with its "schema_version". */
+cJSON *out_json_object(void);
 
 /* "I", "II", "III". */
 const char *out_case_name(vds_sweep_case c);
 
+/* A label for axle a (1-based) of a vehicle with n_axles axles: "front axle" and "rear axle"
+ * for two axles, "axle 3" beyond. Returns buf. */
+const char *out_axle_label(int a, int n_axles, char *buf, size_t cap);
+
 /* A CSV number cell: ",%.10g"-style with `digits` significant digits, or an empty cell. */
 void out_csv_number(cli_out *o, double v, int digits);
 
-/* The sweep's grid as CSV (docs/json-output.md). Returns an exit code. */
+/* The sweep's grid as CSV (docs/json-output.md): p,u1,u2,status, per axle k
+ * u_axle<k>,m_H_axle<k>,s_axle<k>,F_axle<k>_N, then s_da,eta_vmp,s_dv. Returns an exit code. */
 int out_sweep_csv(const char *cmd, const char *path, const vds_study_sweep *sw);
+
+/* The 1-based column of the sweep CSV: per axle quantity q in 0..3 (u, m_H, s, F) of axle a,
+ * or the tail (q 4 s_da, 5 eta_vmp, 6 s_dv; a ignored). */
+int out_sweep_column(const vds_study_sweep *sw, int q, int a);
 
 /* The JSON object of vds sweep --json. */
 cJSON *out_sweep_json(const vds_vehicle_spec *spec, const vds_study_sweep *sw);
@@ -43,16 +60,47 @@ int out_series_column(const vds_sim_result *r, out_col q, int d, size_t i);
 int out_series_csv(const char *cmd, const char *path, const vds_vehicle_spec *veh,
                    const vds_sim_result *r, size_t j0, size_t j1, size_t stride);
 
+/* The whole course as envelopes: n_bins bins of consecutive steps, each row the bin's first and
+ * last position and, per quantity, the min, max and mean over every step of the bin (per
+ * driveline: over its mobile steps; empty cells where it moves at none). Quantities: per wheel
+ * mu and r_m; per driveline its mobile fraction, eta, V_x_m_s, s_da and per wheel F_N and s.
+ * Returns an exit code. */
+int out_envelope_csv(const char *cmd, const char *path, const vds_vehicle_spec *veh,
+                     const vds_sim_result *r, size_t n_bins);
+
+/* Statistics of an envelope column. */
+typedef enum { OUT_MIN = 0, OUT_MAX = 1, OUT_MEAN = 2 } out_stat;
+
+/* The 1-based column of the envelope CSV: q one of OUT_COL_X (the bin's start; stat OUT_MAX:
+ * its end, OUT_MEAN: its middle), OUT_COL_MU, OUT_COL_R (wheel i), OUT_COL_STATUS (the
+ * driveline's mobile fraction, stat ignored), OUT_COL_ETA, OUT_COL_V_X, OUT_COL_S_DA, OUT_COL_F,
+ * OUT_COL_S (driveline d, wheel i); 0 if there is none. */
+int out_envelope_column(const vds_sim_result *r, out_col q, int d, size_t i, out_stat stat);
+
 /* One row per Monte Carlo run. Returns an exit code. */
 int out_runs_csv(const char *cmd, const char *path, const vds_sim_result *runs, size_t nr);
 
-/* The JSON object of vds simulate --json (mc may be NULL). */
+/* The JSON object of vds simulate --json (mc may be NULL, w may be NULL). */
 cJSON *out_sim_json(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
-                    const vds_sim_result *r, const vds_mc_summary *mc);
+                    const vds_sim_result *r, const vds_mc_summary *mc, const vds_warnings *w);
+
+/* What a gain over base driveline d held equal in r, into buf. Returns buf. */
+const char *out_held_equal(const vds_sim_result *r, const vds_vehicle_spec *veh, int base,
+                           char *buf, size_t cap);
+
+/* The gain of r over base driveline d (over_open, over_locked, over_equal_slip); NULL for
+ * another d. */
+const vds_sim_gain *out_gain(const vds_sim_result *r, int base);
 
 /* 1 if driveline d was simulated in r and could not move at any step (immobilized or
  * infeasible everywhere). */
 int out_driveline_stuck(const vds_sim_result *r, int d);
+
+/* "warnings": [{code, message}] into o. */
+void out_warnings_json(cJSON *o, const vds_warnings *w);
+
+/* Each warning on stderr as "vds CMD: warning: MESSAGE" (control characters as '?'). */
+void out_warnings_print(const char *cmd, const vds_warnings *w);
 
 /* Progress on stderr, only when it is a terminal and not quiet. */
 typedef struct {

@@ -4,6 +4,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "report_figures.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -17,6 +18,83 @@
 
 static const char *const wheel_colors[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e",
                                            "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
+
+/* ---- axes: tick steps and decimals from the data, the same decimals on every tick ---------- */
+
+typedef struct {
+    double lo, hi;
+} value_range;
+
+static value_range range_empty(void) { return (value_range){HUGE_VAL, -HUGE_VAL}; }
+
+static void range_add(value_range *r, double v)
+{
+    if (isfinite(v)) {
+        r->lo = fmin(r->lo, v);
+        r->hi = fmax(r->hi, v);
+    }
+}
+
+/* "set Ytics STEP" and "set format Y '%.Df'" for values in r: a 1-2-5 step giving about seven
+ * ticks, and as many decimals as the step needs (never a repeated label, never "-0"). */
+static void axis_ticks(cli_out *f, char axis, value_range r)
+{
+    if (!(r.hi > r.lo) || !isfinite(r.hi - r.lo))
+        return; /* gnuplot's own choice */
+    const double raw = (r.hi - r.lo) / 7.0, p = pow(10.0, floor(log10(raw))), m = raw / p;
+    const double step = (m < 1.5 ? 1.0 : m < 3.5 ? 2.0 : m < 7.5 ? 5.0 : 10.0) * p;
+    int dec = (int)-floor(log10(step) + 1e-9);
+    if (dec < 0)
+        dec = 0;
+    cli_out_printf(f, "set %ctics %.10g\nset format %c '%%.%df'\n", axis, step, axis, dec);
+}
+
+/* The steps a course figure shows: the first second (variant 0) or all. */
+static size_t course_steps(const report_fig_ctx *c, int variant)
+{
+    const size_t n = c->course->n_points;
+    if (variant)
+        return n;
+    const size_t w = (size_t)ceil(c->window_m / c->course->config.dx_m) + 1;
+    return w < n ? w : n;
+}
+
+/* Adds the values of quantity q (driveline d, wheel i) over the figure's steps to r; for
+ * per-wheel quantities i = n_wheels means every wheel. */
+static void course_range(const report_fig_ctx *c, int variant, out_col q, int d, size_t i,
+                         double scale, value_range *r)
+{
+    const vds_sim_result *res = c->course;
+    const size_t n = res->n_points, nw = res->n_wheels, steps = course_steps(c, variant);
+    const size_t i0 = i < nw ? i : 0, i1 = i < nw ? i + 1 : nw;
+    if (d >= 0 && (d >= VDS_N_DRIVELINES || !res->eta[d]))
+        return;
+    for (size_t j = 0; j < steps; ++j) {
+        if (d >= 0 && res->status[d][j] != 0)
+            continue;
+        for (size_t w = i0; w < i1; ++w) {
+            double v = NAN;
+            switch (q) {
+            case OUT_COL_MU: v = res->terrain.mu_px[w * n + j]; break;
+            case OUT_COL_R: v = c->r0_m[w] * res->terrain.r_factor[w * n + j]; break;
+            case OUT_COL_ETA: v = res->eta[d][j]; break;
+            case OUT_COL_V_X: v = res->V[d][j]; break;
+            case OUT_COL_S_DA: v = res->s_da[d][j]; break;
+            case OUT_COL_F: v = res->F[d][w * n + j]; break;
+            case OUT_COL_S: v = res->s[d][w * n + j]; break;
+            default: break;
+            }
+            range_add(r, v * scale);
+        }
+    }
+}
+
+static void course_x_axis(cli_out *f, const report_fig_ctx *c, int variant)
+{
+    value_range r = {0.0, variant ? (double)(c->course->n_points - 1) * c->course->config.dx_m
+                                  : c->window_m};
+    axis_ticks(f, 'x', r);
+}
 
 /* One figure: a draw function writes the plot commands; figure() wraps them in a loop over the
  * two formats, with a reset before each, so both files show the same figure. */
@@ -52,7 +130,7 @@ static int figure(const char *cmd, const char *dir, const char *name, const char
                    w, h, w, h);
     cli_out_puts(&f, "set output vds_output.'.'.ext\n");
     cli_out_puts(&f, "set encoding utf8\nset datafile separator ','\nset grid lc rgb '#dddddd'\n"
-                     "set key outside right top box opaque\n");
+                     "set key outside right top box spacing 1.2\n");
     draw(&f, c, variant);
     cli_out_puts(&f, "set output\n}\n");
     return cli_out_close(&f);
@@ -60,108 +138,277 @@ static int figure(const char *cmd, const char *dir, const char *name, const char
 
 /* ---- Figs. 2-6: the three sweeps ------------------------------------------------------------ */
 
-static void sweep_plot(cli_out *f, const char *title, const char *ylabel, const char *c1,
-                       const char *c2, double scale)
+static const char *const case_color[3] = {"#1f77b4", "#d62728", "#2ca02c"};
+/* Case I wide and solid under Case II dashed under Case III dash-dotted, each with its own
+ * marker: overlapping curves stay distinguishable. */
+static const char *const case_style[3] = {"lw 4 dt 1 pt 6 ps 1.3", "lw 2.2 dt 2 pt 2 ps 1.3",
+                                          "lw 1.5 dt 4 pt 8 ps 1.3"};
+static const char *const case_file[3] = {"sweep-case-I.csv", "sweep-case-II.csv",
+                                         "sweep-case-III.csv"};
+static const char *const case_label[3] = {"Case I (u_2 = u_fd)", "Case II (u_1 = u_fd)",
+                                          "Case III (u_1 + u_2 = 2.1 u_fd)"};
+
+/* Markers every few grid points, at different points for each case. */
+static int marker_interval(const report_fig_ctx *c, int k)
 {
-    set_title(f, title);
+    const int n = c->sweeps[k].points;
+    const int base = n / 9 > 1 ? n / 9 : 1;
+    return base + k * (n / 40 > 0 ? n / 40 : 1);
+}
+
+/* The range of sweep column q (1 m_H, 2 s, 3 F of every axle; 5 eta_vmp, 6 s_dv) over the three
+ * cases, times scale. */
+static value_range sweep_range(const report_fig_ctx *c, int q, double scale)
+{
+    value_range r = range_empty();
+    for (int k = 0; k < 3; ++k) {
+        const vds_study_sweep *s = &c->sweeps[k];
+        for (int j = 0; j < s->points; ++j) {
+            const vds_sweep_row *row = &s->rows[j];
+            if (q == 5 || q == 6)
+                range_add(&r, (q == 5 ? row->eta_vmp : row->s_dv) * scale);
+            for (int a = 0; q <= 3 && a < s->n_axles; ++a)
+                range_add(&r, (q == 1 ? row->axle[a].m_H : q == 2 ? row->axle[a].s
+                                                                   : row->axle[a].F_x_N) * scale);
+        }
+    }
+    return r;
+}
+
+static void sweep_axes(cli_out *f, const report_fig_ctx *c, const char *ylabel, value_range y)
+{
     cli_out_puts(f, "set xlabel 'swept gear ratio: u_1 (Cases I, III) or u_2 (Case II) [-]'\n");
     cli_out_printf(f, "set ylabel \"%s\"\n", ylabel);
-    static const char *const file[3] = {"sweep-case-I.csv", "sweep-case-II.csv", "sweep-case-III.csv"};
-    static const char *const color[3] = {"#1f77b4", "#d62728", "#2ca02c"};
-    static const char *const label[3] = {"Case I (u_2 = u_{fd})", "Case II (u_1 = u_{fd})",
-                                         "Case III (u_1 + u_2 = 2.1 u_{fd})"};
-    static const char *const cases[3] = {"I", "II", "III"};
-    cli_out_puts(f, "plot ");
+    axis_ticks(f, 'x', (value_range){c->sweeps[0].sweep.p_min, c->sweeps[0].sweep.p_max});
+    axis_ticks(f, 'y', y);
+}
+
+/* Vertical dotted lines at the zero-force ratios of every case, labelled in the top margin
+ * (outside the data); plot_zero_key adds their legend entry. */
+static void zero_force_marks(cli_out *f, const report_fig_ctx *c)
+{
+    int tag = 10;
+    cli_out_puts(f, "set tmargin 7\nset title offset 0,3.2\n");
     for (int k = 0; k < 3; ++k) {
-        const char *sep = k ? ", \\\n     " : "";
-        if (c2)
-            cli_out_printf(f, "%s'%s' using \"p\":(column(\"%s\")*%g) with lines lw 2 lc rgb '%s' "
-                              "title 'Case %s, front axle', \\\n     '%s' using \"p\":(column(\"%s\")*%g) "
-                              "with lines lw 2 dt 2 lc rgb '%s' title 'Case %s, rear axle'",
-                           sep, file[k], c1, scale, color[k], cases[k], file[k], c2, scale,
-                           color[k], cases[k]);
-        else
-            cli_out_printf(f, "%s'%s' using \"p\":\"%s\" with lines lw 2 lc rgb '%s' title '%s'",
-                           sep, file[k], c1, color[k], label[k]);
+        const vds_study_sweep *s = &c->sweeps[k];
+        for (int i = 0; i < s->n_zero; ++i, ++tag) {
+            const double p = s->zero[i].p;
+            cli_out_printf(f, "set arrow %d from %.10g, graph 0 to %.10g, graph 1 nohead dt 3 lw 1.5 "
+                              "lc rgb '%s' back\n", tag, p, p, case_color[k]);
+            cli_out_printf(f, "set label %d '%s %.3f' at %.10g, graph 1.01 rotate by 90 left "
+                              "font ',9' tc rgb '%s' noenhanced\n", tag,
+                           out_case_name(s->sweep.which), p, p, case_color[k]);
+        }
     }
+}
+
+static void plot_zero_key(cli_out *f)
+{
+    cli_out_puts(f, ", \\\n     NaN with lines dt 3 lw 1.5 lc rgb '#555555' title 'zero force (case, ratio above)'");
+}
+
+/* One curve per case and axle of per-axle quantity q (1 m_H, 2 s, 3 F) of the sweep CSVs;
+ * zero_key: the legend entry of the zero-force marks. */
+static void per_axle_plot(cli_out *f, const report_fig_ctx *c, int q, double scale, int zero_key)
+{
+    cli_out_puts(f, "plot ");
+    int first = 1;
+    for (int k = 0; k < 3; ++k) {
+        const vds_study_sweep *s = &c->sweeps[k];
+        for (int a = 1; a <= s->n_axles; ++a) {
+            const int col = out_sweep_column(s, q, a);
+            if (!col)
+                continue;
+            char label[64];
+            out_axle_label(a, s->n_axles, label, sizeof label);
+            cli_out_printf(f, "%s'%s' using 1:(column(%d)*%g) with linespoints %s pi %d lc rgb '%s' "
+                              "title 'Case %s, %s%s' noenhanced",
+                           first ? "" : ", \\\n     ", case_file[k], col, scale, case_style[k],
+                           marker_interval(c, k), wheel_colors[(a - 1) % 8],
+                           out_case_name(s->sweep.which), label,
+                           (s->held >> (a - 1)) & 1u ? " (at u_fd)" : "");
+            first = 0;
+        }
+    }
+    if (zero_key)
+        plot_zero_key(f);
+    cli_out_puts(f, "\n");
+}
+
+/* One curve per case of column q (4 s_da, 5 eta_vmp, 6 s_dv). */
+static void per_case_plot(cli_out *f, const report_fig_ctx *c, int q)
+{
+    cli_out_puts(f, "plot ");
+    for (int k = 0; k < 3; ++k)
+        cli_out_printf(f, "%s'%s' using 1:%d with linespoints %s pi %d lc rgb '%s' title '%s' "
+                          "noenhanced", k ? ", \\\n     " : "", case_file[k],
+                       out_sweep_column(&c->sweeps[k], q, 0), case_style[k], marker_interval(c, k),
+                       case_color[k], case_label[k]);
     cli_out_puts(f, "\n");
 }
 
 /* A sweep figure's title with the vehicle's name. */
-static void sweep_title(char *buf, size_t cap, const char *what, const report_fig_ctx *c)
+static void sweep_title(cli_out *f, const char *what, const report_fig_ctx *c)
 {
-    snprintf(buf, cap, "%s, %s", what, c->vehicle);
+    char t[256];
+    snprintf(t, sizeof t, "%s, %s", what, c->vehicle);
+    set_title(f, t);
 }
 
 static void fig02(cli_out *f, const report_fig_ctx *c, int v)
 {
-    char t[256];
     (void)v;
-    sweep_title(t, sizeof t, "Fig. 2 - Kinematic discrepancy factors (Eq. 10)", c);
-    sweep_plot(f, t, "m_H [-]", "m_H1", "m_H2", 1.0);
+    sweep_title(f, "Fig. 2 - Kinematic discrepancy factors (Eq. 10)", c);
+    sweep_axes(f, c, "m_H [-]", sweep_range(c, 1, 1.0));
+    per_axle_plot(f, c, 1, 1.0, 0);
 }
 static void fig03(cli_out *f, const report_fig_ctx *c, int v)
 {
-    char t[256];
     (void)v;
-    sweep_title(t, sizeof t, "Fig. 3 - Tire slippages of the front and rear wheels (Eq. 16)", c);
-    sweep_plot(f, t, "s_{/Symbol d} [-]", "s1", "s2", 1.0);
+    sweep_title(f, "Fig. 3 - Tire slippages of every axle (Eq. 16)", c);
+    sweep_axes(f, c, "s_{/Symbol d} [-]", sweep_range(c, 2, 1.0));
+    cli_out_puts(f, "set xzeroaxis lt -1 lw 1\n");
+    zero_force_marks(f, c);
+    per_axle_plot(f, c, 2, 1.0, 1);
 }
 static void fig04(cli_out *f, const report_fig_ctx *c, int v)
 {
-    char t[256];
     (void)v;
-    sweep_title(t, sizeof t, "Fig. 4 - Circumferential forces of the front and rear axles (Eq. 25)", c);
-    sweep_plot(f, t, "F_x [kN]", "F1_N", "F2_N", 1e-3);
+    sweep_title(f, "Fig. 4 - Circumferential forces of every axle (Eq. 25)", c);
+    sweep_axes(f, c, "F_x [kN]", sweep_range(c, 3, 1e-3));
+    cli_out_puts(f, "set xzeroaxis lt -1 lw 1\n");
+    zero_force_marks(f, c);
+    per_axle_plot(f, c, 3, 1e-3, 1);
 }
+/* Figs. 5-6: the plot on the left two thirds, the legend and the annotations to its right,
+ * outside the data; each annotated point carries a marker on its curve. */
+static void annotated_layout(cli_out *f)
+{
+    cli_out_puts(f, "set rmargin at screen 0.64\nset key at screen 0.99, screen 0.92 right top box\n");
+}
+
+/* Annotation `tag` at screen height y: a marker at (x, y_data) and the text to the right. */
+static void annotate(cli_out *f, int tag, double x, double y, const char *color, int pt,
+                     double screen_y, const char *text)
+{
+    cli_out_printf(f, "set label %d '' at %.10g, %.10g point pt %d ps 2.2 lc rgb '%s' front\n", tag,
+                   x, y, pt, pt == 13 ? "black" : color);
+    /* double quotes for the line break: the text is the program's own (numbers, no quotes) */
+    cli_out_printf(f, "set label %d \"%s\" at screen 0.655, screen %.3f left font ',10' tc rgb "
+                      "'%s' noenhanced\n", tag + 1, text, screen_y, color);
+}
+
 static void fig05(cli_out *f, const report_fig_ctx *c, int v)
 {
-    char t[256];
     (void)v;
-    cli_out_printf(f, "set label 1 sprintf('Table 2: {/Symbol h}_{max} = %%.4f at u_1 = %%.3f', %.10g, %.10g) "
-                      "at %.10g, %.10g point pt 7 ps 1.5 offset 1,-1\n",
-                   c->eta_max, c->u1_opt, c->u1_opt, c->eta_max);
-    sweep_title(t, sizeof t, "Fig. 5 - Velocity-based mobility performance index (Eq. 19)", c);
-    sweep_plot(f, t, "{/Symbol h}_{vmp} [-]", "eta_vmp", NULL, 1.0);
+    annotated_layout(f);
+    char text[200];
+    snprintf(text, sizeof text, "diamond: Table 2, eta_max = %.4f at u_1 = %.3f", c->eta_max, c->u1_opt);
+    annotate(f, 1, c->u1_opt, c->eta_max, case_color[2], 13, 0.62, text);
+    const double pts[2][2][2] = {
+        {{vds_study_zero_at(&c->sweeps[0], 1, 0), c->eta_I_from},
+         {vds_study_zero_at(&c->sweeps[0], 2, 0), c->eta_I_to}},
+        {{vds_study_zero_at(&c->sweeps[1], 2, 0), c->eta_II_from},
+         {vds_study_zero_at(&c->sweeps[1], 1, 0), c->eta_II_to}}};
+    for (int k = 0; k < 2; ++k)
+        if (isfinite(pts[k][0][0]) && isfinite(pts[k][1][0]) && isfinite(pts[k][0][1]) &&
+            isfinite(pts[k][1][1])) {
+            snprintf(text, sizeof text, "squares: Case %s at its zero-force ratios,\\n"
+                     "u = %.3f to %.3f: eta %.4f to %.4f (%+.1f %%)", k ? "II" : "I",
+                     pts[k][0][0], pts[k][1][0], pts[k][0][1], pts[k][1][1],
+                     100.0 * (pts[k][1][1] / pts[k][0][1] - 1.0));
+            annotate(f, 3 + 3 * k, pts[k][0][0], pts[k][0][1], case_color[k], 5,
+                     0.52 - 0.1 * k, text);
+            cli_out_printf(f, "set label %d '' at %.10g, %.10g point pt 5 ps 1.8 lc rgb '%s' front\n",
+                           5 + 3 * k, pts[k][1][0], pts[k][1][1], case_color[k]);
+        }
+    sweep_title(f, "Fig. 5 - Velocity-based mobility performance index (Eq. 19)", c);
+    sweep_axes(f, c, "{/Symbol h}_{vmp} [-]", sweep_range(c, 5, 1.0));
+    per_case_plot(f, c, 5);
 }
 static void fig06(cli_out *f, const report_fig_ctx *c, int v)
 {
-    char t[256];
     (void)v;
-    sweep_title(t, sizeof t, "Fig. 6 - Generalized slippage factor for velocity losses (Eq. 22)", c);
-    sweep_plot(f, t, "s_{{/Symbol d}v} [-]", "s_dv", NULL, 1.0);
+    annotated_layout(f);
+    char text[200];
+    snprintf(text, sizeof text, "diamond: Table 2, s_dv,min = %.4f at u_1 = %.3f", c->s_dv_min,
+             c->u1_opt);
+    annotate(f, 1, c->u1_opt, c->s_dv_min, case_color[2], 13, 0.62, text);
+    sweep_title(f, "Fig. 6 - Generalized slippage factor for velocity losses (Eq. 22)", c);
+    sweep_axes(f, c, "s_{{/Symbol d}v} [-]", sweep_range(c, 6, 1.0));
+    per_case_plot(f, c, 6);
 }
 
 /* ---- Figs. 8-13: the course ----------------------------------------------------------------- */
 
-static const char *data_file(int variant) { return variant ? "course-all.csv" : "course-1s.csv"; }
+static const char *data_file(int variant) { return variant ? "course-envelope.csv" : "course-1s.csv"; }
 
-static void course_axes(cli_out *f, const report_fig_ctx *c, int variant)
+static void course_axes(cli_out *f, const report_fig_ctx *c, int variant, value_range y)
 {
-    cli_out_printf(f, "set xlabel 'distance travelled x [m]%s'\n",
-                   variant ? "" : " (the first second at V_{a*})");
+    cli_out_printf(f, "set xlabel 'distance travelled by the first axle, x [m]%s'\n",
+                   variant ? " (per bin: the band from min to max over every step, the line the "
+                             "mean)" : " (the first second at V_{a*})");
+    course_x_axis(f, c, variant);
+    axis_ticks(f, 'y', y);
     if (!variant)
         cli_out_printf(f, "set xrange [0:%.10g]\n", c->window_m);
 }
 
-/* One line per wheel of quantity q (of driveline d), where that driveline moves when d >= 0. */
-static void per_wheel(cli_out *f, const report_fig_ctx *c, int variant, out_col q, int d,
-                      double scale)
+/* The range of quantity q of driveline d over every wheel (and, with s_da, its s_da too). */
+static value_range wheels_range(const report_fig_ctx *c, int variant, out_col q, int d,
+                                double scale, int with_s_da)
 {
-    const int x = out_series_column(c->course, OUT_COL_X, -1, 0);
-    const int status = d >= 0 ? out_series_column(c->course, OUT_COL_STATUS, d, 0) : 0;
-    cli_out_puts(f, "plot ");
-    for (size_t i = 0; i < c->n_wheels; ++i) {
+    value_range r = range_empty();
+    course_range(c, variant, q, d, c->n_wheels, scale, &r);
+    if (with_s_da)
+        course_range(c, variant, OUT_COL_S_DA, d, 0, 1.0, &r);
+    return r;
+}
+
+/* Driveline d's line or band of envelope quantity q (wheel i) with a color and title; s is the
+ * scale. variant 0: every step (masked where it does not move); 1: band and mean. */
+static void series_item(cli_out *f, const report_fig_ctx *c, int variant, out_col q, int d,
+                        size_t i, double scale, const char *color, const char *style,
+                        const char *title, int first)
+{
+    const char *sep = first ? "" : ", \\\n     ";
+    if (!variant) {
+        const int x = out_series_column(c->course, OUT_COL_X, -1, 0);
         const int col = out_series_column(c->course, q, d, i);
-        cli_out_printf(f, "%s'%s' using %d:", i ? ", \\\n     " : "", data_file(variant), x);
+        const int status = d >= 0 ? out_series_column(c->course, OUT_COL_STATUS, d, 0) : 0;
+        cli_out_printf(f, "%s'%s' using %d:", sep, data_file(0), x);
         if (status)
             cli_out_printf(f, "(strcol(%d) eq \"ok\" ? column(%d)*%g : NaN)", status, col, scale);
         else
             cli_out_printf(f, "(column(%d)*%g)", col, scale);
-        cli_out_printf(f, " with lines lw 1.5 lc rgb '%s' title ", wheel_colors[i % 8]);
-        out_gnuplot_string(f, c->wheel_names[i]);
-        cli_out_puts(f, " noenhanced");
+        cli_out_printf(f, " with lines %s lc rgb '%s' title ", style, color);
+    } else {
+        const int x = out_envelope_column(c->course, OUT_COL_X, -1, 0, OUT_MEAN);
+        const int lo = out_envelope_column(c->course, q, d, i, OUT_MIN);
+        const int hi = out_envelope_column(c->course, q, d, i, OUT_MAX);
+        const int mean = out_envelope_column(c->course, q, d, i, OUT_MEAN);
+        /* the band, its edges drawn (a one-bin dip shows as a spike), the mean */
+        cli_out_printf(f, "%s'%s' using %d:(column(%d)*%g):(column(%d)*%g) with filledcurves "
+                          "fs transparent solid 0.2 noborder lc rgb '%s' notitle, \\\n     "
+                          "'%s' using %d:(column(%d)*%g) with lines lw 0.7 lc rgb '%s' notitle, \\\n     "
+                          "'%s' using %d:(column(%d)*%g) with lines lw 0.7 lc rgb '%s' notitle, \\\n     "
+                          "'%s' using %d:(column(%d)*%g) with lines %s lc rgb '%s' title ",
+                       sep, data_file(1), x, lo, scale, hi, scale, color, data_file(1), x, lo,
+                       scale, color, data_file(1), x, hi, scale, color, data_file(1), x, mean,
+                       scale, style, color);
     }
+    out_gnuplot_string(f, title);
+    cli_out_puts(f, " noenhanced");
+}
+
+/* One line (or band) per wheel of quantity q (of driveline d, where it moves, when d >= 0). */
+static void per_wheel(cli_out *f, const report_fig_ctx *c, int variant, out_col q, int d,
+                      double scale)
+{
+    cli_out_puts(f, "plot ");
+    for (size_t i = 0; i < c->n_wheels; ++i)
+        series_item(f, c, variant, q, d, i, scale, wheel_colors[i % 8], "lw 1.5", c->wheel_names[i],
+                    i == 0);
 }
 
 static void fig08(cli_out *f, const report_fig_ctx *c, int variant)
@@ -170,7 +417,7 @@ static void fig08(cli_out *f, const report_fig_ctx *c, int variant)
     snprintf(t, sizeof t, "Fig. 8 - Peak friction coefficient under each wheel (terrain %s, seed %lu)",
              c->terrain, c->seed);
     set_title(f, t);
-    course_axes(f, c, variant);
+    course_axes(f, c, variant, wheels_range(c, variant, OUT_COL_MU, -1, 1.0, 0));
     cli_out_puts(f, "set ylabel '{/Symbol m}_{px} [-]'\n");
     per_wheel(f, c, variant, OUT_COL_MU, -1, 1.0);
     cli_out_puts(f, "\n");
@@ -182,7 +429,7 @@ static void fig09(cli_out *f, const report_fig_ctx *c, int variant)
     snprintf(t, sizeof t, "Fig. 9 - Rolling radius in the driven mode of each wheel (terrain %s)",
              c->terrain);
     set_title(f, t);
-    course_axes(f, c, variant);
+    course_axes(f, c, variant, wheels_range(c, variant, OUT_COL_R, -1, 1000.0, 0));
     cli_out_puts(f, "set ylabel 'r^0 [mm]'\n");
     per_wheel(f, c, variant, OUT_COL_R, -1, 1000.0);
     cli_out_puts(f, "\n");
@@ -194,18 +441,16 @@ static void forces_slippage(cli_out *f, const report_fig_ctx *c, int variant, in
     cli_out_puts(f, "set multiplot layout 2,1 title ");
     out_gnuplot_string(f, title);
     cli_out_puts(f, " noenhanced\n");
-    course_axes(f, c, variant);
+    course_axes(f, c, variant, wheels_range(c, variant, OUT_COL_F, d, 1e-3, 0));
     cli_out_puts(f, "set title 'circumferential wheel forces (Eq. 25)'\nset ylabel 'F_x [kN]'\n");
     per_wheel(f, c, variant, OUT_COL_F, d, 1e-3);
-    cli_out_puts(f, "\nset title 'tire slippages (Eq. 16) and generalized slippage of the vehicle (Eq. 26)'\n"
+    cli_out_puts(f, "\n");
+    axis_ticks(f, 'y', wheels_range(c, variant, OUT_COL_S, d, 1.0, 1));
+    cli_out_puts(f, "set title 'tire slippages (Eq. 16) and generalized slippage of the vehicle (Eq. 26)'\n"
                     "set ylabel 's [-]'\n");
     per_wheel(f, c, variant, OUT_COL_S, d, 1.0);
-    cli_out_printf(f, ", \\\n     '%s' using %d:(strcol(%d) eq \"ok\" ? column(%d) : NaN) "
-                      "with lines lw 2.5 lc rgb 'black' title 's_{{/Symbol d}a}'\n",
-                   data_file(variant), out_series_column(c->course, OUT_COL_X, -1, 0),
-                   out_series_column(c->course, OUT_COL_STATUS, d, 0),
-                   out_series_column(c->course, OUT_COL_S_DA, d, 0));
-    cli_out_puts(f, "unset multiplot\n");
+    series_item(f, c, variant, OUT_COL_S_DA, d, 0, 1.0, "black", "lw 2 dt 2", "s_da (Eq. 26)", 0);
+    cli_out_puts(f, "\nunset multiplot\n");
 }
 
 static void fig10(cli_out *f, const report_fig_ctx *c, int variant)
@@ -221,43 +466,73 @@ static void fig11(cli_out *f, const report_fig_ctx *c, int variant)
     forces_slippage(f, c, variant, VDS_DRIVELINE_VDS, t);
 }
 
+/* The drivelines of Figs. 12-13: line style and color of each. */
+static const struct {
+    int d;
+    const char *color, *style, *title;
+} compared[] = {
+    {VDS_DRIVELINE_OPEN, "#d62728", "lw 2 dt 1", "open differentials"},
+    {VDS_DRIVELINE_LOCKED, "#2ca02c", "lw 1.6 dt 2", "locked ratios (u_fd)"},
+    {VDS_DRIVELINE_EQUAL_SLIP, "#9467bd", "lw 1.4 dt 4", "equal slip"},
+    {VDS_DRIVELINE_VDS, "#1f77b4", "lw 1.6 dt 1", "VDS (optimized)"},
+};
+
 static void compare(cli_out *f, const report_fig_ctx *c, int variant, const char *title,
-                    out_col q, const char *ylabel, double open_mean, double vds_mean)
+                    out_col q, const char *ylabel, int means_V)
 {
-    const int x = out_series_column(c->course, OUT_COL_X, -1, 0);
-    const int so = out_series_column(c->course, OUT_COL_STATUS, VDS_DRIVELINE_OPEN, 0);
-    const int sv = out_series_column(c->course, OUT_COL_STATUS, VDS_DRIVELINE_VDS, 0);
-    const int co = out_series_column(c->course, q, VDS_DRIVELINE_OPEN, 0);
-    const int cv = out_series_column(c->course, q, VDS_DRIVELINE_VDS, 0);
-    cli_out_printf(f, "set multiplot layout 1,2 title \"%s\"\n", title);
-    cli_out_puts(f, "set size 0.68,0.93\nset origin 0,0\n");
-    course_axes(f, c, variant);
-    cli_out_printf(f, "set title 'along the course'\nset ylabel \"%s\"\nset key inside bottom right box opaque\n", ylabel);
-    cli_out_printf(f, "plot '%s' using %d:(strcol(%d) eq \"ok\" ? column(%d) : NaN) with lines lw 1.5 lc rgb '#d62728' title 'conventional (open differentials)', \\\n"
-                      "     '%s' using %d:(strcol(%d) eq \"ok\" ? column(%d) : NaN) with lines lw 1.5 lc rgb '#1f77b4' title 'VDS (optimized)'\n",
-                   data_file(variant), x, so, co, data_file(variant), x, sv, cv);
-    cli_out_puts(f, "set size 0.32,0.93\nset origin 0.68,0\nunset xrange\nset xrange [-0.6:1.6]\n"
-                    "set title 'mean over the whole course'\nunset xlabel\nset xtics ('conventional' 0, 'VDS' 1)\n"
-                    "set style fill solid 0.6\nset boxwidth 0.6\nset yrange [0:*]\nunset key\n");
-    cli_out_puts(f, "set samples 2\n");
-    cli_out_printf(f, "plot '+' using (0):(%.10g) every ::0::0 with boxes lc rgb '#d62728' notitle, \\\n"
-                      "     '+' using (1):(%.10g) every ::0::0 with boxes lc rgb '#1f77b4' notitle, \\\n"
-                      "     '+' using (0):(%.10g):(sprintf('%%.4f', %.10g)) every ::0::0 with labels offset 0,1 notitle, \\\n"
-                      "     '+' using (1):(%.10g):(sprintf('%%.4f', %.10g)) every ::0::0 with labels offset 0,1 notitle\n",
-                   open_mean, vds_mean, open_mean, open_mean, vds_mean, vds_mean);
-    cli_out_puts(f, "unset multiplot\n");
+    cli_out_printf(f, "set multiplot title \"%s, normalization %s\"\n", title, c->norm);
+    cli_out_puts(f, "set lmargin at screen 0.07\nset rmargin at screen 0.68\n"
+                    "set bmargin at screen 0.22\nset tmargin at screen 0.86\n");
+    value_range y = range_empty();
+    for (size_t k = 0; k < sizeof compared / sizeof compared[0]; ++k)
+        course_range(c, variant, q, compared[k].d, 0, 1.0, &y);
+    course_axes(f, c, variant, y);
+    cli_out_printf(f, "set title 'along the course'\nset ylabel \"%s\"\n"
+                      "set key at screen 0.375, screen 0.06 center bottom horizontal box\n", ylabel);
+    cli_out_puts(f, "plot ");
+    int first = 1;
+    for (size_t m = sizeof compared / sizeof compared[0]; m-- > 0;) { /* open drawn last, on top */
+        const size_t k = m;
+        const int d = compared[k].d;
+        if (!c->course->eta[d] || (variant && d == VDS_DRIVELINE_EQUAL_SLIP))
+            continue; /* not simulated; the whole course: equal slip lies under the others */
+        series_item(f, c, variant, q, d, 0, 1.0, compared[k].color, compared[k].style,
+                    compared[k].title, first);
+        first = 0;
+    }
+    cli_out_puts(f, "\nset lmargin at screen 0.76\nset rmargin at screen 0.98\nunset xrange\n"
+                    "set xrange [-0.6:3.6]\n"
+                    "set title 'mean over the whole course'\nunset xlabel\nset format y '%.2f'\n"
+                    "set ytics autofreq\n"
+                    "set xtics ('open' 0, 'locked' 1, 'eq. slip' 2, 'VDS' 3) rotate by -30\n"
+                    "set style fill solid 0.6\nset boxwidth 0.6\nset yrange [0:*]\nunset key\n"
+                    "set samples 2\nplot ");
+    first = 1;
+    for (size_t k = 0; k < sizeof compared / sizeof compared[0]; ++k) {
+        const vds_sim_stats *s = &c->course->stats[compared[k].d];
+        const double m = means_V ? s->V_mean : s->eta_mean;
+        if (s->steps == 0 || !isfinite(m))
+            continue;
+        cli_out_printf(f, "%s'+' using (%zu):(%.10g) every ::0::0 with boxes lc rgb '%s' notitle, \\\n"
+                          "     '+' using (%zu):(%.10g):(sprintf('%%.4f', %.10g)) every ::0::0 with "
+                          "labels offset 0,0.8 font ',9' notitle",
+                       first ? "" : ", \\\n     ", k, m, compared[k].color, k, m, m);
+        first = 0;
+    }
+    if (first) /* nothing moved: an empty panel */
+        cli_out_puts(f, "'+' using (0):(NaN) every ::0::0 notitle");
+    cli_out_puts(f, "\nunset multiplot\n");
 }
 
 static void fig12(cli_out *f, const report_fig_ctx *c, int variant)
 {
-    compare(f, c, variant, "Fig. 12 - Velocity-based mobility performance index, two drivelines",
-            OUT_COL_ETA, "{/Symbol h}_{vmp} [-]", c->eta_open, c->eta_vds);
+    compare(f, c, variant, "Fig. 12 - Velocity-based mobility performance index", OUT_COL_ETA,
+            "{/Symbol h}_{vmp} [-]", 0);
 }
 
 static void fig13(cli_out *f, const report_fig_ctx *c, int variant)
 {
-    compare(f, c, variant, "Fig. 13 - Actual velocity of the vehicle, two drivelines", OUT_COL_V_X,
-            "V_x [m/s]", c->V_open, c->V_vds);
+    compare(f, c, variant, "Fig. 13 - Actual velocity of the vehicle", OUT_COL_V_X, "V_x [m/s]", 1);
 }
 
 static const struct {
@@ -276,8 +551,8 @@ static const struct {
     {"fig09_rolling_radius", "Fig. 9 - Rolling radius in the driven mode", fig09, 1, 1100, 550},
     {"fig10_open_forces_slippage", "Fig. 10 - Conventional driveline", fig10, 1, 1100, 900},
     {"fig11_vds_forces_slippage", "Fig. 11 - Virtual Driveline System", fig11, 1, 1100, 900},
-    {"fig12_mobility_index", "Fig. 12 - Mobility index, two drivelines", fig12, 1, 1300, 550},
-    {"fig13_velocity", "Fig. 13 - Actual velocity, two drivelines", fig13, 1, 1300, 550},
+    {"fig12_mobility_index", "Fig. 12 - Mobility index, every driveline", fig12, 1, 1300, 620},
+    {"fig13_velocity", "Fig. 13 - Actual velocity, every driveline", fig13, 1, 1300, 620},
 };
 
 enum { N_FIGURES = sizeof figures / sizeof figures[0] };

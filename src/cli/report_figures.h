@@ -15,19 +15,23 @@
 #include <stddef.h>
 
 #include "vds/simulate.h"
+#include "vds/study.h"
 
 /* What the scripts need besides the CSV files. */
 typedef struct {
     const char *vehicle;                      /* from input: escaped */
     size_t n_wheels;
     const char *wheel_names[VDS_MAX_WHEELS];  /* from input: escaped */
+    double r0_m[VDS_MAX_WHEELS];              /* nominal rolling radii (Fig. 9's range) */
     const char *terrain;                      /* from input: escaped */
     const char *norm;
     unsigned long seed;
-    const vds_sim_result *course;             /* the layout of course-1s.csv, course-all.csv */
+    const vds_sim_result *course;             /* the layout of course-1s.csv, course-envelope.csv */
+    const vds_study_sweep *sweeps;            /* [3], Cases I-III: layout of sweep-case-*.csv,
+                                                 zero-force ratios, optima */
     double window_m;        /* the first second at V_a* [m] */
-    double eta_max, u1_opt; /* Table 2 point, for Fig. 5 */
-    double eta_open, eta_vds, V_open, V_vds; /* course means, for Figs. 12-13 */
+    double eta_max, u1_opt, s_dv_min;         /* the Case III optimum (Table 2), Figs. 5-6 */
+    double eta_I_from, eta_I_to, eta_II_from, eta_II_to; /* eta at the zero-force ratios */
 } report_fig_ctx;
 
 /* Number of figures, and the file stem and title of figure `index` (0, or -1 past the end). */

@@ -12,7 +12,7 @@ static const char style[] =
     "table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:4px 10px;"
     "text-align:right}td:first-child,th:first-child{text-align:left}th{background:#eee}"
     ".note{color:#555;font-size:90%}figure{margin:1.5em 0}svg{max-width:100%;height:auto}"
-    "figcaption{font-weight:bold}";
+    "figcaption{font-weight:bold}li{margin:0.3em 0}";
 
 static void element(cli_out *o, const char *tag, const char *attr, const char *text)
 {
@@ -66,21 +66,18 @@ static int inline_svg(cli_out *o, const char *path)
     return started && !bad ? 0 : -1;
 }
 
-static void figures(cli_out *o, const char *dir, const rep_doc *d)
+static void figure(cli_out *o, const char *dir, const rep_doc *d, size_t k)
 {
-    cli_out_puts(o, "<h2>Figures</h2>\n");
-    for (size_t k = 0; k < d->n_figures; ++k) {
-        cli_out_puts(o, "<figure>");
-        element(o, "figcaption", "", d->figure_title[k]);
-        cli_out_putc(o, '\n');
-        char svg[CLI_PATH_MAX], file[160];
-        snprintf(file, sizeof file, "%s.svg", d->figure_name[k]);
-        if (!d->figures_drawn || cli_join_path(svg, sizeof svg, dir, file) != 0 ||
-            inline_svg(o, svg) != 0)
-            cli_out_printf(o, "<p>Not drawn (gnuplot was not run); script: %s.gp</p>\n",
-                           d->figure_name[k]);
-        cli_out_puts(o, "</figure>\n");
-    }
+    cli_out_puts(o, "<figure>");
+    element(o, "figcaption", "", d->figure_title[k]);
+    cli_out_putc(o, '\n');
+    char svg[CLI_PATH_MAX], file[160];
+    snprintf(file, sizeof file, "%s.svg", d->figure_name[k]);
+    if (!d->figures_drawn || cli_join_path(svg, sizeof svg, dir, file) != 0 ||
+        inline_svg(o, svg) != 0)
+        cli_out_printf(o, "<p>Not drawn (gnuplot was not run); script: %s.gp</p>\n",
+                       d->figure_name[k]);
+    cli_out_puts(o, "</figure>\n");
 }
 
 int report_write_html(const char *cmd, const char *path, const char *dir, const rep_doc *d)
@@ -90,29 +87,32 @@ int report_write_html(const char *cmd, const char *path, const char *dir, const 
         return VDS_EXIT_IO;
     cli_out_printf(&o, "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
                        "<title>vds report</title>\n<style>%s</style></head><body>\n", style);
-    element(&o, "h1", "", rep_title);
-    cli_out_puts(&o, "\n<p>Vehicle ");
-    out_html(&o, d->vehicle);
-    cli_out_puts(&o, ", terrain ");
-    out_html(&o, d->terrain);
-    cli_out_puts(&o, ", ");
-    out_html(&o, d->course);
-    cli_out_puts(&o, "</p>\n");
-    int part = -1;
-    for (size_t k = 0; k < d->n_tables; ++k) {
-        if (d->tables[k].part != part) {
-            part = d->tables[k].part;
-            element(&o, "h2", "", d->part_title[part]);
-            cli_out_putc(&o, '\n');
+    element(&o, "h1", "", d->title);
+    cli_out_putc(&o, '\n');
+    int in_list = 0;
+    for (size_t k = 0; k < d->n_blocks; ++k) {
+        const rep_block *b = &d->block[k];
+        if (b->kind != REP_BULLET && in_list) {
+            cli_out_puts(&o, "</ul>\n");
+            in_list = 0;
         }
-        table(&o, &d->tables[k]);
+        switch (b->kind) {
+        case REP_H2: element(&o, "h2", "", b->text); break;
+        case REP_H3: element(&o, "h3", "", b->text); break;
+        case REP_PARA: element(&o, "p", "", b->text); break;
+        case REP_BULLET:
+            if (!in_list)
+                cli_out_puts(&o, "<ul>\n");
+            in_list = 1;
+            element(&o, "li", "", b->text);
+            break;
+        case REP_TABLE: table(&o, &d->tables[b->index]); break;
+        case REP_FIGURE: figure(&o, dir, d, b->index); break;
+        }
+        cli_out_putc(&o, '\n');
     }
-    if (d->monte_carlo[0]) {
-        cli_out_puts(&o, "<p><b>Monte Carlo</b>");
-        out_html(&o, d->monte_carlo);
-        cli_out_puts(&o, "</p>\n");
-    }
-    figures(&o, dir, d);
+    if (in_list)
+        cli_out_puts(&o, "</ul>\n");
     cli_out_puts(&o, "</body></html>\n");
     return cli_out_close(&o);
 }

@@ -13,7 +13,7 @@ int report_write_md(const char *cmd, const char *path, const rep_doc *d);
 int report_write_html(const char *cmd, const char *path, const char *dir, const rep_doc *d);
 
 /* report.json: every number, in the objects vds sweep --json and vds simulate --json print. */
-int report_write_json(const char *cmd, const char *path, const vds_study *s,
+int report_write_json(const char *cmd, const char *path, const vds_study *s, const rep_doc *d,
                       const vds_vehicle_spec *veh, const vds_terrain_spec *ter);
 
 #endif

@@ -14,5 +14,6 @@ int cmd_sweep(cli_out *so, int argc, char **argv);
 int cmd_optimize(cli_out *so, int argc, char **argv);
 int cmd_simulate(cli_out *so, int argc, char **argv);
 int cmd_report(cli_out *so, int argc, char **argv);
+int cmd_drive(cli_out *so, int argc, char **argv);
 
 #endif

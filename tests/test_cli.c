@@ -101,17 +101,22 @@ static void eval_json_has_the_documented_keys(void **state)
     assert_close(num(o, "eta_vmp"), 0.91714, 1e-5);
     assert_close(num(o, "s_dv"), 1.0 - num(o, "eta_vmp"), 1e-15);
     assert_close(num(o, "s_da"), 0.082857, 1e-6);
-    assert_close(num(o, "r_a0"), num(o, "r_a0_star"), 1e-15);
-    assert_close(num(o, "V_a_star"), vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
-    assert_close(num(o, "V_x"), num(o, "eta_vmp") * vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
+    assert_close(num(o, "schema_version"), 2, 0);
+    assert_string_equal(cJSON_GetObjectItem(o, "driveline")->valuestring, "ratios");
+    assert_close(num(o, "r_a0_m"), num(o, "r_a0_star_m"), 1e-15);
+    assert_close(num(o, "V_a_star_m_s"), vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
+    assert_close(num(o, "V_x_m_s"), num(o, "eta_vmp") * vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(o, "warnings")), 0);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(o, "motor_limits_exceeded")), 0);
     const cJSON *w = cJSON_GetObjectItem(o, "wheels");
     assert_int_equal(cJSON_GetArraySize(w), 4);
     const cJSON *fl = cJSON_GetArrayItem(w, 0);
     assert_string_equal(cJSON_GetObjectItem(fl, "name")->valuestring, "FL");
     assert_close(num(fl, "u"), 4.3, 0.0);
     assert_close(num(fl, "s"), 0.086267, 1e-6);
-    assert_close(num(fl, "torque"), num(fl, "F_x") * 0.5037457, 1e-9);
-    assert_close(num(fl, "V_t"), 38.302829 * 0.5037457 / 4.3, 1e-5);
+    assert_close(num(fl, "torque_N_m"), num(fl, "F_x_N") * 0.5037457, 1e-9);
+    assert_close(num(fl, "V_t_m_s"), 38.302829 * 0.5037457 / 4.3, 1e-5);
+    assert_close(num(fl, "power_W"), num(fl, "torque_N_m") * num(fl, "omega_rad_s"), 1e-9);
     (void)num(fl, "m_H");
     cJSON_Delete(o);
 }
@@ -142,7 +147,7 @@ static void sweep_json_gives_table2_and_zero_forces(void **state)
     double front = 0, rear = 0;
     for (int i = 0; i < 2; ++i) {
         const cJSON *e = cJSON_GetArrayItem(z, i);
-        if (num(e, "axle") == 1)
+        if (num(e, "group") == 1)
             front = num(e, "u");
         else
             rear = num(e, "u");
@@ -163,7 +168,8 @@ static void sweep_writes_csv(void **state)
     char line[512];
     int lines = 0;
     assert_non_null(fgets(line, sizeof line, f));
-    assert_string_equal(line, "p,u1,u2,status,m_H1,m_H2,s1,s2,F1_N,F2_N,s_da,eta_vmp,s_dv\n");
+    assert_string_equal(line, "p,u1,u2,status,u_axle1,m_H_axle1,s_axle1,F_axle1_N,u_axle2,"
+                              "m_H_axle2,s_axle2,F_axle2_N,s_da,eta_vmp,s_dv\n");
     while (fgets(line, sizeof line, f)) {
         assert_non_null(strstr(line, ",ok,"));
         assert_null(strstr(line, "nan"));
@@ -225,7 +231,7 @@ static void immobilized_vehicle_reports_no_numbers(void **state)
     assert_non_null(o);
     assert_string_equal(cJSON_GetObjectItem(o, "status")->valuestring, "immobilized");
     assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "eta_vmp")));
-    assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "V_x")));
+    assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "V_x_m_s")));
     assert_null(strstr(r.out, "nan"));
     cJSON_Delete(o);
 }
@@ -242,15 +248,15 @@ static void optimize_json_reproduces_table2_and_names_the_normalization(void **s
     assert_string_equal(cJSON_GetObjectItem(o, "normalization")->valuestring, "ratio-sum");
     assert_close(num(o, "normalization_target"), 9.03, 1e-12);
     assert_close(num(o, "eta_vmp"), 0.87981, 1e-5);
-    assert_close(num(o, "V_x"), num(o, "eta_vmp") * vds_paper(VDS_PAPER_V_A_STAR), 1e-9);
+    assert_close(num(o, "V_x_m_s"), num(o, "eta_vmp") * vds_paper(VDS_PAPER_V_A_STAR), 1e-9);
     assert_true(cJSON_IsArray(cJSON_GetObjectItem(o, "active_constraints")));
     const cJSON *w = cJSON_GetObjectItem(o, "wheels");
     assert_int_equal(cJSON_GetArraySize(w), 2);
     const cJSON *front = cJSON_GetArrayItem(w, 0);
     assert_close(num(front, "u"), 4.77390, 1e-5);
     assert_close(num(front, "s"), 0.026857, 1e-6);
-    assert_close(num(front, "power"), num(front, "torque") * num(front, "omega"), 1e-6);
-    (void)num(front, "F_x");
+    assert_close(num(front, "power_W"), num(front, "torque_N_m") * num(front, "omega_rad_s"), 1e-6);
+    (void)num(front, "F_x_N");
     cJSON_Delete(o);
 
     run("optimize --norm mean-speed --mu 0.3,0.5,0.6,0.5 --json", &r);
@@ -281,7 +287,7 @@ static void optimize_errors(void **state)
     assert_int_equal(r.code, 1);
     run("optimize --mu 0.5,0.5", &r);
     assert_int_equal(r.code, 1);
-    run("optimize --sum 0.5 --json", &r); /* far below 4 u_min: the bounds decide */
+    run("optimize --norm ratio-sum --sum 0.5 --json", &r); /* far below 4 u_min: the bounds decide */
     assert_int_equal(r.code, 0);
     assert_non_null(strstr(r.out, "\"speed_bounded\":\ttrue"));
     run("optimize --norm none --sum 3", &r);
@@ -293,62 +299,110 @@ static void optimize_errors(void **state)
     assert_int_equal(r.code, 0);
 }
 
+/* The gains of simulate --json: the library's, and stated with what is held equal. */
+static void assert_gains(const cJSON *o, const vds_sim_result *lib)
+{
+    const vds_sim_gain *g[3] = {&lib->over_open, &lib->over_locked, &lib->over_equal_slip};
+    static const char *const key[3] = {"gain_over_open_percent", "gain_over_locked_percent",
+                                       "gain_over_equal_slip_percent"};
+    static const char *const obj[3] = {"over_open", "over_locked", "over_equal_slip"};
+    const cJSON *gains = cJSON_GetObjectItem(o, "gains");
+    for (int k = 0; k < 3; ++k) {
+        assert_true(g[k]->steps > 0);
+        assert_close(num(o, key[k]), g[k]->gain_percent, ULPS(g[k]->gain_percent));
+        const cJSON *e = cJSON_GetObjectItem(gains, obj[k]);
+        assert_close(num(e, "steps"), (double)g[k]->steps, 0.0);
+        assert_close(num(e, "eta_base_mean"), g[k]->eta_base, ULPS(g[k]->eta_base));
+        assert_close(num(e, "eta_vds_mean"), g[k]->eta, ULPS(g[k]->eta));
+        assert_close(num(e, "gain_V_percent"), g[k]->gain_V_percent, ULPS(g[k]->gain_V_percent) + 1e-13);
+        /* the gain is the ratio of the paired means */
+        assert_close(g[k]->gain_percent, 100.0 * (g[k]->eta / g[k]->eta_base - 1.0), 1e-12);
+        const cJSON *held = cJSON_GetObjectItem(e, "held_equal");
+        assert_true(cJSON_IsString(held));
+        assert_non_null(strstr(held->valuestring, "omega_0"));
+    }
+}
+
 static void simulate_json_keys_and_determinism(void **state)
 {
     (void)state;
     static run_result r, r2;
-    run("simulate --distance 30 --seed 5 --json", &r);
-    assert_int_equal(r.code, 0);
-    cJSON *o = cJSON_Parse(r.out);
-    assert_non_null(o);
-    assert_close(num(o, "seed"), 5, 0);
-    assert_close(num(o, "distance"), 30, 0);
-    assert_string_equal(cJSON_GetObjectItem(o, "normalization")->valuestring, "ratio-sum");
-    /* every number is the library's own for the same course: vds_simulate in this process */
     vds_vehicle_spec veh;
     vds_terrain_spec ter;
     assert_int_equal(vds_vehicle_preset("paper-4x4", &veh), VDS_OK);
     assert_int_equal(vds_terrain_preset("nsl", &ter), 0);
-    vds_sim_config cfg = vds_sim_config_default();
-    cfg.distance_m = 30.0;
-    cfg.seed = 5;
-    cfg.norm = VDS_NORM_RATIO_SUM; /* the command's default */
-    vds_sim_result lib;
-    assert_int_equal(vds_simulate(&veh, &ter, &cfg, &lib), 0);
-    assert_close(num(o, "steps"), (double)lib.n_points, 0.0);
-    assert_close(num(o, "V_a_star"), vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
-    const cJSON *dl = cJSON_GetObjectItem(o, "drivelines");
-    int shown = 0;
-    for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
-        const cJSON *s = cJSON_GetObjectItem(dl, vds_driveline_name(d));
-        const vds_sim_stats *x = &lib.stats[d];
-        if (!((lib.config.drivelines >> d) & 1u)) {
-            assert_null(s); /* only the requested ones */
-            continue;
+    static const char *const norms[3] = {"", "--norm mean-speed", "--norm ratio-sum"};
+    static const vds_normalization lib_norm[3] = {VDS_NORM_POWER, VDS_NORM_MEAN_SPEED,
+                                                  VDS_NORM_RATIO_SUM};
+    static const char *const held[3] = {"wheel power", "mean wheel speed", "ratio sum"};
+    for (int k = 0; k < 3; ++k) {
+        runf(&r, "simulate --distance 30 --seed 5 --json %s", norms[k]);
+        assert_int_equal(r.code, 0);
+        cJSON *o = cJSON_Parse(r.out);
+        assert_non_null(o);
+        assert_close(num(o, "schema_version"), 2, 0);
+        assert_close(num(o, "seed"), 5, 0);
+        assert_close(num(o, "distance_m"), 30, 0);
+        assert_string_equal(cJSON_GetObjectItem(o, "normalization")->valuestring,
+                            vds_normalization_name(lib_norm[k])); /* power is the default */
+        /* every number is the library's own for the same course: vds_simulate in this process */
+        vds_sim_config cfg = vds_sim_config_default();
+        cfg.distance_m = 30.0;
+        cfg.seed = 5;
+        cfg.norm = lib_norm[k];
+        vds_sim_result lib;
+        assert_int_equal(vds_simulate(&veh, &ter, &cfg, &lib), 0);
+        assert_close(num(o, "steps"), (double)lib.n_points, 0.0);
+        assert_close(num(o, "V_a_star_m_s"), vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
+        assert_close(num(o, "omega_0_rad_s"), veh.model.omega0_rad_s, ULPS(veh.model.omega0_rad_s));
+        const cJSON *dl = cJSON_GetObjectItem(o, "drivelines");
+        int shown = 0;
+        for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
+            const cJSON *x = cJSON_GetObjectItem(dl, vds_driveline_name(d));
+            const vds_sim_stats *st = &lib.stats[d];
+            if (st->steps == 0) {
+                assert_null(x); /* only those simulated */
+                continue;
+            }
+            assert_non_null(x);
+            ++shown;
+            /* cJSON prints 15 digits when they give the double back within one DBL_EPSILON */
+            assert_close(num(x, "eta_mean"), st->eta_mean, ULPS(st->eta_mean));
+            assert_close(num(x, "eta_std"), st->eta_std, ULPS(st->eta_std));
+            assert_close(num(x, "eta_min"), st->eta_min, ULPS(st->eta_min));
+            assert_close(num(x, "V_mean_m_s"), st->V_mean, ULPS(st->V_mean));
+            assert_close(num(x, "immobilized_fraction"), st->immobilized_fraction, ULPS(1.0));
+            assert_close(num(x, "motor_limited_fraction"), st->motor_limited_fraction, ULPS(1.0));
+            assert_close(num(x, "slip_power_loss_mean_W"), st->slip_power_loss_mean_W,
+                         ULPS(st->slip_power_loss_mean_W));
+            assert_close(num(x, "power_mean_W"), st->power_mean_W, ULPS(st->power_mean_W));
+            assert_close(num(x, "dF_LR_max_N"), st->dF_LR_max_all_N, ULPS(st->dF_LR_max_all_N));
+            assert_close(num(x, "alpha_max_deg"), st->alpha_max_deg, ULPS(st->alpha_max_deg));
+            assert_close(num(x, "alpha_yaw_deg"), st->alpha_yaw_deg, ULPS(st->alpha_yaw_deg));
+            assert_close(num(x, "yaw_moment_max_N_m"), st->yaw_moment_max_N_m,
+                         ULPS(st->yaw_moment_max_N_m));
+            assert_close(num(x, "V_mean_m_s"), num(x, "eta_mean") * vds_paper(VDS_PAPER_V_A_STAR),
+                         1e-12);
+            assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(x, "dF_LR_max_per_axle_N")), 2);
         }
-        assert_non_null(s);
-        ++shown;
-        /* cJSON prints 15 digits when they give the double back within one DBL_EPSILON */
-        assert_close(num(s, "eta_mean"), x->eta_mean, ULPS(x->eta_mean));
-        assert_close(num(s, "eta_std"), x->eta_std, ULPS(x->eta_std));
-        assert_close(num(s, "eta_min"), x->eta_min, ULPS(x->eta_min));
-        assert_close(num(s, "V_mean"), x->V_mean, ULPS(x->V_mean));
-        assert_close(num(s, "immobilized_fraction"), x->immobilized_fraction, ULPS(1.0));
-        assert_close(num(s, "slip_power_loss_mean"), x->slip_power_loss_mean_W,
-                     ULPS(x->slip_power_loss_mean_W));
-        assert_close(num(s, "V_mean"), num(s, "eta_mean") * vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
+        /* open, locked, equal-slip, vds, and under power the VDS at the locked power */
+        assert_int_equal(shown, k == 0 ? 5 : 4);
+        assert_int_equal(cJSON_GetArraySize(dl), shown);
+        assert_gains(o, &lib);
+        const cJSON *g = cJSON_GetObjectItem(cJSON_GetObjectItem(o, "gains"), "over_locked");
+        assert_non_null(strstr(cJSON_GetObjectItem(g, "held_equal")->valuestring, held[k]));
+        assert_non_null(cJSON_GetObjectItem(o, "warnings"));
+        vds_sim_result_free(&lib);
+        cJSON_Delete(o);
+        /* the text says the same words */
+        runf(&r2, "simulate --distance 30 --seed 5 %s", norms[k]);
+        assert_int_equal(r2.code, 0);
+        assert_non_null(strstr(r2.out, "gain over open differentials"));
+        assert_non_null(strstr(r2.out, "gain over locked ratios"));
+        assert_non_null(strstr(r2.out, "gain over equal slip"));
+        assert_non_null(strstr(r2.out, "held equal: omega_0"));
     }
-    assert_int_equal(shown, 4); /* open, locked, equal-slip, vds */
-    assert_int_equal(cJSON_GetArraySize(dl), 4);
-    assert_close(num(o, "gain_percent"), lib.gain_percent, ULPS(lib.gain_percent));
-    assert_close(num(o, "dF_LR_max"), lib.stats[VDS_DRIVELINE_VDS].dF_LR_max_all_N,
-                 ULPS(lib.stats[VDS_DRIVELINE_VDS].dF_LR_max_all_N));
-    assert_close(num(o, "alpha_max_deg"), lib.stats[VDS_DRIVELINE_VDS].alpha_max_deg,
-                 ULPS(lib.stats[VDS_DRIVELINE_VDS].alpha_max_deg));
-    /* the gain is the ratio of the paired means */
-    assert_close(lib.gain_percent, 100.0 * (lib.eta_vds_paired / lib.eta_open_paired - 1.0), 1e-12);
-    vds_sim_result_free(&lib);
-    cJSON_Delete(o);
+    run("simulate --distance 30 --seed 5 --json", &r);
     run("simulate --distance 30 --seed 5 --json", &r2);
     assert_string_equal(r.out, r2.out); /* same seed, byte-identical */
 
@@ -356,11 +410,31 @@ static void simulate_json_keys_and_determinism(void **state)
     run("simulate --distance 20 --runs 4 --threads 2 --json", &r2);
     assert_int_equal(r.code, 0);
     assert_string_equal(r.out, r2.out); /* whatever the thread count */
-    o = cJSON_Parse(r.out);
+    cJSON *o = cJSON_Parse(r.out);
     const cJSON *mc = cJSON_GetObjectItem(o, "monte_carlo");
     assert_close(num(mc, "runs"), 4, 0);
-    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(mc, "gain_ci95")), 2);
+    {
+        vds_sim_config cfg = vds_sim_config_default();
+        cfg.distance_m = 20.0;
+        vds_sim_result runs[4];
+        vds_mc_summary lib;
+        assert_int_equal(vds_monte_carlo(&veh, &ter, &cfg, 4, 1, runs, &lib, NULL, NULL), VDS_OK);
+        const vds_mc_interval *iv[3] = {&lib.gain_over_open, &lib.gain_over_locked,
+                                        &lib.gain_over_equal_slip};
+        static const char *const key[3] = {"gain_over_open_percent", "gain_over_locked_percent",
+                                           "gain_over_equal_slip_percent"};
+        for (int k = 0; k < 3; ++k) {
+            const cJSON *e = cJSON_GetObjectItem(mc, key[k]);
+            assert_close(num(e, "mean"), iv[k]->mean, ULPS(iv[k]->mean) + 1e-15);
+            assert_close(num(e, "ci95_lo"), iv[k]->ci95_lo, ULPS(iv[k]->ci95_lo) + 1e-15);
+            assert_close(num(e, "ci95_hi"), iv[k]->ci95_hi, ULPS(iv[k]->ci95_hi) + 1e-15);
+            assert_close(num(e, "runs"), 4, 0);
+        }
+    }
     cJSON_Delete(o);
+    run("simulate --distance 20 --runs 4", &r);
+    assert_non_null(strstr(r.out, "Monte Carlo, 4 runs"));
+    assert_non_null(strstr(r.out, "gain over locked ratios"));
 
     runf(&r, "simulate --distance 10 --csv %s --drivelines open,vds", tmp("sim.csv"));
     assert_int_equal(r.code, 0);
@@ -368,8 +442,10 @@ static void simulate_json_keys_and_determinism(void **state)
     assert_non_null(f);
     char line[8192];
     assert_non_null(fgets(line, sizeof line, f));
-    assert_non_null(strstr(line, "x_m,mu_FL,r_FL"));
-    assert_non_null(strstr(line, "vds_F_RR"));
+    assert_non_null(strstr(line, "x_m,mu_FL,r_m_FL"));
+    assert_non_null(strstr(line, "vds_F_N_RR"));
+    assert_non_null(strstr(line, "vds_T_N_m_RR"));
+    assert_non_null(strstr(line, "vds_V_x_m_s"));
     assert_null(strstr(line, "locked_"));
     int rows = 0;
     while (fgets(line, sizeof line, f))
@@ -377,6 +453,18 @@ static void simulate_json_keys_and_determinism(void **state)
     fclose(f);
     remove(tmp("sim.csv"));
     assert_int_equal(rows, 501);
+
+    /* the runs CSV: one gain column per base */
+    runf(&r, "simulate --distance 10 --runs 3 --csv %s", tmp("runs.csv"));
+    assert_int_equal(r.code, 0);
+    f = fopen(tmp("runs.csv"), "r");
+    assert_non_null(f);
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_non_null(strstr(line, ",gain_over_open_percent,gain_over_locked_percent,"
+                                 "gain_over_equal_slip_percent\n"));
+    assert_true(strncmp(line, "seed,open_eta_mean,", 19) == 0);
+    fclose(f);
+    remove(tmp("runs.csv"));
 }
 
 static void simulate_errors(void **state)
@@ -437,7 +525,7 @@ static void report_writes_every_file_and_matches_the_commands(void **state)
     assert_string_equal(r.err, ""); /* no progress: stderr is not a terminal */
     static const char *const files[] = {
         "report.md", "report.html", "report.json", "sweep-case-I.csv", "sweep-case-II.csv",
-        "sweep-case-III.csv", "course-1s.csv", "course-all.csv", "monte-carlo-runs.csv"};
+        "sweep-case-III.csv", "course-1s.csv", "course-envelope.csv", "monte-carlo-runs.csv"};
     for (size_t k = 0; k < sizeof files / sizeof files[0]; ++k)
         if (!file_exists(dir, files[k]))
             fail_msg("missing %s", files[k]);
@@ -467,6 +555,7 @@ static void report_writes_every_file_and_matches_the_commands(void **state)
         run(args, &s);
         assert_int_equal(s.code, 0);
         cJSON *sw = cJSON_Parse(s.out);
+        cJSON_DeleteItemFromObject(sw, "warnings"); /* the report lists them once */
         const cJSON *in_report = cJSON_GetObjectItem(cJSON_GetObjectItem(rep, "sweeps"), cases[c]);
         assert_true(cJSON_Compare(sw, in_report, 1));
         cJSON_Delete(sw);
@@ -474,12 +563,13 @@ static void report_writes_every_file_and_matches_the_commands(void **state)
     run("simulate --distance 20 --json", &s);
     assert_int_equal(s.code, 0);
     cJSON *sim = cJSON_Parse(s.out);
+    cJSON_DeleteItemFromObject(sim, "warnings");
     assert_true(cJSON_Compare(sim, cJSON_GetObjectItem(rep, "simulation"), 1));
     run("simulate --distance 20 --runs 3 --json", &s);
     cJSON *mc = cJSON_Parse(s.out);
     assert_true(cJSON_Compare(cJSON_GetObjectItem(mc, "monte_carlo"), cJSON_GetObjectItem(rep, "monte_carlo"), 1));
     cJSON_Delete(mc);
-    run("simulate --distance 20 --norm mean-speed --drivelines open,vds --json", &s);
+    run("simulate --distance 20 --norm mean-speed --json", &s);
     mc = cJSON_Parse(s.out);
     assert_true(cJSON_Compare(cJSON_GetObjectItem(mc, "drivelines"),
                               cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(rep, "normalizations"), "mean-speed"), "drivelines"), 1));
@@ -500,7 +590,7 @@ static void report_writes_every_file_and_matches_the_commands(void **state)
         {VDS_PAPER_T2_ETA_MAX, num(opt, "eta_vmp")},
         {VDS_PAPER_T2_U1, num(opt, "u1")},
         {VDS_PAPER_T3_ETA_OPEN, num(cJSON_GetObjectItem(cJSON_GetObjectItem(sim, "drivelines"), "open"), "eta_mean")},
-        {VDS_PAPER_T3_GAIN, num(sim, "gain_percent")},
+        {VDS_PAPER_T3_GAIN, num(sim, "gain_over_open_percent")},
     };
     for (size_t k = 0; k < sizeof shown / sizeof shown[0]; ++k) {
         const vds_paper_value *p = vds_paper_entry(shown[k].id);
@@ -556,7 +646,7 @@ static void six_wheel_vehicle_through_every_command(void **state)
     cJSON *o = cJSON_Parse(r.out);
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(o, "wheels")), 6);
     /* Eq. (2): 0.12 sum R_z + m g sin(3 deg) */
-    assert_close(num(o, "F_sum"), 0.12 * 142200.0 + 14500.0 * 9.81 * sin(3.0 * 3.14159265358979323846 / 180.0), 1e-6);
+    assert_close(num(o, "F_sum_N"), 0.12 * 142200.0 + 14500.0 * 9.81 * sin(3.0 * 3.14159265358979323846 / 180.0), 1e-6);
     cJSON_Delete(o);
     for (int k = 0; k < 3; ++k) {
         static const char *const norms[] = {"ratio-sum", "mean-speed", "power"};
@@ -570,11 +660,11 @@ static void six_wheel_vehicle_through_every_command(void **state)
             const cJSON *e = cJSON_GetArrayItem(w, i);
             sum_u += num(e, "u");
             sum_inv += 1.0 / num(e, "u");
-            sum_P += num(e, "power");
-            assert_true(num(e, "torque") <= 9000.0 * (1 + 1e-12));
-            assert_true(num(e, "omega") <= 60.0 * (1 + 1e-12));
-            assert_true(num(e, "power") <= 90000.0 * (1 + 1e-12));
-            assert_true(num(e, "F_x") >= 0.0);
+            sum_P += num(e, "power_W");
+            assert_true(num(e, "torque_N_m") <= 9000.0 * (1 + 1e-12));
+            assert_true(num(e, "omega_rad_s") <= 60.0 * (1 + 1e-12));
+            assert_true(num(e, "power_W") <= 90000.0 * (1 + 1e-12));
+            assert_true(num(e, "F_x_N") >= 0.0);
         }
         const double target = num(o, "normalization_target");
         assert_close(k == 0 ? sum_u : k == 1 ? sum_inv : sum_P, target, 1e-9 * target);
@@ -589,7 +679,7 @@ static void six_wheel_vehicle_through_every_command(void **state)
     assert_int_equal(r.code, 0);
     o = cJSON_Parse(r.out);
     const cJSON *open = cJSON_GetObjectItem(cJSON_GetObjectItem(o, "drivelines"), "open");
-    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(open, "dF_LR_max_per_axle")), 3);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(open, "dF_LR_max_per_axle_N")), 3);
     cJSON_Delete(o);
     char dir[256];
     snprintf(dir, sizeof dir, "%s", tmp("report6"));
@@ -713,11 +803,18 @@ static void option_errors_name_the_option_and_what_is_allowed(void **state)
         {"eval", "eval --ratios 4.3,4.3,4.3,4.3 extra", "unexpected argument 'extra'"},
         {"eval", "eval --ratios 4.3,4.3,4.3,4.3 -- extra", "unexpected argument 'extra'"},
         {"eval", "eval -r 4", "unknown option '-r'; options are long"},
-        {"eval", "eval", "option --ratios is required"},
+        {"eval", "eval", "give --ratios LIST or --driveline NAME; allowed drivelines: open, locked, vds"},
+        {"eval", "eval --ratios 4 --driveline open", "give --ratios or --driveline, not both"},
+        {"sweep", "sweep --case I --axles 1:1", "axles 1 are in both groups"},
+        {"sweep", "sweep --case I --axles 1,3:2", "group 1: '3' is not an axle of the vehicle (whole numbers 1 to 2)"},
+        {"sweep", "sweep --case I --axles 12", "not two groups"},
+        {"eval", "eval --ratios 4 --grade 90", "option --grade: value 90 is out of range; allowed: -89 <= value <= 89"},
+        {"optimize", "optimize --F-sum x", "option --F-sum: value 'x' is not a finite number"},
+        {"simulate", "simulate --sum 17", "option --sum: the power normalization"},
         {"eval", "eval --vehicle x.json --preset paper-4x4 --ratios 1,1,1,1", "give --vehicle or --preset, not both"},
         {"eval", "eval --ratios 1e-308,4.3,4.3,4.3",
          "--ratios (item 1): value 1e-308 is out of range; allowed: one number per wheel, separated by "
-         "commas, each 1e-6 <= value <= 1e6"},
+         "commas, or one number for every wheel; each 1e-6 <= value <= 1e6"},
         {"eval", "eval --ratios 4.3,4.3,4.3,1e999", "value 1e999 is out of range"},
         {"eval", "eval --ratios 4.3,4.3,4.3,nan", "value 'nan' is not a finite number; allowed:"},
         {"simulate", "simulate --distance 1e-320", "option --distance: value 1e-320 is out of range; allowed: 0.001 <= value <= 1e6"},
@@ -806,7 +903,7 @@ static void simulate_says_when_a_driveline_cannot_move(void **state)
 {
     (void)state;
     static run_result r;
-    run("simulate --distance 10 --sum 1e12", &r); /* the VDS cannot meet U anywhere */
+    run("simulate --distance 10 --norm ratio-sum --sum 1e12", &r); /* the VDS cannot meet U anywhere */
     assert_int_equal(r.code, 3);
     assert_non_null(strstr(r.err, "vds simulate: the vds driveline cannot move on this course: at "
                                   "none of its 501 steps (immobilized 0.0000, infeasible 1.0000"));
@@ -814,7 +911,7 @@ static void simulate_says_when_a_driveline_cannot_move(void **state)
     assert_non_null(strstr(r.out, "n/a"));
     assert_non_null(strstr(r.out, "1.0000")); /* the whole course */
     assert_clean_text(r.out);
-    run("simulate --distance 10 --sum 1e12 --json", &r);
+    run("simulate --distance 10 --norm ratio-sum --sum 1e12 --json", &r);
     assert_int_equal(r.code, 3);
     cJSON *o = cJSON_Parse(r.out);
     assert_non_null(o);
@@ -822,15 +919,16 @@ static void simulate_says_when_a_driveline_cannot_move(void **state)
     assert_true(cJSON_IsNull(cJSON_GetObjectItem(v, "eta_mean")));
     assert_close(num(v, "immobilized_fraction") + num(v, "infeasible_fraction") +
                  num(v, "motor_limited_fraction"), 1.0, 1e-15);
-    assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "gain_percent")));
+    assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "gain_over_open_percent")));
+    assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "gain_over_locked_percent")));
     cJSON_Delete(o);
     assert_null(strstr(r.out, "nan"));
-    run("simulate --distance 10 --sum 1e12 --runs 2", &r);
+    run("simulate --distance 10 --norm ratio-sum --sum 1e12 --runs 2", &r);
     assert_int_equal(r.code, 3);
     assert_non_null(strstr(r.err, "cannot move on this course in any run"));
     assert_clean_text(r.out);
     /* the drivelines without a budget alone move: exit 0 */
-    run("simulate --distance 10 --sum 1e12 --drivelines open,locked", &r);
+    run("simulate --distance 10 --norm ratio-sum --sum 1e12 --drivelines open,locked", &r);
     assert_int_equal(r.code, 0);
     /* one step: no standard deviation, "n/a" in text and null in JSON */
     run("simulate --distance 0.01", &r);

@@ -160,14 +160,30 @@ static void sweep_grid_rows_are_the_model(void **state)
 static void normalizations_and_the_paper_scale(void **state)
 {
     (void)state;
+    assert_true(study.paper); /* the preset is the paper's vehicle */
     assert_int_equal(study.n_norms, VDS_STUDY_N_NORMS);
     const double n = (double)veh.model.n, u_fd = veh.model.u_fd;
-    assert_close(study.norms[0].target, n * u_fd, 1e-12);
+    assert_int_equal(study.norms[0].norm, VDS_NORM_POWER);
+    assert_true(isnan(study.norms[0].target));
     assert_close(study.norms[1].target, n / u_fd, 1e-12);
-    assert_true(isnan(study.norms[2].target));
-    /* the ratio-sum row is the course's VDS, run again with two drivelines: the same numbers */
-    assert_true(study.norms[0].result.stats[VDS_DRIVELINE_VDS].eta_mean ==
-                study.course.stats[VDS_DRIVELINE_VDS].eta_mean);
+    assert_close(study.norms[2].target, n * u_fd, 1e-12);
+    assert_true(vds_study_norm_of(&study, VDS_NORM_MEAN_SPEED) == &study.norms[1]);
+    /* the power row is the course's VDS (the study's default budget), run again without the
+     * series: the same numbers, and every driveline is there for the three gains */
+    assert_int_equal(study.config.norm, VDS_NORM_POWER);
+    for (int d = 0; d < VDS_N_DRIVELINES; ++d)
+        assert_true(study.norms[0].result.stats[d].eta_mean == study.course.stats[d].eta_mean ||
+                    (isnan(study.norms[0].result.stats[d].eta_mean) &&
+                     isnan(study.course.stats[d].eta_mean)));
+    assert_true(study.norms[0].result.over_locked.gain_percent ==
+                study.course.over_locked.gain_percent);
+    for (size_t k = 0; k < study.n_norms; ++k) {
+        const vds_sim_result *r = &study.norms[k].result;
+        assert_true(r->over_open.steps > 0 && r->over_locked.steps > 0 &&
+                    r->over_equal_slip.steps > 0);
+        assert_close(r->over_locked.gain_percent,
+                     100.0 * (r->over_locked.eta / r->over_locked.eta_base - 1.0), 1e-9);
+    }
     /* eta scales as 1/U: at the paper's scale the VDS mean is the paper's (to the budget
      * solve's precision; no bound is active on this course) */
     assert_close(study.norms[3].result.stats[VDS_DRIVELINE_VDS].eta_mean,
@@ -183,9 +199,10 @@ static void monte_carlo_runs_are_the_seeds(void **state)
     double mean = 0.0;
     for (size_t k = 0; k < 3; ++k) {
         assert_int_equal(study.mc_runs[k].config.seed, 1 + k);
-        mean += study.mc_runs[k].gain_percent / 3.0;
+        mean += study.mc_runs[k].over_locked.gain_percent / 3.0;
     }
-    assert_close(study.mc.gain_mean, mean, 1e-12);
+    assert_close(study.mc.gain_over_locked.mean, mean, 1e-12);
+    assert_int_equal(study.mc_runs[0].config.norm, VDS_NORM_POWER);
     /* the first run is the course itself */
     assert_true(study.mc_runs[0].stats[VDS_DRIVELINE_OPEN].eta_mean ==
                 study.course.stats[VDS_DRIVELINE_OPEN].eta_mean);

@@ -259,11 +259,11 @@ static void series_csv_header_survives_hostile_wheel_names(void **state)
         char want[160];
         snprintf(want, sizeof want, "mu_%s", veh.info[i].name);
         assert_string_equal(head[out_series_column(&r, OUT_COL_MU, -1, i) - 1], want);
-        snprintf(want, sizeof want, "r_%s", veh.info[i].name);
+        snprintf(want, sizeof want, "r_m_%s", veh.info[i].name);
         assert_string_equal(head[out_series_column(&r, OUT_COL_R, -1, i) - 1], want);
-        snprintf(want, sizeof want, "vds_F_%s", veh.info[i].name);
+        snprintf(want, sizeof want, "vds_F_N_%s", veh.info[i].name);
         assert_string_equal(head[out_series_column(&r, OUT_COL_F, VDS_DRIVELINE_VDS, i) - 1], want);
-        snprintf(want, sizeof want, "locked_omega_%s", veh.info[i].name);
+        snprintf(want, sizeof want, "locked_omega_rad_s_%s", veh.info[i].name);
         assert_string_equal(head[out_series_column(&r, OUT_COL_OMEGA, VDS_DRIVELINE_LOCKED, i) - 1],
                             want);
     }

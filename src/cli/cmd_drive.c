@@ -13,7 +13,9 @@
 #include "cli_common.h"
 #include "commands.h"
 #include "escape.h"
+#include "outputs.h"
 #include "vds/drive.h"
+#include "vds/warnings.h"
 
 typedef struct {
     cli_vehicle_opt vehicle;
@@ -337,11 +339,13 @@ static cJSON *json_mc(const vds_drive_mc_summary *mc, unsigned mask)
 
 static cJSON *json_all(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                        const vds_course *course, const vds_drive_config *cfg,
-                       const vds_drive_result *res, const vds_drive_mc_summary *mc)
+                       const vds_drive_result *res, const vds_drive_mc_summary *mc,
+                       const vds_warnings *w)
 {
     char mode[400];
     vds_drive_mode_describe(cfg, veh, mode, sizeof mode);
-    cJSON *o = cJSON_CreateObject();
+    cJSON *o = out_json_object();
+    out_warnings_json(o, w);
     cJSON_AddStringToObject(o, "command", "drive");
     cJSON_AddStringToObject(o, "vehicle", veh->name);
     cJSON_AddStringToObject(o, "terrain", ter->name);
@@ -585,8 +589,12 @@ int cmd_drive(cli_out *so, int argc, char **argv)
     int code = configure(&a, &cfg);
     vds_vehicle_spec veh;
     vds_terrain_spec ter;
+    vds_warnings warn;
+    vds_warnings_init(&warn);
     if (code != VDS_EXIT_OK || (code = load(&a, &veh, &ter)) != VDS_EXIT_OK)
         return code;
+    vds_check_vehicle(&veh, NAN, &warn);
+    out_warnings_print("drive", &warn);
     gsl_set_error_handler_off();
     vds_course course;
     char err[VDS_ERRMSG_LEN];
@@ -619,7 +627,7 @@ int cmd_drive(cli_out *so, int argc, char **argv)
                           : series_csv(a.csv, &veh, &cfg, res);
     if (code == VDS_EXIT_OK) {
         if (a.json)
-            code = cli_print_json("drive", so, json_all(&veh, &ter, &course, &cfg, res, mcp));
+            code = cli_print_json("drive", so, json_all(&veh, &ter, &course, &cfg, res, mcp, &warn));
         else
             print_text(so, &veh, &ter, &course, &cfg, res, mcp);
     }

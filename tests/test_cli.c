@@ -169,7 +169,8 @@ static void sweep_writes_csv(void **state)
     int lines = 0;
     assert_non_null(fgets(line, sizeof line, f));
     assert_string_equal(line, "p,u1,u2,status,u_axle1,m_H_axle1,s_axle1,F_axle1_N,u_axle2,"
-                              "m_H_axle2,s_axle2,F_axle2_N,s_da,eta_vmp,s_dv\n");
+                              "m_H_axle2,s_axle2,F_axle2_N,m_H_group1,s_group1,F_group1_N,"
+                              "m_H_group2,s_group2,F_group2_N,s_da,eta_vmp,s_dv\n");
     while (fgets(line, sizeof line, f)) {
         assert_non_null(strstr(line, ",ok,"));
         assert_null(strstr(line, "nan"));

@@ -69,9 +69,12 @@ static int parse_group(const char *text, size_t len, int n_axles, unsigned *mask
         }
         memcpy(item, text + k, il);
         item[il] = '\0';
+        int digits = 1;
+        for (size_t c = 0; c < il; ++c)
+            digits &= item[c] >= '0' && item[c] <= '9';
         char *stop = NULL;
-        const long a = strtol(item, &stop, 10);
-        if (*stop != '\0' || item[0] == '+' || item[0] == '-' || a < 1 || a > n_axles) {
+        const long a = digits ? strtol(item, &stop, 10) : 0;
+        if (!digits || *stop != '\0' || a < 1 || a > n_axles) {
             snprintf(err, cap, "group %d: '%s' is not an axle of the vehicle (whole numbers 1 to %d)",
                      which, item, n_axles);
             return -1;

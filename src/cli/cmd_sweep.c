@@ -73,15 +73,14 @@ static void print_text(cli_out *o, const vds_vehicle_spec *spec, const vds_study
     const vds_sweep_optimum *opt = &s->optimum;
     const char *swept = which == VDS_CASE_II ? "u2" : "u1";
     char g1[96], g2[96], held[96];
-    vds_axle_list(s->sweep.group[0], g1, sizeof g1);
-    vds_axle_list(s->sweep.group[1], g2, sizeof g2);
-    vds_axle_list(s->held, held, sizeof held);
+    out_axles_text(s->sweep.group[0], g1, sizeof g1);
+    out_axles_text(s->sweep.group[1], g2, sizeof g2);
+    out_axles_text(s->held, held, sizeof held);
     cli_out_printf(o, "Case %s on vehicle %s: %s from %s to %s, %d points%s\n",
                    out_case_name(which), cli_text(spec->name).s, swept, cli_fixed(s->sweep.p_min, 4).s,
                    cli_fixed(s->sweep.p_max, 4).s, s->points,
                    which == VDS_CASE_III ? " (u1 + u2 = 2.1 u_fd)" : "");
-    cli_out_printf(o, "u1: axles %s; u2: axles %s; held at u_fd: %s\n", g1, g2,
-                   s->held ? held : "no axle");
+    cli_out_printf(o, "u1: %s; u2: %s; held at u_fd: %s\n", g1, g2, held);
     if (opt->status == VDS_OK) {
         cli_out_printf(o, "maximum of eta_vmp%s:\n", opt->at_bound ? " (at an end of the range)" : "");
         cli_out_printf(o, "  eta_vmp %s  s_dv %s  u1 %s  u2 %s  s1 %s  s2 %s\n",
@@ -93,7 +92,7 @@ static void print_text(cli_out *o, const vds_vehicle_spec *spec, const vds_study
     }
     cli_out_printf(o, "zero circumferential force:%s\n", s->n_zero ? "" : " none in the range");
     for (int i = 0; i < s->n_zero; ++i)
-        cli_out_printf(o, "  the u%d group (axles %s) at %s = %s (u1 %s, u2 %s)\n", s->zero[i].group,
+        cli_out_printf(o, "  the u%d group (%s) at %s = %s (u1 %s, u2 %s)\n", s->zero[i].group,
                        s->zero[i].group == 1 ? g1 : g2, swept, cli_fixed(s->zero[i].p, 6).s,
                        cli_fixed(s->zero[i].u1, 6).s, cli_fixed(s->zero[i].u2, 6).s);
 }

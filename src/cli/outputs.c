@@ -32,6 +32,17 @@ const char *out_axle_label(int a, int n_axles, char *buf, size_t cap)
     return buf;
 }
 
+const char *out_axles_text(unsigned axles, char *buf, size_t cap)
+{
+    char list[128];
+    vds_axle_list(axles, list, sizeof list);
+    if (!axles)
+        snprintf(buf, cap, "no axle");
+    else
+        snprintf(buf, cap, "%s %s", (axles & (axles - 1)) ? "axles" : "axle", list);
+    return buf;
+}
+
 void out_csv_number(cli_out *o, double v, int digits)
 {
     if (!isfinite(v))
@@ -51,15 +62,23 @@ static void csv_numbers(cli_out *o, const double *v, size_t n, int digits)
 
 /* ---- sweeps ---------------------------------------------------------------------------------- */
 
-enum { SWEEP_HEAD = 4, SWEEP_PER_AXLE = 4 };
+enum { SWEEP_HEAD = 4, SWEEP_PER_AXLE = 4, SWEEP_PER_GROUP = 3 };
 
 int out_sweep_column(const vds_study_sweep *sw, int q, int a)
 {
     if (q >= 0 && q < SWEEP_PER_AXLE)
         return a >= 1 && a <= sw->n_axles ? SWEEP_HEAD + SWEEP_PER_AXLE * (a - 1) + q + 1 : 0;
     if (q >= SWEEP_PER_AXLE && q < SWEEP_PER_AXLE + 3)
-        return SWEEP_HEAD + SWEEP_PER_AXLE * sw->n_axles + (q - SWEEP_PER_AXLE) + 1;
+        return SWEEP_HEAD + SWEEP_PER_AXLE * sw->n_axles + 2 * SWEEP_PER_GROUP +
+               (q - SWEEP_PER_AXLE) + 1;
     return 0;
+}
+
+int out_sweep_group_column(const vds_study_sweep *sw, int q, int g)
+{
+    if (q < 1 || q > 3 || g < 1 || g > 2)
+        return 0;
+    return SWEEP_HEAD + SWEEP_PER_AXLE * sw->n_axles + SWEEP_PER_GROUP * (g - 1) + q;
 }
 
 int out_sweep_csv(const char *cmd, const char *path, const vds_study_sweep *sw)
@@ -70,7 +89,8 @@ int out_sweep_csv(const char *cmd, const char *path, const vds_study_sweep *sw)
     cli_out_puts(&o, "p,u1,u2,status");
     for (int a = 1; a <= sw->n_axles; ++a)
         cli_out_printf(&o, ",u_axle%d,m_H_axle%d,s_axle%d,F_axle%d_N", a, a, a, a);
-    cli_out_puts(&o, ",s_da,eta_vmp,s_dv\n");
+    cli_out_puts(&o, ",m_H_group1,s_group1,F_group1_N,m_H_group2,s_group2,F_group2_N"
+                     ",s_da,eta_vmp,s_dv\n");
     for (int k = 0; k < sw->points; ++k) {
         const vds_sweep_row *r = &sw->rows[k];
         const double head[3] = {r->p, r->u1, r->u2};
@@ -80,6 +100,10 @@ int out_sweep_csv(const char *cmd, const char *path, const vds_study_sweep *sw)
         for (int a = 0; a < sw->n_axles; ++a) {
             const double v[4] = {r->u_axle[a], r->axle[a].m_H, r->axle[a].s, r->axle[a].F_x_N};
             csv_numbers(&o, v, 4, 10);
+        }
+        for (int g = 0; g < 2; ++g) {
+            const double v[3] = {r->group[g].m_H, r->group[g].s, r->group[g].F_x_N};
+            csv_numbers(&o, v, 3, 10);
         }
         const double tail[3] = {r->s_da, r->eta_vmp, r->s_dv};
         csv_numbers(&o, tail, 3, 10);

@@ -30,16 +30,24 @@ const char *out_case_name(vds_sweep_case c);
  * for two axles, "axle 3" beyond. Returns buf. */
 const char *out_axle_label(int a, int n_axles, char *buf, size_t cap);
 
+/* "axle 1", "axles 1, 2" or "no axle" for a set of axles (bit a - 1). Returns buf. */
+const char *out_axles_text(unsigned axles, char *buf, size_t cap);
+
 /* A CSV number cell: ",%.10g"-style with `digits` significant digits, or an empty cell. */
 void out_csv_number(cli_out *o, double v, int digits);
 
 /* The sweep's grid as CSV (docs/json-output.md): p,u1,u2,status, per axle k
- * u_axle<k>,m_H_axle<k>,s_axle<k>,F_axle<k>_N, then s_da,eta_vmp,s_dv. Returns an exit code. */
+ * u_axle<k>,m_H_axle<k>,s_axle<k>,F_axle<k>_N, per group g (1: u1, 2: u2)
+ * m_H_group<g>,s_group<g>,F_group<g>_N (mean m_H and s, summed F of the group's wheels), then
+ * s_da,eta_vmp,s_dv. Returns an exit code. */
 int out_sweep_csv(const char *cmd, const char *path, const vds_study_sweep *sw);
 
 /* The 1-based column of the sweep CSV: per axle quantity q in 0..3 (u, m_H, s, F) of axle a,
  * or the tail (q 4 s_da, 5 eta_vmp, 6 s_dv; a ignored). */
 int out_sweep_column(const vds_study_sweep *sw, int q, int a);
+
+/* The 1-based column of quantity q in 1..3 (m_H, s, F) of group g (1 or 2); 0 if none. */
+int out_sweep_group_column(const vds_study_sweep *sw, int q, int g);
 
 /* The JSON object of vds sweep --json. */
 cJSON *out_sweep_json(const vds_vehicle_spec *spec, const vds_study_sweep *sw);

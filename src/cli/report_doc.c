@@ -341,12 +341,13 @@ void rep_doc_build(rep_doc *d, const vds_study *s, const rep_context *c)
     char g1[96], g2[96], held[96];
     const vds_study_sweep *sw = &s->sweeps[0];
     rep_add(d, REP_H2, "Mechanical driveline (Table 1 cases, Table 2)");
-    rep_add(d, REP_PARA, "The sweeps give u_1 to the wheels of axles %s and u_2 to those of axles "
-                         "%s; %s%s keep u_fd. Case I sweeps u_1 with u_2 = u_fd, Case II u_2 with "
+    rep_add(d, REP_PARA, "The sweeps give u_1 to the wheels of %s and u_2 to those of %s; %s "
+                         "keep%s u_fd. Case I sweeps u_1 with u_2 = u_fd, Case II u_2 with "
                          "u_1 = u_fd, Case III u_1 with u_1 + u_2 = 2.1 u_fd.",
-            vds_axle_list(sw->sweep.group[0], g1, sizeof g1),
-            vds_axle_list(sw->sweep.group[1], g2, sizeof g2), sw->held ? "axles " : "",
-            sw->held ? vds_axle_list(sw->held, held, sizeof held) : "no other axles");
+            out_axles_text(sw->sweep.group[0], g1, sizeof g1),
+            out_axles_text(sw->sweep.group[1], g2, sizeof g2),
+            sw->held ? out_axles_text(sw->held, held, sizeof held) : "no other axles",
+            sw->held && !(sw->held & (sw->held - 1)) ? "s" : "");
     for (size_t k = 0; s->paper && k < s->n_tables; ++k)
         if (s->tables[k].part == VDS_STUDY_PART_DRIVELINE)
             comparison(d, s, &s->tables[k]);

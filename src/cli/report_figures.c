@@ -188,16 +188,24 @@ static void sweep_axes(cli_out *f, const report_fig_ctx *c, const char *ylabel, 
 static void zero_force_marks(cli_out *f, const report_fig_ctx *c)
 {
     int tag = 10;
+    double placed[3 * VDS_STUDY_MAX_ZEROS];
+    int n_placed = 0;
+    const double width = c->sweeps[0].sweep.p_max - c->sweeps[0].sweep.p_min;
     cli_out_puts(f, "set tmargin 7\nset title offset 0,3.2\n");
     for (int k = 0; k < 3; ++k) {
         const vds_study_sweep *s = &c->sweeps[k];
         for (int i = 0; i < s->n_zero; ++i, ++tag) {
             const double p = s->zero[i].p;
+            int clash = 0; /* labels closer than their height are moved apart sideways */
+            for (int j = 0; j < n_placed; ++j)
+                clash += fabs(placed[j] - p) < 0.02 * width;
+            if (n_placed < 3 * VDS_STUDY_MAX_ZEROS)
+                placed[n_placed++] = p;
             cli_out_printf(f, "set arrow %d from %.10g, graph 0 to %.10g, graph 1 nohead dt 3 lw 1.5 "
                               "lc rgb '%s' back\n", tag, p, p, case_color[k]);
             cli_out_printf(f, "set label %d '%s %.3f' at %.10g, graph 1.01 rotate by 90 left "
-                              "font ',9' tc rgb '%s' noenhanced\n", tag,
-                           out_case_name(s->sweep.which), p, p, case_color[k]);
+                              "font ',9' tc rgb '%s' noenhanced offset %.1f,0\n", tag,
+                           out_case_name(s->sweep.which), p, p, case_color[k], 1.1 * clash);
         }
     }
 }
@@ -207,28 +215,44 @@ static void plot_zero_key(cli_out *f)
     cli_out_puts(f, ", \\\n     NaN with lines dt 3 lw 1.5 lc rgb '#555555' title 'zero force (case, ratio above)'");
 }
 
-/* One curve per case and axle of per-axle quantity q (1 m_H, 2 s, 3 F) of the sweep CSVs;
- * zero_key: the legend entry of the zero-force marks. */
+/* One curve per case and swept group of quantity q (1 m_H, 2 s, 3 F) of the sweep CSVs, and one
+ * per axle held at u_fd; zero_key: the legend entry of the zero-force marks. With the default
+ * groups (axle 1, axle 2) the groups are the axles: "front axle", "rear axle". */
 static void per_axle_plot(cli_out *f, const report_fig_ctx *c, int q, double scale, int zero_key)
 {
     cli_out_puts(f, "plot ");
     int first = 1;
     for (int k = 0; k < 3; ++k) {
         const vds_study_sweep *s = &c->sweeps[k];
-        for (int a = 1; a <= s->n_axles; ++a) {
-            const int col = out_sweep_column(s, q, a);
-            if (!col)
-                continue;
-            char label[64];
-            out_axle_label(a, s->n_axles, label, sizeof label);
+        int color = 0;
+        for (int g = 1; g <= 2; ++g, ++color) {
+            const unsigned m = s->sweep.group[g - 1];
+            char label[96];
+            int axle = 1;
+            while (axle < 32 && !((m >> (axle - 1)) & 1u))
+                ++axle;
+            if (!(m & (m - 1))) /* one axle */
+                out_axle_label(axle, s->n_axles, label, sizeof label);
+            else
+                out_axles_text(m, label, sizeof label);
             cli_out_printf(f, "%s'%s' using 1:(column(%d)*%g) with linespoints %s pi %d lc rgb '%s' "
-                              "title 'Case %s, %s%s' noenhanced",
-                           first ? "" : ", \\\n     ", case_file[k], col, scale, case_style[k],
-                           marker_interval(c, k), wheel_colors[(a - 1) % 8],
-                           out_case_name(s->sweep.which), label,
-                           (s->held >> (a - 1)) & 1u ? " (at u_fd)" : "");
+                              "title 'Case %s, %s (u_%d)' noenhanced",
+                           first ? "" : ", \\\n     ", case_file[k],
+                           out_sweep_group_column(s, q, g), scale, case_style[k],
+                           marker_interval(c, k), wheel_colors[color], out_case_name(s->sweep.which),
+                           label, g);
             first = 0;
         }
+        for (int a = 1; a <= s->n_axles; ++a)
+            if ((s->held >> (a - 1)) & 1u) {
+                char label[64];
+                out_axle_label(a, s->n_axles, label, sizeof label);
+                cli_out_printf(f, ", \\\n     '%s' using 1:(column(%d)*%g) with linespoints %s pi %d "
+                                  "lc rgb '%s' title 'Case %s, %s (at u_fd)' noenhanced",
+                               case_file[k], out_sweep_column(s, q, a), scale, case_style[k],
+                               marker_interval(c, k), wheel_colors[(color++) % 8],
+                               out_case_name(s->sweep.which), label);
+            }
     }
     if (zero_key)
         plot_zero_key(f);
@@ -265,7 +289,7 @@ static void fig02(cli_out *f, const report_fig_ctx *c, int v)
 static void fig03(cli_out *f, const report_fig_ctx *c, int v)
 {
     (void)v;
-    sweep_title(f, "Fig. 3 - Tire slippages of every axle (Eq. 16)", c);
+    sweep_title(f, "Fig. 3 - Tire slippages of the axles (Eq. 16)", c);
     sweep_axes(f, c, "s_{/Symbol d} [-]", sweep_range(c, 2, 1.0));
     cli_out_puts(f, "set xzeroaxis lt -1 lw 1\n");
     zero_force_marks(f, c);
@@ -274,7 +298,7 @@ static void fig03(cli_out *f, const report_fig_ctx *c, int v)
 static void fig04(cli_out *f, const report_fig_ctx *c, int v)
 {
     (void)v;
-    sweep_title(f, "Fig. 4 - Circumferential forces of every axle (Eq. 25)", c);
+    sweep_title(f, "Fig. 4 - Circumferential forces of the axles (Eq. 25)", c);
     sweep_axes(f, c, "F_x [kN]", sweep_range(c, 3, 1e-3));
     cli_out_puts(f, "set xzeroaxis lt -1 lw 1\n");
     zero_force_marks(f, c);

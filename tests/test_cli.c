@@ -9,8 +9,10 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include "vds/driveline.h"
 #include "vds/paper_reference.h"
 #include "vds/simulate.h"
+#include "vds/vehicle_file.h"
 
 typedef struct {
     int code;
@@ -786,6 +788,418 @@ static void stdout_errors_give_exit_4(void **state)
     assert_message(&r, "sweep", "/dev/full: cannot write: No space left on device");
 }
 
+/* ---- the fair study (issue 11) ------------------------------------------------------------------ */
+
+static vds_vehicle_spec read_vehicle(const char *name)
+{
+    char path[512], err[VDS_ERRMSG_LEN];
+    snprintf(path, sizeof path, "%s/data/%s", VDS_SOURCE_DIR, name);
+    vds_vehicle_spec v;
+    if (vds_vehicle_read_file(path, &v, err) != VDS_OK)
+        fail_msg("%s", err);
+    return v;
+}
+
+/* One wheel's JSON numbers against a state of the library. */
+static void assert_wheels(const cJSON *o, const vds_state *st)
+{
+    const cJSON *w = cJSON_GetObjectItem(o, "wheels");
+    assert_int_equal(cJSON_GetArraySize(w), (int)st->n);
+    for (size_t i = 0; i < st->n; ++i) {
+        const cJSON *e = cJSON_GetArrayItem(w, (int)i);
+        assert_close(num(e, "u"), st->u[i], ULPS(st->u[i]));
+        assert_close(num(e, "F_x_N"), st->F_x_N[i], ULPS(st->F_x_N[i]) + 1e-9);
+        assert_close(num(e, "s"), st->s[i], ULPS(st->s[i]) + 1e-15);
+        assert_close(num(e, "omega_rad_s"), st->omega_rad_s[i], ULPS(st->omega_rad_s[i]));
+    }
+}
+
+/* --mu, --radius, --F-sum, --grade and one broadcast ratio are vds_evaluate of the edited vehicle */
+static void eval_overrides_match_the_library(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("eval --ratios 4.3 --mu 0.3,0.4,0.5,0.6 --radius 0.49,0.5,0.51,0.52 --F-sum 12000 "
+        "--grade 5 --json", &r);
+    assert_int_equal(r.code, 0);
+    cJSON *o = cJSON_Parse(r.out);
+    assert_non_null(o);
+    vds_vehicle_spec v;
+    assert_int_equal(vds_vehicle_preset("paper-4x4", &v), VDS_OK);
+    const double mu[4] = {0.3, 0.4, 0.5, 0.6}, r0[4] = {0.49, 0.5, 0.51, 0.52};
+    for (int i = 0; i < 4; ++i) {
+        v.model.wheel[i].traction.mu_px = mu[i];
+        v.model.wheel[i].r0_m = r0[i];
+    }
+    v.model.omega0_rad_s = vds_omega0_for_V_a_star(&v.model, v.V_a_star_m_s); /* V_a* kept */
+    /* the preset's F_sum is a total (grade 0): the grade adds m g sin(5 deg) */
+    v.model.F_sum_N = 12000.0 + v.mass_kg * v.g_m_s2 * sin(5.0 * 3.14159265358979323846 / 180.0);
+    const double u[4] = {4.3, 4.3, 4.3, 4.3};
+    vds_state st;
+    assert_int_equal(vds_evaluate(&v.model, u, NULL, &st), VDS_OK);
+    assert_close(num(o, "F_sum_N"), v.model.F_sum_N, ULPS(v.model.F_sum_N));
+    assert_close(num(o, "grade_deg"), 5.0, 0.0);
+    assert_close(num(o, "omega_0_rad_s"), v.model.omega0_rad_s, ULPS(v.model.omega0_rad_s));
+    assert_close(num(o, "eta_vmp"), st.eta_vmp, ULPS(st.eta_vmp));
+    assert_close(num(o, "V_x_m_s"), st.V_x_m_s, ULPS(st.V_x_m_s));
+    assert_wheels(o, &st);
+    cJSON_Delete(o);
+    /* a vehicle with Eq. (2)'s parts: its own 3 deg are replaced */
+    run("eval --vehicle " VDS_SOURCE_DIR "/data/example-6x6.json --ratios 5.1 --grade -2 --json", &r);
+    assert_int_equal(r.code, 0);
+    o = cJSON_Parse(r.out);
+    vds_vehicle_spec six = read_vehicle("example-6x6.json");
+    const double rad = 3.14159265358979323846 / 180.0;
+    const double F = six.model.F_sum_N + six.mass_kg * six.g_m_s2 * (sin(-2.0 * rad) - sin(3.0 * rad));
+    assert_close(num(o, "F_sum_N"), F, 1e-9 * fabs(F));
+    six.model.F_sum_N = F;
+    double u6[6];
+    for (int i = 0; i < 6; ++i)
+        u6[i] = 5.1;
+    assert_int_equal(vds_evaluate(&six.model, u6, NULL, &st), VDS_OK);
+    assert_close(num(o, "eta_vmp"), st.eta_vmp, 1e-14);
+    cJSON_Delete(o);
+    /* optimize takes the same overrides */
+    run("optimize --norm mean-speed --mu 0.35 --F-sum 9000 --json", &r);
+    assert_int_equal(r.code, 0);
+    o = cJSON_Parse(r.out);
+    assert_close(num(o, "F_sum_N"), 9000.0, 0.0);
+    cJSON_Delete(o);
+    run("optimize --grade 60 --F-sum 1e9", &r); /* 1e9 + m g sin(60 deg) is out of the domain */
+    assert_int_equal(r.code, 1);
+    assert_message(&r, "optimize", "option --grade: value 60 gives F_sum");
+}
+
+/* --driveline open|locked|vds: the library's drivelines at one instant; motor limits flagged */
+static void eval_drivelines_and_motor_limits(void **state)
+{
+    (void)state;
+    static run_result r;
+    vds_vehicle_spec v;
+    assert_int_equal(vds_vehicle_preset("paper-4x4", &v), VDS_OK);
+    run("eval --driveline open --mu 0.45 --json", &r);
+    assert_int_equal(r.code, 0);
+    cJSON *o = cJSON_Parse(r.out);
+    assert_string_equal(cJSON_GetObjectItem(o, "driveline")->valuestring, "open");
+    vds_vehicle_spec m = v;
+    for (int i = 0; i < 4; ++i)
+        m.model.wheel[i].traction.mu_px = 0.45;
+    vds_state st;
+    assert_int_equal(vds_open_differential(&m.model, &st), VDS_OK);
+    assert_close(num(o, "eta_vmp"), st.eta_vmp, ULPS(st.eta_vmp));
+    assert_wheels(o, &st);
+    for (int i = 1; i < 4; ++i) /* open differentials: equal torques */
+        assert_close(st.torque_N_m[i], st.torque_N_m[0], 1e-9 * st.torque_N_m[0]);
+    cJSON_Delete(o);
+    run("eval --driveline locked --json", &r);
+    assert_int_equal(r.code, 0);
+    o = cJSON_Parse(r.out);
+    const double u[4] = {4.3, 4.3, 4.3, 4.3};
+    assert_int_equal(vds_evaluate(&v.model, u, NULL, &st), VDS_OK);
+    assert_close(num(o, "eta_vmp"), st.eta_vmp, ULPS(st.eta_vmp));
+    assert_wheels(o, &st);
+    cJSON_Delete(o);
+    run("eval --driveline vds --json", &r);
+    assert_int_equal(r.code, 0);
+    o = cJSON_Parse(r.out);
+    assert_string_equal(cJSON_GetObjectItem(o, "normalization")->valuestring, "power");
+    vds_opt_problem p;
+    assert_int_equal(vds_opt_problem_for_vehicle(&v, VDS_NORM_POWER, &p), VDS_OK);
+    vds_opt_result res;
+    assert_int_equal(vds_optimize(&v.model, &p, NULL, &res), VDS_OK);
+    assert_close(num(o, "normalization_target"), p.power_W, ULPS(p.power_W));
+    assert_close(num(o, "eta_vmp"), res.state.eta_vmp, ULPS(res.state.eta_vmp));
+    assert_close(num(o, "power_W"), p.power_W, 1e-9 * p.power_W); /* the budget is used up */
+    cJSON_Delete(o);
+    run("eval --driveline vds", &r);
+    assert_non_null(strstr(r.out, "normalization     power"));
+
+    /* beyond a wheel motor's speed: flagged, exit 3, the state printed */
+    run("eval --preset paper-4x4-ev --ratios 0.5 --F-sum 1000 --json", &r);
+    assert_int_equal(r.code, 3);
+    assert_message(&r, "eval", "warning: wheel FL: the command is beyond its motor's speed limit "
+                               "(|T| ");
+    o = cJSON_Parse(r.out);
+    assert_string_equal(cJSON_GetObjectItem(o, "status")->valuestring, "motor_limited");
+    const cJSON *lim = cJSON_GetObjectItem(o, "motor_limits_exceeded");
+    assert_int_equal(cJSON_GetArraySize(lim), 1);
+    assert_string_equal(cJSON_GetArrayItem(lim, 0)->valuestring, "speed");
+    const cJSON *w0 = cJSON_GetArrayItem(cJSON_GetObjectItem(o, "wheels"), 0);
+    assert_true(num(w0, "omega_rad_s") > 60.0);
+    assert_string_equal(cJSON_GetArrayItem(cJSON_GetObjectItem(w0, "beyond_limits"), 0)->valuestring,
+                        "speed");
+    assert_true(cJSON_IsNumber(cJSON_GetObjectItem(o, "eta_vmp"))); /* the traction state */
+    const cJSON *warn = cJSON_GetArrayItem(cJSON_GetObjectItem(o, "warnings"), 0);
+    assert_string_equal(cJSON_GetObjectItem(warn, "code")->valuestring, "motor_limit");
+    cJSON_Delete(o);
+    run("eval --preset paper-4x4-ev --ratios 0.5 --F-sum 1000", &r);
+    assert_non_null(strstr(r.out, "status            motor_limited"));
+    assert_non_null(strstr(r.out, "  speed\n"));
+    run("eval --preset paper-4x4-ev --ratios 0.5", &r); /* 13.8 kN at 38 m/s: power too */
+    assert_int_equal(r.code, 3);
+    assert_non_null(strstr(r.err, "beyond its motor's speed and power limits"));
+    assert_non_null(strstr(r.out, "  speed,power\n"));
+    /* within the limits: ok */
+    run("eval --preset paper-4x4-ev --ratios 4.3", &r);
+    assert_int_equal(r.code, 0);
+    /* the locked driveline's central motor: the four wheels' 4000 N m summed */
+    run("eval --preset paper-4x4-ev --driveline locked --F-sum 35000 --json", &r);
+    assert_int_equal(r.code, 3);
+    o = cJSON_Parse(r.out);
+    lim = cJSON_GetObjectItem(o, "motor_limits_exceeded");
+    assert_string_equal(cJSON_GetArrayItem(lim, 0)->valuestring, "torque");
+    double T = 0.0;
+    const cJSON *ws = cJSON_GetObjectItem(o, "wheels");
+    for (int i = 0; i < 4; ++i)
+        T += fabs(num(cJSON_GetArrayItem(ws, i), "torque_N_m"));
+    assert_true(T > 16000.0);
+    cJSON_Delete(o);
+    run("eval --preset paper-4x4-ev --driveline locked --F-sum 30000", &r);
+    assert_int_equal(r.code, 0); /* 30 kN x 0.5 m < 16 kN m */
+}
+
+/* sweep --axles: which axles vary, and which are held, on a 6x6 and an 8x8 */
+static void sweep_axle_groups_on_6x6_and_8x8(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("sweep --vehicle " VDS_SOURCE_DIR "/data/example-6x6.json --case I", &r);
+    assert_int_equal(r.code, 0);
+    assert_non_null(strstr(r.out, "u1: axle 1; u2: axle 2; held at u_fd: axle 3"));
+    run("sweep --vehicle " VDS_SOURCE_DIR "/data/example-6x6.json --case I --json", &r);
+    cJSON *o = cJSON_Parse(r.out);
+    const cJSON *g = cJSON_GetObjectItem(o, "axle_groups");
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(g, "held_at_u_fd")), 1);
+    assert_close(cJSON_GetArrayItem(cJSON_GetObjectItem(g, "held_at_u_fd"), 0)->valuedouble, 3, 0);
+    cJSON_Delete(o);
+    run("sweep --vehicle " VDS_SOURCE_DIR "/data/example-6x6.json --case II --axles 1:2,3", &r);
+    assert_int_equal(r.code, 0);
+    assert_non_null(strstr(r.out, "u2: axles 2, 3; held at u_fd: no axle"));
+    run("sweep --vehicle " VDS_SOURCE_DIR "/data/example-6x6.json --case I --axles 1:4", &r);
+    assert_int_equal(r.code, 1);
+    assert_message(&r, "sweep", "group 2: '4' is not an axle of the vehicle (whole numbers 1 to 3)");
+
+    runf(&r, "sweep --vehicle %s/data/example-8x8.json --case III --axles 1,2:3,4 --points 11 "
+             "--csv %s --json", VDS_SOURCE_DIR, tmp("s8.csv"));
+    assert_int_equal(r.code, 0);
+    o = cJSON_Parse(r.out);
+    g = cJSON_GetObjectItem(o, "axle_groups");
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(g, "u1")), 2);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(g, "u2")), 2);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(g, "held_at_u_fd")), 0);
+    const cJSON *z = cJSON_GetArrayItem(cJSON_GetObjectItem(o, "zero_force"), 0);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(z, "axles")), 2);
+    cJSON_Delete(o);
+    /* a row of the CSV is the model with u1 on axles 1-2 and u2 on axles 3-4 */
+    FILE *f = fopen(tmp("s8.csv"), "r");
+    assert_non_null(f);
+    char line[4096];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_non_null(strstr(line, "F_axle4_N,m_H_group1"));
+    for (int k = 0; k < 4; ++k)
+        assert_non_null(fgets(line, sizeof line, f));
+    fclose(f);
+    double p, u1, u2;
+    assert_int_equal(sscanf(line, "%lf,%lf,%lf,", &p, &u1, &u2), 3);
+    const vds_vehicle_spec v = read_vehicle("example-8x8.json");
+    double u[8];
+    for (int i = 0; i < 8; ++i)
+        u[i] = i < 4 ? u1 : u2;
+    vds_state st;
+    assert_int_equal(vds_evaluate(&v.model, u, NULL, &st), VDS_OK);
+    char want[64];
+    snprintf(want, sizeof want, ",%.10g,%.10g,%.10g\n", st.s_da, st.eta_vmp, st.s_dv);
+    if (!strstr(line, want))
+        fail_msg("row %s lacks %s", line, want);
+    remove(tmp("s8.csv"));
+}
+
+/* Warnings on stderr ("vds CMD: warning:") and in the JSON, with the numbers that trigger them */
+static void warnings_on_stderr_and_in_json(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("optimize --norm none --json", &r);
+    assert_int_equal(r.code, 0);
+    assert_message(&r, "optimize", "warning: --norm none: only the ratio bounds");
+    cJSON *o = cJSON_Parse(r.out);
+    const cJSON *w = cJSON_GetArrayItem(cJSON_GetObjectItem(o, "warnings"), 0);
+    assert_string_equal(cJSON_GetObjectItem(w, "code")->valuestring, "norm_none");
+    cJSON_Delete(o);
+    run("optimize", &r); /* the default, equal power: nothing to say */
+    assert_string_equal(r.err, "");
+    /* a vehicle file with its mass in tonnes */
+    const char *file = tmp("tonnes.json");
+    FILE *f = fopen(file, "w");
+    assert_non_null(f);
+    fputs("{\"name\": \"t\", \"mass_kg\": 8.663, \"u_fd\": 4.3, \"V_a_star_m_s\": 4.4705,\n"
+          " \"resistance\": {\"F_sum_N\": 13828.239}, \"wheels\": [\n"
+          " {\"name\": \"F\", \"axle\": 1, \"side\": \"center\", \"R_z_N\": 32728.548, \"r0_m\": 0.5037457,"
+          " \"K_x_N\": 5.8e5, \"mu_px\": 0.5, \"k\": 4.79915402},\n"
+          " {\"name\": \"R\", \"axle\": 2, \"side\": \"center\", \"R_z_N\": 52255.482, \"r0_m\": 0.5,"
+          " \"K_x_N\": 5.8e5, \"mu_px\": 0.5, \"k\": 4.79915402}]}\n", f);
+    fclose(f);
+    static const char *const cmds[] = {"eval --ratios 4.3 --json", "sweep --case I --json",
+                                       "simulate --distance 2 --json", "optimize --json"};
+    for (size_t k = 0; k < sizeof cmds / sizeof cmds[0]; ++k) {
+        runf(&r, "%s --vehicle %s", cmds[k], file);
+        assert_int_equal(r.code, 0);
+        char cmd[16];
+        sscanf(cmds[k], "%15s", cmd);
+        assert_message(&r, cmd, "warning: the wheels' normal loads add up to 84984 N");
+        assert_non_null(strstr(r.err, "mass_kg looks like tonnes"));
+        o = cJSON_Parse(r.out);
+        assert_non_null(o);
+        const cJSON *list = cJSON_GetObjectItem(o, "warnings");
+        int found = 0;
+        for (int i = 0; i < cJSON_GetArraySize(list); ++i)
+            found += strcmp(cJSON_GetObjectItem(cJSON_GetArrayItem(list, i), "code")->valuestring,
+                            "units_mass_t") == 0;
+        assert_int_equal(found, 1);
+        cJSON_Delete(o);
+    }
+    remove(file);
+    /* a driveline its motors stop, said plainly */
+    run("simulate --preset paper-4x4-ev --distance 2 --F-sum 1 2>/dev/null", &r);
+    assert_int_equal(r.code, 1); /* simulate has no --F-sum: the file sets the conditions */
+}
+
+/* Paper columns, the paper's scale and "(paper: ...)" only for the paper's vehicle */
+static void your_vehicle_your_report(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("simulate --distance 5", &r);
+    assert_non_null(strstr(r.out, "(paper, Tables 3-4"));
+    run("simulate --distance 5 --vehicle " VDS_SOURCE_DIR "/data/paper-4x4.json", &r);
+    assert_non_null(strstr(r.out, "(paper, Tables 3-4")); /* a file equal to the preset */
+    run("simulate --distance 5 --vehicle " VDS_SOURCE_DIR "/data/example-6x6.json", &r);
+    assert_int_equal(r.code, 0);
+    assert_null(strstr(r.out, "paper"));
+    run("simulate --distance 5 --vehicle " VDS_SOURCE_DIR "/data/example-6x6.json --compare-paper", &r);
+    assert_non_null(strstr(r.out, "(paper, Tables 3-4"));
+
+    char dir[256];
+    snprintf(dir, sizeof dir, "%s", tmp("report8"));
+    runf(&r, "report --vehicle %s/data/example-8x8.json --axles 1,2:3,4 --out %s --distance 5 "
+             "--runs 2 --points 41 --no-figures --quiet", VDS_SOURCE_DIR, dir);
+    assert_int_equal(r.code, 0);
+    static char md[1 << 18];
+    char path[512];
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    md[fread(md, 1, sizeof md - 1, f)] = '\0';
+    fclose(f);
+    assert_true(strncmp(md, "# vds report: the driveline study for vehicle example-8x8\n", 58) == 0);
+    assert_null(strstr(md, "reproduced"));
+    assert_null(strstr(md, "| paper |"));
+    assert_null(strstr(md, "paper's scale"));
+    assert_null(strstr(md, vds_paper_entry(VDS_PAPER_T3_GAIN)->quantity));
+    assert_non_null(strstr(md, "## Summary\n\n- What was run: vehicle example-8x8 (8 driven wheels "
+                               "on 4 axles)"));
+    assert_non_null(strstr(md, "u_1 to the wheels of axles 1, 2 and u_2 to those of axles 3, 4"));
+    assert_true(strstr(md, "## Summary") < strstr(md, "## The fair comparison"));
+    assert_true(strstr(md, "## The fair comparison") < strstr(md, "## Mechanical driveline"));
+    snprintf(path, sizeof path, "%s/report.json", dir);
+    cJSON *rep = read_json_file(path);
+    assert_non_null(rep);
+    assert_true(cJSON_IsFalse(cJSON_GetObjectItem(rep, "paper_vehicle")));
+    assert_null(cJSON_GetObjectItem(rep, "paper_comparison"));
+    assert_null(cJSON_GetObjectItem(cJSON_GetObjectItem(rep, "normalizations"), "ratio-sum-paper-scale"));
+    assert_close(num(rep, "schema_version"), 2, 0);
+    assert_true(cJSON_GetArraySize(cJSON_GetObjectItem(rep, "summary")) >= 5);
+    cJSON_Delete(rep);
+    remove_tree(dir);
+    runf(&r, "report --vehicle %s/data/example-6x6.json --compare-paper --out %s --distance 5 "
+             "--runs 1 --points 41 --no-figures --quiet", VDS_SOURCE_DIR, dir);
+    assert_int_equal(r.code, 0);
+    snprintf(path, sizeof path, "%s/report.json", dir);
+    rep = read_json_file(path);
+    assert_true(cJSON_IsTrue(cJSON_GetObjectItem(rep, "paper_vehicle")));
+    assert_non_null(cJSON_GetObjectItem(rep, "paper_comparison"));
+    cJSON_Delete(rep);
+    remove_tree(dir);
+}
+
+/* The paper's report: the title claims no reproduction it does not have, the summary leads with
+ * the fair figures, and the explanation's numbers are the JSON's. */
+static void the_paper_report_says_what_is_reproduced(void **state)
+{
+    (void)state;
+    static run_result r;
+    char dir[256];
+    snprintf(dir, sizeof dir, "%s", tmp("reportp"));
+    runf(&r, "report --out %s --distance 20 --runs 2 --points 101", dir);
+    assert_int_equal(r.code, 0);
+    char path[512];
+    snprintf(path, sizeof path, "%s/report.json", dir);
+    cJSON *rep = read_json_file(path);
+    assert_non_null(rep);
+    assert_true(cJSON_IsTrue(cJSON_GetObjectItem(rep, "paper_vehicle")));
+    const char *title = cJSON_GetObjectItem(rep, "title")->valuestring;
+    assert_non_null(strstr(title, "what is reproduced and what is not"));
+    assert_null(strstr(title, "study reproduced"));
+    const cJSON *sum = cJSON_GetObjectItem(rep, "summary");
+    const char *main_result = cJSON_GetArrayItem(sum, 1)->valuestring;
+    const cJSON *sim = cJSON_GetObjectItem(rep, "simulation");
+    char want[256];
+    snprintf(want, sizeof want, "Main result, at equal power: the VDS gains %+.2f %% over open "
+             "differentials, %+.2f %% over locked ratios", num(sim, "gain_over_open_percent"),
+             num(sim, "gain_over_locked_percent"));
+    if (!strstr(main_result, want))
+        fail_msg("summary '%s' lacks '%s'", main_result, want);
+    /* the paper's Table 3 rows say they are not reproduced; Table 2's that they are */
+    const cJSON *rows = cJSON_GetObjectItem(rep, "paper_comparison");
+    for (int k = 0; k < cJSON_GetArraySize(rows); ++k) {
+        const cJSON *e = cJSON_GetArrayItem(rows, k);
+        const char *q = cJSON_GetObjectItem(e, "quantity")->valuestring;
+        const int yes = cJSON_IsTrue(cJSON_GetObjectItem(e, "reproduced"));
+        if (strcmp(q, vds_paper_entry(VDS_PAPER_T2_U1)->quantity) == 0)
+            assert_true(yes);
+        if (strcmp(q, vds_paper_entry(VDS_PAPER_T3_ETA_VDS)->quantity) == 0)
+            assert_false(yes);
+    }
+    const cJSON *ex = cJSON_GetObjectItem(rep, "explanation");
+    const cJSON *norms = cJSON_GetObjectItem(rep, "normalizations");
+    const double ms_gain = num(cJSON_GetObjectItem(norms, "mean-speed"), "gain_over_open_percent");
+    const cJSON *split = cJSON_GetObjectItem(ex, "split_mean_speed");
+    assert_close(num(split, "redistribution"), 1.0 + ms_gain / 100.0, 1e-15);
+    assert_close(num(split, "redistribution") * num(split, "remaining"), num(ex, "paper_factor"), 1e-14);
+    assert_true(num(ex, "eta_cap_mean") < vds_paper(VDS_PAPER_T3_ETA_VDS));
+    /* the report prints those numbers */
+    static char md[1 << 18];
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    FILE *f = fopen(path, "r");
+    md[fread(md, 1, sizeof md - 1, f)] = '\0';
+    fclose(f);
+    snprintf(want, sizeof want, "On this course its mean is %.4f", num(ex, "eta_cap_mean"));
+    assert_non_null(strstr(md, want));
+    snprintf(want, sizeof want, "| equal mean wheel speed | %+.2f | %.4f | %.4f |", ms_gain,
+             num(split, "redistribution"), num(split, "remaining"));
+    assert_non_null(strstr(md, want));
+    assert_non_null(strstr(md, "## What is reproduced, and what is not"));
+    assert_non_null(strstr(md, "Table 2 (Case III optimum, Brent's method): reproduced, all 6"));
+    assert_non_null(strstr(md, "| the paper prints | 19 | 42 |"));
+    cJSON_Delete(rep);
+    /* the figure scripts: envelopes and markers */
+    static char gp[1 << 16];
+    snprintf(path, sizeof path, "%s/fig12_mobility_index_course.gp", dir);
+    f = fopen(path, "r");
+    gp[fread(gp, 1, sizeof gp - 1, f)] = '\0';
+    fclose(f);
+    assert_non_null(strstr(gp, "course-envelope.csv"));
+    assert_non_null(strstr(gp, "filledcurves"));
+    assert_null(strstr(gp, "opaque"));
+    snprintf(path, sizeof path, "%s/fig04_circumferential_force.gp", dir);
+    f = fopen(path, "r");
+    gp[fread(gp, 1, sizeof gp - 1, f)] = '\0';
+    fclose(f);
+    assert_non_null(strstr(gp, "zero force (case, ratio above)"));
+    assert_non_null(strstr(gp, "'I 5.139'"));
+    remove_tree(dir);
+}
+
 /* Every option error names the option and what is allowed, with exit code 1. */
 static void option_errors_name_the_option_and_what_is_allowed(void **state)
 {
@@ -1018,12 +1432,13 @@ static void failed_writes_leave_the_previous_files(void **state)
     snprintf(dir, sizeof dir, "%s", tmp("kept-report"));
     runf(&r, "report --out %s --distance 5 --runs 2 --no-figures --quiet", dir);
     assert_int_equal(r.code, 0);
-    char md[1 << 16], sweep[1 << 16];
+    static char md[1 << 18], sweep[1 << 18];
     char path[512];
     snprintf(path, sizeof path, "%s/report.md", dir);
     snprintf(md, sizeof md, "%s", slurp(path));
     snprintf(path, sizeof path, "%s/sweep-case-III.csv", dir);
-    snprintf(sweep, sizeof sweep, "%.65535s", slurp(path));
+    snprintf(sweep, sizeof sweep, "%s", slurp(path));
+    assert_true(strlen(md) < sizeof md - 1 && strlen(sweep) < sizeof sweep - 1);
     snprintf(line, sizeof line, "ulimit -f 16; '%s' report --out '%s' --distance 8 --runs 3 "
                                 "--points 2001 --no-figures --quiet", VDS_BINARY, dir);
     run_line(line, &r);
@@ -1095,6 +1510,12 @@ int main(void)
         cmocka_unit_test(text_outputs_have_no_negative_zero),
         cmocka_unit_test(failed_writes_leave_the_previous_files),
         cmocka_unit_test(report_runs_no_code_from_a_terrain_name),
+        cmocka_unit_test(eval_overrides_match_the_library),
+        cmocka_unit_test(eval_drivelines_and_motor_limits),
+        cmocka_unit_test(sweep_axle_groups_on_6x6_and_8x8),
+        cmocka_unit_test(warnings_on_stderr_and_in_json),
+        cmocka_unit_test(your_vehicle_your_report),
+        cmocka_unit_test(the_paper_report_says_what_is_reproduced),
     };
     snprintf(tmp_dir, sizeof tmp_dir, "/tmp/vds_test_cli_XXXXXX");
     if (!mkdtemp(tmp_dir)) {

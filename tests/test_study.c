@@ -7,6 +7,7 @@
 
 #include "vds/paper_reference.h"
 #include "vds/study.h"
+#include "vds/vehicle_file.h"
 
 static vds_vehicle_spec veh;
 static vds_terrain_spec ter;
@@ -208,6 +209,115 @@ static void monte_carlo_runs_are_the_seeds(void **state)
                 study.course.stats[VDS_DRIVELINE_OPEN].eta_mean);
 }
 
+/* The paper's +16.61 % explained: the cap from the course's own radii, the split by our gains,
+ * the readings of the Case I/II increases at the etas of the boundaries. */
+static void the_explanation_follows_from_its_formulas(void **state)
+{
+    (void)state;
+    const vds_study_explain *e = &study.explain;
+    const vds_terrain *t = &study.course.terrain;
+    const double V_a_star = veh.model.omega0_rad_s * vds_rolling_radius_base(&veh.model);
+    double sum = 0.0;
+    for (size_t j = 0; j < t->n_points; ++j) {
+        double inv = 0.0;
+        for (size_t i = 0; i < veh.model.n; ++i)
+            inv += 1.0 / (veh.model.wheel[i].r0_m * t->r_factor[i * t->n_points + j]);
+        sum += e->K * veh.model.omega0_rad_s / inv / V_a_star;
+    }
+    assert_close(e->K, 4.0 / veh.model.u_fd, 1e-15);
+    assert_close(e->eta_cap_mean, sum / (double)t->n_points, 1e-14);
+    /* the VDS at equal mean wheel speed stays below the cap on this course */
+    const vds_study_norm *ms = vds_study_norm_of(&study, VDS_NORM_MEAN_SPEED);
+    assert_non_null(ms);
+    assert_true(ms->result.stats[VDS_DRIVELINE_VDS].eta_max <= e->eta_cap_mean * 1.02);
+    assert_true(ms->result.stats[VDS_DRIVELINE_VDS].eta_mean < e->eta_cap_mean);
+    assert_close(e->cap_gain_over_open_percent,
+                 100.0 * (e->eta_cap_mean / study.course.stats[VDS_DRIVELINE_OPEN].eta_mean - 1.0),
+                 1e-12);
+    assert_close(e->cap_gain_over_paper_percent,
+                 100.0 * (e->eta_cap_mean / vds_paper(VDS_PAPER_T3_ETA_OPEN) - 1.0), 1e-12);
+    /* the paper's factor = (1 + our gain at the budget) x what remains */
+    const double factor = vds_paper(VDS_PAPER_T3_ETA_VDS) / vds_paper(VDS_PAPER_T3_ETA_OPEN);
+    assert_close(e->paper_factor, factor, 1e-15);
+    assert_close(e->mean_speed.redistribution, 1.0 + ms->result.over_open.gain_percent / 100.0,
+                 1e-15);
+    assert_close(e->mean_speed.redistribution * e->mean_speed.remaining, factor, 1e-14);
+    const vds_study_norm *pw = vds_study_norm_of(&study, VDS_NORM_POWER);
+    assert_close(e->power.redistribution, 1.0 + pw->result.over_open.gain_percent / 100.0, 1e-15);
+    /* the readings: etas at the zero-force ratios, evaluated here */
+    const double u_fd = veh.model.u_fd;
+    const double I_from[4] = {study.values.zero_I_front, study.values.zero_I_front, u_fd, u_fd};
+    const double II_to[4] = {u_fd, u_fd, study.values.zero_II_front, study.values.zero_II_front};
+    const double base[4] = {u_fd, u_fd, u_fd, u_fd};
+    vds_state st;
+    assert_int_equal(vds_evaluate(&veh.model, I_from, NULL, &st), VDS_OK);
+    assert_close(e->eta_I_from, st.eta_vmp, 1e-15);
+    assert_int_equal(vds_evaluate(&veh.model, II_to, NULL, &st), VDS_OK);
+    assert_close(e->eta_II_to, st.eta_vmp, 1e-15);
+    assert_int_equal(vds_evaluate(&veh.model, base, NULL, &st), VDS_OK);
+    assert_close(e->eta_base, st.eta_vmp, 1e-15);
+    assert_close(e->case_II.relative_to_base,
+                 100.0 * (e->eta_II_to - e->eta_II_from) / e->eta_base, 1e-12);
+    assert_close(e->case_I.relative_to_start, study.values.increase_I_percent, 0.0);
+    /* the paper's Case II figure reads as the increase relative to the base driveline */
+    assert_true(fabs(e->case_II.relative_to_base - vds_paper(VDS_PAPER_INCREASE_II)) <
+                fabs(e->case_II.relative_to_start - vds_paper(VDS_PAPER_INCREASE_II)));
+    /* the study's own budgets exploit nothing: no warnings for the paper's vehicle */
+    assert_int_equal(study.warnings.n, 0);
+}
+
+/* Another vehicle: no paper rows or scale, the sweeps' groups as asked, its warnings. */
+static void a_vehicle_of_ones_own(void **state)
+{
+    (void)state;
+    char path[512], err[VDS_ERRMSG_LEN];
+    snprintf(path, sizeof path, "%s/data/example-8x8.json", VDS_SOURCE_DIR);
+    vds_vehicle_spec v;
+    assert_int_equal(vds_vehicle_read_file(path, &v, err), VDS_OK);
+    vds_study_config cfg = vds_study_config_default();
+    cfg.course.distance_m = 5.0;
+    cfg.runs = 1;
+    cfg.points = 41;
+    cfg.group[0] = 3u; /* axles 1, 2 as u_1 */
+    cfg.group[1] = 12u; /* axles 3, 4 as u_2 */
+    vds_study s;
+    assert_int_equal(vds_study_run(&v, &ter, &cfg, NULL, &s), VDS_OK);
+    assert_false(s.paper);
+    assert_int_equal(s.n_norms, VDS_STUDY_N_NORMS - 1);
+    assert_null(s.mc_runs);
+    for (int k = 0; k < 3; ++k) {
+        assert_int_equal(s.sweeps[k].sweep.group[0], 3u);
+        assert_int_equal(s.sweeps[k].held, 0u);
+        assert_int_equal(s.sweeps[k].n_axles, 4);
+    }
+    /* a grid row is the model with u_1 on axles 1-2 and u_2 on axles 3-4 */
+    const vds_sweep_row *row = &s.sweeps[2].rows[10];
+    double u[8];
+    for (int i = 0; i < 8; ++i)
+        u[i] = i < 4 ? row->u1 : row->u2;
+    vds_state st;
+    assert_int_equal(vds_evaluate(&v.model, u, NULL, &st), row->status);
+    assert_close(row->eta_vmp, st.eta_vmp, 0.0);
+    assert_close(row->group[1].F_x_N, st.F_x_N[4] + st.F_x_N[5] + st.F_x_N[6] + st.F_x_N[7], 1e-9);
+    assert_close(row->axle[2].F_x_N, st.F_x_N[4] + st.F_x_N[5], 1e-9);
+    assert_close(row->u_axle[3], row->u2, 0.0);
+    vds_study_free(&s);
+    cfg.compare_paper = 1; /* asked for: the paper's rows and scale all the same */
+    cfg.group[0] = 1u;
+    cfg.group[1] = 2u;
+    assert_int_equal(vds_study_run(&v, &ter, &cfg, NULL, &s), VDS_OK);
+    assert_true(s.paper);
+    assert_int_equal(s.n_norms, VDS_STUDY_N_NORMS);
+    assert_int_equal(s.sweeps[0].held, 12u); /* axles 3, 4 keep u_fd */
+    vds_study_free(&s);
+    v.mass_kg = 32.0; /* tonnes: a warning in the study */
+    assert_int_equal(vds_study_run(&v, &ter, &cfg, NULL, &s), VDS_OK);
+    assert_true(vds_warnings_has(&s.warnings, "units_mass_t"));
+    vds_study_free(&s);
+    cfg.norm = VDS_NORM_NONE;
+    assert_int_equal(vds_study_run(&v, &ter, &cfg, NULL, &s), VDS_ERR_CONFIG);
+}
+
 static void invalid_studies_are_refused(void **state)
 {
     (void)state;
@@ -231,6 +341,8 @@ int main(void)
         cmocka_unit_test(sweep_grid_rows_are_the_model),
         cmocka_unit_test(normalizations_and_the_paper_scale),
         cmocka_unit_test(monte_carlo_runs_are_the_seeds),
+        cmocka_unit_test(the_explanation_follows_from_its_formulas),
+        cmocka_unit_test(a_vehicle_of_ones_own),
         cmocka_unit_test(invalid_studies_are_refused),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

@@ -91,6 +91,22 @@ static void limits_text(unsigned f, char *buf, size_t cap)
         snprintf(buf, cap, "-");
 }
 
+/* "speed limit", "speed and power limits" for a message. */
+static void limits_words(unsigned f, char *buf, size_t cap)
+{
+    const char *w[3];
+    int n = 0;
+    for (unsigned bit = VDS_LIMIT_TORQUE; bit <= VDS_LIMIT_POWER; bit <<= 1)
+        if (f & bit)
+            w[n++] = vds_limit_name(bit);
+    if (n == 1)
+        snprintf(buf, cap, "%s limit", w[0]);
+    else if (n == 2)
+        snprintf(buf, cap, "%s and %s limits", w[0], w[1]);
+    else
+        snprintf(buf, cap, "%s, %s and %s limits", w[0], w[1], w[2]);
+}
+
 static double power_sum(const vds_state *st)
 {
     double P = 0.0;
@@ -266,19 +282,19 @@ static void check(const vds_vehicle_spec *spec, const eval_result *e, double gra
     for (size_t i = 0; i < e->st.n; ++i)
         if (e->wheel_limits[i]) {
             char lim[64];
-            limits_text(e->wheel_limits[i], lim, sizeof lim);
+            limits_words(e->wheel_limits[i], lim, sizeof lim);
             const vds_wheel_info *m = &spec->info[i];
             vds_warn(w, "motor_limit",
-                     "wheel %s: the command is beyond its motor's %s limit (|T| %.6g of %.6g N m, "
+                     "wheel %s: the command is beyond its motor's %s (|T| %.6g of %.6g N m, "
                      "omega %.6g of %.6g rad/s, T omega %.6g of %.6g W)",
                      m->name, lim, fabs(e->st.torque_N_m[i]), m->T_max_N_m, e->st.omega_rad_s[i],
                      m->omega_max_rad_s, e->st.power_W[i], m->P_max_W);
         }
     if (e->central_limits) {
         char lim[64];
-        limits_text(e->central_limits, lim, sizeof lim);
+        limits_words(e->central_limits, lim, sizeof lim);
         vds_warn(w, "motor_limit",
-                 "the central motor (the wheels' limits summed) is beyond its %s limit", lim);
+                 "the central motor (the wheels' limits summed) is beyond its %s", lim);
     }
 }
 

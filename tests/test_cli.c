@@ -464,8 +464,10 @@ static void simulate_json_keys_and_determinism(void **state)
     assert_non_null(f);
     assert_non_null(fgets(line, sizeof line, f));
     assert_non_null(strstr(line, ",gain_over_open_percent,gain_over_locked_percent,"
-                                 "gain_over_equal_slip_percent\n"));
+                                 "gain_over_equal_slip_percent,normalization\n"));
     assert_true(strncmp(line, "seed,open_eta_mean,", 19) == 0);
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_non_null(strstr(line, ",power\n"));
     fclose(f);
     remove(tmp("runs.csv"));
 }

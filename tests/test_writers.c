@@ -277,6 +277,76 @@ static void series_csv_header_survives_hostile_wheel_names(void **state)
     vds_sim_result_free(&r);
 }
 
+/* The whole-course envelope: every bin's min, max and mean are those of every step of the bin
+ * (over the driveline's mobile steps), under column names that the column function gives. */
+static void envelope_is_every_step_of_each_bin(void **state)
+{
+    (void)state;
+    const vds_vehicle_spec veh = hostile_vehicle();
+    vds_terrain_spec ter;
+    assert_int_equal(vds_terrain_preset("nsl", &ter), 0);
+    vds_sim_config cfg = vds_sim_config_default();
+    cfg.distance_m = 3.0;
+    cfg.keep_series = 1;
+    vds_sim_result r;
+    assert_int_equal(vds_simulate(&veh, &ter, &cfg, &r), 0);
+    const size_t bins = 7, n = r.n_points;
+    assert_int_equal(out_envelope_csv("test", tmp("env.csv"), &veh, &r, bins), 0);
+    char *text = read_all(tmp("env.csv"));
+    assert_non_null(text);
+    static char head[1024][160], row[1024][160];
+    const char *p = text;
+    const size_t nh = csv_record(&p, head, 1024);
+    assert_string_equal(head[0], "x_m");
+    char want[160];
+    snprintf(want, sizeof want, "mu_%s_max", veh.info[2].name);
+    assert_string_equal(head[out_envelope_column(&r, OUT_COL_MU, -1, 2, OUT_MAX) - 1], want);
+    snprintf(want, sizeof want, "vds_F_N_%s_mean", veh.info[1].name);
+    assert_string_equal(head[out_envelope_column(&r, OUT_COL_F, VDS_DRIVELINE_VDS, 1, OUT_MEAN) - 1],
+                        want);
+    assert_string_equal(head[out_envelope_column(&r, OUT_COL_ETA, VDS_DRIVELINE_OPEN, 0, OUT_MIN) - 1],
+                        "open_eta_min");
+    assert_string_equal(head[out_envelope_column(&r, OUT_COL_STATUS, VDS_DRIVELINE_LOCKED, 0, OUT_MIN) - 1],
+                        "locked_mobile_fraction");
+    for (size_t b = 0; b < bins; ++b) {
+        assert_int_equal(csv_record(&p, row, 1024), nh);
+        const size_t j0 = b * n / bins, j1 = (b + 1) * n / bins;
+        assert_close(atof(row[0]), (double)j0 * cfg.dx_m, 1e-9);
+        assert_close(atof(row[1]), (double)(j1 - 1) * cfg.dx_m, 1e-9);
+        for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
+            if (!r.eta[d])
+                continue;
+            double lo = HUGE_VAL, hi = -HUGE_VAL, sum = 0.0, F_lo = HUGE_VAL;
+            size_t m = 0;
+            for (size_t j = j0; j < j1; ++j)
+                if (r.status[d][j] == 0) {
+                    lo = fmin(lo, r.eta[d][j]);
+                    hi = fmax(hi, r.eta[d][j]);
+                    sum += r.eta[d][j];
+                    F_lo = fmin(F_lo, r.F[d][3 * n + j]);
+                    ++m;
+                }
+            const double tol = 1e-7; /* 8 significant digits in the file */
+            assert_close(atof(row[out_envelope_column(&r, OUT_COL_ETA, d, 0, OUT_MIN) - 1]), lo, tol);
+            assert_close(atof(row[out_envelope_column(&r, OUT_COL_ETA, d, 0, OUT_MAX) - 1]), hi, tol);
+            assert_close(atof(row[out_envelope_column(&r, OUT_COL_ETA, d, 0, OUT_MEAN) - 1]),
+                         sum / (double)m, tol);
+            assert_close(atof(row[out_envelope_column(&r, OUT_COL_F, d, 3, OUT_MIN) - 1]), F_lo,
+                         1e-7 * fabs(F_lo));
+            assert_close(atof(row[out_envelope_column(&r, OUT_COL_STATUS, d, 0, OUT_MIN) - 1]),
+                         (double)m / (double)(j1 - j0), 1e-12);
+        }
+        double mu_hi = -HUGE_VAL;
+        for (size_t j = j0; j < j1; ++j)
+            mu_hi = fmax(mu_hi, r.terrain.mu_px[2 * n + j]);
+        assert_close(atof(row[out_envelope_column(&r, OUT_COL_MU, -1, 2, OUT_MAX) - 1]), mu_hi, 1e-7);
+    }
+    assert_int_equal(*p, '\0'); /* bins rows, no more */
+    assert_int_equal(out_envelope_column(&r, OUT_COL_T, VDS_DRIVELINE_OPEN, 0, OUT_MIN), 0);
+    free(text);
+    vds_sim_result_free(&r);
+}
+
 /* ---- gnuplot: nothing in a name runs ----------------------------------------------------------- */
 
 static int have_gnuplot(void) { return system("command -v gnuplot >/dev/null 2>&1") == 0; }
@@ -503,6 +573,7 @@ int main(void)
         cmocka_unit_test(terminal_text_has_no_control_characters),
         cmocka_unit_test(numbers_never_show_minus_zero_or_nan),
         cmocka_unit_test(series_csv_header_survives_hostile_wheel_names),
+        cmocka_unit_test(envelope_is_every_step_of_each_bin),
         cmocka_unit_test(gnuplot_runs_no_code_from_names),
         cmocka_unit_test(atomic_file_replaces_the_previous_one_whole),
         cmocka_unit_test(failed_write_leaves_the_previous_file_and_no_temporary),

@@ -10,6 +10,7 @@
 #include "commands.h"
 #include "escape.h"
 #include "outputs.h"
+#include "vds/fair.h"
 #include "vds/model.h"
 #include "vds/qs_driveline.h"
 #include "vds/warnings.h"
@@ -183,6 +184,11 @@ static cJSON *state_json(const vds_vehicle_spec *spec, const eval_result *e, dou
     if (e->driveline == EVAL_VDS) {
         cJSON_AddStringToObject(o, "normalization", "power");
         cli_json_number(o, "normalization_target", e->problem.power_W);
+        char held[320];
+        cJSON_AddStringToObject(o, "held_equal",
+                                vds_fair_held_equal(VDS_NORM_POWER, NAN, VDS_DRIVELINE_OPEN,
+                                                    spec->model.n, spec->model.u_fd, held,
+                                                    sizeof held));
     }
     cli_json_number(o, "omega_0_rad_s", spec->model.omega0_rad_s);
     cli_json_number(o, "F_sum_N", spec->model.F_sum_N);

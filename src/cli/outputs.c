@@ -301,7 +301,7 @@ int out_runs_csv(const char *cmd, const char *path, const vds_sim_result *runs, 
             cli_out_printf(&o, ",%s_eta_mean,%s_immobilized_fraction,%s_motor_limited_fraction",
                            dn, dn, dn);
         }
-    cli_out_printf(&o, ",%s,%s,%s\n", gain_percent_keys[0], gain_percent_keys[1],
+    cli_out_printf(&o, ",%s,%s,%s,normalization\n", gain_percent_keys[0], gain_percent_keys[1],
                    gain_percent_keys[2]);
     for (size_t k = 0; k < nr; ++k) {
         const vds_sim_result *r = &runs[k];
@@ -315,7 +315,7 @@ int out_runs_csv(const char *cmd, const char *path, const vds_sim_result *runs, 
         const double g[3] = {r->over_open.gain_percent, r->over_locked.gain_percent,
                              r->over_equal_slip.gain_percent};
         csv_numbers(&o, g, 3, 10);
-        cli_out_putc(&o, '\n');
+        cli_out_printf(&o, ",%s\n", vds_normalization_name(r->config.norm));
     }
     return cli_out_close(&o);
 }

@@ -74,13 +74,13 @@ static void result_bullets(rep_doc *d, const vds_study *s)
                 "Monte Carlo over %zu seeds (%s): the gain over open differentials is %s %% "
                 "(95 %% interval [%s, %s] %%), over locked ratios %s %% ([%s, %s] %%), over equal "
                 "slip %s %% ([%s, %s] %%).",
-                m->runs, vds_normalization_name(s->config.norm), cli_signed(m->gain_over_open.mean, 2).s,
-                cli_signed(m->gain_over_open.ci95_lo, 2).s, cli_signed(m->gain_over_open.ci95_hi, 2).s,
-                cli_signed(m->gain_over_locked.mean, 2).s, cli_signed(m->gain_over_locked.ci95_lo, 2).s,
-                cli_signed(m->gain_over_locked.ci95_hi, 2).s,
-                cli_signed(m->gain_over_equal_slip.mean, 2).s,
-                cli_signed(m->gain_over_equal_slip.ci95_lo, 2).s,
-                cli_signed(m->gain_over_equal_slip.ci95_hi, 2).s);
+                m->runs, vds_normalization_name(s->config.norm), cli_signed(m->gain_over_open.mean, 3).s,
+                cli_signed(m->gain_over_open.ci95_lo, 3).s, cli_signed(m->gain_over_open.ci95_hi, 3).s,
+                cli_signed(m->gain_over_locked.mean, 3).s, cli_signed(m->gain_over_locked.ci95_lo, 3).s,
+                cli_signed(m->gain_over_locked.ci95_hi, 3).s,
+                cli_signed(m->gain_over_equal_slip.mean, 3).s,
+                cli_signed(m->gain_over_equal_slip.ci95_lo, 3).s,
+                cli_signed(m->gain_over_equal_slip.ci95_hi, 3).s);
     }
 }
 
@@ -198,8 +198,9 @@ void rep_reproduced(rep_doc *d, const vds_study *s)
     rep_add(d, REP_BULLET,
             "Why Eq. (31) is not reproduced: the VDS's largest left/right difference is %s N "
             "against the paper's %s N (independent soil under the left and right wheels lets it "
-            "load the grippier side), and the printed formula gives half of what the yaw moment "
-            "of one axle needs (%s against %s deg here, the paper's %s deg).",
+            "load the grippier side); and the printed formula gives half the angle a one-axle "
+            "yaw couple needs and leaves out the other axles: it gives %s deg here, the yaw "
+            "moment of all axles %s deg (the paper printed %s deg).",
             cli_fixed(v->dF_LR_max_N, 0).s, cli_fixed(vds_paper(VDS_PAPER_EQ31_DF_LR), 0).s,
             cli_fixed(v->alpha_max_deg, 3).s, cli_fixed(v->alpha_yaw_deg, 3).s,
             cli_fixed(vds_paper(VDS_PAPER_EQ31_ALPHA), 2).s);

@@ -273,7 +273,7 @@ static void courses_that_cannot_move_or_exploit_a_budget(void **state)
     vds_warnings w;
     vds_warnings_init(&w);
     vds_check_simulation(&v, &r, &w);
-    expect(&w, "motor_limited", 1);
+    expect(&w, "motor_limited", 0); /* said with cannot_move */
     expect(&w, "cannot_move", 1);
     /* every driveline is limited: the mechanical ones by their central motor */
     int central = 0, per_wheel = 0;
@@ -286,6 +286,21 @@ static void courses_that_cannot_move_or_exploit_a_budget(void **state)
     for (int d = 0; d < VDS_N_DRIVELINES; ++d)
         if (r.stats[d].steps)
             assert_close(r.stats[d].motor_limited_fraction, 1.0, 0.0);
+    vds_sim_result_free(&r);
+    /* limited at some steps only: a steep patch the central motor cannot climb */
+    assert_int_equal(vds_vehicle_preset("paper-4x4-ev", &v), VDS_OK);
+    double r_mean = 0.0;
+    for (size_t i = 0; i < v.model.n; ++i)
+        r_mean += v.model.wheel[i].r0_m / 4.0;
+    for (size_t i = 0; i < v.model.n; ++i) /* summed: the open differentials' torque on average */
+        v.info[i].T_max_N_m = 0.25 * v.model.F_sum_N * r_mean;
+    assert_int_equal(vds_simulate(&v, &ter, &cfg, &r), VDS_OK);
+    vds_warnings_init(&w);
+    vds_check_simulation(&v, &r, &w);
+    const vds_sim_stats *open = &r.stats[VDS_DRIVELINE_OPEN];
+    assert_true(open->motor_limited_fraction > 0.1 && open->motor_limited_fraction < 0.9);
+    expect(&w, "motor_limited", 1);
+    assert_non_null(strstr(w.w[0].message, "the open driveline is motor-limited at "));
     vds_sim_result_free(&r);
     /* the ratio sum at the paper's scale: a mean eta above 1 */
     v = paper();

@@ -123,9 +123,9 @@ void vds_check_optimum(const vds_vehicle_spec *spec, const vds_opt_problem *p,
  *   eta_above_one      a budgeted driveline's mean eta above 1;
  *   ratio_sum_braking  the VDS brakes a wheel at some steps under ratio-sum;
  *   slip_loss          a driveline's mean slip power loss above 30 % of its mean wheel power;
- *   motor_limited      a driveline is motor-limited at some steps: its motors (the vehicle
- *                      file's limits) prevent motion there;
- *   cannot_move        a driveline moves at none of the steps.
+ *   motor_limited      a driveline that moves is motor-limited at some steps: its motors (the
+ *                      vehicle file's limits) prevent motion there;
+ *   cannot_move        a driveline moves at none of the steps (with why, motors included).
  */
 void vds_check_simulation(const vds_vehicle_spec *spec, const vds_sim_result *r, vds_warnings *w);
 

@@ -224,10 +224,10 @@ void vds_check_optimum(const vds_vehicle_spec *spec, const vds_opt_problem *p,
                  inv / inv_base);
     else if (st->eta_vmp > 1.0)
         vds_warn(w, "eta_above_one",
-                 "eta %.6g > 1: V_x above V_a*, which %s every wheel turning faster than with "
+                 "eta %.6g > 1: V_x above V_a*, which %s turning faster than with "
                  "u_fd; the %s budget let the mean wheel speed rise to %.4g times the base "
                  "driveline's (sum 1/u_i = %.6g against n / u_fd = %.6g)",
-                 st->eta_vmp, p->no_skid ? "without skid needs" : "needs (or skidding wheels and)",
+                 st->eta_vmp, p->no_skid ? "without skid needs every wheel" : "needs the driving wheels",
                  vds_normalization_name(p->norm), inv / inv_base, inv, inv_base);
     char names[VDS_MAX_WHEELS * 34];
     if (p->norm == VDS_NORM_RATIO_SUM && braking_wheels(spec, st, names, sizeof names) > 0)
@@ -258,20 +258,23 @@ void vds_check_simulation(const vds_vehicle_spec *spec, const vds_sim_result *r,
                      vds_normalization_name(norm));
         else
             snprintf(name, sizeof name, "%s driveline", vds_driveline_name(d));
+        const char *motors = budgeted ? "one per wheel, the vehicle file's limits"
+                                      : "one central motor, the wheels' limits summed";
         if (s->mobile == 0)
             vds_warn(w, "cannot_move",
                      "the %s moves at none of the %zu steps (immobilized %.2f %%, infeasible "
-                     "%.2f %%, motor-limited %.2f %%)",
+                     "%.2f %%, motor-limited %.2f %%%s%s%s)",
                      name, s->steps, 100.0 * s->immobilized_fraction,
-                     100.0 * s->infeasible_fraction, 100.0 * s->motor_limited_fraction);
-        if (s->motor_limited_fraction > 0.0)
+                     100.0 * s->infeasible_fraction, 100.0 * s->motor_limited_fraction,
+                     s->motor_limited_fraction > 0.0 ? ": its motors, " : "",
+                     s->motor_limited_fraction > 0.0 ? motors : "",
+                     s->motor_limited_fraction > 0.0 ? ", cannot deliver what traction allows" : "");
+        else if (s->motor_limited_fraction > 0.0)
             vds_warn(w, "motor_limited",
                      "the %s is motor-limited at %.2f %% of the steps: its motors (%s) cannot "
                      "deliver the torque, speed or power that traction would allow, so it does "
                      "not move there",
-                     name, 100.0 * s->motor_limited_fraction,
-                     budgeted ? "one per wheel, the vehicle file's limits"
-                              : "one central motor, the wheels' limits summed");
+                     name, 100.0 * s->motor_limited_fraction, motors);
         if (budgeted && s->mobile > 0 && s->eta_mean > 1.0)
             vds_warn(w, "eta_above_one",
                      "the %s has a mean eta %.4f > 1: V_x above V_a*, which needs the wheels "

@@ -344,6 +344,8 @@ void out_warnings_json(cJSON *o, const vds_warnings *w)
 void out_warnings_print(const char *cmd, const vds_warnings *w)
 {
     for (size_t k = 0; w && k < w->n; ++k) {
+        if (strcmp(w->w[k].code, "cannot_move") == 0)
+            continue; /* the command's exit-3 message says it */
         char msg[VDS_WARNING_LEN];
         snprintf(msg, sizeof msg, "%s", w->w[k].message);
         for (char *p = msg; *p; ++p)

@@ -107,7 +107,8 @@ int out_driveline_stuck(const vds_sim_result *r, int d);
 /* "warnings": [{code, message}] into o. */
 void out_warnings_json(cJSON *o, const vds_warnings *w);
 
-/* Each warning on stderr as "vds CMD: warning: MESSAGE" (control characters as '?'). */
+/* Each warning on stderr as "vds CMD: warning: MESSAGE" (control characters as '?'), except
+ * cannot_move, which the commands' exit-3 message states. */
 void out_warnings_print(const char *cmd, const vds_warnings *w);
 
 /* Progress on stderr, only when it is a terminal and not quiet. */

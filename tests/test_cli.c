@@ -387,6 +387,19 @@ static void simulate_json_keys_and_determinism(void **state)
             assert_close(num(x, "V_mean_m_s"), num(x, "eta_mean") * vds_paper(VDS_PAPER_V_A_STAR),
                          1e-12);
             assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(x, "dF_LR_max_per_axle_N")), 2);
+            /* Eq. (31) both ways (docs/model.md): B_t 2 m, l_2 3.9 m, C_alpha 179 000 N/rad */
+            if (st->mobile > 0) {
+                const double deg = 180.0 / 3.14159265358979323846;
+                assert_close(num(x, "alpha_max_deg"),
+                             0.5 * 2.0 * num(x, "dF_LR_max_N") / (4.0 * 179000.0 * 3.9) * deg, 1e-12);
+                assert_close(num(x, "alpha_yaw_deg"),
+                             num(x, "yaw_moment_max_N_m") / (2.0 * 179000.0 * 3.9) * deg, 1e-12);
+                /* the couples of the two axles: at most their largest differences together */
+                const cJSON *pa = cJSON_GetObjectItem(x, "dF_LR_max_per_axle_N");
+                assert_true(num(x, "yaw_moment_max_N_m") <=
+                            0.5 * 2.0 * (cJSON_GetArrayItem(pa, 0)->valuedouble +
+                                         cJSON_GetArrayItem(pa, 1)->valuedouble) * (1 + 1e-12));
+            }
         }
         /* open, locked, equal-slip, vds, and under power the VDS at the locked power */
         assert_int_equal(shown, k == 0 ? 5 : 4);
@@ -404,6 +417,7 @@ static void simulate_json_keys_and_determinism(void **state)
         assert_non_null(strstr(r2.out, "gain over locked ratios"));
         assert_non_null(strstr(r2.out, "gain over equal slip"));
         assert_non_null(strstr(r2.out, "held equal: omega_0"));
+        assert_non_null(strstr(r2.out, "VDS's largest |F_right - F_left| per axle: front axle "));
     }
     run("simulate --distance 30 --seed 5 --json", &r);
     run("simulate --distance 30 --seed 5 --json", &r2);
@@ -686,6 +700,11 @@ static void six_wheel_vehicle_through_every_command(void **state)
     const cJSON *open = cJSON_GetObjectItem(cJSON_GetObjectItem(o, "drivelines"), "open");
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(open, "dF_LR_max_per_axle_N")), 3);
     cJSON_Delete(o);
+    snprintf(args, sizeof args, "simulate %s --distance 5", veh);
+    run(args, &r); /* beyond two axles: axle numbers, not front and rear */
+    assert_non_null(strstr(r.out, "per axle: axle 1 "));
+    assert_non_null(strstr(r.out, ", axle 3 "));
+    assert_null(strstr(r.out, "front axle"));
     char dir[256];
     snprintf(dir, sizeof dir, "%s", tmp("report6"));
     runf(&r, "report %s --out %s --distance 10 --runs 2 --quiet", veh, dir);

@@ -196,7 +196,7 @@ static void ours_table(rep_doc *d, const vds_study *s)
 /* Eq. (31) both ways, every driveline. */
 static void eq31_table(rep_doc *d, const vds_study *s, const vds_vehicle_spec *veh)
 {
-    static const char *const head[] = {"driveline", "max dF_LR per axle [N]",
+    static const char *const head[] = {"driveline", "max dF_LR per axle (axle: N)",
                                        "max yaw moment [N m]", "alpha, Eq. (31) as printed [deg]",
                                        "alpha from the yaw moment [deg]"};
     rep_table *t = rep_new_table(d, "Eq. (31) both ways: the lateral effect of the left/right "
@@ -226,7 +226,7 @@ static void eq31_table(rep_doc *d, const vds_study *s, const vds_vehicle_spec *v
         char list[REP_CELL] = "";
         for (int a = 0; a < s->course.n_axles && a < VDS_MAX_AXLES; ++a) {
             const size_t len = strlen(list);
-            snprintf(list + len, sizeof list - len, "%s%s", a ? " / " : "",
+            snprintf(list + len, sizeof list - len, "%s%d: %s", a ? " / " : "", a + 1,
                      cli_fixed(x->dF_LR_max_N[a], 0).s);
         }
         rep_cell(t, j, 1, "%s", list);

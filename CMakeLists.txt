@@ -13,6 +13,7 @@ option(VDS_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer"
 option(VDS_CORE_ONLY "Build and test only the real-time core (libm alone: no cJSON, GSL, OpenMP)" OFF)
 option(VDS_BUILD_TESTS "Build the tests" ON)
 option(VDS_BUILD_BENCH "Build the benchmarks" ON)
+option(VDS_BUILD_EXAMPLES "Build the example programs (examples/)" ON)
 option(VDS_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
 
 set(VDS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
@@ -63,6 +64,13 @@ add_library(vds::core ALIAS vds_core_shared)
 add_library(vds::core_static ALIAS vds_core_static)
 set(VDS_INSTALL_TARGETS vds_core_static vds_core_shared)
 
+# the vehicle computer's loop (estimator and controller), on the core alone
+if(VDS_BUILD_EXAMPLES)
+  add_executable(vehicle_computer examples/vehicle_computer.c)
+  target_compile_options(vehicle_computer PRIVATE ${VDS_WARNINGS})
+  target_link_libraries(vehicle_computer PRIVATE vds_core_static)
+endif()
+
 if(NOT VDS_CORE_ONLY)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(CJSON REQUIRED IMPORTED_TARGET libcjson)
@@ -79,7 +87,7 @@ if(NOT VDS_CORE_ONLY)
     src/sim/drive/plant.c src/sim/drive/course.c src/sim/drive/course_file.c
     src/sim/drive/track.c src/sim/drive/steering.c src/sim/drive/driver.c
     src/sim/drive/drivelines.c src/sim/drive/dl_mechanical.c src/sim/drive/dl_ev.c
-    src/sim/drive/dl_vds_oracle.c src/sim/drive/util.c src/sim/drive/setup.c
+    src/sim/drive/dl_vds_oracle.c src/sim/drive/dl_vds.c src/sim/drive/util.c src/sim/drive/setup.c
     src/sim/drive/sim.c src/sim/drive/run.c src/sim/drive/montecarlo.c)
   add_library(vds_obj OBJECT ${VDS_SOURCES})
   target_include_directories(vds_obj PRIVATE ${VDS_LIB_INCLUDE} ${VDS_CORE_INCLUDE})
@@ -119,6 +127,8 @@ if(NOT VDS_CORE_ONLY)
   add_executable(vds src/cli/main.c)
   target_link_libraries(vds PRIVATE vds_cli)
   target_compile_options(vds PRIVATE ${VDS_WARNINGS})
+  # exported as vds::program (vds::vds is the library)
+  set_target_properties(vds PROPERTIES EXPORT_NAME program)
   list(APPEND VDS_INSTALL_TARGETS vds)
 endif()
 

@@ -24,14 +24,20 @@
  *      over the axles as a rigid beam (by each axle's distance from the mean axle position),
  *      plus lateral transfer m a_y h_cg / B, shared by the axles as their static loads.
  *   4. Resistance from the force balance: F_sum = sum F_i - m a_x (Eq. 2 with the
- *      acceleration force moved to the left).
- *   5. Traction parameters per wheel, in two decoupled steps (the slip-slope method):
+ *      acceleration force moved to the left), low-passed with f_sum_tau_s (0.3 s).
+ *   5. Traction parameters per wheel, every traction_every samples on the means of the
+ *      samples since the last step (a boxcar), each wheel at its own path speed
+ *      v_i = V_x - side r B / 2 (r the IMU's yaw rate: in a turn the outer wheels travel
+ *      faster), in two decoupled steps (the slip-slope method):
  *      a. the rolling radius r0 and the slip stiffness C = mu k R_z from the lower part of the
- *         law (samples with F / (mu R_z) below linear_y_max): V / omega = r0 (1 - s) with
- *         s = g / C, g = -mu R_z ln(1 - F / (mu R_z)) (F itself at small forces), linear in
- *         (r0, r0 / C): recursive least squares with forgetting;
+ *         law (samples with F / (mu R_z) below linear_y_max): v_i / omega = r0 (1 - s) with
+ *         s = g / C, g = -mu R_z ln(1 - F / (mu R_z)) (F itself at small forces; mu the
+ *         estimate when identifiable, else the larger of it and the prior), linear in
+ *         (r0, r0 / C): least squares with forgetting in information form, the prior kept at
+ *         full weight (Lambda <- lambda Lambda + (1 - lambda) Lambda_0 + H^T H / R), so a
+ *         wheel that works at one slip fixes only r0 - (r0 / C) g and the prior the rest;
  *      b. the peak friction mu from every sample, with k = C / (mu R_z) tied to the slope:
- *         y = F / R_z = mu (1 - e^{-C s / (mu R_z)}), s = 1 - V / (omega r0), a scalar
+ *         y = F / R_z = mu (1 - e^{-C s / (mu R_z)}), s = 1 - v_i / (omega r0), a scalar
  *         recursive Gauss-Newton step with forgetting; mu kept at or above the largest
  *         normalized force seen lately (less 2 sigma_y) and at or above C / (5 k_prior R_z), the
  *         slope C within a factor 5 of the prior's.
@@ -42,7 +48,8 @@
  *      deviation it gives with the prior is reported, and the soil is "identifiable" when it is
  *      at most mu_std_max. Otherwise the controller input uses the fallback
  *      rule: mu = mu_fallback (a conservative prior), k = C / (mu_fallback R_z) (the observed
- *      slope kept), r0 as estimated.
+ *      slope kept), r0 as estimated. The controller input's r0 is scaled by V_x / v_i (the
+ *      optimizer has one vehicle speed; each wheel keeps its own path).
  *
  * Real-time core: libm only, caller-owned fixed-size structs, no allocation, no globals, a
  * bounded number of operations per sample (O(n), 3x3 matrices).
@@ -77,6 +84,10 @@ typedef struct {
     double sigma_free_m_s;       /**< a free-rolling wheel's speed as a measurement of V (default 0.05) */
     double forgetting;           /**< traction least squares: forgetting factor per update (default 0.99) */
     double linear_y_max;         /**< F / (mu R_z) below which a sample feeds step a (default 0.5) */
+    double r0_std_prior_rel;     /**< step a: prior std of r0, relative to the nominal (default 0.02) */
+    double slope_std_prior_rel;  /**< step a: prior std of r0 / C, relative (default 0.5) */
+    double f_sum_tau_s;          /**< time constant of the resistance's low-pass [s] (default 0.3;
+                                      0: none) */
     double sigma_r_rel;          /**< noise of V / omega relative to r0 (default 0.003) */
     int traction_every;          /**< a traction update every this many samples (default 10: 100 Hz) */
     double sigma_y;              /**< traction least squares: noise of y = F / R_z [-] (default 0.02) */
@@ -102,7 +113,8 @@ typedef struct {
     double a_x_bias_m_s2;              /**< accelerometer bias */
     double omega_rad_s[VDS_MAX_WHEELS];/**< wheel speeds */
     double F_x_N[VDS_MAX_WHEELS];      /**< circumferential forces */
-    double s[VDS_MAX_WHEELS];          /**< slips s = 1 - V / (omega r0) */
+    double v_path_m_s[VDS_MAX_WHEELS]; /**< each wheel centre's speed: V_x - side yaw_rate B / 2 */
+    double s[VDS_MAX_WHEELS];          /**< slips s = 1 - v_path / (omega r0) */
     double R_z_N[VDS_MAX_WHEELS];      /**< normal loads */
     double F_sum_N;                    /**< resistance to motion */
     double mu_px[VDS_MAX_WHEELS], k[VDS_MAX_WHEELS], r0_m[VDS_MAX_WHEELS];
@@ -131,7 +143,10 @@ typedef struct {
     double V_hist[VDS_EST_MAX_DELAY];
     unsigned hist_pos;
     /* traction per wheel: the linear regime's (r0, r0 / C) and covariance; mu and its variance */
-    double lin[VDS_MAX_WHEELS][2], linP[VDS_MAX_WHEELS][2][2];
+    double lin[VDS_MAX_WHEELS][2], lin_info[VDS_MAX_WHEELS][2][2], lin_eta[VDS_MAX_WHEELS][2];
+    double F_sum_f, F_sum_gain;        /* the low-passed resistance */
+    unsigned long F_sum_n;
+    double acc_n, acc_V, acc_yaw, acc_omega[VDS_MAX_WHEELS], acc_F[VDS_MAX_WHEELS], acc_R[VDS_MAX_WHEELS];
     double mu[VDS_MAX_WHEELS], muP[VDS_MAX_WHEELS];
     double y_peak[VDS_MAX_WHEELS];     /* the largest F / R_z seen lately (a lower bound of mu) */
     double mu_info[VDS_MAX_WHEELS];    /* information on mu lately, at max(mu, mu_prior) */

@@ -1201,7 +1201,9 @@ static void the_paper_report_says_what_is_reproduced(void **state)
     assert_non_null(strstr(md, want));
     assert_non_null(strstr(md, "## What is reproduced, and what is not"));
     assert_non_null(strstr(md, "Table 2 (Case III optimum, Brent's method): reproduced, all 6"));
-    assert_non_null(strstr(md, "| the paper prints | 19 | 42 |"));
+    snprintf(want, sizeof want, "| the paper prints | %.0f | %.0f |", vds_paper(VDS_PAPER_INCREASE_I),
+             vds_paper(VDS_PAPER_INCREASE_II));
+    assert_non_null(strstr(md, want));
     cJSON_Delete(rep);
     /* the figure scripts: envelopes and markers */
     static char gp[1 << 16];

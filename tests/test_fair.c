@@ -428,10 +428,10 @@ static void the_cap_over_a_course_is_the_mean_of_its_steps(void **state)
 static void a_factor_splits_into_gain_and_remainder(void **state)
 {
     (void)state;
-    const vds_fair_split s = vds_fair_split_factor(1.0462 / 0.8972, 2.47);
+    const vds_fair_split s = vds_fair_split_factor(1.25, 2.47);
     assert_close(s.redistribution, 1.0247, 1e-15);
     assert_close(s.redistribution * s.remaining, s.factor, 1e-15);
-    assert_close(s.remaining, 1.0462 / 0.8972 / 1.0247, 1e-15);
+    assert_close(s.remaining, 1.25 / 1.0247, 1e-15);
     const vds_increase_readings r = vds_increase_readings_of(0.5, 0.75, 0.625);
     assert_close(r.relative_to_start, 50.0, 1e-12);
     assert_close(r.relative_to_base, 40.0, 1e-12);

@@ -228,14 +228,14 @@ int cmd_report(cli_out *so, int argc, char **argv)
     vds_sweep groups = vds_sweep_paper(&veh, VDS_CASE_I);
     char why[256];
     if (vds_sweep_parse_groups(a.axles, veh.geometry.n_axles, groups.group, why, sizeof why) != 0) {
-        fprintf(stderr, "vds report: option --axles: '%s': %s; allowed: two groups A[,A...]:B[,B...] "
+        fprintf(stderr, "vds report: option --axles: %s: %s; allowed: two groups A[,A...]:B[,B...] "
                         "of axle numbers 1 to %d (e.g. 1:2, 1,2:3,4), no axle in both\n",
-                a.axles, why, veh.geometry.n_axles);
+                out_quote(a.axles).s, why, veh.geometry.n_axles);
         return VDS_EXIT_USAGE;
     }
     if (vds_sweep_check_groups(&veh, &groups) != 0) {
-        fprintf(stderr, "vds report: option --axles: '%s': every axle of a group needs a wheel of "
-                        "the vehicle (field wheels[].axle)\n", a.axles);
+        fprintf(stderr, "vds report: option --axles: %s: every axle of a group needs a wheel of "
+                        "the vehicle (field wheels[].axle)\n", out_quote(a.axles).s);
         return VDS_EXIT_USAGE;
     }
     if ((code = cli_load_course("report", &a.course, &veh, &ter)) != VDS_EXIT_OK)

@@ -150,17 +150,21 @@ static void print_not_moving(cli_out *o, const vds_sim_result *r)
 }
 
 /* The VDS's largest left/right force difference per axle (Eq. 31's input), labelled. */
-static void print_axles(cli_out *o, const vds_sim_result *r)
+static void print_axles(cli_out *o, const vds_vehicle_spec *veh, const vds_sim_result *r)
 {
     const vds_sim_stats *s = &r->stats[VDS_DRIVELINE_VDS];
-    if (s->steps == 0 || s->mobile == 0 || r->n_axles < 1)
-        return;
+    int pairs = 0;
+    for (int a = 1; a <= r->n_axles; ++a)
+        pairs += out_axle_has_pair(veh, a);
+    if (s->steps == 0 || s->mobile == 0 || !pairs)
+        return; /* no VDS, or axle-equivalent wheels: no left and right */
     cli_out_puts(o, "\nVDS's largest |F_right - F_left| per axle:");
     for (int a = 0; a < r->n_axles && a < VDS_SIM_MAX_AXLES; ++a) {
         char label[32];
-        cli_out_printf(o, "%s %s %s N", a ? "," : "", out_axle_label(a + 1, r->n_axles, label,
+        const int pair = out_axle_has_pair(veh, a + 1);
+        cli_out_printf(o, "%s %s %s%s", a ? "," : "", out_axle_label(a + 1, r->n_axles, label,
                                                                      sizeof label),
-                       cli_fixed(s->dF_LR_max_N[a], 0).s);
+                       pair ? cli_fixed(s->dF_LR_max_N[a], 0).s : "n/a", pair ? " N" : "");
     }
     cli_out_printf(o, "; largest yaw moment of all axles %s N m\n",
                    cli_fixed(s->yaw_moment_max_N_m, 0).s);
@@ -207,7 +211,7 @@ static void print_text(cli_out *o, const vds_vehicle_spec *veh, const vds_terrai
                    cli_fixed(V_a_star, 4).s);
     print_stats(o, r);
     print_not_moving(o, r);
-    print_axles(o, r);
+    print_axles(o, veh, r);
     print_gains(o, veh, r);
     if (paper && r->over_open.steps > 0)
         cli_out_printf(o, "  (paper, Tables 3-4: VDS %s vs open %s, %s %%; its budget is not stated: "

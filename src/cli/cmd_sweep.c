@@ -110,14 +110,14 @@ int cmd_sweep(cli_out *so, int argc, char **argv)
     vds_sweep def = vds_sweep_paper(&spec, (vds_sweep_case)a.which);
     char err[256];
     if (vds_sweep_parse_groups(a.axles, spec.geometry.n_axles, def.group, err, sizeof err) != 0) {
-        fprintf(stderr, "vds sweep: option --axles: '%s': %s; allowed: two groups A[,A...]:B[,B...] "
+        fprintf(stderr, "vds sweep: option --axles: %s: %s; allowed: two groups A[,A...]:B[,B...] "
                         "of axle numbers 1 to %d (e.g. 1:2, 1,2:3,4), no axle in both\n",
-                a.axles, err, spec.geometry.n_axles);
+                out_quote(a.axles).s, err, spec.geometry.n_axles);
         return VDS_EXIT_USAGE;
     }
     if (vds_sweep_check_groups(&spec, &def) != 0) {
-        fprintf(stderr, "vds sweep: option --axles: '%s': every axle of a group needs a wheel of the "
-                        "vehicle (field wheels[].axle)\n", a.axles);
+        fprintf(stderr, "vds sweep: option --axles: %s: every axle of a group needs a wheel of the "
+                        "vehicle (field wheels[].axle)\n", out_quote(a.axles).s);
         return VDS_EXIT_USAGE;
     }
     gsl_set_error_handler_off();

@@ -32,6 +32,32 @@ const char *out_axle_label(int a, int n_axles, char *buf, size_t cap)
     return buf;
 }
 
+int out_axle_has_pair(const vds_vehicle_spec *veh, int a)
+{
+    return vds_vehicle_wheel_at(veh, a, VDS_SIDE_LEFT) >= 0 &&
+           vds_vehicle_wheel_at(veh, a, VDS_SIDE_RIGHT) >= 0;
+}
+
+int out_has_eq31_geometry(const vds_vehicle_spec *veh)
+{
+    const vds_geometry *g = &veh->geometry;
+    return g->tread_m > 0.0 && g->wheelbase_m > 0.0 && g->cornering_stiffness_N_rad > 0.0;
+}
+
+out_quoted out_quote(const char *text)
+{
+    out_quoted q;
+    const size_t n = strlen(text);
+    if (n > 80)
+        snprintf(q.s, sizeof q.s, "'%.60s...' (%zu characters)", text, n);
+    else
+        snprintf(q.s, sizeof q.s, "'%s'", text);
+    for (char *p = q.s; *p; ++p)
+        if ((unsigned char)*p < 0x20 || *p == 0x7f)
+            *p = '?';
+    return q;
+}
+
 const char *out_axles_text(unsigned axles, char *buf, size_t cap)
 {
     char list[128];

@@ -30,6 +30,19 @@ const char *out_case_name(vds_sweep_case c);
  * for two axles, "axle 3" beyond. Returns buf. */
 const char *out_axle_label(int a, int n_axles, char *buf, size_t cap);
 
+/* 1 if axle a (1-based) of the vehicle has a left and a right wheel (a left/right difference
+ * exists); 0 for axle-equivalent (center) wheels. */
+int out_axle_has_pair(const vds_vehicle_spec *veh, int a);
+
+/* 1 if the vehicle gives what Eq. (31) needs: tread, wheelbase and cornering stiffness. */
+int out_has_eq31_geometry(const vds_vehicle_spec *veh);
+
+/* An option's text for a message: as given, or its first 60 characters and its length. */
+typedef struct {
+    char s[128];
+} out_quoted;
+out_quoted out_quote(const char *text);
+
 /* "axle 1", "axles 1, 2" or "no axle" for a set of axles (bit a - 1). Returns buf. */
 const char *out_axles_text(unsigned axles, char *buf, size_t cap);
 

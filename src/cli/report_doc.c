@@ -208,9 +208,18 @@ static void eq31_table(rep_doc *d, const vds_study *s, const vds_vehicle_spec *v
              "0.5 B_t (F_right - F_left) is reacted over the wheelbase l_2 by lateral forces at "
              "the first and the last axle, two tyres at each end, so each tyre carries "
              "M / (2 l_2) and alpha = M / (2 C_alpha l_2): for one axle twice the printed value "
-             "(docs/model.md). B_t = %s m, l_2 = %s m, C_alpha = %s N/rad.",
-             cli_general(g->tread_m, 6).s, cli_general(g->wheelbase_m, 6).s,
-             cli_general(g->cornering_stiffness_N_rad, 6).s);
+             "(docs/model.md). %s%s%s%s%s%s",
+             out_has_eq31_geometry(veh) ? "B_t = " : "The vehicle file gives no tread, wheelbase "
+                                                     "and cornering stiffness (geometry): no angle.",
+             out_has_eq31_geometry(veh) ? cli_general(g->tread_m, 6).s : "",
+             out_has_eq31_geometry(veh) ? " m, l_2 = " : "",
+             out_has_eq31_geometry(veh) ? cli_general(g->wheelbase_m, 6).s : "",
+             out_has_eq31_geometry(veh) ? " m, C_alpha = " : "",
+             out_has_eq31_geometry(veh) ? cli_general(g->cornering_stiffness_N_rad, 6).s : "");
+    if (out_has_eq31_geometry(veh)) {
+        const size_t len = strlen(t->intro);
+        snprintf(t->intro + len, REP_TEXT - len, " N/rad.");
+    }
     if (s->paper) {
         const size_t len = strlen(t->intro);
         snprintf(t->intro + len, REP_TEXT - len, " The paper: %s N and %s deg for the VDS.",
@@ -225,9 +234,9 @@ static void eq31_table(rep_doc *d, const vds_study *s, const vds_vehicle_spec *v
         rep_cell(t, j, 0, "%s", vds_driveline_name(dl));
         char list[REP_CELL] = "";
         for (int a = 0; a < s->course.n_axles && a < VDS_MAX_AXLES; ++a) {
-            const size_t len = strlen(list);
+            const size_t len = strlen(list); /* n/a: an axle-equivalent wheel has no sides */
             snprintf(list + len, sizeof list - len, "%s%d: %s", a ? " / " : "", a + 1,
-                     cli_fixed(x->dF_LR_max_N[a], 0).s);
+                     out_axle_has_pair(veh, a + 1) ? cli_fixed(x->dF_LR_max_N[a], 0).s : "n/a");
         }
         rep_cell(t, j, 1, "%s", list);
         rep_cell(t, j, 2, "%s", cli_fixed(x->yaw_moment_max_N_m, 0).s);

@@ -116,12 +116,25 @@ void rep_summary(rep_doc *d, const vds_study *s, const rep_context *c)
     result_bullets(d, s);
     not_moving_bullet(d, s);
     const vds_study_values *v = &s->values;
-    rep_add(d, REP_BULLET,
-            "Left/right forces: the VDS's largest difference on one axle is %s N; Eq. (31) as "
-            "printed gives a slip angle of %s deg, the yaw moment of all axles (largest %s N m) "
-            "reacted over the wheelbase %s deg.",
-            cli_fixed(v->dF_LR_max_N, 0).s, cli_fixed(v->alpha_max_deg, 3).s,
-            cli_fixed(v->yaw_moment_max_N_m, 0).s, cli_fixed(v->alpha_yaw_deg, 3).s);
+    int pairs = 0;
+    for (int a = 1; a <= s->course.n_axles; ++a)
+        pairs += out_axle_has_pair(c->veh, a);
+    if (!pairs)
+        rep_add(d, REP_BULLET, "Left/right forces: no axle has a left and a right wheel "
+                               "(axle-equivalent wheels), so Eq. (31) does not apply.");
+    else if (!out_has_eq31_geometry(c->veh))
+        rep_add(d, REP_BULLET, "Left/right forces: the VDS's largest difference on one axle is %s "
+                               "N and its largest yaw moment %s N m; Eq. (31) needs the tread, "
+                               "wheelbase and cornering stiffness, which the vehicle file does not "
+                               "give (geometry).",
+                cli_fixed(v->dF_LR_max_N, 0).s, cli_fixed(v->yaw_moment_max_N_m, 0).s);
+    else
+        rep_add(d, REP_BULLET,
+                "Left/right forces: the VDS's largest difference on one axle is %s N; Eq. (31) as "
+                "printed gives a slip angle of %s deg, the yaw moment of all axles (largest %s N m) "
+                "reacted over the wheelbase %s deg.",
+                cli_fixed(v->dF_LR_max_N, 0).s, cli_fixed(v->alpha_max_deg, 3).s,
+                cli_fixed(v->yaw_moment_max_N_m, 0).s, cli_fixed(v->alpha_yaw_deg, 3).s);
     if (s->warnings.n) {
         char codes[REP_TEXT] = "";
         for (size_t k = 0; k < s->warnings.n; ++k)

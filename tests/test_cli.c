@@ -1130,8 +1130,25 @@ static void your_vehicle_your_report(void **state)
     assert_null(cJSON_GetObjectItem(cJSON_GetObjectItem(rep, "normalizations"), "ratio-sum-paper-scale"));
     assert_close(num(rep, "schema_version"), 2, 0);
     assert_true(cJSON_GetArraySize(cJSON_GetObjectItem(rep, "summary")) >= 5);
+    for (int k = 0; k < cJSON_GetArraySize(cJSON_GetObjectItem(rep, "summary")); ++k)
+        assert_null(strstr(cJSON_GetArrayItem(cJSON_GetObjectItem(rep, "summary"), k)->valuestring,
+                           "The paper's")); /* no comparison with the paper's vehicle */
     cJSON_Delete(rep);
     remove_tree(dir);
+    /* axle-equivalent wheels have no left and right: Eq. (31) does not apply, and says so */
+    runf(&r, "report --vehicle %s/data/paper-2x-axle.json --out %s --distance 5 --runs 1 "
+             "--points 41 --no-figures --quiet", VDS_SOURCE_DIR, dir);
+    assert_int_equal(r.code, 0);
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    f = fopen(path, "r");
+    md[fread(md, 1, sizeof md - 1, f)] = '\0';
+    fclose(f);
+    assert_non_null(strstr(md, "no axle has a left and a right wheel (axle-equivalent wheels), so "
+                               "Eq. (31) does not apply"));
+    assert_non_null(strstr(md, "| vds | 1: n/a / 2: n/a | 0 | n/a | n/a |"));
+    remove_tree(dir);
+    run("simulate --distance 5 --vehicle " VDS_SOURCE_DIR "/data/paper-2x-axle.json", &r);
+    assert_null(strstr(r.out, "per axle"));
     runf(&r, "report --vehicle %s/data/example-6x6.json --compare-paper --out %s --distance 5 "
              "--runs 1 --points 41 --no-figures --quiet", VDS_SOURCE_DIR, dir);
     assert_int_equal(r.code, 0);

@@ -115,6 +115,19 @@ void rep_summary(rep_doc *d, const vds_study *s, const rep_context *c)
     ran_bullet(d, s, c);
     result_bullets(d, s);
     not_moving_bullet(d, s);
+    if (s->paper) {
+        const vds_study_explain *e = &s->explain;
+        rep_add(d, REP_BULLET,
+                "The paper's %s %%: at the base driveline's mean wheel speed no VDS can exceed "
+                "eta_cap = %s on this course (%s %% over the paper's open differentials); its "
+                "factor %s splits into %s (our VDS at equal mean wheel speed) x %s (wheels turning "
+                "%s %% faster on average), or %s (equal power) x %s.",
+                cli_signed(vds_paper(VDS_PAPER_T3_GAIN), 2).s, cli_fixed(e->eta_cap_mean, 4).s,
+                cli_signed(e->cap_gain_over_paper_percent, 2).s, cli_fixed(e->paper_factor, 4).s,
+                cli_fixed(e->mean_speed.redistribution, 4).s, cli_fixed(e->mean_speed.remaining, 4).s,
+                cli_fixed(100.0 * (e->mean_speed.remaining - 1.0), 2).s,
+                cli_fixed(e->power.redistribution, 4).s, cli_fixed(e->power.remaining, 4).s);
+    }
     const vds_study_values *v = &s->values;
     int pairs = 0;
     for (int a = 1; a <= s->course.n_axles; ++a)

@@ -14,7 +14,7 @@ layer_of_header() { # a header's layer number: 0 core .. 4 cli
     vds/optimize.h|vds/controller.h|vds/estimator.h|optimize_impl.h) echo 0 ;;
     vds/vehicle_file.h|vds/terrain_file.h|*input_file.h|*json_read.h|*json_strict.h) echo 1 ;;
     vds/terrain.h|vds/simulate.h|vds/qs_driveline.h|vds/drive*.h|drive_impl.h|sim_impl.h) echo 2 ;;
-    vds/sweep.h|vds/study.h|vds/paper_reference.h) echo 3 ;;
+    vds/sweep.h|vds/study.h|vds/paper_reference.h|vds/fair.h|vds/warnings.h) echo 3 ;;
     *) echo 4 ;;
   esac
 }
@@ -23,7 +23,8 @@ layer_of_file() {
     include/core/*|src/core/*) echo 0 ;;
     src/io/*|include/vds/vehicle_file.h|include/vds/terrain_file.h) echo 1 ;;
     src/sim/*|include/vds/terrain.h|include/vds/simulate.h|include/vds/qs_driveline.h|include/vds/drive*.h) echo 2 ;;
-    src/analysis/*|include/vds/sweep.h|include/vds/study.h|include/vds/paper_reference.h) echo 3 ;;
+    src/analysis/*|include/vds/sweep.h|include/vds/study.h|include/vds/paper_reference.h|\
+    include/vds/fair.h|include/vds/warnings.h) echo 3 ;;
     *) echo 4 ;;
   esac
 }

@@ -270,7 +270,7 @@ static void monte_carlo(rep_doc *d, const vds_study *s)
         rep_cell(t, j, 3, "[%s, %s]", cli_signed(iv[k]->ci95_lo, 3).s, cli_signed(iv[k]->ci95_hi, 3).s);
         rep_cell(t, j, 4, "%zu", iv[k]->n);
     }
-    char etas[REP_TEXT] = "";
+    char etas[512] = "";
     for (int dl = 0; dl < VDS_N_DRIVELINES; ++dl)
         if (s->mc_runs[0].stats[dl].steps > 0) {
             const size_t len = strlen(etas);

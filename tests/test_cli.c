@@ -9,8 +9,10 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include "vds/driveline.h"
 #include "vds/paper_reference.h"
 #include "vds/simulate.h"
+#include "vds/vehicle_file.h"
 
 typedef struct {
     int code;
@@ -101,17 +103,22 @@ static void eval_json_has_the_documented_keys(void **state)
     assert_close(num(o, "eta_vmp"), 0.91714, 1e-5);
     assert_close(num(o, "s_dv"), 1.0 - num(o, "eta_vmp"), 1e-15);
     assert_close(num(o, "s_da"), 0.082857, 1e-6);
-    assert_close(num(o, "r_a0"), num(o, "r_a0_star"), 1e-15);
-    assert_close(num(o, "V_a_star"), vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
-    assert_close(num(o, "V_x"), num(o, "eta_vmp") * vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
+    assert_close(num(o, "schema_version"), 2, 0);
+    assert_string_equal(cJSON_GetObjectItem(o, "driveline")->valuestring, "ratios");
+    assert_close(num(o, "r_a0_m"), num(o, "r_a0_star_m"), 1e-15);
+    assert_close(num(o, "V_a_star_m_s"), vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
+    assert_close(num(o, "V_x_m_s"), num(o, "eta_vmp") * vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(o, "warnings")), 0);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(o, "motor_limits_exceeded")), 0);
     const cJSON *w = cJSON_GetObjectItem(o, "wheels");
     assert_int_equal(cJSON_GetArraySize(w), 4);
     const cJSON *fl = cJSON_GetArrayItem(w, 0);
     assert_string_equal(cJSON_GetObjectItem(fl, "name")->valuestring, "FL");
     assert_close(num(fl, "u"), 4.3, 0.0);
     assert_close(num(fl, "s"), 0.086267, 1e-6);
-    assert_close(num(fl, "torque"), num(fl, "F_x") * 0.5037457, 1e-9);
-    assert_close(num(fl, "V_t"), 38.302829 * 0.5037457 / 4.3, 1e-5);
+    assert_close(num(fl, "torque_N_m"), num(fl, "F_x_N") * 0.5037457, 1e-9);
+    assert_close(num(fl, "V_t_m_s"), 38.302829 * 0.5037457 / 4.3, 1e-5);
+    assert_close(num(fl, "power_W"), num(fl, "torque_N_m") * num(fl, "omega_rad_s"), 1e-9);
     (void)num(fl, "m_H");
     cJSON_Delete(o);
 }
@@ -142,7 +149,7 @@ static void sweep_json_gives_table2_and_zero_forces(void **state)
     double front = 0, rear = 0;
     for (int i = 0; i < 2; ++i) {
         const cJSON *e = cJSON_GetArrayItem(z, i);
-        if (num(e, "axle") == 1)
+        if (num(e, "group") == 1)
             front = num(e, "u");
         else
             rear = num(e, "u");
@@ -163,7 +170,9 @@ static void sweep_writes_csv(void **state)
     char line[512];
     int lines = 0;
     assert_non_null(fgets(line, sizeof line, f));
-    assert_string_equal(line, "p,u1,u2,status,m_H1,m_H2,s1,s2,F1_N,F2_N,s_da,eta_vmp,s_dv\n");
+    assert_string_equal(line, "p,u1,u2,status,u_axle1,m_H_axle1,s_axle1,F_axle1_N,u_axle2,"
+                              "m_H_axle2,s_axle2,F_axle2_N,m_H_group1,s_group1,F_group1_N,"
+                              "m_H_group2,s_group2,F_group2_N,s_da,eta_vmp,s_dv\n");
     while (fgets(line, sizeof line, f)) {
         assert_non_null(strstr(line, ",ok,"));
         assert_null(strstr(line, "nan"));
@@ -225,7 +234,7 @@ static void immobilized_vehicle_reports_no_numbers(void **state)
     assert_non_null(o);
     assert_string_equal(cJSON_GetObjectItem(o, "status")->valuestring, "immobilized");
     assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "eta_vmp")));
-    assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "V_x")));
+    assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "V_x_m_s")));
     assert_null(strstr(r.out, "nan"));
     cJSON_Delete(o);
 }
@@ -242,15 +251,15 @@ static void optimize_json_reproduces_table2_and_names_the_normalization(void **s
     assert_string_equal(cJSON_GetObjectItem(o, "normalization")->valuestring, "ratio-sum");
     assert_close(num(o, "normalization_target"), 9.03, 1e-12);
     assert_close(num(o, "eta_vmp"), 0.87981, 1e-5);
-    assert_close(num(o, "V_x"), num(o, "eta_vmp") * vds_paper(VDS_PAPER_V_A_STAR), 1e-9);
+    assert_close(num(o, "V_x_m_s"), num(o, "eta_vmp") * vds_paper(VDS_PAPER_V_A_STAR), 1e-9);
     assert_true(cJSON_IsArray(cJSON_GetObjectItem(o, "active_constraints")));
     const cJSON *w = cJSON_GetObjectItem(o, "wheels");
     assert_int_equal(cJSON_GetArraySize(w), 2);
     const cJSON *front = cJSON_GetArrayItem(w, 0);
     assert_close(num(front, "u"), 4.77390, 1e-5);
     assert_close(num(front, "s"), 0.026857, 1e-6);
-    assert_close(num(front, "power"), num(front, "torque") * num(front, "omega"), 1e-6);
-    (void)num(front, "F_x");
+    assert_close(num(front, "power_W"), num(front, "torque_N_m") * num(front, "omega_rad_s"), 1e-6);
+    (void)num(front, "F_x_N");
     cJSON_Delete(o);
 
     run("optimize --norm mean-speed --mu 0.3,0.5,0.6,0.5 --json", &r);
@@ -281,7 +290,7 @@ static void optimize_errors(void **state)
     assert_int_equal(r.code, 1);
     run("optimize --mu 0.5,0.5", &r);
     assert_int_equal(r.code, 1);
-    run("optimize --sum 0.5 --json", &r); /* far below 4 u_min: the bounds decide */
+    run("optimize --norm ratio-sum --sum 0.5 --json", &r); /* far below 4 u_min: the bounds decide */
     assert_int_equal(r.code, 0);
     assert_non_null(strstr(r.out, "\"speed_bounded\":\ttrue"));
     run("optimize --norm none --sum 3", &r);
@@ -293,62 +302,124 @@ static void optimize_errors(void **state)
     assert_int_equal(r.code, 0);
 }
 
+/* The gains of simulate --json: the library's, and stated with what is held equal. */
+static void assert_gains(const cJSON *o, const vds_sim_result *lib)
+{
+    const vds_sim_gain *g[3] = {&lib->over_open, &lib->over_locked, &lib->over_equal_slip};
+    static const char *const key[3] = {"gain_over_open_percent", "gain_over_locked_percent",
+                                       "gain_over_equal_slip_percent"};
+    static const char *const obj[3] = {"over_open", "over_locked", "over_equal_slip"};
+    const cJSON *gains = cJSON_GetObjectItem(o, "gains");
+    for (int k = 0; k < 3; ++k) {
+        assert_true(g[k]->steps > 0);
+        assert_close(num(o, key[k]), g[k]->gain_percent, ULPS(g[k]->gain_percent));
+        const cJSON *e = cJSON_GetObjectItem(gains, obj[k]);
+        assert_close(num(e, "steps"), (double)g[k]->steps, 0.0);
+        assert_close(num(e, "eta_base_mean"), g[k]->eta_base, ULPS(g[k]->eta_base));
+        assert_close(num(e, "eta_vds_mean"), g[k]->eta, ULPS(g[k]->eta));
+        assert_close(num(e, "gain_V_percent"), g[k]->gain_V_percent, ULPS(g[k]->gain_V_percent) + 1e-13);
+        /* the gain is the ratio of the paired means */
+        assert_close(g[k]->gain_percent, 100.0 * (g[k]->eta / g[k]->eta_base - 1.0), 1e-12);
+        const cJSON *held = cJSON_GetObjectItem(e, "held_equal");
+        assert_true(cJSON_IsString(held));
+        assert_non_null(strstr(held->valuestring, "omega_0"));
+    }
+}
+
 static void simulate_json_keys_and_determinism(void **state)
 {
     (void)state;
     static run_result r, r2;
-    run("simulate --distance 30 --seed 5 --json", &r);
-    assert_int_equal(r.code, 0);
-    cJSON *o = cJSON_Parse(r.out);
-    assert_non_null(o);
-    assert_close(num(o, "seed"), 5, 0);
-    assert_close(num(o, "distance"), 30, 0);
-    assert_string_equal(cJSON_GetObjectItem(o, "normalization")->valuestring, "ratio-sum");
-    /* every number is the library's own for the same course: vds_simulate in this process */
     vds_vehicle_spec veh;
     vds_terrain_spec ter;
     assert_int_equal(vds_vehicle_preset("paper-4x4", &veh), VDS_OK);
     assert_int_equal(vds_terrain_preset("nsl", &ter), 0);
-    vds_sim_config cfg = vds_sim_config_default();
-    cfg.distance_m = 30.0;
-    cfg.seed = 5;
-    cfg.norm = VDS_NORM_RATIO_SUM; /* the command's default */
-    vds_sim_result lib;
-    assert_int_equal(vds_simulate(&veh, &ter, &cfg, &lib), 0);
-    assert_close(num(o, "steps"), (double)lib.n_points, 0.0);
-    assert_close(num(o, "V_a_star"), vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
-    const cJSON *dl = cJSON_GetObjectItem(o, "drivelines");
-    int shown = 0;
-    for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
-        const cJSON *s = cJSON_GetObjectItem(dl, vds_driveline_name(d));
-        const vds_sim_stats *x = &lib.stats[d];
-        if (!((lib.config.drivelines >> d) & 1u)) {
-            assert_null(s); /* only the requested ones */
-            continue;
+    static const char *const norms[3] = {"", "--norm mean-speed", "--norm ratio-sum"};
+    static const vds_normalization lib_norm[3] = {VDS_NORM_POWER, VDS_NORM_MEAN_SPEED,
+                                                  VDS_NORM_RATIO_SUM};
+    static const char *const held[3] = {"wheel power", "mean wheel speed", "ratio sum"};
+    for (int k = 0; k < 3; ++k) {
+        runf(&r, "simulate --distance 30 --seed 5 --json %s", norms[k]);
+        assert_int_equal(r.code, 0);
+        cJSON *o = cJSON_Parse(r.out);
+        assert_non_null(o);
+        assert_close(num(o, "schema_version"), 2, 0);
+        assert_close(num(o, "seed"), 5, 0);
+        assert_close(num(o, "distance_m"), 30, 0);
+        assert_string_equal(cJSON_GetObjectItem(o, "normalization")->valuestring,
+                            vds_normalization_name(lib_norm[k])); /* power is the default */
+        /* every number is the library's own for the same course: vds_simulate in this process */
+        vds_sim_config cfg = vds_sim_config_default();
+        cfg.distance_m = 30.0;
+        cfg.seed = 5;
+        cfg.norm = lib_norm[k];
+        vds_sim_result lib;
+        assert_int_equal(vds_simulate(&veh, &ter, &cfg, &lib), 0);
+        assert_close(num(o, "steps"), (double)lib.n_points, 0.0);
+        assert_close(num(o, "V_a_star_m_s"), vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
+        assert_close(num(o, "omega_0_rad_s"), veh.model.omega0_rad_s, ULPS(veh.model.omega0_rad_s));
+        const cJSON *dl = cJSON_GetObjectItem(o, "drivelines");
+        int shown = 0;
+        for (int d = 0; d < VDS_N_DRIVELINES; ++d) {
+            const cJSON *x = cJSON_GetObjectItem(dl, vds_driveline_name(d));
+            const vds_sim_stats *st = &lib.stats[d];
+            if (st->steps == 0) {
+                assert_null(x); /* only those simulated */
+                continue;
+            }
+            assert_non_null(x);
+            ++shown;
+            /* cJSON prints 15 digits when they give the double back within one DBL_EPSILON */
+            assert_close(num(x, "eta_mean"), st->eta_mean, ULPS(st->eta_mean));
+            assert_close(num(x, "eta_std"), st->eta_std, ULPS(st->eta_std));
+            assert_close(num(x, "eta_min"), st->eta_min, ULPS(st->eta_min));
+            assert_close(num(x, "V_mean_m_s"), st->V_mean, ULPS(st->V_mean));
+            assert_close(num(x, "immobilized_fraction"), st->immobilized_fraction, ULPS(1.0));
+            assert_close(num(x, "motor_limited_fraction"), st->motor_limited_fraction, ULPS(1.0));
+            assert_close(num(x, "slip_power_loss_mean_W"), st->slip_power_loss_mean_W,
+                         ULPS(st->slip_power_loss_mean_W));
+            assert_close(num(x, "power_mean_W"), st->power_mean_W, ULPS(st->power_mean_W));
+            assert_close(num(x, "dF_LR_max_N"), st->dF_LR_max_all_N, ULPS(st->dF_LR_max_all_N));
+            assert_close(num(x, "alpha_max_deg"), st->alpha_max_deg, ULPS(st->alpha_max_deg));
+            assert_close(num(x, "alpha_yaw_deg"), st->alpha_yaw_deg, ULPS(st->alpha_yaw_deg));
+            assert_close(num(x, "yaw_moment_max_N_m"), st->yaw_moment_max_N_m,
+                         ULPS(st->yaw_moment_max_N_m));
+            assert_close(num(x, "V_mean_m_s"), num(x, "eta_mean") * vds_paper(VDS_PAPER_V_A_STAR),
+                         1e-12);
+            assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(x, "dF_LR_max_per_axle_N")), 2);
+            /* Eq. (31) both ways (docs/model.md): B_t 2 m, l_2 3.9 m, C_alpha 179 000 N/rad */
+            if (st->mobile > 0) {
+                const double deg = 180.0 / 3.14159265358979323846;
+                assert_close(num(x, "alpha_max_deg"),
+                             0.5 * 2.0 * num(x, "dF_LR_max_N") / (4.0 * 179000.0 * 3.9) * deg, 1e-12);
+                assert_close(num(x, "alpha_yaw_deg"),
+                             num(x, "yaw_moment_max_N_m") / (2.0 * 179000.0 * 3.9) * deg, 1e-12);
+                /* the couples of the two axles: at most their largest differences together */
+                const cJSON *pa = cJSON_GetObjectItem(x, "dF_LR_max_per_axle_N");
+                assert_true(num(x, "yaw_moment_max_N_m") <=
+                            0.5 * 2.0 * (cJSON_GetArrayItem(pa, 0)->valuedouble +
+                                         cJSON_GetArrayItem(pa, 1)->valuedouble) * (1 + 1e-12));
+            }
         }
-        assert_non_null(s);
-        ++shown;
-        /* cJSON prints 15 digits when they give the double back within one DBL_EPSILON */
-        assert_close(num(s, "eta_mean"), x->eta_mean, ULPS(x->eta_mean));
-        assert_close(num(s, "eta_std"), x->eta_std, ULPS(x->eta_std));
-        assert_close(num(s, "eta_min"), x->eta_min, ULPS(x->eta_min));
-        assert_close(num(s, "V_mean"), x->V_mean, ULPS(x->V_mean));
-        assert_close(num(s, "immobilized_fraction"), x->immobilized_fraction, ULPS(1.0));
-        assert_close(num(s, "slip_power_loss_mean"), x->slip_power_loss_mean_W,
-                     ULPS(x->slip_power_loss_mean_W));
-        assert_close(num(s, "V_mean"), num(s, "eta_mean") * vds_paper(VDS_PAPER_V_A_STAR), 1e-12);
+        /* open, locked, equal-slip, vds, and under power the VDS at the locked power */
+        assert_int_equal(shown, k == 0 ? 5 : 4);
+        assert_int_equal(cJSON_GetArraySize(dl), shown);
+        assert_gains(o, &lib);
+        const cJSON *g = cJSON_GetObjectItem(cJSON_GetObjectItem(o, "gains"), "over_locked");
+        assert_non_null(strstr(cJSON_GetObjectItem(g, "held_equal")->valuestring, held[k]));
+        assert_non_null(cJSON_GetObjectItem(o, "warnings"));
+        vds_sim_result_free(&lib);
+        cJSON_Delete(o);
+        /* the text says the same words */
+        runf(&r2, "simulate --distance 30 --seed 5 %s", norms[k]);
+        assert_int_equal(r2.code, 0);
+        assert_non_null(strstr(r2.out, "gain over open differentials"));
+        assert_non_null(strstr(r2.out, "gain over locked ratios"));
+        assert_non_null(strstr(r2.out, "gain over equal slip"));
+        assert_non_null(strstr(r2.out, "held equal: omega_0"));
+        assert_non_null(strstr(r2.out, "VDS's largest |F_right - F_left| per axle: front axle "));
     }
-    assert_int_equal(shown, 4); /* open, locked, equal-slip, vds */
-    assert_int_equal(cJSON_GetArraySize(dl), 4);
-    assert_close(num(o, "gain_percent"), lib.gain_percent, ULPS(lib.gain_percent));
-    assert_close(num(o, "dF_LR_max"), lib.stats[VDS_DRIVELINE_VDS].dF_LR_max_all_N,
-                 ULPS(lib.stats[VDS_DRIVELINE_VDS].dF_LR_max_all_N));
-    assert_close(num(o, "alpha_max_deg"), lib.stats[VDS_DRIVELINE_VDS].alpha_max_deg,
-                 ULPS(lib.stats[VDS_DRIVELINE_VDS].alpha_max_deg));
-    /* the gain is the ratio of the paired means */
-    assert_close(lib.gain_percent, 100.0 * (lib.eta_vds_paired / lib.eta_open_paired - 1.0), 1e-12);
-    vds_sim_result_free(&lib);
-    cJSON_Delete(o);
+    run("simulate --distance 30 --seed 5 --json", &r);
     run("simulate --distance 30 --seed 5 --json", &r2);
     assert_string_equal(r.out, r2.out); /* same seed, byte-identical */
 
@@ -356,11 +427,31 @@ static void simulate_json_keys_and_determinism(void **state)
     run("simulate --distance 20 --runs 4 --threads 2 --json", &r2);
     assert_int_equal(r.code, 0);
     assert_string_equal(r.out, r2.out); /* whatever the thread count */
-    o = cJSON_Parse(r.out);
+    cJSON *o = cJSON_Parse(r.out);
     const cJSON *mc = cJSON_GetObjectItem(o, "monte_carlo");
     assert_close(num(mc, "runs"), 4, 0);
-    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(mc, "gain_ci95")), 2);
+    {
+        vds_sim_config cfg = vds_sim_config_default();
+        cfg.distance_m = 20.0;
+        vds_sim_result runs[4];
+        vds_mc_summary lib;
+        assert_int_equal(vds_monte_carlo(&veh, &ter, &cfg, 4, 1, runs, &lib, NULL, NULL), VDS_OK);
+        const vds_mc_interval *iv[3] = {&lib.gain_over_open, &lib.gain_over_locked,
+                                        &lib.gain_over_equal_slip};
+        static const char *const key[3] = {"gain_over_open_percent", "gain_over_locked_percent",
+                                           "gain_over_equal_slip_percent"};
+        for (int k = 0; k < 3; ++k) {
+            const cJSON *e = cJSON_GetObjectItem(mc, key[k]);
+            assert_close(num(e, "mean"), iv[k]->mean, ULPS(iv[k]->mean) + 1e-15);
+            assert_close(num(e, "ci95_lo"), iv[k]->ci95_lo, ULPS(iv[k]->ci95_lo) + 1e-15);
+            assert_close(num(e, "ci95_hi"), iv[k]->ci95_hi, ULPS(iv[k]->ci95_hi) + 1e-15);
+            assert_close(num(e, "runs"), 4, 0);
+        }
+    }
     cJSON_Delete(o);
+    run("simulate --distance 20 --runs 4", &r);
+    assert_non_null(strstr(r.out, "Monte Carlo, 4 runs"));
+    assert_non_null(strstr(r.out, "gain over locked ratios"));
 
     runf(&r, "simulate --distance 10 --csv %s --drivelines open,vds", tmp("sim.csv"));
     assert_int_equal(r.code, 0);
@@ -368,8 +459,10 @@ static void simulate_json_keys_and_determinism(void **state)
     assert_non_null(f);
     char line[8192];
     assert_non_null(fgets(line, sizeof line, f));
-    assert_non_null(strstr(line, "x_m,mu_FL,r_FL"));
-    assert_non_null(strstr(line, "vds_F_RR"));
+    assert_non_null(strstr(line, "x_m,mu_FL,r_m_FL"));
+    assert_non_null(strstr(line, "vds_F_N_RR"));
+    assert_non_null(strstr(line, "vds_T_N_m_RR"));
+    assert_non_null(strstr(line, "vds_V_x_m_s"));
     assert_null(strstr(line, "locked_"));
     int rows = 0;
     while (fgets(line, sizeof line, f))
@@ -377,6 +470,20 @@ static void simulate_json_keys_and_determinism(void **state)
     fclose(f);
     remove(tmp("sim.csv"));
     assert_int_equal(rows, 501);
+
+    /* the runs CSV: one gain column per base */
+    runf(&r, "simulate --distance 10 --runs 3 --csv %s", tmp("runs.csv"));
+    assert_int_equal(r.code, 0);
+    f = fopen(tmp("runs.csv"), "r");
+    assert_non_null(f);
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_non_null(strstr(line, ",gain_over_open_percent,gain_over_locked_percent,"
+                                 "gain_over_equal_slip_percent,normalization\n"));
+    assert_true(strncmp(line, "seed,open_eta_mean,", 19) == 0);
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_non_null(strstr(line, ",power\n"));
+    fclose(f);
+    remove(tmp("runs.csv"));
 }
 
 static void simulate_errors(void **state)
@@ -437,7 +544,7 @@ static void report_writes_every_file_and_matches_the_commands(void **state)
     assert_string_equal(r.err, ""); /* no progress: stderr is not a terminal */
     static const char *const files[] = {
         "report.md", "report.html", "report.json", "sweep-case-I.csv", "sweep-case-II.csv",
-        "sweep-case-III.csv", "course-1s.csv", "course-all.csv", "monte-carlo-runs.csv"};
+        "sweep-case-III.csv", "course-1s.csv", "course-envelope.csv", "monte-carlo-runs.csv"};
     for (size_t k = 0; k < sizeof files / sizeof files[0]; ++k)
         if (!file_exists(dir, files[k]))
             fail_msg("missing %s", files[k]);
@@ -467,6 +574,7 @@ static void report_writes_every_file_and_matches_the_commands(void **state)
         run(args, &s);
         assert_int_equal(s.code, 0);
         cJSON *sw = cJSON_Parse(s.out);
+        cJSON_DeleteItemFromObject(sw, "warnings"); /* the report lists them once */
         const cJSON *in_report = cJSON_GetObjectItem(cJSON_GetObjectItem(rep, "sweeps"), cases[c]);
         assert_true(cJSON_Compare(sw, in_report, 1));
         cJSON_Delete(sw);
@@ -474,12 +582,13 @@ static void report_writes_every_file_and_matches_the_commands(void **state)
     run("simulate --distance 20 --json", &s);
     assert_int_equal(s.code, 0);
     cJSON *sim = cJSON_Parse(s.out);
+    cJSON_DeleteItemFromObject(sim, "warnings");
     assert_true(cJSON_Compare(sim, cJSON_GetObjectItem(rep, "simulation"), 1));
     run("simulate --distance 20 --runs 3 --json", &s);
     cJSON *mc = cJSON_Parse(s.out);
     assert_true(cJSON_Compare(cJSON_GetObjectItem(mc, "monte_carlo"), cJSON_GetObjectItem(rep, "monte_carlo"), 1));
     cJSON_Delete(mc);
-    run("simulate --distance 20 --norm mean-speed --drivelines open,vds --json", &s);
+    run("simulate --distance 20 --norm mean-speed --json", &s);
     mc = cJSON_Parse(s.out);
     assert_true(cJSON_Compare(cJSON_GetObjectItem(mc, "drivelines"),
                               cJSON_GetObjectItem(cJSON_GetObjectItem(cJSON_GetObjectItem(rep, "normalizations"), "mean-speed"), "drivelines"), 1));
@@ -500,7 +609,7 @@ static void report_writes_every_file_and_matches_the_commands(void **state)
         {VDS_PAPER_T2_ETA_MAX, num(opt, "eta_vmp")},
         {VDS_PAPER_T2_U1, num(opt, "u1")},
         {VDS_PAPER_T3_ETA_OPEN, num(cJSON_GetObjectItem(cJSON_GetObjectItem(sim, "drivelines"), "open"), "eta_mean")},
-        {VDS_PAPER_T3_GAIN, num(sim, "gain_percent")},
+        {VDS_PAPER_T3_GAIN, num(sim, "gain_over_open_percent")},
     };
     for (size_t k = 0; k < sizeof shown / sizeof shown[0]; ++k) {
         const vds_paper_value *p = vds_paper_entry(shown[k].id);
@@ -556,7 +665,7 @@ static void six_wheel_vehicle_through_every_command(void **state)
     cJSON *o = cJSON_Parse(r.out);
     assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(o, "wheels")), 6);
     /* Eq. (2): 0.12 sum R_z + m g sin(3 deg) */
-    assert_close(num(o, "F_sum"), 0.12 * 142200.0 + 14500.0 * 9.81 * sin(3.0 * 3.14159265358979323846 / 180.0), 1e-6);
+    assert_close(num(o, "F_sum_N"), 0.12 * 142200.0 + 14500.0 * 9.81 * sin(3.0 * 3.14159265358979323846 / 180.0), 1e-6);
     cJSON_Delete(o);
     for (int k = 0; k < 3; ++k) {
         static const char *const norms[] = {"ratio-sum", "mean-speed", "power"};
@@ -570,11 +679,11 @@ static void six_wheel_vehicle_through_every_command(void **state)
             const cJSON *e = cJSON_GetArrayItem(w, i);
             sum_u += num(e, "u");
             sum_inv += 1.0 / num(e, "u");
-            sum_P += num(e, "power");
-            assert_true(num(e, "torque") <= 9000.0 * (1 + 1e-12));
-            assert_true(num(e, "omega") <= 60.0 * (1 + 1e-12));
-            assert_true(num(e, "power") <= 90000.0 * (1 + 1e-12));
-            assert_true(num(e, "F_x") >= 0.0);
+            sum_P += num(e, "power_W");
+            assert_true(num(e, "torque_N_m") <= 9000.0 * (1 + 1e-12));
+            assert_true(num(e, "omega_rad_s") <= 60.0 * (1 + 1e-12));
+            assert_true(num(e, "power_W") <= 90000.0 * (1 + 1e-12));
+            assert_true(num(e, "F_x_N") >= 0.0);
         }
         const double target = num(o, "normalization_target");
         assert_close(k == 0 ? sum_u : k == 1 ? sum_inv : sum_P, target, 1e-9 * target);
@@ -589,8 +698,13 @@ static void six_wheel_vehicle_through_every_command(void **state)
     assert_int_equal(r.code, 0);
     o = cJSON_Parse(r.out);
     const cJSON *open = cJSON_GetObjectItem(cJSON_GetObjectItem(o, "drivelines"), "open");
-    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(open, "dF_LR_max_per_axle")), 3);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(open, "dF_LR_max_per_axle_N")), 3);
     cJSON_Delete(o);
+    snprintf(args, sizeof args, "simulate %s --distance 5", veh);
+    run(args, &r); /* beyond two axles: axle numbers, not front and rear */
+    assert_non_null(strstr(r.out, "per axle: axle 1 "));
+    assert_non_null(strstr(r.out, ", axle 3 "));
+    assert_null(strstr(r.out, "front axle"));
     char dir[256];
     snprintf(dir, sizeof dir, "%s", tmp("report6"));
     runf(&r, "report %s --out %s --distance 10 --runs 2 --quiet", veh, dir);
@@ -695,6 +809,437 @@ static void stdout_errors_give_exit_4(void **state)
     assert_message(&r, "sweep", "/dev/full: cannot write: No space left on device");
 }
 
+/* ---- the fair study (issue 11) ------------------------------------------------------------------ */
+
+static vds_vehicle_spec read_vehicle(const char *name)
+{
+    char path[512], err[VDS_ERRMSG_LEN];
+    snprintf(path, sizeof path, "%s/data/%s", VDS_SOURCE_DIR, name);
+    vds_vehicle_spec v;
+    if (vds_vehicle_read_file(path, &v, err) != VDS_OK)
+        fail_msg("%s", err);
+    return v;
+}
+
+/* One wheel's JSON numbers against a state of the library. */
+static void assert_wheels(const cJSON *o, const vds_state *st)
+{
+    const cJSON *w = cJSON_GetObjectItem(o, "wheels");
+    assert_int_equal(cJSON_GetArraySize(w), (int)st->n);
+    for (size_t i = 0; i < st->n; ++i) {
+        const cJSON *e = cJSON_GetArrayItem(w, (int)i);
+        assert_close(num(e, "u"), st->u[i], ULPS(st->u[i]));
+        assert_close(num(e, "F_x_N"), st->F_x_N[i], ULPS(st->F_x_N[i]) + 1e-9);
+        assert_close(num(e, "s"), st->s[i], ULPS(st->s[i]) + 1e-15);
+        assert_close(num(e, "omega_rad_s"), st->omega_rad_s[i], ULPS(st->omega_rad_s[i]));
+    }
+}
+
+/* --mu, --radius, --F-sum, --grade and one broadcast ratio are vds_evaluate of the edited vehicle */
+static void eval_overrides_match_the_library(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("eval --ratios 4.3 --mu 0.3,0.4,0.5,0.6 --radius 0.49,0.5,0.51,0.52 --F-sum 12000 "
+        "--grade 5 --json", &r);
+    assert_int_equal(r.code, 0);
+    cJSON *o = cJSON_Parse(r.out);
+    assert_non_null(o);
+    vds_vehicle_spec v;
+    assert_int_equal(vds_vehicle_preset("paper-4x4", &v), VDS_OK);
+    const double mu[4] = {0.3, 0.4, 0.5, 0.6}, r0[4] = {0.49, 0.5, 0.51, 0.52};
+    for (int i = 0; i < 4; ++i) {
+        v.model.wheel[i].traction.mu_px = mu[i];
+        v.model.wheel[i].r0_m = r0[i];
+    }
+    v.model.omega0_rad_s = vds_omega0_for_V_a_star(&v.model, v.V_a_star_m_s); /* V_a* kept */
+    /* the preset's F_sum is a total (grade 0): the grade adds m g sin(5 deg) */
+    v.model.F_sum_N = 12000.0 + v.mass_kg * v.g_m_s2 * sin(5.0 * 3.14159265358979323846 / 180.0);
+    const double u[4] = {4.3, 4.3, 4.3, 4.3};
+    vds_state st;
+    assert_int_equal(vds_evaluate(&v.model, u, NULL, &st), VDS_OK);
+    assert_close(num(o, "F_sum_N"), v.model.F_sum_N, ULPS(v.model.F_sum_N));
+    assert_close(num(o, "grade_deg"), 5.0, 0.0);
+    assert_close(num(o, "omega_0_rad_s"), v.model.omega0_rad_s, ULPS(v.model.omega0_rad_s));
+    assert_close(num(o, "eta_vmp"), st.eta_vmp, ULPS(st.eta_vmp));
+    assert_close(num(o, "V_x_m_s"), st.V_x_m_s, ULPS(st.V_x_m_s));
+    assert_wheels(o, &st);
+    cJSON_Delete(o);
+    /* a vehicle with Eq. (2)'s parts: its own 3 deg are replaced */
+    run("eval --vehicle " VDS_SOURCE_DIR "/data/example-6x6.json --ratios 5.1 --grade -2 --json", &r);
+    assert_int_equal(r.code, 0);
+    o = cJSON_Parse(r.out);
+    vds_vehicle_spec six = read_vehicle("example-6x6.json");
+    const double rad = 3.14159265358979323846 / 180.0;
+    const double F = six.model.F_sum_N + six.mass_kg * six.g_m_s2 * (sin(-2.0 * rad) - sin(3.0 * rad));
+    assert_close(num(o, "F_sum_N"), F, 1e-9 * fabs(F));
+    six.model.F_sum_N = F;
+    double u6[6];
+    for (int i = 0; i < 6; ++i)
+        u6[i] = 5.1;
+    assert_int_equal(vds_evaluate(&six.model, u6, NULL, &st), VDS_OK);
+    assert_close(num(o, "eta_vmp"), st.eta_vmp, 1e-14);
+    cJSON_Delete(o);
+    /* optimize takes the same overrides */
+    run("optimize --norm mean-speed --mu 0.35 --F-sum 9000 --json", &r);
+    assert_int_equal(r.code, 0);
+    o = cJSON_Parse(r.out);
+    assert_close(num(o, "F_sum_N"), 9000.0, 0.0);
+    cJSON_Delete(o);
+    run("optimize --grade 60 --F-sum 1e9", &r); /* 1e9 + m g sin(60 deg) is out of the domain */
+    assert_int_equal(r.code, 1);
+    assert_message(&r, "optimize", "option --grade: value 60 gives F_sum");
+}
+
+/* --driveline open|locked|vds: the library's drivelines at one instant; motor limits flagged */
+static void eval_drivelines_and_motor_limits(void **state)
+{
+    (void)state;
+    static run_result r;
+    vds_vehicle_spec v;
+    assert_int_equal(vds_vehicle_preset("paper-4x4", &v), VDS_OK);
+    run("eval --driveline open --mu 0.45 --json", &r);
+    assert_int_equal(r.code, 0);
+    cJSON *o = cJSON_Parse(r.out);
+    assert_string_equal(cJSON_GetObjectItem(o, "driveline")->valuestring, "open");
+    vds_vehicle_spec m = v;
+    for (int i = 0; i < 4; ++i)
+        m.model.wheel[i].traction.mu_px = 0.45;
+    vds_state st;
+    assert_int_equal(vds_open_differential(&m.model, &st), VDS_OK);
+    assert_close(num(o, "eta_vmp"), st.eta_vmp, ULPS(st.eta_vmp));
+    assert_wheels(o, &st);
+    for (int i = 1; i < 4; ++i) /* open differentials: equal torques */
+        assert_close(st.torque_N_m[i], st.torque_N_m[0], 1e-9 * st.torque_N_m[0]);
+    cJSON_Delete(o);
+    run("eval --driveline locked --json", &r);
+    assert_int_equal(r.code, 0);
+    o = cJSON_Parse(r.out);
+    const double u[4] = {4.3, 4.3, 4.3, 4.3};
+    assert_int_equal(vds_evaluate(&v.model, u, NULL, &st), VDS_OK);
+    assert_close(num(o, "eta_vmp"), st.eta_vmp, ULPS(st.eta_vmp));
+    assert_wheels(o, &st);
+    cJSON_Delete(o);
+    run("eval --driveline vds --json", &r);
+    assert_int_equal(r.code, 0);
+    o = cJSON_Parse(r.out);
+    assert_string_equal(cJSON_GetObjectItem(o, "normalization")->valuestring, "power");
+    vds_opt_problem p;
+    assert_int_equal(vds_opt_problem_for_vehicle(&v, VDS_NORM_POWER, &p), VDS_OK);
+    vds_opt_result res;
+    assert_int_equal(vds_optimize(&v.model, &p, NULL, &res), VDS_OK);
+    assert_close(num(o, "normalization_target"), p.power_W, ULPS(p.power_W));
+    assert_close(num(o, "eta_vmp"), res.state.eta_vmp, ULPS(res.state.eta_vmp));
+    assert_close(num(o, "power_W"), p.power_W, 1e-9 * p.power_W); /* the budget is used up */
+    cJSON_Delete(o);
+    run("eval --driveline vds", &r);
+    assert_non_null(strstr(r.out, "normalization     power"));
+
+    /* beyond a wheel motor's speed: flagged, exit 3, the state printed */
+    run("eval --preset paper-4x4-ev --ratios 0.5 --F-sum 1000 --json", &r);
+    assert_int_equal(r.code, 3);
+    assert_message(&r, "eval", "warning: wheel FL: the command is beyond its motor's speed limit "
+                               "(|T| ");
+    o = cJSON_Parse(r.out);
+    assert_string_equal(cJSON_GetObjectItem(o, "status")->valuestring, "motor_limited");
+    const cJSON *lim = cJSON_GetObjectItem(o, "motor_limits_exceeded");
+    assert_int_equal(cJSON_GetArraySize(lim), 1);
+    assert_string_equal(cJSON_GetArrayItem(lim, 0)->valuestring, "speed");
+    const cJSON *w0 = cJSON_GetArrayItem(cJSON_GetObjectItem(o, "wheels"), 0);
+    assert_true(num(w0, "omega_rad_s") > 60.0);
+    assert_string_equal(cJSON_GetArrayItem(cJSON_GetObjectItem(w0, "beyond_limits"), 0)->valuestring,
+                        "speed");
+    assert_true(cJSON_IsNumber(cJSON_GetObjectItem(o, "eta_vmp"))); /* the traction state */
+    const cJSON *warn = cJSON_GetArrayItem(cJSON_GetObjectItem(o, "warnings"), 0);
+    assert_string_equal(cJSON_GetObjectItem(warn, "code")->valuestring, "motor_limit");
+    cJSON_Delete(o);
+    run("eval --preset paper-4x4-ev --ratios 0.5 --F-sum 1000", &r);
+    assert_non_null(strstr(r.out, "status            motor_limited"));
+    assert_non_null(strstr(r.out, "  speed\n"));
+    run("eval --preset paper-4x4-ev --ratios 0.5", &r); /* 13.8 kN at 38 m/s: power too */
+    assert_int_equal(r.code, 3);
+    assert_non_null(strstr(r.err, "beyond its motor's speed and power limits"));
+    assert_non_null(strstr(r.out, "  speed,power\n"));
+    /* within the limits: ok */
+    run("eval --preset paper-4x4-ev --ratios 4.3", &r);
+    assert_int_equal(r.code, 0);
+    /* the locked driveline's central motor: the four wheels' 4000 N m summed */
+    run("eval --preset paper-4x4-ev --driveline locked --F-sum 35000 --json", &r);
+    assert_int_equal(r.code, 3);
+    o = cJSON_Parse(r.out);
+    lim = cJSON_GetObjectItem(o, "motor_limits_exceeded");
+    assert_string_equal(cJSON_GetArrayItem(lim, 0)->valuestring, "torque");
+    double T = 0.0;
+    const cJSON *ws = cJSON_GetObjectItem(o, "wheels");
+    for (int i = 0; i < 4; ++i)
+        T += fabs(num(cJSON_GetArrayItem(ws, i), "torque_N_m"));
+    assert_true(T > 16000.0);
+    cJSON_Delete(o);
+    run("eval --preset paper-4x4-ev --driveline locked --F-sum 30000", &r);
+    assert_int_equal(r.code, 0); /* 30 kN x 0.5 m < 16 kN m */
+}
+
+/* sweep --axles: which axles vary, and which are held, on a 6x6 and an 8x8 */
+static void sweep_axle_groups_on_6x6_and_8x8(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("sweep --vehicle " VDS_SOURCE_DIR "/data/example-6x6.json --case I", &r);
+    assert_int_equal(r.code, 0);
+    assert_non_null(strstr(r.out, "u1: axle 1; u2: axle 2; held at u_fd: axle 3"));
+    run("sweep --vehicle " VDS_SOURCE_DIR "/data/example-6x6.json --case I --json", &r);
+    cJSON *o = cJSON_Parse(r.out);
+    const cJSON *g = cJSON_GetObjectItem(o, "axle_groups");
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(g, "held_at_u_fd")), 1);
+    assert_close(cJSON_GetArrayItem(cJSON_GetObjectItem(g, "held_at_u_fd"), 0)->valuedouble, 3, 0);
+    cJSON_Delete(o);
+    run("sweep --vehicle " VDS_SOURCE_DIR "/data/example-6x6.json --case II --axles 1:2,3", &r);
+    assert_int_equal(r.code, 0);
+    assert_non_null(strstr(r.out, "u2: axles 2, 3; held at u_fd: no axle"));
+    run("sweep --vehicle " VDS_SOURCE_DIR "/data/example-6x6.json --case I --axles 1:4", &r);
+    assert_int_equal(r.code, 1);
+    assert_message(&r, "sweep", "group 2: '4' is not an axle of the vehicle (whole numbers 1 to 3)");
+
+    runf(&r, "sweep --vehicle %s/data/example-8x8.json --case III --axles 1,2:3,4 --points 11 "
+             "--csv %s --json", VDS_SOURCE_DIR, tmp("s8.csv"));
+    assert_int_equal(r.code, 0);
+    o = cJSON_Parse(r.out);
+    g = cJSON_GetObjectItem(o, "axle_groups");
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(g, "u1")), 2);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(g, "u2")), 2);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(g, "held_at_u_fd")), 0);
+    const cJSON *z = cJSON_GetArrayItem(cJSON_GetObjectItem(o, "zero_force"), 0);
+    assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(z, "axles")), 2);
+    cJSON_Delete(o);
+    /* a row of the CSV is the model with u1 on axles 1-2 and u2 on axles 3-4 */
+    FILE *f = fopen(tmp("s8.csv"), "r");
+    assert_non_null(f);
+    char line[4096];
+    assert_non_null(fgets(line, sizeof line, f));
+    assert_non_null(strstr(line, "F_axle4_N,m_H_group1"));
+    for (int k = 0; k < 4; ++k)
+        assert_non_null(fgets(line, sizeof line, f));
+    fclose(f);
+    double p, u1, u2;
+    assert_int_equal(sscanf(line, "%lf,%lf,%lf,", &p, &u1, &u2), 3);
+    const vds_vehicle_spec v = read_vehicle("example-8x8.json");
+    double u[8];
+    for (int i = 0; i < 8; ++i)
+        u[i] = i < 4 ? u1 : u2;
+    vds_state st;
+    assert_int_equal(vds_evaluate(&v.model, u, NULL, &st), VDS_OK);
+    char want[64];
+    snprintf(want, sizeof want, ",%.10g,%.10g,%.10g\n", st.s_da, st.eta_vmp, st.s_dv);
+    if (!strstr(line, want))
+        fail_msg("row %s lacks %s", line, want);
+    remove(tmp("s8.csv"));
+}
+
+/* Warnings on stderr ("vds CMD: warning:") and in the JSON, with the numbers that trigger them */
+static void warnings_on_stderr_and_in_json(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("optimize --norm none --json", &r);
+    assert_int_equal(r.code, 0);
+    assert_message(&r, "optimize", "warning: --norm none: only the ratio bounds");
+    cJSON *o = cJSON_Parse(r.out);
+    const cJSON *w = cJSON_GetArrayItem(cJSON_GetObjectItem(o, "warnings"), 0);
+    assert_string_equal(cJSON_GetObjectItem(w, "code")->valuestring, "norm_none");
+    cJSON_Delete(o);
+    run("optimize", &r); /* the default, equal power: nothing to say */
+    assert_string_equal(r.err, "");
+    /* a vehicle file with its mass in tonnes */
+    const char *file = tmp("tonnes.json");
+    FILE *f = fopen(file, "w");
+    assert_non_null(f);
+    fputs("{\"name\": \"t\", \"mass_kg\": 8.663, \"u_fd\": 4.3, \"V_a_star_m_s\": 4.4705,\n"
+          " \"resistance\": {\"F_sum_N\": 13828.239}, \"wheels\": [\n"
+          " {\"name\": \"F\", \"axle\": 1, \"side\": \"center\", \"R_z_N\": 32728.548, \"r0_m\": 0.5037457,"
+          " \"K_x_N\": 5.8e5, \"mu_px\": 0.5, \"k\": 4.79915402},\n"
+          " {\"name\": \"R\", \"axle\": 2, \"side\": \"center\", \"R_z_N\": 52255.482, \"r0_m\": 0.5,"
+          " \"K_x_N\": 5.8e5, \"mu_px\": 0.5, \"k\": 4.79915402}]}\n", f);
+    fclose(f);
+    static const char *const cmds[] = {"eval --ratios 4.3 --json", "sweep --case I --json",
+                                       "simulate --distance 2 --json", "optimize --json"};
+    for (size_t k = 0; k < sizeof cmds / sizeof cmds[0]; ++k) {
+        runf(&r, "%s --vehicle %s", cmds[k], file);
+        assert_int_equal(r.code, 0);
+        char cmd[16];
+        sscanf(cmds[k], "%15s", cmd);
+        assert_message(&r, cmd, "warning: the wheels' normal loads add up to 84984 N");
+        assert_non_null(strstr(r.err, "mass_kg looks like tonnes"));
+        o = cJSON_Parse(r.out);
+        assert_non_null(o);
+        const cJSON *list = cJSON_GetObjectItem(o, "warnings");
+        int found = 0;
+        for (int i = 0; i < cJSON_GetArraySize(list); ++i)
+            found += strcmp(cJSON_GetObjectItem(cJSON_GetArrayItem(list, i), "code")->valuestring,
+                            "units_mass_t") == 0;
+        assert_int_equal(found, 1);
+        cJSON_Delete(o);
+    }
+    remove(file);
+    /* a driveline its motors stop, said plainly */
+    run("simulate --preset paper-4x4-ev --distance 2 --F-sum 1 2>/dev/null", &r);
+    assert_int_equal(r.code, 1); /* simulate has no --F-sum: the file sets the conditions */
+}
+
+/* Paper columns, the paper's scale and "(paper: ...)" only for the paper's vehicle */
+static void your_vehicle_your_report(void **state)
+{
+    (void)state;
+    static run_result r;
+    run("simulate --distance 5", &r);
+    assert_non_null(strstr(r.out, "(paper, Tables 3-4"));
+    run("simulate --distance 5 --vehicle " VDS_SOURCE_DIR "/data/paper-4x4.json", &r);
+    assert_non_null(strstr(r.out, "(paper, Tables 3-4")); /* a file equal to the preset */
+    run("simulate --distance 5 --vehicle " VDS_SOURCE_DIR "/data/example-6x6.json", &r);
+    assert_int_equal(r.code, 0);
+    assert_null(strstr(r.out, "paper"));
+    run("simulate --distance 5 --vehicle " VDS_SOURCE_DIR "/data/example-6x6.json --compare-paper", &r);
+    assert_non_null(strstr(r.out, "(paper, Tables 3-4"));
+
+    char dir[256];
+    snprintf(dir, sizeof dir, "%s", tmp("report8"));
+    runf(&r, "report --vehicle %s/data/example-8x8.json --axles 1,2:3,4 --out %s --distance 5 "
+             "--runs 2 --points 41 --no-figures --quiet", VDS_SOURCE_DIR, dir);
+    assert_int_equal(r.code, 0);
+    static char md[1 << 18];
+    char path[512];
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    FILE *f = fopen(path, "r");
+    assert_non_null(f);
+    md[fread(md, 1, sizeof md - 1, f)] = '\0';
+    fclose(f);
+    assert_true(strncmp(md, "# vds report: the driveline study for vehicle example-8x8\n", 58) == 0);
+    assert_null(strstr(md, "reproduced"));
+    assert_null(strstr(md, "| paper |"));
+    assert_null(strstr(md, "paper's scale"));
+    assert_null(strstr(md, vds_paper_entry(VDS_PAPER_T3_GAIN)->quantity));
+    assert_non_null(strstr(md, "## Summary\n\n- What was run: vehicle example-8x8 (8 driven wheels "
+                               "on 4 axles)"));
+    assert_non_null(strstr(md, "u_1 to the wheels of axles 1, 2 and u_2 to those of axles 3, 4"));
+    assert_true(strstr(md, "## Summary") < strstr(md, "## The fair comparison"));
+    assert_true(strstr(md, "## The fair comparison") < strstr(md, "## Mechanical driveline"));
+    snprintf(path, sizeof path, "%s/report.json", dir);
+    cJSON *rep = read_json_file(path);
+    assert_non_null(rep);
+    assert_true(cJSON_IsFalse(cJSON_GetObjectItem(rep, "paper_vehicle")));
+    assert_null(cJSON_GetObjectItem(rep, "paper_comparison"));
+    assert_null(cJSON_GetObjectItem(cJSON_GetObjectItem(rep, "normalizations"), "ratio-sum-paper-scale"));
+    assert_close(num(rep, "schema_version"), 2, 0);
+    assert_true(cJSON_GetArraySize(cJSON_GetObjectItem(rep, "summary")) >= 5);
+    for (int k = 0; k < cJSON_GetArraySize(cJSON_GetObjectItem(rep, "summary")); ++k)
+        assert_null(strstr(cJSON_GetArrayItem(cJSON_GetObjectItem(rep, "summary"), k)->valuestring,
+                           "The paper's")); /* no comparison with the paper's vehicle */
+    cJSON_Delete(rep);
+    remove_tree(dir);
+    /* axle-equivalent wheels have no left and right: Eq. (31) does not apply, and says so */
+    runf(&r, "report --vehicle %s/data/paper-2x-axle.json --out %s --distance 5 --runs 1 "
+             "--points 41 --no-figures --quiet", VDS_SOURCE_DIR, dir);
+    assert_int_equal(r.code, 0);
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    f = fopen(path, "r");
+    md[fread(md, 1, sizeof md - 1, f)] = '\0';
+    fclose(f);
+    assert_non_null(strstr(md, "no axle has a left and a right wheel (axle-equivalent wheels), so "
+                               "Eq. (31) does not apply"));
+    assert_non_null(strstr(md, "| vds | 1: n/a / 2: n/a | 0 | n/a | n/a |"));
+    remove_tree(dir);
+    run("simulate --distance 5 --vehicle " VDS_SOURCE_DIR "/data/paper-2x-axle.json", &r);
+    assert_null(strstr(r.out, "per axle"));
+    runf(&r, "report --vehicle %s/data/example-6x6.json --compare-paper --out %s --distance 5 "
+             "--runs 1 --points 41 --no-figures --quiet", VDS_SOURCE_DIR, dir);
+    assert_int_equal(r.code, 0);
+    snprintf(path, sizeof path, "%s/report.json", dir);
+    rep = read_json_file(path);
+    assert_true(cJSON_IsTrue(cJSON_GetObjectItem(rep, "paper_vehicle")));
+    assert_non_null(cJSON_GetObjectItem(rep, "paper_comparison"));
+    cJSON_Delete(rep);
+    remove_tree(dir);
+}
+
+/* The paper's report: the title claims no reproduction it does not have, the summary leads with
+ * the fair figures, and the explanation's numbers are the JSON's. */
+static void the_paper_report_says_what_is_reproduced(void **state)
+{
+    (void)state;
+    static run_result r;
+    char dir[256];
+    snprintf(dir, sizeof dir, "%s", tmp("reportp"));
+    runf(&r, "report --out %s --distance 20 --runs 2 --points 101", dir);
+    assert_int_equal(r.code, 0);
+    char path[512];
+    snprintf(path, sizeof path, "%s/report.json", dir);
+    cJSON *rep = read_json_file(path);
+    assert_non_null(rep);
+    assert_true(cJSON_IsTrue(cJSON_GetObjectItem(rep, "paper_vehicle")));
+    const char *title = cJSON_GetObjectItem(rep, "title")->valuestring;
+    assert_non_null(strstr(title, "what is reproduced and what is not"));
+    assert_null(strstr(title, "study reproduced"));
+    const cJSON *sum = cJSON_GetObjectItem(rep, "summary");
+    const char *main_result = cJSON_GetArrayItem(sum, 1)->valuestring;
+    const cJSON *sim = cJSON_GetObjectItem(rep, "simulation");
+    char want[256];
+    snprintf(want, sizeof want, "Main result, at equal power: the VDS gains %+.2f %% over open "
+             "differentials, %+.2f %% over locked ratios", num(sim, "gain_over_open_percent"),
+             num(sim, "gain_over_locked_percent"));
+    if (!strstr(main_result, want))
+        fail_msg("summary '%s' lacks '%s'", main_result, want);
+    /* the paper's Table 3 rows say they are not reproduced; Table 2's that they are */
+    const cJSON *rows = cJSON_GetObjectItem(rep, "paper_comparison");
+    for (int k = 0; k < cJSON_GetArraySize(rows); ++k) {
+        const cJSON *e = cJSON_GetArrayItem(rows, k);
+        const char *q = cJSON_GetObjectItem(e, "quantity")->valuestring;
+        const int yes = cJSON_IsTrue(cJSON_GetObjectItem(e, "reproduced"));
+        if (strcmp(q, vds_paper_entry(VDS_PAPER_T2_U1)->quantity) == 0)
+            assert_true(yes);
+        if (strcmp(q, vds_paper_entry(VDS_PAPER_T3_ETA_VDS)->quantity) == 0)
+            assert_false(yes);
+    }
+    const cJSON *ex = cJSON_GetObjectItem(rep, "explanation");
+    const cJSON *norms = cJSON_GetObjectItem(rep, "normalizations");
+    const double ms_gain = num(cJSON_GetObjectItem(norms, "mean-speed"), "gain_over_open_percent");
+    const cJSON *split = cJSON_GetObjectItem(ex, "split_mean_speed");
+    assert_close(num(split, "redistribution"), 1.0 + ms_gain / 100.0, 1e-15);
+    assert_close(num(split, "redistribution") * num(split, "remaining"), num(ex, "paper_factor"), 1e-14);
+    assert_true(num(ex, "eta_cap_mean") < vds_paper(VDS_PAPER_T3_ETA_VDS));
+    /* the report prints those numbers */
+    static char md[1 << 18];
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    FILE *f = fopen(path, "r");
+    md[fread(md, 1, sizeof md - 1, f)] = '\0';
+    fclose(f);
+    snprintf(want, sizeof want, "On this course its mean is %.4f", num(ex, "eta_cap_mean"));
+    assert_non_null(strstr(md, want));
+    snprintf(want, sizeof want, "| equal mean wheel speed | %+.2f | %.4f | %.4f |", ms_gain,
+             num(split, "redistribution"), num(split, "remaining"));
+    assert_non_null(strstr(md, want));
+    assert_non_null(strstr(md, "## What is reproduced, and what is not"));
+    assert_non_null(strstr(md, "Table 2 (Case III optimum, Brent's method): reproduced, all 6"));
+    snprintf(want, sizeof want, "| the paper prints | %.0f | %.0f |", vds_paper(VDS_PAPER_INCREASE_I),
+             vds_paper(VDS_PAPER_INCREASE_II));
+    assert_non_null(strstr(md, want));
+    cJSON_Delete(rep);
+    /* the figure scripts: envelopes and markers */
+    static char gp[1 << 16];
+    snprintf(path, sizeof path, "%s/fig12_mobility_index_course.gp", dir);
+    f = fopen(path, "r");
+    gp[fread(gp, 1, sizeof gp - 1, f)] = '\0';
+    fclose(f);
+    assert_non_null(strstr(gp, "course-envelope.csv"));
+    assert_non_null(strstr(gp, "filledcurves"));
+    assert_null(strstr(gp, "opaque"));
+    snprintf(path, sizeof path, "%s/fig04_circumferential_force.gp", dir);
+    f = fopen(path, "r");
+    gp[fread(gp, 1, sizeof gp - 1, f)] = '\0';
+    fclose(f);
+    assert_non_null(strstr(gp, "zero force (case, ratio above)"));
+    assert_non_null(strstr(gp, "'I 5.139'"));
+    remove_tree(dir);
+}
+
 /* Every option error names the option and what is allowed, with exit code 1. */
 static void option_errors_name_the_option_and_what_is_allowed(void **state)
 {
@@ -713,11 +1258,18 @@ static void option_errors_name_the_option_and_what_is_allowed(void **state)
         {"eval", "eval --ratios 4.3,4.3,4.3,4.3 extra", "unexpected argument 'extra'"},
         {"eval", "eval --ratios 4.3,4.3,4.3,4.3 -- extra", "unexpected argument 'extra'"},
         {"eval", "eval -r 4", "unknown option '-r'; options are long"},
-        {"eval", "eval", "option --ratios is required"},
+        {"eval", "eval", "give --ratios LIST or --driveline NAME; allowed drivelines: open, locked, vds"},
+        {"eval", "eval --ratios 4 --driveline open", "give --ratios or --driveline, not both"},
+        {"sweep", "sweep --case I --axles 1:1", "axles 1 are in both groups"},
+        {"sweep", "sweep --case I --axles 1,3:2", "group 1: '3' is not an axle of the vehicle (whole numbers 1 to 2)"},
+        {"sweep", "sweep --case I --axles 12", "not two groups"},
+        {"eval", "eval --ratios 4 --grade 90", "option --grade: value 90 is out of range; allowed: -89 <= value <= 89"},
+        {"optimize", "optimize --F-sum x", "option --F-sum: value 'x' is not a finite number"},
+        {"simulate", "simulate --sum 17", "option --sum: the power normalization"},
         {"eval", "eval --vehicle x.json --preset paper-4x4 --ratios 1,1,1,1", "give --vehicle or --preset, not both"},
         {"eval", "eval --ratios 1e-308,4.3,4.3,4.3",
          "--ratios (item 1): value 1e-308 is out of range; allowed: one number per wheel, separated by "
-         "commas, each 1e-6 <= value <= 1e6"},
+         "commas, or one number for every wheel; each 1e-6 <= value <= 1e6"},
         {"eval", "eval --ratios 4.3,4.3,4.3,1e999", "value 1e999 is out of range"},
         {"eval", "eval --ratios 4.3,4.3,4.3,nan", "value 'nan' is not a finite number; allowed:"},
         {"simulate", "simulate --distance 1e-320", "option --distance: value 1e-320 is out of range; allowed: 0.001 <= value <= 1e6"},
@@ -806,7 +1358,7 @@ static void simulate_says_when_a_driveline_cannot_move(void **state)
 {
     (void)state;
     static run_result r;
-    run("simulate --distance 10 --sum 1e12", &r); /* the VDS cannot meet U anywhere */
+    run("simulate --distance 10 --norm ratio-sum --sum 1e12", &r); /* the VDS cannot meet U anywhere */
     assert_int_equal(r.code, 3);
     assert_non_null(strstr(r.err, "vds simulate: the vds driveline cannot move on this course: at "
                                   "none of its 501 steps (immobilized 0.0000, infeasible 1.0000"));
@@ -814,7 +1366,7 @@ static void simulate_says_when_a_driveline_cannot_move(void **state)
     assert_non_null(strstr(r.out, "n/a"));
     assert_non_null(strstr(r.out, "1.0000")); /* the whole course */
     assert_clean_text(r.out);
-    run("simulate --distance 10 --sum 1e12 --json", &r);
+    run("simulate --distance 10 --norm ratio-sum --sum 1e12 --json", &r);
     assert_int_equal(r.code, 3);
     cJSON *o = cJSON_Parse(r.out);
     assert_non_null(o);
@@ -822,15 +1374,16 @@ static void simulate_says_when_a_driveline_cannot_move(void **state)
     assert_true(cJSON_IsNull(cJSON_GetObjectItem(v, "eta_mean")));
     assert_close(num(v, "immobilized_fraction") + num(v, "infeasible_fraction") +
                  num(v, "motor_limited_fraction"), 1.0, 1e-15);
-    assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "gain_percent")));
+    assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "gain_over_open_percent")));
+    assert_true(cJSON_IsNull(cJSON_GetObjectItem(o, "gain_over_locked_percent")));
     cJSON_Delete(o);
     assert_null(strstr(r.out, "nan"));
-    run("simulate --distance 10 --sum 1e12 --runs 2", &r);
+    run("simulate --distance 10 --norm ratio-sum --sum 1e12 --runs 2", &r);
     assert_int_equal(r.code, 3);
     assert_non_null(strstr(r.err, "cannot move on this course in any run"));
     assert_clean_text(r.out);
     /* the drivelines without a budget alone move: exit 0 */
-    run("simulate --distance 10 --sum 1e12 --drivelines open,locked", &r);
+    run("simulate --distance 10 --norm ratio-sum --sum 1e12 --drivelines open,locked", &r);
     assert_int_equal(r.code, 0);
     /* one step: no standard deviation, "n/a" in text and null in JSON */
     run("simulate --distance 0.01", &r);
@@ -919,12 +1472,13 @@ static void failed_writes_leave_the_previous_files(void **state)
     snprintf(dir, sizeof dir, "%s", tmp("kept-report"));
     runf(&r, "report --out %s --distance 5 --runs 2 --no-figures --quiet", dir);
     assert_int_equal(r.code, 0);
-    char md[1 << 16], sweep[1 << 16];
+    static char md[1 << 18], sweep[1 << 18];
     char path[512];
     snprintf(path, sizeof path, "%s/report.md", dir);
     snprintf(md, sizeof md, "%s", slurp(path));
     snprintf(path, sizeof path, "%s/sweep-case-III.csv", dir);
-    snprintf(sweep, sizeof sweep, "%.65535s", slurp(path));
+    snprintf(sweep, sizeof sweep, "%s", slurp(path));
+    assert_true(strlen(md) < sizeof md - 1 && strlen(sweep) < sizeof sweep - 1);
     snprintf(line, sizeof line, "ulimit -f 16; '%s' report --out '%s' --distance 8 --runs 3 "
                                 "--points 2001 --no-figures --quiet", VDS_BINARY, dir);
     run_line(line, &r);
@@ -996,6 +1550,12 @@ int main(void)
         cmocka_unit_test(text_outputs_have_no_negative_zero),
         cmocka_unit_test(failed_writes_leave_the_previous_files),
         cmocka_unit_test(report_runs_no_code_from_a_terrain_name),
+        cmocka_unit_test(eval_overrides_match_the_library),
+        cmocka_unit_test(eval_drivelines_and_motor_limits),
+        cmocka_unit_test(sweep_axle_groups_on_6x6_and_8x8),
+        cmocka_unit_test(warnings_on_stderr_and_in_json),
+        cmocka_unit_test(your_vehicle_your_report),
+        cmocka_unit_test(the_paper_report_says_what_is_reproduced),
     };
     snprintf(tmp_dir, sizeof tmp_dir, "/tmp/vds_test_cli_XXXXXX");
     if (!mkdtemp(tmp_dir)) {

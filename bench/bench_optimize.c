@@ -103,7 +103,9 @@ static vds_vehicle repeated(const vds_vehicle *v4, size_t n)
 }
 
 /* The closed-form floor: ratio-sum, no bound active (optimize.h's method, without checks). */
-static void closed_form(const vds_vehicle *v, const vds_opt_problem *p, vds_state *st)
+/* The no-bound-active ratio-sum optimum in closed form; returns 1 when it is the answer (every
+ * slip in [0, s_max), every ratio within its bounds), 0 when a bound is active there. */
+static int closed_form(const vds_vehicle *v, const vds_opt_problem *p, vds_state *st)
 {
     double A = 0.0, B = 0.0, s[VDS_MAX_WHEELS], u[VDS_MAX_WHEELS], Phi = 0.0;
     for (size_t i = 0; i < v->n; ++i) {
@@ -118,9 +120,13 @@ static void closed_form(const vds_vehicle *v, const vds_opt_problem *p, vds_stat
         Phi -= w->r0_m * (1.0 - s[i]);
     }
     const double V = -v->omega0_rad_s * Phi / p->ratio_sum;
-    for (size_t i = 0; i < v->n; ++i)
+    int valid = 1;
+    for (size_t i = 0; i < v->n; ++i) {
         u[i] = v->omega0_rad_s * v->wheel[i].r0_m * (1.0 - s[i]) / V;
+        valid &= s[i] >= 0.0 && s[i] < p->s_max && u[i] >= p->u_min[i] && u[i] <= p->u_max[i];
+    }
     vds_state_at_speed(v, u, V, st);
+    return valid;
 }
 
 /* NLopt from `start` (n ratios; the budget's uniform point if NULL) to ftol_rel 1e-12. */
@@ -208,19 +214,23 @@ static void floor_rows(size_t steps, vds_vehicle *course, double *t, double *t2)
     vds_opt_warm warm;
     memset(&warm, 0, sizeof warm);
     double worst = 0.0;
+    size_t valid = 0;
     for (size_t k = 0; k < steps; ++k) {
         double t0 = now_ns();
-        closed_form(&course[k], &p, &st);
+        const int ok = closed_form(&course[k], &p, &st);
         t[k] = elapsed(t0);
         t0 = now_ns();
         vds_optimize(&course[k], &p, &warm, &r);
         t2[k] = elapsed(t0);
-        worst = fmax(worst, fabs(r.state.eta_vmp - st.eta_vmp));
+        if (ok) { /* where no bound is active, the two must agree */
+            worst = fmax(worst, fabs(r.state.eta_vmp - st.eta_vmp));
+            ++valid;
+        }
     }
     const double ref = quantile(t, steps, 0.5), vds = quantile(t2, steps, 0.5);
     printf("\n2. The floor, ratio-sum, n = 4, warm: closed-form reference %.3f us, vds %.3f us "
-           "(%.2fx); max |eta_vds - eta_reference| = %.2g\n", ref * 1e-3, vds * 1e-3, vds / ref,
-           worst);
+           "(%.2fx); on the %zu of %zu steps without an active bound, max |eta_vds - "
+           "eta_reference| = %.2g\n", ref * 1e-3, vds * 1e-3, vds / ref, valid, steps, worst);
     const double u[4] = {4.3, 4.3, 4.3, 4.3};
     for (size_t k = 0; k < steps; ++k) {
         const double t0 = now_ns();

@@ -75,8 +75,10 @@ static void load_transfer_setup(vds_estimator *e, const vds_vehicle_spec *spec)
     for (int a = 0; a < na; ++a)
         x_mean += spec->geometry.axle_x_m[a] / (double)na;
     e->sum_x2_m2 = 0.0;
-    for (int a = 0; a < na; ++a)
-        e->sum_x2_m2 += (spec->geometry.axle_x_m[a] - x_mean) * (spec->geometry.axle_x_m[a] - x_mean);
+    for (int a = 0; a < na; ++a) {
+        const double d = spec->geometry.axle_x_m[a] - x_mean;
+        e->sum_x2_m2 += d * d;
+    }
     for (size_t i = 0; i < n; ++i) {
         const int a = spec->info[i].axle - 1;
         ++on_axle[a];
@@ -104,7 +106,9 @@ static void load_transfer_setup(vds_estimator *e, const vds_vehicle_spec *spec)
                     : spec->info[i].side == VDS_SIDE_RIGHT ? -0.5 * B : 0.0;
         /* a wheel carries its axle's share divided among the axle's wheels */
         e->x_rel_m[i] = (spec->geometry.axle_x_m[a] - x_mean) / (double)on_axle[a];
-        e->side[i] = spec->info[i].side == VDS_SIDE_LEFT ? 1 : spec->info[i].side == VDS_SIDE_RIGHT ? -1 : 0;
+        e->side[i] = spec->info[i].side == VDS_SIDE_LEFT    ? 1
+                     : spec->info[i].side == VDS_SIDE_RIGHT ? -1
+                                                            : 0;
         e->axle_share[i] = R_axle[a] / W;
     }
 }

@@ -120,7 +120,8 @@ static vds_status vds_init(void *state, const vds_drive_setup *su, vds_drive_lay
         return VDS_ERR_INVALID;
     }
     o->rng = gsl_rng_alloc(gsl_rng_mt19937);
-    if (!o->rng || drive_delay_init(&o->ground, (size_t)lround(o->sens.ground_latency_s / su->dt_s) + 1, V0) != 0) {
+    const size_t ground_steps = (size_t)lround(o->sens.ground_latency_s / su->dt_s) + 1;
+    if (!o->rng || drive_delay_init(&o->ground, ground_steps, V0) != 0) {
         snprintf(err, VDS_ERRMSG_LEN, "out of memory");
         return VDS_ERR_NOMEM;
     }
@@ -170,7 +171,8 @@ static void score(est_state *o, const vds_drive_view *v)
         const double mu = soil->mu_px[i], d = o->e.mu_px[i] - mu;
         o->mu_err2 += d * d / (double)o->n;
         o->mu_err2_wheel[i] += d * d;
-        o->mu_smooth[i] = o->samples == 1 ? mu : o->mu_smooth[i] + o->smooth_gain * (mu - o->mu_smooth[i]);
+        o->mu_smooth[i] = o->samples == 1 ? mu
+                                           : o->mu_smooth[i] + o->smooth_gain * (mu - o->mu_smooth[i]);
         o->mu_err2_smooth += (o->e.mu_px[i] - o->mu_smooth[i]) * (o->e.mu_px[i] - o->mu_smooth[i]) /
                              (double)o->n;
         o->r_err2 += (o->e.r0_m[i] / soil->r_m[i] - 1.0) * (o->e.r0_m[i] / soil->r_m[i] - 1.0) /
@@ -224,7 +226,8 @@ static void vds_step(void *state, const vds_drive_view *v, vds_drive_command *cm
         sense(o, v, &z);
         if (v->step % o->period_ground == 0) {
             z.ground_valid = 1;
-            z.ground_speed_m_s = fmax(V_delayed + gsl_ran_gaussian(o->rng, o->sens.ground_noise_m_s), 0.0);
+            const double noise = gsl_ran_gaussian(o->rng, o->sens.ground_noise_m_s);
+            z.ground_speed_m_s = fmax(V_delayed + noise, 0.0);
         }
         if (vds_estimator_update(&o->est, &z, &o->e) == VDS_OK)
             score(o, v);
@@ -261,7 +264,8 @@ static size_t vds_extras(const void *state, vds_drive_extra *out, size_t cap)
              {"estimator_speed_rms_error_m_s", sqrt(o->V_err2 / m)},
              {"estimator_identifiable_fraction", o->ident / m},
              {"estimator_patch_edges", (double)o->edges},
-             {"estimator_patch_converge_mean_s", o->converged ? o->converge_sum / (double)o->converged : 0.0},
+             {"estimator_patch_converge_mean_s",
+              o->converged ? o->converge_sum / (double)o->converged : 0.0},
              {"estimator_patch_converge_max_s", o->converge_max},
              {"estimator_patch_not_converged", (double)(o->edges - o->converged)}};
     size_t k = 0;
@@ -270,7 +274,7 @@ static size_t vds_extras(const void *state, vds_drive_extra *out, size_t cap)
         out[k].value = x[k].value;
     }
     for (size_t i = 0; i < o->n && k < cap; ++i, ++k) { /* per wheel, by index */
-        snprintf(out[k].name, sizeof out[k].name, "estimator_wheel%zu_mu_rms_error", i);
+        snprintf(out[k].name, sizeof out[k].name, "estimator_wheel%d_mu_rms_error", (int)i);
         out[k].value = sqrt(o->mu_err2_wheel[i] / m);
     }
     return k;

@@ -91,9 +91,10 @@ vds_status vds_drive_prepare_vehicle(const vds_vehicle_spec *in, int reference_d
             add_name(missing, sizeof missing, f[k].name);
     }
     if (missing[0]) {
-        snprintf(err, VDS_ERRMSG_LEN, "vehicle %s: vds drive needs %s (give them in the vehicle "
-                                      "file's dynamics section, or use --reference-dynamics for the "
-                                      "reference values of docs/dynamics.md)", in->name, missing);
+        snprintf(err, VDS_ERRMSG_LEN,
+                 "vehicle %.63s: vds drive needs %.250s (give them in the vehicle file's dynamics "
+                 "section, or use --reference-dynamics for the reference values of "
+                 "docs/dynamics.md)", in->name, missing);
         return VDS_ERR_CONFIG;
     }
     if (reference_dynamics && !(d->torque_bias_ratio >= 1.0))

@@ -77,7 +77,7 @@ typedef struct {
     double *k;         /**< [n_wheels * n_points] */
 } vds_terrain;
 
-/** The built-in preset `nsl` (../shared/reference/terrain-nsl.md). 0, or -1 if unknown. */
+/** The built-in preset `nsl` (docs/terrain-nsl.md). 0, or -1 if unknown. */
 int vds_terrain_preset(const char *name, vds_terrain_spec *spec);
 const char *vds_terrain_preset_names(void);
 

@@ -95,12 +95,14 @@ static void limits_text(unsigned f, char *buf, size_t cap)
 /* "speed limit", "speed and power limits" for a message. */
 static void limits_words(unsigned f, char *buf, size_t cap)
 {
-    const char *w[3];
+    const char *w[3] = {"", "", ""};
     int n = 0;
-    for (unsigned bit = VDS_LIMIT_TORQUE; bit <= VDS_LIMIT_POWER; bit <<= 1)
+    for (unsigned bit = VDS_LIMIT_TORQUE; bit <= VDS_LIMIT_POWER && n < 3; bit <<= 1)
         if (f & bit)
             w[n++] = vds_limit_name(bit);
-    if (n == 1)
+    if (n == 0)
+        snprintf(buf, cap, "no limit");
+    else if (n == 1)
         snprintf(buf, cap, "%s limit", w[0]);
     else if (n == 2)
         snprintf(buf, cap, "%s and %s limits", w[0], w[1]);

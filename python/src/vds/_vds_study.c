@@ -73,7 +73,7 @@ static PyObject *sweep_zeros(const vds_study_sweep *s)
     PyObject *list = PyList_New(s->n_zero);
     for (int i = 0; list && i < s->n_zero; ++i) {
         const vds_zero_force *z = &s->zero[i];
-        PyObject *e = Py_BuildValue("{s:i,s:d,s:d,s:d}", "axle", z->axle, "p", z->p, "u1", z->u1,
+        PyObject *e = Py_BuildValue("{s:i,s:d,s:d,s:d}", "group", z->group, "p", z->p, "u1", z->u1,
                                     "u2", z->u2);
         if (!e) {
             Py_CLEAR(list);

@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "escape.h"
+#include "vds/driveline.h"
 #include "vds/terrain_file.h"
 
 const char cli_exit_ok[] = "success";
@@ -107,6 +108,37 @@ int cli_load_vehicle(const char *cmd, const cli_vehicle_opt *v, vds_vehicle_spec
         return VDS_EXIT_USAGE;
     }
     return VDS_EXIT_OK;
+}
+
+int cli_power_reference(const char *cmd, cli_out *o, int json, const vds_vehicle_spec *spec,
+                        const char *way_out, double *P_W)
+{
+    vds_state open;
+    const vds_status st = vds_open_differential(&spec->model, &open);
+    *P_W = 0.0;
+    if (st == VDS_OK) {
+        for (size_t i = 0; i < spec->model.n; ++i)
+            *P_W += open.power_W[i];
+        return VDS_EXIT_OK;
+    }
+    char msg[400];
+    snprintf(msg, sizeof msg, "the power normalization's default budget is the open "
+             "differentials' wheel power, and the open differentials are %s here (%s); %s",
+             vds_status_word(st), vds_status_message(st), way_out);
+    fprintf(stderr, "vds %s: %s\n", cmd, msg);
+    if (json) {
+        cJSON *j = cJSON_CreateObject();
+        if (j) {
+            cJSON_AddNumberToObject(j, "schema_version", 2);
+            cJSON_AddStringToObject(j, "command", cmd);
+            cJSON_AddStringToObject(j, "status", vds_status_word(st));
+            cJSON_AddStringToObject(j, "message", msg);
+        }
+        const int code = cli_print_json(cmd, o, j);
+        if (code != VDS_EXIT_OK)
+            return code;
+    }
+    return VDS_EXIT_PHYSICS;
 }
 
 int cli_exit_for_status(vds_status st)

@@ -108,6 +108,16 @@ int cli_load_vehicle(const char *cmd, const cli_vehicle_opt *v, vds_vehicle_spec
 /* Maps a library status to an exit code: the one place where that happens. */
 int cli_exit_for_status(vds_status st);
 
+/**
+ * The power normalization's default budget, the open differentials' wheel power in the
+ * vehicle's conditions, into *P_W. When the open differentials cannot move (immobilized, no
+ * equilibrium) there is none: prints a message starting with "vds CMD: " that names their state
+ * and the way out (--sum P), prints {schema_version, command, status, message} on o when json
+ * is set, and returns VDS_EXIT_PHYSICS; VDS_EXIT_OK otherwise (P = 0 W without load).
+ */
+int cli_power_reference(const char *cmd, cli_out *o, int json, const vds_vehicle_spec *spec,
+                        const char *way_out, double *P_W);
+
 /* Writes a cJSON object followed by a newline, frees it; returns an exit code (VDS_EXIT_IO if
  * out of memory; a failed write is reported when o is closed). */
 int cli_print_json(const char *cmd, cli_out *o, cJSON *obj);

@@ -232,7 +232,8 @@ static cJSON *state_json(const vds_vehicle_spec *spec, const eval_result *e, dou
 
 /* The driveline's state at the vehicle's conditions. Returns an exit code (0 also when the
  * state is a physical outcome other than motion). */
-static int evaluate(const eval_args *a, const vds_vehicle_spec *spec, eval_result *e)
+static int evaluate(const eval_args *a, const vds_vehicle_spec *spec, cli_out *so, int json,
+                    eval_result *e)
 {
     memset(e, 0, sizeof *e);
     e->driveline = a->driveline;
@@ -243,12 +244,11 @@ static int evaluate(const eval_args *a, const vds_vehicle_spec *spec, eval_resul
         e->status = vds_evaluate(&spec->model, u, NULL, &e->st);
     } else if (a->driveline == EVAL_VDS) {
         vds_opt_problem_for_vehicle(spec, VDS_NORM_POWER, &e->problem);
-        if (!(e->problem.power_W > 0.0)) {
-            fprintf(stderr, "vds eval: --driveline vds: the default budget is the open "
-                            "differentials' wheel power, and they are immobilized here; use vds "
-                            "optimize --norm power --sum P\n");
-            return VDS_EXIT_PHYSICS;
-        }
+        const int code = cli_power_reference("eval", so, json, spec,
+                                             "use vds optimize --norm power --sum P",
+                                             &e->problem.power_W);
+        if (code != VDS_EXIT_OK)
+            return code;
         vds_opt_result r;
         e->status = vds_optimize(&spec->model, &e->problem, NULL, &r);
         e->st = r.state;
@@ -324,7 +324,7 @@ int cmd_eval(cli_out *so, int argc, char **argv)
         (code = cli_apply_overrides("eval", &eval_cmd, &a.over, &spec, &grade)) != VDS_EXIT_OK)
         return code;
     eval_result e;
-    if ((code = evaluate(&a, &spec, &e)) != VDS_EXIT_OK)
+    if ((code = evaluate(&a, &spec, so, a.json, &e)) != VDS_EXIT_OK)
         return code;
     vds_warnings w;
     vds_warnings_init(&w);

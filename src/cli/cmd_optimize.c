@@ -175,7 +175,8 @@ static void print_text(cli_out *o, const vds_vehicle_spec *spec, const vds_opt_p
 
 /* The problem of the command line: the vehicle's defaults, its motor limits, the bounds and
  * target given. Returns an exit code. */
-static int set_up(const optimize_args *a, const vds_vehicle_spec *spec, vds_opt_problem *p)
+static int set_up(const optimize_args *a, const vds_vehicle_spec *spec, cli_out *so,
+                  vds_opt_problem *p)
 {
     const size_t n = spec->model.n;
     const vds_normalization norm = (vds_normalization)a->norm;
@@ -208,10 +209,13 @@ static int set_up(const optimize_args *a, const vds_vehicle_spec *spec, vds_opt_
         else
             p->power_W = a->sum;
     }
-    if (norm == VDS_NORM_POWER && !(p->power_W > 0.0)) {
-        fprintf(stderr, "vds optimize: the power normalization's default reference is the "
-                        "open-differential driveline, which is immobilized here; give --sum P\n");
-        return VDS_EXIT_PHYSICS;
+    if (norm == VDS_NORM_POWER && isnan(a->sum)) {
+        /* the open differentials' power: 0 W without load is a budget, a driveline that
+         * cannot move is none (its state said, not "immobilized" for every case) */
+        const int code = cli_power_reference("optimize", so, a->json, spec, "give --sum P",
+                                             &p->power_W);
+        if (code != VDS_EXIT_OK)
+            return code;
     }
     if (!p->no_skid && n > 8) {
         fprintf(stderr, "vds optimize: --allow-skid supports at most 8 wheels (the vehicle has %zu)\n", n);
@@ -233,7 +237,7 @@ int cmd_optimize(cli_out *so, int argc, char **argv)
         (code = cli_apply_overrides("optimize", &optimize_cmd, &a.over, &spec, &grade)) != VDS_EXIT_OK)
         return code;
     vds_opt_problem p;
-    if ((code = set_up(&a, &spec, &p)) != VDS_EXIT_OK)
+    if ((code = set_up(&a, &spec, so, &p)) != VDS_EXIT_OK)
         return code;
     vds_opt_result res;
     const vds_status st = vds_optimize(&spec.model, &p, NULL, &res);

@@ -58,6 +58,10 @@ add_dependencies(test_cli vds)
 vds_test(test_writers)
 target_link_libraries(test_writers PRIVATE vds_cli)
 target_include_directories(test_writers PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
+vds_test(test_cli_output)
+target_link_libraries(test_cli_output PRIVATE vds_cli)
+target_include_directories(test_cli_output PRIVATE ${PROJECT_SOURCE_DIR}/src/cli)
+add_dependencies(test_cli_output vds)
 
 if(NOT VDS_SANITIZE)
   add_test(NAME install_and_pkg_config

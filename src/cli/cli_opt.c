@@ -165,8 +165,10 @@ static int parse_choices(const char *cmd, const cli_opt *o, const char *text, un
         const size_t len = comma ? (size_t)(comma - p) : strlen(p);
         int value;
         if (!find_choice(o->choices, p, len, &value)) {
-            fprintf(stderr, "vds %s: option --%s: '%.*s' is not allowed; allowed: %s\n", cmd,
-                    o->name, (int)len, p, allowed);
+            char item[128];
+            snprintf(item, sizeof item, "%.*s", (int)(len < 127 ? len : 127), p);
+            fprintf(stderr, "vds %s: option --%s: '%s' is not allowed; allowed: %s\n", cmd,
+                    o->name, cli_text(item).s, allowed);
             return 0;
         }
         *mask |= 1u << value;
@@ -252,7 +254,7 @@ static int store(const char *cmd, const cli_opt *o, const char *val, void *dest)
             char allowed[256];
             cli_allowed_text(o, allowed, sizeof allowed);
             fprintf(stderr, "vds %s: option --%s: value '%s' is not allowed; allowed: %s\n", cmd,
-                    o->name, val, allowed);
+                    o->name, cli_text(val).s, allowed);
         }
         return 0;
     }

@@ -1,7 +1,9 @@
 #define _XOPEN_SOURCE 700
 #include "cli_out.h"
+#include "escape.h"
 
 #include <errno.h>
+#include <fcntl.h>
 #include <limits.h>
 #include <math.h>
 #include <stdarg.h>
@@ -20,8 +22,8 @@ static void remember(cli_out *o)
 
 static void message(const cli_out *o, const char *what, int err)
 {
-    fprintf(stderr, "vds%s%s: %s: %s: %s\n", o->cmd[0] ? " " : "", o->cmd, o->path, what,
-            strerror(err));
+    fprintf(stderr, "vds%s%s: %s: %s: %s\n", o->cmd[0] ? " " : "", o->cmd, cli_text(o->path).s,
+            what, strerror(err));
 }
 
 /* The folder part of path ("." if none) into dir[cap]. */
@@ -81,11 +83,20 @@ static int follow_link(const char *path, char *out, size_t cap)
     return len < 0 || (size_t)len >= cap ? (errno = ENAMETOOLONG, -1) : 0;
 }
 
+/* A device or FIFO, written in place. Opened without blocking, so that a FIFO nobody reads is
+ * an error (ENXIO) rather than a hang; then blocking again for the writes. */
 static int open_direct(cli_out *o)
 {
-    o->f = fopen(o->path, "w");
-    if (!o->f) {
+    const int fd = open(o->path, O_WRONLY | O_NONBLOCK | O_CLOEXEC);
+    if (fd < 0) {
+        message(o, errno == ENXIO ? "cannot open for writing (a FIFO that no process reads)"
+                                  : "cannot open for writing", errno);
+        return -1;
+    }
+    const int fl = fcntl(fd, F_GETFL);
+    if (fl < 0 || fcntl(fd, F_SETFL, fl & ~O_NONBLOCK) != 0 || !(o->f = fdopen(fd, "w"))) {
         message(o, "cannot open for writing", errno);
+        close(fd);
         return -1;
     }
     return 0;
@@ -95,6 +106,10 @@ int cli_out_open(cli_out *o, const char *cmd, const char *path)
 {
     memset(o, 0, sizeof o[0]);
     o->cmd = cmd;
+    if (!path[0]) {
+        fprintf(stderr, "vds %s: an empty file name; allowed: a path to write\n", cmd);
+        return -1;
+    }
     if (strlen(path) >= sizeof o->path) {
         snprintf(o->path, sizeof o->path, "%.60s...", path);
         message(o, "cannot open for writing", ENAMETOOLONG);
@@ -130,8 +145,9 @@ int cli_out_open(cli_out *o, const char *cmd, const char *path)
     if (fd < 0) {
         char dir[CLI_PATH_MAX];
         folder_of(o->path, dir, sizeof dir);
-        fprintf(stderr, "vds %s: %s: cannot create a temporary file in %s: %s\n", cmd, o->path,
-                dir, strerror(errno));
+        const int e = errno;
+        fprintf(stderr, "vds %s: %s: cannot create a temporary file in %s: %s\n", cmd,
+                cli_text(o->path).s, cli_text(dir).s, strerror(e));
         return -1;
     }
     o->atomic = 1;

@@ -1,0 +1,112 @@
+/* The program's outputs against hostile targets and values: a FIFO that no process reads is an
+ * error, not a hang; an empty file name is refused; no control character from the command line
+ * reaches the terminal through a message (docs/hardening.md). */
+#define _POSIX_C_SOURCE 200809L
+#include "test_util.h"
+
+#include <signal.h>
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cli_out.h"
+
+static char dir[64];
+
+static int setup(void **state)
+{
+    (void)state;
+    snprintf(dir, sizeof dir, "/tmp/vds_test_out_XXXXXX");
+    return mkdtemp(dir) ? 0 : -1;
+}
+
+static int teardown(void **state)
+{
+    (void)state;
+    char cmd[128];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
+    return system(cmd) == 0 ? 0 : -1;
+}
+
+/* Runs the program with the shell line's arguments; stderr (and stdout) into `out`; the exit
+ * code, or -1 when it did not exit within 10 s (timeout(1)). */
+static int run(const char *args, char *out, size_t cap)
+{
+    char line[2048];
+    snprintf(line, sizeof line, "timeout 10 '%s' %s 2>&1", VDS_BINARY, args);
+    FILE *p = popen(line, "r");
+    assert_non_null(p);
+    const size_t n = fread(out, 1, cap - 1, p);
+    out[n] = '\0';
+    const int st = pclose(p);
+    return WIFEXITED(st) && WEXITSTATUS(st) != 124 ? WEXITSTATUS(st) : -1;
+}
+
+static void fifo_without_reader_is_an_error(void **state)
+{
+    (void)state;
+    char fifo[128], args[256], out[4096];
+    snprintf(fifo, sizeof fifo, "%s/fifo", dir);
+    assert_int_equal(mkfifo(fifo, 0600), 0);
+    cli_out o;
+    assert_int_equal(cli_out_open(&o, "test", fifo), -1); /* returns at once: no reader */
+    snprintf(args, sizeof args, "sweep --case III --csv '%s'", fifo);
+    assert_int_equal(run(args, out, sizeof out), 4);
+    assert_non_null(strstr(out, "no process reads"));
+}
+
+static void empty_file_name_is_refused(void **state)
+{
+    (void)state;
+    cli_out o;
+    assert_int_equal(cli_out_open(&o, "test", ""), -1);
+    char out[4096];
+    assert_int_equal(run("sweep --case III --csv ''", out, sizeof out), 4);
+    assert_non_null(strstr(out, "vds sweep: an empty file name"));
+}
+
+/* An escape sequence in a choice, a list item, an output path and an unknown command: every
+ * message shows it as '?', never the ESC byte. */
+static void no_control_characters_in_messages(void **state)
+{
+    (void)state;
+    static const char *const cases[] = {
+        "eval --driveline $'\\033[31m'",
+        "optimize --norm $'\\033[31m'",
+        "sweep --case $'\\033[31m'",
+        "drive --drivelines $'\\033[31m'",
+        "simulate --drivelines open,$'\\033[31m'",
+        "sweep --case III --csv /nonexistent/$'\\033[31m'",
+        "$'\\033[31m'",
+        "eval --ratios $'4\\033[2J'",
+    };
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        char args[512], out[4096];
+        snprintf(args, sizeof args, "%s", cases[k]);
+        char cmd[1024]; /* through bash for the $'..' quoting */
+        snprintf(cmd, sizeof cmd, "timeout 10 bash -c \"'%s' %s\" 2>&1", VDS_BINARY, args);
+        FILE *p = popen(cmd, "r");
+        assert_non_null(p);
+        const size_t n = fread(out, 1, sizeof out - 1, p);
+        out[n] = '\0';
+        const int st = pclose(p);
+        if (!(WIFEXITED(st) && WEXITSTATUS(st) >= 1 && WEXITSTATUS(st) <= 4))
+            fail_msg("%s: exit %d", cases[k], WIFEXITED(st) ? WEXITSTATUS(st) : -1);
+        if (memchr(out, 0x1b, n))
+            fail_msg("%s: an ESC byte in \"%s\"", cases[k], out);
+        if (!strchr(out, '?'))
+            fail_msg("%s: the value is not shown escaped: \"%s\"", cases[k], out);
+    }
+}
+
+int main(void)
+{
+    signal(SIGPIPE, SIG_IGN);
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(fifo_without_reader_is_an_error),
+        cmocka_unit_test(empty_file_name_is_refused),
+        cmocka_unit_test(no_control_characters_in_messages),
+    };
+    return cmocka_run_group_tests(tests, setup, teardown);
+}

@@ -81,7 +81,7 @@ if(NOT VDS_CORE_ONLY)
   set(VDS_SOURCES src/io/input_file.c src/io/json_strict.c src/io/json_read.c
     src/io/vehicle_file.c src/io/terrain_file.c
     src/analysis/sweep.c src/analysis/paper_reference.c src/analysis/study.c
-    src/analysis/fair.c src/analysis/warnings.c
+    src/analysis/fair.c src/analysis/warnings.c src/analysis/study_drive.c
     src/sim/terrain.c src/sim/qs_driveline.c src/sim/simulate.c
     src/sim/drive/tyre.c src/sim/drive/motor.c src/sim/drive/differential.c
     src/sim/drive/plant.c src/sim/drive/course.c src/sim/drive/course_file.c
@@ -115,10 +115,11 @@ if(NOT VDS_CORE_ONLY)
 
   # --- command line ----------------------------------------------------------------------------
   set(VDS_CLI_SOURCES src/cli/dispatch.c src/cli/cli_common.c src/cli/cli_opt.c
-    src/cli/cli_out.c src/cli/escape.c src/cli/outputs.c src/cli/outputs_series.c
+    src/cli/cli_out.c src/cli/escape.c src/cli/outputs.c src/cli/outputs_series.c src/cli/outputs_drive.c
     src/cli/cmd_eval.c src/cli/cmd_sweep.c src/cli/cmd_optimize.c src/cli/cmd_simulate.c
     src/cli/cmd_report.c src/cli/report_figures.c src/cli/report_doc.c src/cli/report_md.c
-    src/cli/report_html.c src/cli/report_json.c src/cli/report_summary.c src/cli/cmd_drive.c)
+    src/cli/report_html.c src/cli/report_json.c src/cli/report_summary.c src/cli/cmd_drive.c
+    src/cli/report_drive_figures.c src/cli/report_drive_doc.c)
   add_library(vds_cli STATIC ${VDS_CLI_SOURCES})
   target_include_directories(vds_cli PRIVATE ${VDS_LIB_INCLUDE} ${VDS_CORE_INCLUDE})
   target_link_libraries(vds_cli PUBLIC vds_static PkgConfig::CJSON PkgConfig::GSL)

@@ -16,6 +16,8 @@
  *     paper's factor into redistribution times extra budget (fair.h);
  *   - a Monte Carlo of the gains over seeds;
  *   - the plausibility warnings of the vehicle and the courses (warnings.h);
+ *   - the time-domain vehicle (study_drive.h): every driveline of `vds drive` in each mode on
+ *     the nsl straight, a circle and the study's own terrain, with series for the figures;
  *   - for the paper's vehicle (or when asked): the comparison rows, each value the paper prints
  *     (paper_reference.h) beside ours.
  *
@@ -33,6 +35,7 @@
 #include "vds/fair.h"
 #include "vds/paper_reference.h"
 #include "vds/simulate.h"
+#include "vds/study_drive.h"
 #include "vds/sweep.h"
 #include "vds/warnings.h"
 
@@ -92,10 +95,12 @@ typedef struct {
     int compare_paper;     /**< -1: compare with the paper when the vehicle is the paper's
                                 (vds_is_paper_vehicle); 0: never; 1: always */
     unsigned group[2];     /**< the sweeps' axle groups (vds_sweep.group); default 1 and 2 */
+    vds_study_drive_config drive; /**< the time-domain part; vds_study_run takes its seed and
+                                       threads from course.seed and threads */
 } vds_study_config;
 
 /** Defaults: the simulation's course, power, 20 runs, all threads, 381 points, tol 1e-10,
- *  compare_paper -1, groups axle 1 and axle 2. */
+ *  compare_paper -1, groups axle 1 and axle 2, the time-domain part's defaults (run). */
 vds_study_config vds_study_config_default(void);
 
 /** Every driveline on the course under one normalization (the fair comparison). */
@@ -173,6 +178,7 @@ typedef struct {
     vds_study_values values;
     vds_study_explain explain;
     vds_warnings warnings;      /**< of the vehicle and of the course under each normalization */
+    vds_study_drive drive;      /**< the time-domain part (drive.available: whether it ran) */
     vds_study_row rows[VDS_STUDY_MAX_ROWS];
     size_t n_rows;
     vds_study_table tables[VDS_STUDY_MAX_TABLES];
@@ -194,9 +200,10 @@ const vds_study_norm *vds_study_norm_of(const vds_study *s, vds_normalization no
  * Runs the whole study for a vehicle with wheels on the axles of config.group
  * (vds_sweep_check_groups) on a terrain. progress may be NULL. Returns VDS_OK;
  * VDS_ERR_INVALID for NULL pointers or a vehicle without wheels on the groups' axles;
- * VDS_ERR_CONFIG for a normalization other than power, mean-speed or ratio-sum; VDS_ERR_NOMEM;
- * or the failing simulation's status (vds_simulate). On success free with vds_study_free; on
- * failure nothing is left to free.
+ * VDS_ERR_CONFIG for a normalization other than power, mean-speed or ratio-sum or a time-domain
+ * configuration out of range; VDS_ERR_NOMEM; or the failing simulation's status (vds_simulate).
+ * With cfg->drive.own_terrain the time-domain part also drives on ter. On success free with
+ * vds_study_free; on failure nothing is left to free.
  */
 vds_status vds_study_run(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                          const vds_study_config *cfg, const vds_study_progress *progress,

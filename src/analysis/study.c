@@ -100,6 +100,7 @@ vds_study_config vds_study_config_default(void)
     c.compare_paper = -1;
     c.group[0] = 1u << 0;
     c.group[1] = 1u << 1;
+    c.drive = vds_study_drive_config_default();
     return c;
 }
 
@@ -388,6 +389,15 @@ vds_status vds_study_run(const vds_vehicle_spec *veh, const vds_terrain_spec *te
         explain_part(veh, out);
         st = monte_carlo_part(veh, ter, progress, out);
     }
+    if (st == VDS_OK) { /* disabled: it only records its configuration */
+        if (cfg->drive.enabled)
+            stage(progress, "the time-domain vehicle, every driveline in each mode (vds drive)");
+        vds_study_drive_config dc = cfg->drive;
+        dc.seed = cfg->course.seed;
+        dc.threads = cfg->threads;
+        char err[VDS_ERRMSG_LEN];
+        st = vds_study_drive_run(veh, ter, &dc, &out->drive, err);
+    }
     if (st != VDS_OK) {
         vds_study_free(out);
         return st;
@@ -408,4 +418,5 @@ void vds_study_free(vds_study *s)
     free(s->mc_runs);
     s->mc_runs = NULL;
     s->n_norms = 0;
+    vds_study_drive_free(&s->drive);
 }

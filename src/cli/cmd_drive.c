@@ -14,6 +14,7 @@
 #include "commands.h"
 #include "escape.h"
 #include "outputs.h"
+#include "outputs_drive.h"
 #include "vds/drive.h"
 #include "vds/warnings.h"
 
@@ -277,97 +278,6 @@ static void progress_end(const progress *p)
 
 /* ---- outputs ----------------------------------------------------------------------------- */
 
-/* The steady state on uniform soil, per wheel by name. */
-static void json_steady(cJSON *o, const vds_vehicle_spec *veh, const vds_drive_steady_state *s)
-{
-    cJSON_AddBoolToObject(o, "converged", s->converged);
-    cli_json_number(o, "t_s", s->t_s);
-    cli_json_number(o, "V_m_s", s->V_m_s);
-    cli_json_number(o, "yaw_rate_rad_s", s->yaw_rate_rad_s);
-    cli_json_number(o, "motor_power_W", s->motor_power_W);
-    cli_json_number(o, "circulating_power_W", s->circulating_power_W);
-    cJSON *w = cJSON_AddObjectToObject(o, "wheels");
-    for (size_t i = 0; i < veh->model.n; ++i) {
-        cJSON *e = cJSON_AddObjectToObject(w, veh->info[i].name);
-        cli_json_number(e, "s", s->s[i]);
-        cli_json_number(e, "F_x_N", s->F_x_N[i]);
-        cli_json_number(e, "F_y_N", s->F_y_N[i]);
-        cli_json_number(e, "R_z_N", s->R_z_N[i]);
-        cli_json_number(e, "T_N_m", s->T_N_m[i]);
-        cli_json_number(e, "omega_rad_s", s->omega_rad_s[i]);
-    }
-}
-
-/* A driveline's own figures under "extra"; the estimator's (names "estimator_...") under
- * "estimator", those of wheel i ("estimator_wheel<i>_...") under estimator.wheels.<name>. */
-static void json_extras(cJSON *o, const vds_vehicle_spec *veh, const vds_drive_metrics *m)
-{
-    cJSON *x = cJSON_AddObjectToObject(o, "extra"), *est = NULL, *wheels = NULL;
-    static const char pre[] = "estimator_", wpre[] = "estimator_wheel";
-    for (size_t k = 0; k < m->n_extras; ++k) {
-        const char *name = m->extra[k].name;
-        if (strncmp(name, pre, sizeof pre - 1) != 0) {
-            cli_json_number(x, name, m->extra[k].value);
-            continue;
-        }
-        if (!est)
-            est = cJSON_AddObjectToObject(o, "estimator");
-        char *end;
-        const unsigned long i = strncmp(name, wpre, sizeof wpre - 1) == 0
-                                    ? strtoul(name + sizeof wpre - 1, &end, 10) : 0;
-        if (strncmp(name, wpre, sizeof wpre - 1) != 0 || i >= veh->model.n || *end != '_') {
-            cli_json_number(est, name + sizeof pre - 1, m->extra[k].value);
-            continue;
-        }
-        if (!wheels)
-            wheels = cJSON_AddObjectToObject(est, "wheels");
-        cJSON *w = cJSON_GetObjectItemCaseSensitive(wheels, veh->info[i].name);
-        if (!w)
-            w = cJSON_AddObjectToObject(wheels, veh->info[i].name);
-        cli_json_number(w, end + 1, m->extra[k].value);
-    }
-}
-
-static void json_metrics(cJSON *o, const vds_vehicle_spec *veh, const vds_drive_metrics *m,
-                         int with_steady)
-{
-    cJSON_AddStringToObject(o, "status", vds_status_word(m->status));
-    cJSON_AddBoolToObject(o, "completed", m->completed);
-    cJSON_AddBoolToObject(o, "ended_stuck", m->ended_stuck);
-    const struct {
-        const char *key;
-        double v;
-    } f[] = {
-        {"distance_m", m->distance_m},
-        {"time_s", m->time_s},
-        {"V_mean_m_s", m->V_mean_m_s},
-        {"eta_mean", m->eta_mean},
-        {"energy_Wh_per_km", m->energy_Wh_per_km},
-        {"motor_power_mean_W", m->motor_power_mean_W},
-        {"slip_power_loss_mean_W", m->slip_power_loss_mean_W},
-        {"lateral_power_loss_mean_W", m->lateral_power_loss_mean_W},
-        {"circulating_power_mean_W", m->circulating_power_mean_W},
-        {"brake_power_loss_mean_W", m->brake_power_loss_mean_W},
-        {"differential_power_loss_mean_W", m->differential_power_loss_mean_W},
-        {"resistance_power_mean_W", m->resistance_power_mean_W},
-        {"kinetic_energy_change_J", m->kinetic_energy_change_J},
-        {"energy_balance_error", m->energy_balance_error},
-        {"stuck_events", (double)m->stuck_events},
-        {"path_rms_m", m->path_rms_m},
-        {"path_max_m", m->path_max_m},
-        {"V_steady_m_s", m->V_steady_m_s},
-        {"steps", (double)m->steps},
-        {"differential_unresolved", (double)m->differential_unresolved},
-        {"terrain_beyond_grid", (double)m->terrain_beyond_grid},
-    };
-    for (size_t k = 0; k < sizeof f / sizeof f[0]; ++k)
-        cli_json_number(o, f[k].key, f[k].v);
-    cJSON_AddBoolToObject(o, "steady_converged", m->steady_converged);
-    if (with_steady)
-        json_steady(cJSON_AddObjectToObject(o, "steady"), veh, &m->steady);
-    json_extras(o, veh, m);
-}
-
 static void json_stat(cJSON *o, const char *key, const vds_drive_stat *s)
 {
     cJSON *j = cJSON_AddObjectToObject(o, key);
@@ -436,7 +346,7 @@ static cJSON *json_all(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
     cJSON *d = cJSON_AddObjectToObject(o, "drivelines");
     for (size_t k = 0; k < n; ++k)
         if ((cfg->drivelines >> k) & 1u)
-            json_metrics(cJSON_AddObjectToObject(d, all[k]->name), veh, &res->metrics[k],
+            out_drive_metrics_json(cJSON_AddObjectToObject(d, all[k]->name), veh, &res->metrics[k],
                          cfg->steady);
     if (mc)
         cJSON_AddItemToObject(o, "monte_carlo", json_mc(mc, cfg->drivelines));
@@ -495,37 +405,7 @@ static void print_text(cli_out *o, const vds_vehicle_spec *veh, const vds_terrai
 static int series_csv(const char *path, const vds_vehicle_spec *veh, const vds_drive_config *cfg,
                       const vds_drive_result *res)
 {
-    cli_out f;
-    if (cli_out_open(&f, "drive", path) != 0)
-        return VDS_EXIT_IO;
-    const size_t nc = vds_drive_series_columns(veh->model.n);
-    cli_out_puts(&f, "driveline,mode");
-    for (size_t j = 0; j < nc; ++j) {
-        char name[96];
-        vds_drive_series_column_name(veh, j, name, sizeof name);
-        cli_out_putc(&f, ',');
-        out_csv_field(&f, name); /* wheel names come from the vehicle file */
-    }
-    cli_out_putc(&f, '\n');
-    size_t n;
-    const vds_driveline *const *all = vds_drivelines(&n);
-    for (size_t k = 0; k < n; ++k) {
-        const vds_drive_series *s = &res->series[k];
-        if (!((cfg->drivelines >> k) & 1u))
-            continue;
-        for (size_t r = 0; r < s->n_rows; ++r) {
-            cli_out_printf(&f, "%s,%s", all[k]->name, vds_drive_mode_name(cfg->mode));
-            for (size_t j = 0; j < nc; ++j) {
-                const double v = s->data[r * nc + j];
-                if (isfinite(v))
-                    cli_out_printf(&f, ",%.9g", v);
-                else
-                    cli_out_putc(&f, ',');
-            }
-            cli_out_putc(&f, '\n');
-        }
-    }
-    return cli_out_close(&f);
+    return out_drive_series_csv("drive", path, veh, cfg->mode, res->series, cfg->drivelines);
 }
 
 /* Several runs: one row per run and driveline. */
@@ -694,14 +574,14 @@ static cJSON *json_sweep(const vds_vehicle_spec *veh, const latency_sweep *sw)
     for (size_t j = 0; j < sw->n; ++j) {
         cJSON *e = cJSON_CreateObject();
         cli_json_number(e, "latency_ms", 1e3 * sw->latency_s[j]);
-        json_metrics(e, veh, &sw->vds[j], 0);
+        out_drive_metrics_json(e, veh, &sw->vds[j], 0);
         cJSON_AddItemToArray(v, e);
     }
     cJSON *t = cJSON_AddArrayToObject(o, "tcs");
     for (size_t j = 0; j < SWEEP_TCS; ++j) {
         cJSON *e = cJSON_CreateObject();
         cli_json_number(e, "response_ms", 1e3 * sweep_tcs_response_s[j]);
-        json_metrics(e, veh, &sw->tcs[j], 0);
+        out_drive_metrics_json(e, veh, &sw->tcs[j], 0);
         cJSON_AddItemToArray(t, e);
     }
     return o;

@@ -15,7 +15,9 @@
 #include "escape.h"
 #include "commands.h"
 #include "outputs.h"
+#include "outputs_drive.h"
 #include "report_doc.h"
+#include "report_drive_figures.h"
 #include "report_figures.h"
 #include "report_writers.h"
 #include "vds/study.h"
@@ -27,7 +29,8 @@ typedef struct {
     long points;
     int norm;
     const char *axles;
-    int no_figures, quiet, compare_paper;
+    int no_figures, quiet, compare_paper, no_drive;
+    double drive_distance, drive_speed, drive_power, drive_circle;
 } report_args;
 
 static const cli_choice report_norm_choices[] = {
@@ -57,6 +60,21 @@ static const cli_opt report_opts[] = {
     {.name = "compare-paper", .kind = CLI_SET, .offset = offsetof(report_args, compare_paper),
      .help = "set the paper's values beside ours for any vehicle (default: only for the paper's "
              "vehicle, the preset paper-4x4 or a file equal to it)"},
+    {.name = "no-drive", .kind = CLI_SET, .offset = offsetof(report_args, no_drive),
+     .help = "skip the time-domain part (vds drive: every driveline in each mode on the nsl "
+             "straight, a circle and the --terrain)"},
+    {.name = "drive-distance", .kind = CLI_REAL, .offset = offsetof(report_args, drive_distance),
+     .metavar = "M", .help = "length of each time-domain run [m]", .dval = 300.0, .lo = 0.0,
+     .lo_open = 1, .hi = 1e5},
+    {.name = "drive-speed", .kind = CLI_REAL, .offset = offsetof(report_args, drive_speed),
+     .metavar = "V", .help = "the speed the time-domain driver holds in mode speed [m/s]",
+     .dval = 3.5, .lo = 0.0, .lo_open = 1, .hi = 30.0},
+    {.name = "drive-power", .kind = CLI_REAL, .offset = offsetof(report_args, drive_power),
+     .metavar = "P", .help = "the motors' total power held in mode power [W]", .dval = 50000.0,
+     .lo = 0.0, .lo_open = 1, .hi = 1e7},
+    {.name = "drive-circle", .kind = CLI_REAL, .offset = offsetof(report_args, drive_circle),
+     .metavar = "R", .help = "radius of the time-domain part's circle (a left turn) [m]",
+     .dval = 12.0, .lo = 2.0, .hi = 1e6},
     {.name = "no-figures", .kind = CLI_SET, .offset = offsetof(report_args, no_figures),
      .help = "do not run gnuplot (the scripts are still written)"},
     {.name = "quiet", .kind = CLI_SET, .offset = offsetof(report_args, quiet),
@@ -82,7 +100,10 @@ static const cli_command report_cmd = {
     "Table 2; the course with Figs. 8-13 (the first second, and the whole course as envelopes),\n"
     "Tables 3-4 and Eq. (31) both ways; a Monte Carlo of the gains; the warnings. For the paper's\n"
     "vehicle (or with --compare-paper) each paper value stands beside ours, with what is\n"
-    "reproduced, what is not and why. Writes into DIR: every data set as CSV, every figure as a\n"
+    "reproduced, what is not and why. Then the time-domain vehicle (vds drive; --no-drive skips\n"
+    "it): every driveline in each mode (fixed-omega0, speed, power) on the nsl straight, a circle\n"
+    "and the --terrain given, with figures of speed, slip, torques and the path.\n"
+    "Writes into DIR: every data set as CSV, every figure as a\n"
     "gnuplot script (edit and rerun it there), SVG and PNG, report.md, a self-contained\n"
     "report.html (figures inline) and report.json. Every file is written whole or not at all.\n",
     report_opts, CLI_COUNT(report_opts), report_exits, CLI_COUNT(report_exits)};
@@ -96,6 +117,33 @@ static int path_in(const char *dir, const char *name, char *path, size_t cap)
         return VDS_EXIT_OK;
     fprintf(stderr, "vds report: %s/%s: cannot write: %s\n", dir, name, strerror(ENAMETOOLONG));
     return VDS_EXIT_IO;
+}
+
+/* The time-domain part's table and the series its figures draw, one file per driveline. */
+static int write_drive_data(const char *dir, const vds_study_drive *d)
+{
+    char path[CLI_PATH_MAX], name[160];
+    if (!d->available)
+        return VDS_EXIT_OK;
+    int code = path_in(dir, "drive-drivelines.csv", path, sizeof path);
+    if (code == VDS_EXIT_OK)
+        code = out_study_drive_csv("report", path, d);
+    for (size_t p = 0; p < d->n_places && code == VDS_EXIT_OK; ++p) {
+        const vds_study_drive_place *pl = &d->place[p];
+        const unsigned mask = report_drive_figure_drivelines(d, pl);
+        size_t m = 0;
+        while (m + 1 < VDS_STUDY_DRIVE_N_MODES && pl->mode[m].config.mode != d->config.figure_mode)
+            ++m;
+        for (size_t k = 0; k < d->n_drivelines && code == VDS_EXIT_OK; ++k) {
+            if (!((mask >> k) & 1u))
+                continue;
+            report_drive_series_file(pl, k, name, sizeof name);
+            if ((code = path_in(dir, name, path, sizeof path)) == VDS_EXIT_OK)
+                code = out_drive_series_csv("report", path, &d->vehicle, d->config.figure_mode,
+                                            pl->mode[m].series, 1u << k);
+        }
+    }
+    return code;
 }
 
 /* Every CSV file of the folder. */
@@ -117,6 +165,8 @@ static int write_data(const char *dir, const vds_study *s, const vds_vehicle_spe
     if (code == VDS_EXIT_OK && s->mc_runs &&
         (code = path_in(dir, "monte-carlo-runs.csv", path, sizeof path)) == VDS_EXIT_OK)
         code = out_runs_csv("report", path, s->mc_runs, s->config.runs);
+    if (code == VDS_EXIT_OK)
+        code = write_drive_data(dir, &s->drive);
     return code;
 }
 
@@ -148,13 +198,19 @@ static int write_figures(const char *dir, const vds_study *s, const vds_vehicle_
     fc.eta_II_from = s->explain.eta_II_from;
     fc.eta_II_to = s->explain.eta_II_to;
     *drawn = *failed = 0;
-    const int code = report_write_figure_scripts("report", dir, &fc);
+    int code = report_write_figure_scripts("report", dir, &fc);
+    if (code == VDS_EXIT_OK)
+        code = report_write_drive_figure_scripts("report", dir, &s->drive);
     if (code != VDS_EXIT_OK || no_figures)
         return code;
     out_progress_step(prog, "figures (gnuplot)");
-    for (size_t k = 0; k < report_figure_count(); ++k) {
-        char name[128], title[160];
-        report_figure_info(k, name, sizeof name, title, sizeof title);
+    const size_t n_main = report_figure_count(), n_drive = report_drive_figure_count(&s->drive);
+    for (size_t k = 0; k < n_main + n_drive; ++k) {
+        char name[128], title[200];
+        if (k < n_main)
+            report_figure_info(k, name, sizeof name, title, sizeof title);
+        else
+            report_drive_figure_info(&s->drive, k - n_main, name, sizeof name, title, sizeof title);
         const int rc = report_run_gnuplot(dir, name);
         if (rc != 0) {
             fprintf(stderr, "vds report: %s/%s.gp: gnuplot %s; install gnuplot-nox, or use "
@@ -261,6 +317,12 @@ int cmd_report(cli_out *so, int argc, char **argv)
     cfg.compare_paper = a.compare_paper ? 1 : -1;
     cfg.group[0] = groups.group[0];
     cfg.group[1] = groups.group[1];
+    cfg.drive.enabled = !a.no_drive;
+    cfg.drive.distance_m = a.drive_distance;
+    cfg.drive.speed_m_s = a.drive_speed;
+    cfg.drive.power_W = a.drive_power;
+    cfg.drive.circle_radius_m = a.drive_circle;
+    cfg.drive.own_terrain = a.course.terrain_file != NULL;
     out_progress prog = out_progress_start("report", a.quiet);
     out_progress mc = out_progress_start("report: Monte Carlo", a.quiet);
     const vds_study_progress progress = {stage, &prog, out_progress_fn(&mc), &mc};

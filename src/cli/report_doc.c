@@ -294,6 +294,17 @@ static void warnings(rep_doc *d, const vds_study *s)
         rep_add(d, REP_BULLET, "%s: %s", s->warnings.w[k].code, s->warnings.w[k].message);
 }
 
+void rep_add_figure(rep_doc *d, const char *name, const char *title)
+{
+    if (d->n_figures >= REP_MAX_FIGURES || d->n_blocks >= REP_MAX_BLOCKS)
+        return;
+    const size_t k = d->n_figures++;
+    snprintf(d->figure_name[k], sizeof d->figure_name[k], "%s", name);
+    snprintf(d->figure_title[k], sizeof d->figure_title[k], "%s", title);
+    rep_add(d, REP_FIGURE, "%s", d->figure_title[k]);
+    d->block[d->n_blocks - 1].index = k;
+}
+
 static void figures(rep_doc *d, const rep_context *c)
 {
     rep_add(d, REP_H2, "Figures");
@@ -301,14 +312,10 @@ static void figures(rep_doc *d, const rep_context *c)
                          "band from the smallest to the largest value over every step of the bin "
                          "and the bin's mean as a line; the first-second figures draw every step.",
             c->envelope_bins);
-    d->n_figures = report_figure_count();
-    if (d->n_figures > REP_MAX_FIGURES)
-        d->n_figures = REP_MAX_FIGURES;
-    for (size_t k = 0; k < d->n_figures; ++k) {
-        report_figure_info(k, d->figure_name[k], sizeof d->figure_name[k], d->figure_title[k],
-                           sizeof d->figure_title[k]);
-        rep_add(d, REP_FIGURE, "%s", d->figure_title[k]);
-        d->block[d->n_blocks - 1].index = k;
+    for (size_t k = 0; k < report_figure_count(); ++k) {
+        char name[128], title[160];
+        report_figure_info(k, name, sizeof name, title, sizeof title);
+        rep_add_figure(d, name, title);
     }
 }
 
@@ -318,11 +325,15 @@ static void files(rep_doc *d, const vds_study *s)
     rep_add(d, REP_PARA,
             "CSV: sweep-case-I.csv, sweep-case-II.csv, sweep-case-III.csv (Figs. 2-6: every axle's "
             "u, m_H, s and F per grid point), course-1s.csv (the first second, every step), "
-            "course-envelope.csv (the whole course: min, max and mean per bin of every step)%s. "
+            "course-envelope.csv (the whole course: min, max and mean per bin of every step)%s%s. "
             "report.json holds every number above (schema_version %d, docs/json-output.md), in "
             "the objects vds sweep --json and vds simulate --json print. Each NAME.gp draws "
             "NAME.png and NAME.svg (gnuplot NAME.gp in this folder).",
-            s->mc_runs ? ", monte-carlo-runs.csv (one row per run)" : "", OUT_SCHEMA_VERSION);
+            s->mc_runs ? ", monte-carlo-runs.csv (one row per run)" : "",
+            s->drive.available ? ", drive-drivelines.csv (the time-domain tables: one row per place, "
+                                 "mode and driveline), drive-PLACE-DRIVELINE.csv (the series the "
+                                 "time-domain figures draw, as vds drive --csv writes them)" : "",
+            OUT_SCHEMA_VERSION);
 }
 
 static void title(rep_doc *d, const vds_study *s, const vds_vehicle_spec *veh)
@@ -369,6 +380,7 @@ void rep_doc_build(rep_doc *d, const vds_study *s, const rep_context *c)
             comparison(d, s, &s->tables[k]);
     eq31_table(d, s, c->veh);
     monte_carlo(d, s);
+    rep_drive_section(d, s);
     warnings(d, s);
     figures(d, c);
     files(d, s);

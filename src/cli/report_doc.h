@@ -36,9 +36,9 @@ typedef struct {
     char text[REP_TEXT];                /* headings, paragraphs, bullets */
 } rep_block;
 
-#define REP_MAX_TABLES 16
-#define REP_MAX_BLOCKS 128
-#define REP_MAX_FIGURES 32
+#define REP_MAX_TABLES 40
+#define REP_MAX_BLOCKS 256
+#define REP_MAX_FIGURES 48
 #define REP_MAX_SUMMARY 12
 
 typedef struct {
@@ -83,10 +83,17 @@ void rep_cell(rep_table *t, size_t row, size_t col, const char *fmt, ...)
 #endif
     ;
 
+/* A figure block: the figure (file stem, title) appended to the document's list. */
+void rep_add_figure(rep_doc *d, const char *name, const char *title);
+
 /* The summary and, for the paper's vehicle, what is reproduced (report_summary.c). */
 void rep_summary(rep_doc *d, const vds_study *s, const rep_context *c);
 void rep_reproduced(rep_doc *d, const vds_study *s);
 /* The paper's +16.61 % explained (the cap, the split) and the Case I/II readings. */
 void rep_explained(rep_doc *d, const vds_study *s, const rep_context *c);
+/* The time-domain section with its tables and figures, and its bullet of the summary
+ * (report_drive_doc.c). */
+void rep_drive_section(rep_doc *d, const vds_study *s);
+void rep_drive_summary(rep_doc *d, const vds_study *s);
 
 #endif

@@ -39,6 +39,12 @@ static void range_add(value_range *r, double v)
  * ticks, and as many decimals as the step needs (never a repeated label, never "-0"). */
 static void axis_ticks(cli_out *f, char axis, value_range r)
 {
+    report_axis_ticks(f, axis, r.lo, r.hi);
+}
+
+void report_axis_ticks(cli_out *f, char axis, double lo, double hi)
+{
+    const value_range r = {lo, hi};
     if (!(r.hi > r.lo) || !isfinite(r.hi - r.lo))
         return; /* gnuplot's own choice */
     const double raw = (r.hi - r.lo) / 7.0, p = pow(10.0, floor(log10(raw))), m = raw / p;
@@ -100,40 +106,58 @@ static void course_x_axis(cli_out *f, const report_fig_ctx *c, int variant)
  * two formats, with a reset before each, so both files show the same figure. */
 typedef void (*draw_fn)(cli_out *f, const report_fig_ctx *c, int variant);
 
-/* "set title TEXT noenhanced" with TEXT escaped. */
-static void set_title(cli_out *f, const char *text)
+static void set_title(cli_out *f, const char *text) { report_set_title(f, text); }
+
+void report_set_title(cli_out *f, const char *text)
 {
     cli_out_puts(f, "set title ");
     out_gnuplot_string(f, text);
     cli_out_puts(f, " noenhanced\n");
 }
 
-static int figure(const char *cmd, const char *dir, const char *name, const char *title, int w,
-                  int h, draw_fn draw, const report_fig_ctx *c, int variant)
+int report_script_begin(cli_out *f, const char *cmd, const char *dir, const char *name,
+                        const char *title, int w, int h)
 {
     char path[CLI_PATH_MAX], file[160];
     snprintf(file, sizeof file, "%s.gp", name);
-    cli_out f;
     if (cli_join_path(path, sizeof path, dir, file) != 0) {
         fprintf(stderr, "vds %s: %s/%s: path too long\n", cmd, dir, file);
         return VDS_EXIT_IO;
     }
-    if (cli_out_open(&f, cmd, path) != 0)
+    if (cli_out_open(f, cmd, path) != 0)
         return VDS_EXIT_IO;
-    cli_out_printf(&f, "# %s\n# Draws %s.png and %s.svg from the CSV files in this folder.\n"
-                       "# Edit and rerun with: gnuplot %s.gp\n", title, name, name, name);
-    cli_out_printf(&f, "if (!exists(\"vds_output\")) vds_output = '%s'\n", name);
-    cli_out_puts(&f, "do for [ext in \"png svg\"] {\nreset\n");
-    cli_out_printf(&f, "if (ext eq \"png\") { set terminal pngcairo size %d,%d enhanced font "
-                       "'DejaVu Sans,11' linewidth 1.5 } else { set terminal svg size %d,%d "
-                       "enhanced font 'DejaVu Sans,11' linewidth 1.5 background rgb 'white' }\n",
+    cli_out_puts(f, "# "); /* a comment: a line break in it would end it, so none is kept */
+    for (const char *p = title; *p; ++p)
+        cli_out_putc(f, (unsigned char)*p < 0x20 || *p == 0x7f ? ' ' : *p);
+    cli_out_printf(f, "\n# Draws %s.png and %s.svg from the CSV files in this folder.\n"
+                      "# Edit and rerun with: gnuplot %s.gp\n", name, name, name);
+    cli_out_printf(f, "if (!exists(\"vds_output\")) vds_output = '%s'\n", name);
+    cli_out_puts(f, "do for [ext in \"png svg\"] {\nreset\n");
+    cli_out_printf(f, "if (ext eq \"png\") { set terminal pngcairo size %d,%d enhanced font "
+                      "'DejaVu Sans,11' linewidth 1.5 } else { set terminal svg size %d,%d "
+                      "enhanced font 'DejaVu Sans,11' linewidth 1.5 background rgb 'white' }\n",
                    w, h, w, h);
-    cli_out_puts(&f, "set output vds_output.'.'.ext\n");
-    cli_out_puts(&f, "set encoding utf8\nset datafile separator ','\nset grid lc rgb '#dddddd'\n"
-                     "set key outside right top box spacing 1.2\n");
+    cli_out_puts(f, "set output vds_output.'.'.ext\n");
+    cli_out_puts(f, "set encoding utf8\nset datafile separator ','\nset grid lc rgb '#dddddd'\n"
+                    "set key outside right top box spacing 1.2\n");
+    return VDS_EXIT_OK;
+}
+
+int report_script_end(cli_out *f)
+{
+    cli_out_puts(f, "set output\n}\n");
+    return cli_out_close(f);
+}
+
+static int figure(const char *cmd, const char *dir, const char *name, const char *title, int w,
+                  int h, draw_fn draw, const report_fig_ctx *c, int variant)
+{
+    cli_out f;
+    const int code = report_script_begin(&f, cmd, dir, name, title, w, h);
+    if (code != VDS_EXIT_OK)
+        return code;
     draw(&f, c, variant);
-    cli_out_puts(&f, "set output\n}\n");
-    return cli_out_close(&f);
+    return report_script_end(&f);
 }
 
 /* ---- Figs. 2-6: the three sweeps ------------------------------------------------------------ */

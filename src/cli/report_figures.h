@@ -14,6 +14,8 @@
 
 #include <stddef.h>
 
+#include "cli_out.h"
+
 #include "vds/simulate.h"
 #include "vds/study.h"
 
@@ -40,6 +42,20 @@ int report_figure_info(size_t index, char *name, size_t cap, char *title, size_t
 
 /* Writes every figure's script NAME.gp into dir (each atomically). Returns an exit code. */
 int report_write_figure_scripts(const char *cmd, const char *dir, const report_fig_ctx *c);
+
+/* ---- pieces for other figure modules (report_drive_figures.c) -------------------------------- */
+
+/* Opens dir/NAME.gp and writes its head: a loop over PNG and SVG of w x h pixels, CSV data.
+ * The caller writes the plot commands, then report_script_end. Returns an exit code. */
+int report_script_begin(cli_out *f, const char *cmd, const char *dir, const char *name,
+                        const char *title, int w, int h);
+/* Ends the loop and closes the script (atomically). Returns an exit code. */
+int report_script_end(cli_out *f);
+/* "set Ytics STEP" and a format for values in [lo, hi]: a 1-2-5 step, about seven ticks, as
+ * many decimals as the step needs; nothing when the range is empty. */
+void report_axis_ticks(cli_out *f, char axis, double lo, double hi);
+/* "set title TEXT noenhanced" with TEXT escaped (esc_gnuplot). */
+void report_set_title(cli_out *f, const char *text);
 
 /* Runs gnuplot NAME.gp in dir, its pictures going to temporary names that are renamed to
  * NAME.png and NAME.svg when gnuplot succeeds (and removed when it fails). Returns gnuplot's

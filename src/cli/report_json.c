@@ -6,6 +6,7 @@
 #include "cli_common.h"
 #include "cli_out.h"
 #include "outputs.h"
+#include "outputs_drive.h"
 #include "report_writers.h"
 
 static cJSON *comparison_json(const vds_study *s)
@@ -90,6 +91,7 @@ static cJSON *study_json(const vds_study *s, const rep_doc *d, const vds_vehicle
         cJSON_AddItemToObject(json, "monte_carlo", cJSON_DetachItemFromObject(m, "monte_carlo"));
         cJSON_Delete(m);
     }
+    cJSON_AddItemToObject(json, "time_domain", out_study_drive_json(&s->drive));
     if (s->paper)
         cJSON_AddItemToObject(json, "paper_comparison", comparison_json(s));
     out_warnings_json(json, &s->warnings);

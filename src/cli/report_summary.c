@@ -148,6 +148,7 @@ void rep_summary(rep_doc *d, const vds_study *s, const rep_context *c)
                 "reacted over the wheelbase %s deg.",
                 cli_fixed(v->dF_LR_max_N, 0).s, cli_fixed(v->alpha_max_deg, 3).s,
                 cli_fixed(v->yaw_moment_max_N_m, 0).s, cli_fixed(v->alpha_yaw_deg, 3).s);
+    rep_drive_summary(d, s);
     if (s->warnings.n) {
         char codes[REP_TEXT] = "";
         for (size_t k = 0; k < s->warnings.n; ++k)

@@ -32,7 +32,7 @@ check 0 optimize --norm none --u-min 3
 check 0 simulate --distance 30 --json --csv "$out/sim.csv"
 check 0 simulate --distance 10 --runs 3 --threads 2 --json
 check 0 simulate --terrain data/mud-patch.json --distance 20
-check 0 report --out "$out/report" --distance 10 --runs 2 --no-figures --quiet
+check 0 report --out "$out/report" --distance 10 --runs 2 --no-figures --quiet --drive-distance 3
 check 2 eval --vehicle tests/data/bad-mu.json --ratios 1,1
 check 3 eval --vehicle tests/data/stuck.json --ratios 4,4 --json
 check 1 optimize --norm rubber

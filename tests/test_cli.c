@@ -538,7 +538,7 @@ static void report_writes_every_file_and_matches_the_commands(void **state)
     static run_result r, s;
     char dir[256];
     snprintf(dir, sizeof dir, "%s", tmp("report"));
-    runf(&r, "report --out %s --distance 20 --runs 3 --points 101", dir);
+    runf(&r, "report --out %s --distance 20 --runs 3 --points 101 --drive-distance 20", dir);
     if (r.code != 0)
         fail_msg("vds report exited %d: %s", r.code, r.err);
     assert_string_equal(r.err, ""); /* no progress: stderr is not a terminal */
@@ -638,7 +638,7 @@ static void report_without_figures_and_errors(void **state)
     static run_result r;
     char dir[256];
     snprintf(dir, sizeof dir, "%s", tmp("report2"));
-    runf(&r, "report --out %s --distance 5 --runs 1 --no-figures --quiet", dir);
+    runf(&r, "report --out %s --distance 5 --runs 1 --no-figures --quiet --no-drive", dir);
     assert_int_equal(r.code, 0);
     assert_true(file_exists(dir, "fig05_mobility_index.gp"));
     assert_false(file_exists(dir, "fig05_mobility_index.png"));
@@ -707,7 +707,7 @@ static void six_wheel_vehicle_through_every_command(void **state)
     assert_null(strstr(r.out, "front axle"));
     char dir[256];
     snprintf(dir, sizeof dir, "%s", tmp("report6"));
-    runf(&r, "report %s --out %s --distance 10 --runs 2 --quiet", veh, dir);
+    runf(&r, "report %s --out %s --distance 10 --runs 2 --quiet --drive-distance 5", veh, dir);
     assert_int_equal(r.code, 0);
     assert_true(file_exists(dir, "fig11_vds_forces_slippage_1s.png"));
     remove_tree(dir);
@@ -801,7 +801,7 @@ static void stdout_errors_give_exit_4(void **state)
     run("--help > /dev/full", &r);
     assert_int_equal(r.code, 4);
     assert_non_null(strstr(r.err, "vds: standard output: cannot write: No space left on device"));
-    run("report --out /dev/full/x --distance 5 --runs 1 --no-figures", &r);
+    run("report --out /dev/full/x --distance 5 --runs 1 --no-figures --no-drive", &r);
     assert_int_equal(r.code, 4);
     assert_message(&r, "report", "--out");
     run("sweep --case I --csv /dev/full", &r);
@@ -1103,7 +1103,7 @@ static void your_vehicle_your_report(void **state)
     char dir[256];
     snprintf(dir, sizeof dir, "%s", tmp("report8"));
     runf(&r, "report --vehicle %s/data/example-8x8.json --axles 1,2:3,4 --out %s --distance 5 "
-             "--runs 2 --points 41 --no-figures --quiet", VDS_SOURCE_DIR, dir);
+             "--runs 2 --points 41 --no-figures --quiet --drive-distance 5", VDS_SOURCE_DIR, dir);
     assert_int_equal(r.code, 0);
     static char md[1 << 18];
     char path[512];
@@ -1137,7 +1137,7 @@ static void your_vehicle_your_report(void **state)
     remove_tree(dir);
     /* axle-equivalent wheels have no left and right: Eq. (31) does not apply, and says so */
     runf(&r, "report --vehicle %s/data/paper-2x-axle.json --out %s --distance 5 --runs 1 "
-             "--points 41 --no-figures --quiet", VDS_SOURCE_DIR, dir);
+             "--points 41 --no-figures --quiet --drive-distance 5", VDS_SOURCE_DIR, dir);
     assert_int_equal(r.code, 0);
     snprintf(path, sizeof path, "%s/report.md", dir);
     f = fopen(path, "r");
@@ -1146,11 +1146,16 @@ static void your_vehicle_your_report(void **state)
     assert_non_null(strstr(md, "no axle has a left and a right wheel (axle-equivalent wheels), so "
                                "Eq. (31) does not apply"));
     assert_non_null(strstr(md, "| vds | 1: n/a / 2: n/a | 0 | n/a | n/a |"));
+    /* no tread, wheelbase or cornering stiffness: no time-domain vehicle, and the report says why */
+    assert_non_null(strstr(md, "\nNot run: vehicle paper-axle-equivalent: vds drive needs "
+                               "geometry.tread_m"));
+    assert_non_null(strstr(md, "- Time domain: not run (vehicle paper-axle-equivalent: vds drive "
+                               "needs geometry.tread_m"));
     remove_tree(dir);
     run("simulate --distance 5 --vehicle " VDS_SOURCE_DIR "/data/paper-2x-axle.json", &r);
     assert_null(strstr(r.out, "per axle"));
     runf(&r, "report --vehicle %s/data/example-6x6.json --compare-paper --out %s --distance 5 "
-             "--runs 1 --points 41 --no-figures --quiet", VDS_SOURCE_DIR, dir);
+             "--runs 1 --points 41 --no-figures --quiet --no-drive", VDS_SOURCE_DIR, dir);
     assert_int_equal(r.code, 0);
     snprintf(path, sizeof path, "%s/report.json", dir);
     rep = read_json_file(path);
@@ -1168,7 +1173,7 @@ static void the_paper_report_says_what_is_reproduced(void **state)
     static run_result r;
     char dir[256];
     snprintf(dir, sizeof dir, "%s", tmp("reportp"));
-    runf(&r, "report --out %s --distance 20 --runs 2 --points 101", dir);
+    runf(&r, "report --out %s --distance 20 --runs 2 --points 101 --no-drive", dir);
     assert_int_equal(r.code, 0);
     char path[512];
     snprintf(path, sizeof path, "%s/report.json", dir);
@@ -1283,6 +1288,9 @@ static void option_errors_name_the_option_and_what_is_allowed(void **state)
         {"sweep", "sweep --case I --points 2", "option --points: value '2' is not allowed; allowed: a whole number from 3 to 1e6"},
         {"report", "report --runs 0", "option --runs: value '0' is not allowed"},
         {"report", "report --quiet=1", "option --quiet takes no value"},
+        {"report", "report --drive-distance 0", "option --drive-distance: value 0 is out of range; allowed: 0 < value <= 1e5"},
+        {"report", "report --drive-circle 1", "option --drive-circle: value 1 is out of range; allowed: 2 <= value <= 1e6"},
+        {"report", "report --drive-speed 31", "option --drive-speed: value 31 is out of range; allowed: 0 < value <= 30"},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
         run(cases[k].args, &r);
@@ -1299,7 +1307,7 @@ static void option_errors_name_the_option_and_what_is_allowed(void **state)
     char longdir[4200];
     memset(longdir, 'a', sizeof longdir - 1);
     longdir[sizeof longdir - 1] = '\0';
-    snprintf(args, sizeof args, "report --out %s --distance 5 --runs 1 --no-figures", longdir);
+    snprintf(args, sizeof args, "report --out %s --distance 5 --runs 1 --no-figures --no-drive", longdir);
     run(args, &r);
     assert_int_equal(r.code, 4);
     assert_message(&r, "report", "option --out: 'aaaa");
@@ -1470,7 +1478,7 @@ static void failed_writes_leave_the_previous_files(void **state)
     /* the report folder: a rerun that fails keeps every file of the previous run */
     char dir[256];
     snprintf(dir, sizeof dir, "%s", tmp("kept-report"));
-    runf(&r, "report --out %s --distance 5 --runs 2 --no-figures --quiet", dir);
+    runf(&r, "report --out %s --distance 5 --runs 2 --no-figures --quiet --drive-distance 5", dir);
     assert_int_equal(r.code, 0);
     static char md[1 << 18], sweep[1 << 18];
     char path[512];
@@ -1480,7 +1488,7 @@ static void failed_writes_leave_the_previous_files(void **state)
     snprintf(sweep, sizeof sweep, "%s", slurp(path));
     assert_true(strlen(md) < sizeof md - 1 && strlen(sweep) < sizeof sweep - 1);
     snprintf(line, sizeof line, "ulimit -f 16; '%s' report --out '%s' --distance 8 --runs 3 "
-                                "--points 2001 --no-figures --quiet", VDS_BINARY, dir);
+                                "--points 2001 --no-figures --quiet --drive-distance 5", VDS_BINARY, dir);
     run_line(line, &r);
     assert_int_equal(r.code, 4);
     assert_message(&r, "report", "cannot write: File too large");
@@ -1489,6 +1497,119 @@ static void failed_writes_leave_the_previous_files(void **state)
     snprintf(path, sizeof path, "%s/sweep-case-III.csv", dir);
     assert_string_equal(slurp(path), sweep);
     assert_int_equal(count_prefixed(dir, "."), 2); /* only . and .. */
+    remove_tree(dir);
+}
+
+/* The report's time-domain part: a table per place and mode with every driveline, its numbers
+ * the objects vds drive --json prints for the same run and what the mode holds equal, figures
+ * drawn from their own data files; --no-drive skips it. */
+static void report_time_domain_is_vds_drive(void **state)
+{
+    (void)state;
+    static run_result r, s;
+    char dir[256], path[512];
+    snprintf(dir, sizeof dir, "%s", tmp("report-td"));
+    runf(&r, "report --out %s --distance 5 --runs 1 --points 21 --drive-distance 15 "
+             "--drive-speed 3 --drive-power 45000 --drive-circle 20 --quiet", dir);
+    if (r.code != 0)
+        fail_msg("vds report exited %d: %s", r.code, r.err);
+    snprintf(path, sizeof path, "%s/report.json", dir);
+    cJSON *rep = read_json_file(path);
+    assert_non_null(rep);
+    const cJSON *td = cJSON_GetObjectItem(rep, "time_domain");
+    assert_true(cJSON_IsTrue(cJSON_GetObjectItem(td, "available")));
+    assert_close(num(td, "distance_m"), 15, 0);
+    assert_close(num(td, "speed_m_s"), 3, 0);
+    assert_close(num(td, "power_W"), 45000, 0);
+    assert_close(num(td, "circle_radius_m"), 20, 0);
+    const cJSON *places = cJSON_GetObjectItem(td, "places");
+    assert_int_equal(cJSON_GetArraySize(places), 2); /* no --terrain: nsl only */
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    static char md[1 << 20];
+    snprintf(md, sizeof md, "%s", slurp(path));
+    static const char *const place[2][2] = {{"nsl-straight", "straight"}, {"nsl-circle", "circle:20"}};
+    static const char *const mode[3][2] = {{"fixed-omega0", "--mode fixed-omega0"},
+                                           {"speed", "--mode speed --speed 3"},
+                                           {"power", "--mode power:45000"}};
+    for (int p = 0; p < 2; ++p)
+        for (int m = 0; m < 3; ++m) {
+            char args[256];
+            snprintf(args, sizeof args, "drive --preset paper-4x4 --course %s --distance 15 "
+                                        "--no-steady --json %s", place[p][1], mode[m][1]);
+            run(args, &s);
+            assert_int_equal(s.code, 0);
+            cJSON *drive = cJSON_Parse(s.out);
+            assert_non_null(drive);
+            const cJSON *in_report = cJSON_GetObjectItem(
+                cJSON_GetObjectItem(cJSON_GetObjectItem(places, place[p][0]), "modes"), mode[m][0]);
+            assert_non_null(in_report);
+            assert_string_equal(cJSON_GetObjectItem(in_report, "holds_equal")->valuestring,
+                                cJSON_GetObjectItem(cJSON_GetObjectItem(drive, "mode"), "holds_equal")->valuestring);
+            const cJSON *want = cJSON_GetObjectItem(drive, "drivelines");
+            const cJSON *got = cJSON_GetObjectItem(in_report, "drivelines");
+            assert_int_equal(cJSON_GetArraySize(want), 8);
+            assert_int_equal(cJSON_GetArraySize(got), 8);
+            /* the table of this place and mode, every driveline a row with its V_mean */
+            char title[128];
+            snprintf(title, sizeof title, "**Terrain nsl, %s: mode %s**", place[p][1], mode[m][0]);
+            const char *at = strstr(md, title);
+            if (!at)
+                fail_msg("report.md lacks the table %s", title);
+            const char *end = strstr(at + strlen(title), "\n**");
+            for (const cJSON *e = want->child; e; e = e->next) {
+                if (!cJSON_Compare(e, cJSON_GetObjectItem(got, e->string), 1))
+                    fail_msg("%s %s %s: the report's object differs from vds drive's", place[p][0],
+                             mode[m][0], e->string);
+                char row[160];
+                snprintf(row, sizeof row, "\n| %s | yes | %.4f |", e->string, num(e, "V_mean_m_s"));
+                const char *hit = strstr(at, row);
+                if (!hit || (end && hit > end))
+                    fail_msg("the table %s lacks the row %s", title, row + 1);
+            }
+            cJSON_Delete(drive);
+        }
+    const cJSON *sum = cJSON_GetObjectItem(rep, "summary");
+    int said = 0;
+    for (int k = 0; k < cJSON_GetArraySize(sum); ++k)
+        said += strstr(cJSON_GetArrayItem(sum, k)->valuestring, "Time domain (vds drive, 15 m") != NULL;
+    assert_int_equal(said, 1);
+    cJSON_Delete(rep);
+    assert_non_null(strstr(md, "**Terrain nsl, circle:20: the vds driveline's estimator**"));
+    static const char *const figs[] = {"drive_nsl_straight_speed", "drive_nsl_straight_slip",
+                                       "drive_nsl_straight_torque", "drive_nsl_circle_speed",
+                                       "drive_nsl_circle_slip", "drive_nsl_circle_torque",
+                                       "drive_nsl_circle_path"};
+    for (size_t k = 0; k < sizeof figs / sizeof figs[0]; ++k)
+        for (int e = 0; e < 3; ++e) {
+            static const char *const ext[] = {".gp", ".png", ".svg"};
+            char name[128];
+            snprintf(name, sizeof name, "%s%s", figs[k], ext[e]);
+            if (!file_exists(dir, name))
+                fail_msg("missing %s", name);
+        }
+    assert_false(file_exists(dir, "drive_nsl_straight_path.gp")); /* a path on the circle only */
+    assert_true(file_exists(dir, "drive-nsl-circle-vds.csv"));
+    assert_true(file_exists(dir, "drive-nsl-straight-tcs.csv"));
+    assert_false(file_exists(dir, "drive-nsl-circle-open.csv")); /* not a figure driveline */
+    snprintf(path, sizeof path, "%s/drive-drivelines.csv", dir);
+    size_t lines = 0;
+    for (const char *c = slurp(path); *c; ++c)
+        lines += *c == '\n';
+    assert_int_equal(lines, 1 + 2 * 3 * 8);
+    remove_tree(dir);
+    runf(&r, "report --out %s --distance 5 --runs 1 --points 21 --no-figures --quiet --no-drive", dir);
+    assert_int_equal(r.code, 0);
+    snprintf(path, sizeof path, "%s/report.md", dir);
+    assert_non_null(strstr(slurp(path), "## The time-domain vehicle: every driveline in time (vds "
+                                        "drive)\n\nNot run (--no-drive).\n"));
+    assert_false(file_exists(dir, "drive-drivelines.csv"));
+    assert_false(file_exists(dir, "drive_nsl_straight_speed.gp"));
+    snprintf(path, sizeof path, "%s/report.json", dir);
+    rep = read_json_file(path);
+    td = cJSON_GetObjectItem(rep, "time_domain");
+    assert_true(cJSON_IsFalse(cJSON_GetObjectItem(td, "enabled")));
+    assert_true(cJSON_IsFalse(cJSON_GetObjectItem(td, "available")));
+    cJSON_Delete(rep);
     remove_tree(dir);
 }
 
@@ -1509,7 +1630,7 @@ static void report_runs_no_code_from_a_terrain_name(void **state)
           " \"radius_factor\": {\"process\": \"gauss-markov\", \"mean\": 1.0, \"std\": 0.01,"
           " \"correlation_length_m\": 1.0, \"min\": 0.9, \"max\": 1.1}}\n", f);
     fclose(f);
-    runf(&r, "report --terrain %s --out %s --distance 5 --runs 2 --quiet", terrain, dir);
+    runf(&r, "report --terrain %s --out %s --distance 5 --runs 2 --quiet --drive-distance 5", terrain, dir);
     if (r.code != 0 && r.code != 2)
         fail_msg("vds report exited %d: %s", r.code, r.err);
     snprintf(pwned, sizeof pwned, "%s/PWNED", dir);
@@ -1519,6 +1640,8 @@ static void report_runs_no_code_from_a_terrain_name(void **state)
         char path[300];
         snprintf(path, sizeof path, "%s/fig08_peak_friction_1s.png", dir);
         assert_int_equal(stat(path, &st), 0); /* gnuplot did run the script */
+        snprintf(path, sizeof path, "%s/drive_terrain_circle_path.png", dir);
+        assert_int_equal(stat(path, &st), 0); /* and the time-domain ones on that terrain */
         snprintf(path, sizeof path, "%s/report.html", dir);
         /* the name is text in the HTML: its quotes escaped, its newlines spaces */
         assert_non_null(strstr(slurp(path), "terrain x&quot; system(&quot;touch PWNED&quot;) set title &quot;,"));
@@ -1550,6 +1673,7 @@ int main(void)
         cmocka_unit_test(text_outputs_have_no_negative_zero),
         cmocka_unit_test(failed_writes_leave_the_previous_files),
         cmocka_unit_test(report_runs_no_code_from_a_terrain_name),
+        cmocka_unit_test(report_time_domain_is_vds_drive),
         cmocka_unit_test(eval_overrides_match_the_library),
         cmocka_unit_test(eval_drivelines_and_motor_limits),
         cmocka_unit_test(sweep_axle_groups_on_6x6_and_8x8),

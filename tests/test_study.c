@@ -24,6 +24,8 @@ static int setup(void **state)
     cfg.runs = 3;
     cfg.threads = 2;
     cfg.points = 101;
+    cfg.drive.distance_m = 8.0;
+    cfg.drive.seed = 77; /* the study drives on its course's seed */
     return vds_study_run(&veh, &ter, &cfg, NULL, &study) == VDS_OK ? 0 : -1;
 }
 
@@ -280,6 +282,7 @@ static void a_vehicle_of_ones_own(void **state)
     cfg.points = 41;
     cfg.group[0] = 3u; /* axles 1, 2 as u_1 */
     cfg.group[1] = 12u; /* axles 3, 4 as u_2 */
+    cfg.drive.enabled = 0;
     vds_study s;
     assert_int_equal(vds_study_run(&v, &ter, &cfg, NULL, &s), VDS_OK);
     assert_false(s.paper);
@@ -318,6 +321,45 @@ static void a_vehicle_of_ones_own(void **state)
     assert_int_equal(vds_study_run(&v, &ter, &cfg, NULL, &s), VDS_ERR_CONFIG);
 }
 
+/* The study's time-domain part is vds_study_drive_run on the course's seed and the study's
+ * threads (test_study_drive.c checks that part against vds drive's runs). */
+static void the_study_drives_in_time(void **state)
+{
+    (void)state;
+    const vds_study_drive *d = &study.drive;
+    assert_true(d->available);
+    assert_int_equal(d->config.seed, study.config.course.seed);
+    assert_int_equal(d->config.seed, 1ul);
+    assert_int_equal(d->config.threads, 2);
+    assert_int_equal(d->n_places, 2); /* no terrain of its own asked for */
+    vds_study_drive_config c = vds_study_drive_config_default();
+    c.distance_m = 8.0;
+    c.seed = 1;
+    vds_study_drive again;
+    char err[VDS_ERRMSG_LEN];
+    assert_int_equal(vds_study_drive_run(&veh, NULL, &c, &again, err), VDS_OK);
+    const int k = vds_driveline_index("vds");
+    assert_true(k >= 0);
+    for (size_t p = 0; p < 2; ++p)
+        for (size_t m = 0; m < VDS_STUDY_DRIVE_N_MODES; ++m) {
+            const vds_drive_metrics *a = &d->place[p].mode[m].metrics[k];
+            const vds_drive_metrics *b = &again.place[p].mode[m].metrics[k];
+            assert_close(a->V_mean_m_s, b->V_mean_m_s, 0.0);
+            assert_close(a->energy_Wh_per_km, b->energy_Wh_per_km, 0.0);
+        }
+    vds_study_drive_free(&again);
+    vds_study s; /* disabled: recorded, not run */
+    vds_study_config cfg = vds_study_config_default();
+    cfg.course.distance_m = 3.0;
+    cfg.runs = 1;
+    cfg.points = 21;
+    cfg.drive.enabled = 0;
+    assert_int_equal(vds_study_run(&veh, &ter, &cfg, NULL, &s), VDS_OK);
+    assert_false(s.drive.config.enabled);
+    assert_false(s.drive.available);
+    vds_study_free(&s);
+}
+
 static void invalid_studies_are_refused(void **state)
 {
     (void)state;
@@ -343,6 +385,7 @@ int main(void)
         cmocka_unit_test(monte_carlo_runs_are_the_seeds),
         cmocka_unit_test(the_explanation_follows_from_its_formulas),
         cmocka_unit_test(a_vehicle_of_ones_own),
+        cmocka_unit_test(the_study_drives_in_time),
         cmocka_unit_test(invalid_studies_are_refused),
     };
     return cmocka_run_group_tests(tests, setup, teardown);

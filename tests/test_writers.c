@@ -18,6 +18,8 @@
 #include "cli_out.h"
 #include "escape.h"
 #include "outputs.h"
+#include "outputs_drive.h"
+#include "report_drive_figures.h"
 #include "report_figures.h"
 #include "vds/study.h"
 
@@ -443,6 +445,91 @@ static void gnuplot_runs_no_code_from_names(void **state)
         vds_study_sweep_free(&sweeps[k]);
 }
 
+/* The time-domain figures (report_drive_figures.c) with hostile vehicle, wheel and terrain
+ * names: the scripts and their data are written (one per figure, every series column found by
+ * its exact name), and, where gnuplot exists, drawn without running anything. */
+static void drive_figures_run_no_code_from_names(void **state)
+{
+    (void)state;
+    char dir[128];
+    snprintf(dir, sizeof dir, "%s/gpd_XXXXXX", tmp_dir);
+    assert_non_null(mkdtemp(dir));
+    vds_vehicle_spec veh = hostile_vehicle();
+    /* the first wheel's name is in the slip figure's title: a backquoted command and a quote */
+    snprintf(veh.info[0].name, sizeof veh.info[0].name, "`touch PWNED`'\n@x");
+    vds_terrain_spec ter;
+    assert_int_equal(vds_terrain_preset("nsl", &ter), 0);
+    snprintf(ter.name, sizeof ter.name, "%s", payload);
+    vds_study_drive_config c = vds_study_drive_config_default();
+    c.distance_m = 3.0;
+    c.own_terrain = 1;
+    c.threads = 1;
+    vds_study_drive d;
+    char err[VDS_ERRMSG_LEN];
+    assert_int_equal(vds_study_drive_run(&veh, &ter, &c, &d, err), VDS_OK);
+    assert_true(d.available);
+    assert_int_equal(report_write_drive_data("test", dir, &d), 0);
+    assert_int_equal(report_write_drive_figure_scripts("test", dir, &d), 0);
+    assert_int_equal(report_drive_figure_count(&d), 3 + 4 + 3 + 4); /* paths on the circles */
+    char path[512];
+    for (size_t k = 0; k < report_drive_figure_count(&d); ++k) {
+        char name[128], title[200];
+        assert_int_equal(report_drive_figure_info(&d, k, name, sizeof name, title, sizeof title), 0);
+        snprintf(path, sizeof path, "%s/%s.gp", dir, name);
+        char *gp = read_all(path);
+        assert_non_null(gp);
+        assert_null(strstr(gp, "\nsystem(")); /* the payload's line break did not get through */
+        assert_null(strstr(gp, "\n@x"));
+        free(gp);
+    }
+    assert_int_equal(report_drive_figure_info(&d, report_drive_figure_count(&d), path, 8, path, 8), -1);
+    /* the series file's header: the columns the scripts address hold what they say */
+    snprintf(path, sizeof path, "%s/drive-terrain-circle-vds.csv", dir);
+    char *text = read_all(path);
+    assert_non_null(text);
+    static char head[256][160], row[256][160];
+    const char *p = text;
+    const size_t nh = csv_record(&p, head, 256), nr = csv_record(&p, row, 256);
+    assert_int_equal(nh, nr);
+    assert_int_equal(nh, 2 + vds_drive_series_columns(4));
+    assert_string_equal(head[0], "driveline");
+    assert_string_equal(row[0], "vds");
+    assert_string_equal(head[out_drive_series_column(&d.vehicle, -1, "s_m") - 1], "s_m");
+    for (size_t i = 0; i < 4; ++i) {
+        char want[160];
+        snprintf(want, sizeof want, "%s_T_N_m", veh.info[i].name);
+        assert_string_equal(head[out_drive_series_column(&d.vehicle, (int)i, "T_N_m") - 1], want);
+    }
+    assert_int_equal(out_drive_series_column(&d.vehicle, 4, "T_N_m"), 0);
+    assert_int_equal(out_drive_series_column(&d.vehicle, -1, "no_such_column"), 0);
+    free(text);
+    if (!have_gnuplot()) {
+        vds_study_drive_free(&d);
+        print_message("SKIPPED: gnuplot is not installed (scripts/deps.sh installs gnuplot-nox)\n");
+        skip();
+    }
+    for (size_t k = 0; k < report_drive_figure_count(&d); ++k) {
+        char name[128], title[200];
+        assert_int_equal(report_drive_figure_info(&d, k, name, sizeof name, title, sizeof title), 0);
+        const int rc = report_run_gnuplot(dir, name);
+        if (rc != 0)
+            fail_msg("gnuplot failed (%d) on %s/%s.gp", rc, dir, name);
+        snprintf(path, sizeof path, "%s/%s.png", dir, name);
+        assert_true(exists(path));
+    }
+    snprintf(path, sizeof path, "%s/PWNED", dir);
+    assert_false(exists(path));
+    vds_study_drive_free(&d);
+    /* the control: a backquote in a naive double-quoted title does run */
+    snprintf(path, sizeof path, "%s/naive.gp", dir);
+    write_all(path, "set terminal dumb\nset output '/dev/null'\nset title \"`touch PWNED`\"\n");
+    char cmd[700];
+    snprintf(cmd, sizeof cmd, "cd '%s' && gnuplot naive.gp >/dev/null 2>&1", dir);
+    (void)system(cmd);
+    snprintf(path, sizeof path, "%s/PWNED", dir);
+    assert_true(exists(path));
+}
+
 /* ---- atomic files ------------------------------------------------------------------------------ */
 
 static void atomic_file_replaces_the_previous_one_whole(void **state)
@@ -575,6 +662,7 @@ int main(void)
         cmocka_unit_test(series_csv_header_survives_hostile_wheel_names),
         cmocka_unit_test(envelope_is_every_step_of_each_bin),
         cmocka_unit_test(gnuplot_runs_no_code_from_names),
+        cmocka_unit_test(drive_figures_run_no_code_from_names),
         cmocka_unit_test(atomic_file_replaces_the_previous_one_whole),
         cmocka_unit_test(failed_write_leaves_the_previous_file_and_no_temporary),
         cmocka_unit_test(links_are_written_through),

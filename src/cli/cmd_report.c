@@ -15,7 +15,6 @@
 #include "escape.h"
 #include "commands.h"
 #include "outputs.h"
-#include "outputs_drive.h"
 #include "report_doc.h"
 #include "report_drive_figures.h"
 #include "report_figures.h"
@@ -86,7 +85,8 @@ static const cli_exit_doc report_exits[] = {
     {1, cli_exit_usage},
     {2, cli_exit_input},
     {3, "a driveline cannot move on the course at all (immobilized or infeasible at every "
-        "step); the report is written"},
+        "step); the report is written (the time-domain part reports its runs and does not "
+        "change the exit code)"},
     {4, "a file cannot be read or written (the previous files stay as they were), out of "
         "memory, or gnuplot missing or failing (install gnuplot-nox, or use --no-figures)"},
 };
@@ -119,33 +119,6 @@ static int path_in(const char *dir, const char *name, char *path, size_t cap)
     return VDS_EXIT_IO;
 }
 
-/* The time-domain part's table and the series its figures draw, one file per driveline. */
-static int write_drive_data(const char *dir, const vds_study_drive *d)
-{
-    char path[CLI_PATH_MAX], name[160];
-    if (!d->available)
-        return VDS_EXIT_OK;
-    int code = path_in(dir, "drive-drivelines.csv", path, sizeof path);
-    if (code == VDS_EXIT_OK)
-        code = out_study_drive_csv("report", path, d);
-    for (size_t p = 0; p < d->n_places && code == VDS_EXIT_OK; ++p) {
-        const vds_study_drive_place *pl = &d->place[p];
-        const unsigned mask = report_drive_figure_drivelines(d, pl);
-        size_t m = 0;
-        while (m + 1 < VDS_STUDY_DRIVE_N_MODES && pl->mode[m].config.mode != d->config.figure_mode)
-            ++m;
-        for (size_t k = 0; k < d->n_drivelines && code == VDS_EXIT_OK; ++k) {
-            if (!((mask >> k) & 1u))
-                continue;
-            report_drive_series_file(pl, k, name, sizeof name);
-            if ((code = path_in(dir, name, path, sizeof path)) == VDS_EXIT_OK)
-                code = out_drive_series_csv("report", path, &d->vehicle, d->config.figure_mode,
-                                            pl->mode[m].series, 1u << k);
-        }
-    }
-    return code;
-}
-
 /* Every CSV file of the folder. */
 static int write_data(const char *dir, const vds_study *s, const vds_vehicle_spec *veh,
                       size_t n_window)
@@ -166,7 +139,7 @@ static int write_data(const char *dir, const vds_study *s, const vds_vehicle_spe
         (code = path_in(dir, "monte-carlo-runs.csv", path, sizeof path)) == VDS_EXIT_OK)
         code = out_runs_csv("report", path, s->mc_runs, s->config.runs);
     if (code == VDS_EXIT_OK)
-        code = write_drive_data(dir, &s->drive);
+        code = report_write_drive_data("report", dir, &s->drive);
     return code;
 }
 

@@ -127,6 +127,36 @@ int report_drive_figure_info(const vds_study_drive *d, size_t index, char *name,
     return 0;
 }
 
+int report_write_drive_data(const char *cmd, const char *dir, const vds_study_drive *d)
+{
+    char path[CLI_PATH_MAX], name[160];
+    if (!d->available)
+        return VDS_EXIT_OK;
+    int code = VDS_EXIT_OK;
+    if (cli_join_path(path, sizeof path, dir, "drive-drivelines.csv") != 0) {
+        fprintf(stderr, "vds %s: %s/drive-drivelines.csv: path too long\n", cmd, dir);
+        return VDS_EXIT_IO;
+    }
+    code = out_study_drive_csv(cmd, path, d);
+    const size_t m = figure_mode_index(d);
+    for (size_t p = 0; p < d->n_places && code == VDS_EXIT_OK; ++p) {
+        const vds_study_drive_place *pl = &d->place[p];
+        const unsigned mask = report_drive_figure_drivelines(d, pl);
+        for (size_t k = 0; k < d->n_drivelines && code == VDS_EXIT_OK; ++k) {
+            if (!((mask >> k) & 1u))
+                continue;
+            report_drive_series_file(pl, k, name, sizeof name);
+            if (cli_join_path(path, sizeof path, dir, name) != 0) {
+                fprintf(stderr, "vds %s: %s/%s: path too long\n", cmd, dir, name);
+                return VDS_EXIT_IO;
+            }
+            code = out_drive_series_csv(cmd, path, &d->vehicle, d->config.figure_mode,
+                                        pl->mode[m].series, 1u << k);
+        }
+    }
+    return code;
+}
+
 /* ---- the scripts ------------------------------------------------------------------------------ */
 
 typedef struct {

@@ -27,6 +27,11 @@ int report_drive_figure_info(const vds_study_drive *d, size_t index, char *name,
 /* Figures of one place (they follow each other, place by place, in the figure indices). */
 size_t report_drive_place_figure_count(const vds_study_drive_place *pl);
 
+/* Writes the data of the part into dir: drive-drivelines.csv (out_study_drive_csv) and the
+ * series of the figures, one file per place and driveline (nothing when the part did not run).
+ * Returns an exit code. */
+int report_write_drive_data(const char *cmd, const char *dir, const vds_study_drive *d);
+
 /* Writes every figure's script into dir (each atomically). Returns an exit code. */
 int report_write_drive_figure_scripts(const char *cmd, const char *dir, const vds_study_drive *d);
 

@@ -166,7 +166,7 @@ static vds_status run_all(vds_study_drive *d, const vds_terrain_spec *const *ter
         for (size_t m = 0; m < VDS_STUDY_DRIVE_N_MODES; ++m)
             for (size_t k = 0; k < d->n_drivelines; ++k)
                 if (d->place[p].mode[m].metrics[k].status == VDS_ERR_NOMEM) {
-                    snprintf(err, VDS_ERRMSG_LEN, "time-domain part: %s",
+                    snprintf(err, VDS_ERRMSG_LEN, "time-domain part: %.480s",
                              d->place[p].mode[m].message[k]);
                     return VDS_ERR_NOMEM;
                 }

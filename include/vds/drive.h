@@ -26,9 +26,25 @@
  *                         power flowing back into the driveline through braking wheels
  *   stuck_events          episodes with |V| < 0.1 m/s for more than 2 s
  *   time_s, path_rms_m    time taken; RMS offset of the reference point from the path
- *   energy_balance_error  (E_motor - dKE - W_res - W_slip - W_lat - W_brake - W_diff) / E_motor
+ *   energy_balance_error  (E_motor - dKE - W_res - W_slip - W_lat - W_brake - W_diff) / E_ref,
+ *                         E_ref = max(E_motor, |dKE| + |W_res| + ... + |W_diff|) (0 when both are 0)
  *   V_steady_m_s          steady speed on uniform soil (the terrain's means): on the same circle,
  *                         else on a straight
+ *
+ * Diverged runs (docs/dynamics.md, "Diverged runs"). Every step is watched: a state that is not
+ * finite, a wheel whose load would be negative (it lifts off: the vehicle tips), a speed far
+ * beyond what the motors can give, more kinetic energy than the start's plus all the motors
+ * gave, or an energy balance that does not close (|residual| > VDS_DRIVE_BALANCE_MAX E_ref plus
+ * the energy the tyres' deflections can hold); at the end every metric must be finite. Such a
+ * run stops there and returns VDS_ERR_NO_CONVERGENCE with a message saying what diverged, when,
+ * the vehicle's values that look wrong and what to change; a run that returns VDS_OK has finite
+ * metrics (energy_Wh_per_km is NAN only when it covered 1 m or less) and a closing balance.
+ *
+ * Pointers: every function returns VDS_ERR_INVALID for a NULL input or output (vds_drive_run_one:
+ * series may be NULL); err (VDS_ERRMSG_LEN bytes) may be NULL, then no message is written. The
+ * free functions accept NULL. Inputs are checked at each entry (vehicle, terrain, course and
+ * configuration, with messages naming the field), so a zeroed or hand-filled struct gives an
+ * error, never a crash.
  *
  * Not part of the real-time core (allocates, uses GSL and OpenMP).
  */
@@ -45,6 +61,17 @@ extern "C" {
 #endif
 
 #define VDS_DRIVE_MAX_DRIVELINES 16
+/** The plant step's range [s]. */
+#define VDS_DRIVE_DT_MIN_S 1e-5
+#define VDS_DRIVE_DT_MAX_S 0.01
+/** The energy balance's bound: |residual| <= VDS_DRIVE_BALANCE_MAX E_ref plus the energy the
+ *  tyres' deflections can hold (docs/dynamics.md, "Diverged runs"). Normal runs close to 1e-6. */
+#define VDS_DRIVE_BALANCE_MAX 0.01
+/** Values a time series may hold per driveline: 2^25 doubles, 256 MiB (a 1000 m run of a 4x4
+ *  sampled every 1 ms takes 1.6e7). */
+#define VDS_DRIVE_SERIES_MAX_VALUES ((size_t)1 << 25)
+/** Most threads vds_drive_monte_carlo takes. */
+#define VDS_DRIVE_MAX_THREADS 1024
 
 /** Progress of one run: the fraction of its distance covered and the simulated time [s]
  *  (called every 1000 steps). */
@@ -54,18 +81,20 @@ typedef struct {
     vds_drive_mode mode;       /**< default fixed-omega0 */
     double speed_m_s;          /**< speed mode: target (> 0) */
     double power_W;            /**< power mode: budget (> 0) */
-    double distance_m;         /**< along the course; default 1000 */
-    double dt_s;               /**< plant step; default 0.001 */
-    double terrain_dx_m;       /**< terrain grid along the tracks; default 0.02 */
+    double distance_m;         /**< along the course, 0 < d <= VDS_COURSE_MAX_M; default 1000 */
+    double dt_s;               /**< plant step, VDS_DRIVE_DT_MIN_S to _MAX_S; default 0.001 */
+    double terrain_dx_m;       /**< terrain grid along the tracks, 0 < dx <= 1 m; default 0.02 */
     unsigned long seed;        /**< terrain seed; default 1 */
     unsigned drivelines;       /**< bit k: registry entry k (vds_drivelines); default all */
     vds_drive_params params;
     vds_steering steering;
     int steady;                /**< 1: also V_steady on uniform soil; default 1 */
-    double steady_max_s;       /**< longest steady-state run; default 200 */
-    double stuck_abort_s;      /**< end a run stuck this long; default 20 */
-    double time_limit_s;       /**< 0: max(120 s, 20 distance / V_start) */
-    double series_every_s;     /**< time series sampling when keep_series; default 0.01 */
+    double steady_max_s;       /**< longest steady-state run, 1 < t <= 1e5 s; default 200 */
+    double stuck_abort_s;      /**< end a run stuck this long, 2 < t <= 1e6 s; default 20 */
+    double time_limit_s;       /**< 0 <= t <= 1e7 s; 0: max(120 s, 20 distance / V_start) */
+    double series_every_s;     /**< time series sampling when keep_series, dt <= every <= 10 s,
+                                    rounded to whole steps (docs/dynamics.md, "Rates");
+                                    default 0.01 */
     int keep_series;
     vds_drive_run_progress_fn progress; /**< single runs only (not Monte Carlo); may be NULL */
     void *progress_ctx;
@@ -114,9 +143,12 @@ typedef struct {
     vds_drive_extra extra[VDS_DRIVE_MAX_EXTRAS];
 } vds_drive_metrics;
 
-/** A time series: n_rows rows of vds_drive_series_columns(n_wheels) values. */
+/** A time series: n_rows rows of vds_drive_series_columns(n_wheels) values, at most
+ *  VDS_DRIVE_SERIES_MAX_VALUES values in all. */
 typedef struct {
     size_t n_rows, n_cols, cap_rows;
+    double every_s;            /**< the interval the rows have: series_every_s rounded to whole
+                                    steps of dt (at least one) */
     double *data;
 } vds_drive_series;
 
@@ -129,11 +161,16 @@ typedef struct {
 } vds_drive_result;
 
 /**
- * The vehicle as vds drive needs it: geometry (tread, wheelbase, cornering stiffness, two or
- * more axles) and dynamics (h_cg, I_z, J, sigma_x, sigma_y, motor time constant) given, and
- * F_sum >= 0. A missing dynamics field is an error naming it, unless reference_dynamics is 1:
- * then the reference values of docs/dynamics.md fill the missing ones (I_z = m (l^2 + B^2) / 12).
- * @return VDS_OK or VDS_ERR_CONFIG (message in err).
+ * The vehicle as vds drive needs it: inside the model's domain (model.h: 2 to VDS_MAX_WHEELS
+ * wheels, each field named when out of range) and vds_vehicle_spec_check, geometry (tread,
+ * wheelbase, cornering stiffness, two or more axles) and dynamics (h_cg, I_z, J, sigma_x,
+ * sigma_y, motor time constant) given, and F_sum >= 0. A missing dynamics field (0) is an error
+ * naming it, unless reference_dynamics is 1: then the reference values of docs/dynamics.md fill
+ * the missing ones (I_z = m (l^2 + B^2) / 12). No physical bound is put on the dynamics beyond
+ * the reader's ranges: values that make a run diverge are reported by the run, with the value
+ * that looks wrong (docs/dynamics.md, "Diverged runs").
+ * @return VDS_OK; VDS_ERR_CONFIG or VDS_ERR_WHEEL_COUNT (message in err); VDS_ERR_INVALID for a
+ *         NULL in or out.
  */
 vds_status vds_drive_prepare_vehicle(const vds_vehicle_spec *in, int reference_dynamics,
                                      vds_vehicle_spec *out, char *err);
@@ -141,7 +178,8 @@ vds_status vds_drive_prepare_vehicle(const vds_vehicle_spec *in, int reference_d
 /**
  * What the configuration's mode holds equal, in one line for every output, e.g. "fixed-omega0:
  * transfer-case speed omega_0 = 38.27 rad/s held for every driveline, resistance F_sum =
- * 13828 N (the paper's setting); compare speed".
+ * 13828 N (the paper's setting); compare speed". A NULL buf (or cap 0) is a no-op; a NULL cfg
+ * or veh gives "".
  */
 void vds_drive_mode_describe(const vds_drive_config *cfg, const vds_vehicle_spec *veh, char *buf,
                              size_t cap);
@@ -149,26 +187,43 @@ void vds_drive_mode_describe(const vds_drive_config *cfg, const vds_vehicle_spec
 /**
  * Checks the vehicle's sensors section against what the vds driveline's estimator can take at
  * cfg's dt (the ground speed's latency at most VDS_EST_MAX_DELAY - 1 estimator samples).
- * VDS_OK (also when cfg does not select vds) or VDS_ERR_INPUT, the message naming the field.
+ * VDS_OK (also when cfg does not select vds) or VDS_ERR_INPUT, the message naming the field;
+ * VDS_ERR_INVALID for a NULL veh or cfg or an invalid sensors section (vds_vehicle_spec_check).
  */
 vds_status vds_drive_check_sensors(const vds_vehicle_spec *veh, const vds_drive_config *cfg,
                                    char *err);
 
-/** Checks a configuration: VDS_OK or VDS_ERR_CONFIG (message in err). */
+/**
+ * Checks a configuration: every field in the range its comment gives (mode one of the three,
+ * drivelines a non-empty subset of the registry, every number finite). VDS_OK, VDS_ERR_CONFIG
+ * (the message names the field, its value and what is allowed) or VDS_ERR_INVALID (NULL cfg).
+ */
 vds_status vds_drive_check_config(const vds_drive_config *cfg, char *err);
 
 /**
  * Runs every selected driveline on the terrain of cfg->seed (and, with cfg->steady, on uniform
- * soil). veh must have passed vds_drive_prepare_vehicle.
- * @return VDS_OK; VDS_IMMOBILIZED if the vehicle cannot move on the nominal soil; an error.
+ * soil), stopping at the first that fails. veh must pass vds_drive_prepare_vehicle's checks
+ * (they are repeated: a vehicle without dynamics is VDS_ERR_CONFIG), ter those of
+ * vds_track_check_spec, course must come from vds_course_make or vds_course_parse and reach
+ * cfg->distance_m.
+ * @return VDS_OK; VDS_IMMOBILIZED (or another physical status of vds_evaluate) if the vehicle
+ *         cannot move on the nominal soil; VDS_MOTOR_LIMITED if the mode's start turns the
+ *         wheels at or above a motor's speed limit; VDS_ERR_NO_CONVERGENCE for a diverged run
+ *         (above); VDS_ERR_CONFIG, VDS_ERR_INVALID, VDS_ERR_NOMEM. The failing driveline's
+ *         metrics hold its status.
  */
 vds_status vds_drive_run(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                          const vds_course *course, const vds_drive_config *cfg,
                          vds_drive_result *res, char *err);
+/** Frees the series of a result (NULL: nothing). */
 void vds_drive_result_free(vds_drive_result *res);
 
 /**
- * One driveline (registry index k) on the terrain of `seed`; series may be NULL.
+ * One driveline (registry index k) on the terrain of `seed`; series may be NULL (else it is
+ * filled every cfg->series_every_s, rounded to whole steps, and freed with
+ * vds_drive_series_free even on failure). Statuses as vds_drive_run; a series that would pass
+ * VDS_DRIVE_SERIES_MAX_VALUES is VDS_ERR_CONFIG, checked at the start for the run's expected
+ * length and again while it grows. m->status is the returned status.
  */
 vds_status vds_drive_run_one(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                              const vds_course *course, const vds_drive_config *cfg, size_t k,
@@ -185,14 +240,18 @@ vds_status vds_drive_steady(const vds_vehicle_spec *veh, const vds_terrain_spec 
                             const vds_course *course, const vds_drive_config *cfg, size_t k,
                             vds_drive_steady_state *out, char *err);
 
-/** vds_drive_steady into m->steady, m->V_steady_m_s (NAN unless converged), m->steady_converged. */
+/** vds_drive_steady into m->steady, m->V_steady_m_s (NAN unless converged), m->steady_converged;
+ *  a failure also sets m->status. The steady run is watched as a run is (VDS_ERR_NO_CONVERGENCE). */
 vds_status vds_drive_steady_metrics(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                                     const vds_course *course, const vds_drive_config *cfg,
                                     size_t k, vds_drive_metrics *m, char *err);
 
-/** Number of columns of a time series for n wheels; name of column j ("" past the end). */
+/** Number of columns of a time series for n wheels (n above VDS_MAX_WHEELS counts as
+ *  VDS_MAX_WHEELS); name of column j ("" past the end, or for a wheel column when veh is NULL;
+ *  a NULL buf or cap 0: nothing written). */
 size_t vds_drive_series_columns(size_t n_wheels);
 void vds_drive_series_column_name(const vds_vehicle_spec *veh, size_t j, char *buf, size_t cap);
+/** Frees a series' rows and zeroes it (NULL: nothing). */
 void vds_drive_series_free(vds_drive_series *s);
 
 /** A mean with its t-interval (GSL's t quantile, as vds simulate). */
@@ -224,6 +283,10 @@ typedef void (*vds_drive_progress_fn)(size_t done, size_t total, void *ctx);
  * task (OpenMP, `threads` threads, 0 = the OpenMP default); per_run[run * n_registry + k] gets the
  * metrics (may be NULL); the summary is aggregated in seed order, so it does not depend on the
  * thread count. The paired reference is `locked` when selected, else the first selected.
+ * runs 1 to 100000, threads 0 to VDS_DRIVE_MAX_THREADS (more threads than tasks are not
+ * started), else VDS_ERR_CONFIG; NULL veh, ter, course, cfg or out: VDS_ERR_INVALID. A failing
+ * task fails the whole: the status and message of the first failing (run, driveline) in seed
+ * order (the same whatever the thread count), e.g. VDS_ERR_NO_CONVERGENCE for a diverged run.
  */
 vds_status vds_drive_monte_carlo(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                                  const vds_course *course, const vds_drive_config *cfg,

@@ -49,6 +49,16 @@ typedef struct {
 } vds_track;
 
 /**
+ * Checks a terrain spec for vds drive: every process inside the ranges of
+ * docs/terrain-file.md (mu_px 0.001 to 5, radius factor 0.5 to 2, k 0.01 to 1000; a constant's
+ * value, a Gauss-Markov process's mean, std, correlation length and clip bounds, every patch),
+ * has_k and rear_in_front_track 0 or 1. VDS_OK, or VDS_ERR_INVALID with the field named in err
+ * (NULL spec or veh; err may be NULL).
+ */
+vds_status vds_track_check_spec(const vds_terrain_spec *spec, const vds_vehicle_spec *veh,
+                                char *err);
+
+/**
  * Samples the terrain for ground coordinates [g_min, g_max] with step dx [m] and seed.
  * @return VDS_OK, VDS_ERR_NOMEM, VDS_ERR_INVALID (bad range).
  */

@@ -14,6 +14,8 @@
 
 void vds_course_free(vds_course *c)
 {
+    if (!c)
+        return;
     free(c->x_m);
     free(c->y_m);
     free(c->psi_rad);
@@ -84,11 +86,24 @@ static double kappa_circle(const void *ctx, double s)
 vds_status vds_course_make(const char *text, double length_m, double margin_m, vds_course *c,
                            char *err)
 {
+    char spare[VDS_ERRMSG_LEN];
+    if (!err)
+        err = spare;
+    if (!c || !text) {
+        snprintf(err, VDS_ERRMSG_LEN, "vds_course_make: the %s is NULL", c ? "course text" : "course");
+        if (c)
+            memset(c, 0, sizeof *c);
+        return VDS_ERR_INVALID;
+    }
     memset(c, 0, sizeof *c);
-    if (!(length_m > 0.0) || !(length_m <= VDS_COURSE_MAX_M) || !(margin_m >= 0.0) ||
-        !(margin_m <= VDS_COURSE_MAX_M)) {
+    if (!(length_m > 0.0) || !(length_m <= VDS_COURSE_MAX_M)) {
         snprintf(err, VDS_ERRMSG_LEN, "course length %g m is out of range; allowed: 0 < length <= %g",
                  length_m, VDS_COURSE_MAX_M);
+        return VDS_ERR_CONFIG;
+    }
+    if (!(margin_m >= 0.0) || !(margin_m <= VDS_COURSE_MAX_M)) {
+        snprintf(err, VDS_ERRMSG_LEN, "course margin %g m is out of range; allowed: 0 <= margin <= %g",
+                 margin_m, VDS_COURSE_MAX_M);
         return VDS_ERR_CONFIG;
     }
     if (strcmp(text, "straight") == 0) {
@@ -132,6 +147,13 @@ vds_status vds_course_make(const char *text, double length_m, double margin_m, v
 
 void vds_course_at(const vds_course *c, double s, double *x, double *y, double *psi, double *kappa)
 {
+    if (!c || c->n < 2 || !c->x_m || !c->y_m || !c->psi_rad || !c->kappa_1_m || !isfinite(s)) {
+        double *out[4] = {x, y, psi, kappa};
+        for (int k = 0; k < 4; ++k)
+            if (out[k])
+                *out[k] = NAN;
+        return;
+    }
     double u = (s - c->s0_m) / c->ds_m;
     u = fmax(0.0, fmin((double)(c->n - 1) - 1e-9, u));
     const size_t j = (size_t)u;
@@ -154,6 +176,11 @@ static double dist2(const vds_course *c, size_t j, double x, double y)
 
 double vds_course_project(const vds_course *c, double x, double y, size_t *hint, double *offset)
 {
+    if (!c || !hint || !offset || c->n < 2 || !c->x_m || !c->y_m || !isfinite(x) || !isfinite(y)) {
+        if (offset)
+            *offset = NAN;
+        return NAN;
+    }
     size_t j = 0;
     if (*hint >= c->n) { /* whole table: the first place (lowest s) as near as the nearest
                            * within a table step (a circle's laps cover the same ground) */

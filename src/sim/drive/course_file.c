@@ -10,6 +10,7 @@
 #include "vds/drive_course.h"
 
 #define COURSE_MAX_POINTS 10000
+#define COURSE_MIN_SPACING_M 0.1 /* waypoints; compared with a tolerance of 1e-9 m */
 #define PI 3.14159265358979323846
 
 typedef struct {
@@ -87,7 +88,7 @@ static vds_status from_curvature(jr_ctx *jc, const cJSON *arr, double length_m, 
                 if (!(s[j] > s[j - 1])) {
                     char p[64];
                     snprintf(p, sizeof p, "curvature[%zu].s_m", j);
-                    jr_fail(jc, p, "value %g; allowed: above the previous point's %g", s[j], s[j - 1]);
+                    jr_fail(jc, p, "value %.17g; allowed: above the previous point's %.17g", s[j], s[j - 1]);
                     ok = 0;
                 }
             if (ok && (st = course_alloc(c, length_m, margin_m)) == VDS_OK)
@@ -145,12 +146,13 @@ static vds_status from_waypoints(jr_ctx *jc, const cJSON *arr, double length_m, 
         if (read_pairs(jc, arr, "waypoints", "x_m", "y_m", -VDS_COURSE_MAX_M, VDS_COURSE_MAX_M,
                        -VDS_COURSE_MAX_M, VDS_COURSE_MAX_M, 2, x, y, &m)) {
             int ok = 1;
+            /* at least 0.1 m apart, up to rounding: 0.2 -> 0.3 is 0.09999999999999998 m */
             for (size_t j = 1; ok && j < m; ++j)
-                if (!(hypot(x[j] - x[j - 1], y[j] - y[j - 1]) >= 0.1)) {
+                if (!(hypot(x[j] - x[j - 1], y[j] - y[j - 1]) >= COURSE_MIN_SPACING_M - 1e-9)) {
                     char p[64];
                     snprintf(p, sizeof p, "waypoints[%zu]", j);
-                    jr_fail(jc, p, "is %.3g m from the previous point; allowed: at least 0.1 m",
-                            hypot(x[j] - x[j - 1], y[j] - y[j - 1]));
+                    jr_fail(jc, p, "is %.9g m from the previous point; allowed: at least %g m",
+                            hypot(x[j] - x[j - 1], y[j] - y[j - 1]), COURSE_MIN_SPACING_M);
                     ok = 0;
                 }
             if (ok && (st = course_alloc(c, length_m, margin_m)) == VDS_OK)
@@ -165,7 +167,24 @@ static vds_status from_waypoints(jr_ctx *jc, const cJSON *arr, double length_m, 
 vds_status vds_course_parse(const char *json, const char *source, double length_m,
                             double margin_m, vds_course *c, char *err)
 {
+    char spare[VDS_ERRMSG_LEN];
+    if (!err)
+        err = spare;
+    if (!c || !json || !source) {
+        snprintf(err, VDS_ERRMSG_LEN, "vds_course_parse: the %s is NULL",
+                 !c ? "course" : !json ? "text" : "source");
+        if (c)
+            memset(c, 0, sizeof *c);
+        return VDS_ERR_INVALID;
+    }
     memset(c, 0, sizeof *c);
+    if (!(length_m > 0.0) || !(length_m <= VDS_COURSE_MAX_M) || !(margin_m >= 0.0) ||
+        !(margin_m <= VDS_COURSE_MAX_M)) {
+        snprintf(err, VDS_ERRMSG_LEN, "course length %g m, margin %g m: out of range; allowed: "
+                 "0 < length <= %g, 0 <= margin <= %g", length_m, margin_m, VDS_COURSE_MAX_M,
+                 VDS_COURSE_MAX_M);
+        return VDS_ERR_CONFIG;
+    }
     jr_ctx jc;
     jr_init(&jc, source, err);
     cJSON *root;

@@ -50,12 +50,14 @@ static int join_axles(vds_diff_tree *t, int w[][VDS_MAX_WHEELS], const size_t *m
 
 vds_status vds_diff_tree_build(const vds_vehicle_spec *veh, double tbr, vds_diff_tree *tree)
 {
+    if (!tree)
+        return VDS_ERR_INVALID;
     memset(tree, 0, sizeof *tree);
-    if (veh->model.n < 2 || veh->model.n > VDS_MAX_WHEELS || !(tbr >= 1.0))
+    if (!veh || veh->model.n < 2 || veh->model.n > VDS_MAX_WHEELS || !(tbr >= 1.0))
         return VDS_ERR_INVALID;
     tree->n_wheels = veh->model.n;
     int w[VDS_MAX_AXLES][VDS_MAX_WHEELS];
-    size_t m[VDS_MAX_AXLES], na = 0;
+    size_t m[VDS_MAX_AXLES], na = 0, placed = 0;
     static const vds_side order[3] = {VDS_SIDE_LEFT, VDS_SIDE_CENTER, VDS_SIDE_RIGHT};
     for (int a = 1; a <= VDS_MAX_AXLES; ++a) {
         m[na] = 0;
@@ -63,10 +65,11 @@ vds_status vds_diff_tree_build(const vds_vehicle_spec *veh, double tbr, vds_diff
             for (size_t i = 0; i < veh->model.n; ++i)
                 if (veh->info[i].axle == a && veh->info[i].side == order[o])
                     w[na][m[na]++] = (int)i;
+        placed += m[na];
         if (m[na] > 0)
             ++na;
     }
-    if (na == 0)
+    if (na == 0 || placed != veh->model.n) /* every wheel on an axle 1 .. VDS_MAX_AXLES, a side */
         return VDS_ERR_INVALID;
     join_axles(tree, w, m, na, tbr);
     return VDS_OK;
@@ -188,6 +191,9 @@ static int correct_states(vds_diff_tree *t, const double *omega)
 double vds_diff_tree_solve(vds_diff_tree *t, const double *c, const double *d, double T_root,
                            double *T, double *omega)
 {
+    if (!t || !c || !d || !T || !omega || t->n_nodes < 1 || t->n_nodes > VDS_MAX_WHEELS ||
+        t->n_wheels > VDS_MAX_WHEELS)
+        return NAN;
     for (int pass = 0;; ++pass) {
         sweep_up(t, c, d);
         sweep_down(t, c, d, T_root, T, omega);
@@ -205,11 +211,15 @@ double vds_diff_tree_solve(vds_diff_tree *t, const double *c, const double *d, d
 
 double vds_diff_tree_root_speed(const vds_diff_tree *t, const double *omega)
 {
+    if (!t || !omega || t->n_nodes < 1 || t->n_nodes > VDS_MAX_WHEELS)
+        return NAN;
     return child_speed(t, 0, omega);
 }
 
 double vds_diff_tree_loss(const vds_diff_tree *t, const double *omega)
 {
+    if (!t || !omega || t->n_nodes > VDS_MAX_WHEELS)
+        return NAN;
     double P = 0.0;
     for (size_t k = 0; k < t->n_nodes; ++k) {
         const vds_diff_node *n = &t->node[k];

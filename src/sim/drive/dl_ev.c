@@ -20,6 +20,7 @@ typedef struct {
     drive_pi cut_pi[VDS_MAX_WHEELS];
     double cut[VDS_MAX_WHEELS];
     double cut_on_s;
+    long response_steps; /* ev-slip: the response delay in loop periods */
 } ev_state;
 
 static vds_status ev_init(ev_state *m, const vds_drive_setup *su, vds_drive_layout *lay,
@@ -46,6 +47,7 @@ static vds_status ev_init(ev_state *m, const vds_drive_setup *su, vds_drive_layo
     m->threshold = su->params->slip_threshold;
     if (slip_limit) {
         const size_t len = (size_t)drive_period_steps(su->params->ev_slip_response_s, m->dt_loop);
+        m->response_steps = (long)len;
         for (size_t i = 0; i < m->n; ++i) {
             if (drive_delay_init(&m->delay[i], len, 0.0) != 0) {
                 snprintf(err, VDS_ERRMSG_LEN, "out of memory");
@@ -82,14 +84,23 @@ static void ev_step(void *state, const vds_drive_view *v, vds_drive_command *cmd
         m->cut_on_s += m->dt;
 }
 
+/* The rates as run (whole steps of dt, docs/dynamics.md "Rates") and ev-slip's cut time. */
 static size_t ev_extras(const void *state, vds_drive_extra *out, size_t cap)
 {
     const ev_state *m = state;
-    if (!m->slip_limit || cap < 1)
-        return 0;
-    snprintf(out[0].name, sizeof out[0].name, "torque_cut_active_time_s");
-    out[0].value = m->cut_on_s;
-    return 1;
+    const struct {
+        const char *name;
+        double value;
+    } x[] = {{"speed_loop_rate_effective_hz", 1.0 / m->dt_loop},
+             {"torque_cut_active_time_s", m->cut_on_s},
+             {"ev_slip_response_effective_s", (double)m->response_steps * m->dt_loop}};
+    const size_t n = m->slip_limit ? 3 : 1;
+    size_t k = 0;
+    for (; k < n && k < cap; ++k) {
+        snprintf(out[k].name, sizeof out[k].name, "%s", x[k].name);
+        out[k].value = x[k].value;
+    }
+    return k;
 }
 
 static void ev_finish(void *state)
@@ -111,7 +122,7 @@ static vds_status ev_slip_init(void *s, const vds_drive_setup *su, vds_drive_lay
 
 const vds_driveline vds_driveline_ev_torque = {
     "ev-torque", "four motors at equal torque (speed loop on the mean wheel speed)",
-    sizeof(ev_state), ev_torque_init, ev_step, NULL, ev_finish};
+    sizeof(ev_state), ev_torque_init, ev_step, ev_extras, ev_finish};
 const vds_driveline vds_driveline_ev_slip = {
     "ev-slip", "four motors at equal torque with per-wheel reactive slip limiting",
     sizeof(ev_state), ev_slip_init, ev_step, ev_extras, ev_finish};

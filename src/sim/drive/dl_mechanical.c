@@ -23,6 +23,7 @@ typedef struct {
     double brake_on_s; /* time with any brake on */
     double brake_max;
     double dt;
+    long response_steps; /* tcs: the response delay in loop periods */
 } mech_state;
 
 /* The speed loop of a motor driving total inertia J_total [kg m^2] at bandwidth f [Hz]. */
@@ -62,6 +63,7 @@ static vds_status mech_init(mech_state *m, const vds_drive_setup *su, vds_drive_
     m->brake_max = su->params->brake_max_N_m;
     if (tcs) {
         const size_t len = (size_t)drive_period_steps(su->params->tcs_response_s, m->dt_loop);
+        m->response_steps = (long)len;
         for (size_t i = 0; i < m->n; ++i) {
             if (drive_delay_init(&m->delay[i], len, 0.0) != 0) {
                 snprintf(err, VDS_ERRMSG_LEN, "out of memory");
@@ -119,14 +121,23 @@ static void mech_step(void *state, const vds_drive_view *v, vds_drive_command *c
         m->brake_on_s += m->dt;
 }
 
+/* The rates as run (whole steps of dt, docs/dynamics.md "Rates") and tcs's brake time. */
 static size_t mech_extras(const void *state, vds_drive_extra *out, size_t cap)
 {
     const mech_state *m = state;
-    if (!m->tcs || cap < 1)
-        return 0;
-    snprintf(out[0].name, sizeof out[0].name, "brake_active_time_s");
-    out[0].value = m->brake_on_s;
-    return 1;
+    const struct {
+        const char *name;
+        double value;
+    } x[] = {{"speed_loop_rate_effective_hz", 1.0 / m->dt_loop},
+             {"brake_active_time_s", m->brake_on_s},
+             {"tcs_response_effective_s", (double)m->response_steps * m->dt_loop}};
+    const size_t n = m->tcs ? 3 : 1;
+    size_t k = 0;
+    for (; k < n && k < cap; ++k) {
+        snprintf(out[k].name, sizeof out[k].name, "%s", x[k].name);
+        out[k].value = x[k].value;
+    }
+    return k;
 }
 
 static void mech_finish(void *state)
@@ -157,13 +168,13 @@ static vds_status tcs_init(void *s, const vds_drive_setup *su, vds_drive_layout 
 
 const vds_driveline vds_driveline_open = {
     "open", "three open differentials (equal torque), central motor", sizeof(mech_state),
-    open_init, mech_step, NULL, mech_finish};
+    open_init, mech_step, mech_extras, mech_finish};
 const vds_driveline vds_driveline_locked = {
     "locked", "all wheels kinematically tied, central motor", sizeof(mech_state), locked_init,
-    mech_step, NULL, mech_finish};
+    mech_step, mech_extras, mech_finish};
 const vds_driveline vds_driveline_lsd = {
     "lsd", "torque-biasing (Torsen) differentials, bias ratio from the vehicle (default 2.5)",
-    sizeof(mech_state), lsd_init, mech_step, NULL, mech_finish};
+    sizeof(mech_state), lsd_init, mech_step, mech_extras, mech_finish};
 const vds_driveline vds_driveline_tcs = {
     "tcs", "open differentials with reactive brake traction control (default 110 ms response)",
     sizeof(mech_state), tcs_init, mech_step, mech_extras, mech_finish};

@@ -35,7 +35,7 @@ typedef struct {
     size_t n;
     long period_est, period_vds, period_loop, period_ground;
     long latency_steps;
-    double dt_loop;
+    double dt_loop, dt;
     gsl_rng *rng;
     vds_sensors sens;
     double theta[VDS_MAX_WHEELS], torque_bias[VDS_MAX_WHEELS];
@@ -76,6 +76,7 @@ static vds_status vds_init(void *state, const vds_drive_setup *su, vds_drive_lay
     o->period_ground = drive_period_steps(1.0 / o->sens.ground_rate_hz, su->dt_s);
     o->latency_steps = lround(su->params->latency_s / su->dt_s);
     o->dt_loop = (double)o->period_loop * su->dt_s;
+    o->dt = su->dt_s;
     if (o->latency_steps / o->period_vds + 1 >= LATENCY_QUEUE) {
         snprintf(err, VDS_ERRMSG_LEN, "vds: latency %.3g s is more than %d control periods",
                  su->params->latency_s, LATENCY_QUEUE - 2);
@@ -267,7 +268,13 @@ static size_t vds_extras(const void *state, vds_drive_extra *out, size_t cap)
              {"estimator_patch_converge_mean_s",
               o->converged ? o->converge_sum / (double)o->converged : 0.0},
              {"estimator_patch_converge_max_s", o->converge_max},
-             {"estimator_patch_not_converged", (double)(o->edges - o->converged)}};
+             {"estimator_patch_not_converged", (double)(o->edges - o->converged)},
+             /* the rates as run: whole steps of dt (docs/dynamics.md, "Rates") */
+             {"encoder_rate_effective_hz", 1.0 / ((double)o->period_est * o->dt)},
+             {"ground_rate_effective_hz", 1.0 / ((double)o->period_ground * o->dt)},
+             {"control_rate_effective_hz", 1.0 / ((double)o->period_vds * o->dt)},
+             {"speed_loop_rate_effective_hz", 1.0 / ((double)o->period_loop * o->dt)},
+             {"latency_effective_s", (double)o->latency_steps * o->dt}};
     size_t k = 0;
     for (; k < sizeof x / sizeof x[0] && k < cap; ++k) {
         snprintf(out[k].name, sizeof out[k].name, "%s", x[k].name);
@@ -291,9 +298,33 @@ static void vds_finish(void *state)
 vds_status vds_drive_check_sensors(const vds_vehicle_spec *veh, const vds_drive_config *cfg,
                                    char *err)
 {
+    char spare[VDS_ERRMSG_LEN];
+    if (!err)
+        err = spare;
+    if (!veh || !cfg) {
+        snprintf(err, VDS_ERRMSG_LEN, "vds_drive_check_sensors: the %s is NULL",
+                 veh ? "configuration" : "vehicle");
+        return VDS_ERR_INVALID;
+    }
     const int k = vds_driveline_index("vds");
     if (k < 0 || !((cfg->drivelines >> k) & 1u))
         return VDS_OK;
+    const vds_sensors *z = &veh->sensors;
+    if (!(z->encoder_rate_hz > 0.0 && isfinite(z->encoder_rate_hz)) ||
+        !(z->ground_latency_s >= 0.0 && isfinite(z->ground_latency_s))) {
+        snprintf(err, VDS_ERRMSG_LEN, "field 'sensors.%s': value %.6g; allowed: finite, %s",
+                 z->encoder_rate_hz > 0.0 && isfinite(z->encoder_rate_hz) ? "ground_latency_s"
+                                                                          : "encoder_rate_hz",
+                 z->encoder_rate_hz > 0.0 && isfinite(z->encoder_rate_hz) ? z->ground_latency_s
+                                                                          : z->encoder_rate_hz,
+                 z->encoder_rate_hz > 0.0 && isfinite(z->encoder_rate_hz) ? ">= 0" : "> 0");
+        return VDS_ERR_INPUT;
+    }
+    if (!(cfg->dt_s >= VDS_DRIVE_DT_MIN_S && cfg->dt_s <= VDS_DRIVE_DT_MAX_S)) {
+        snprintf(err, VDS_ERRMSG_LEN, "invalid drive configuration: dt_s: value %.6g; allowed: %g "
+                 "<= dt_s <= %g s", cfg->dt_s, VDS_DRIVE_DT_MIN_S, VDS_DRIVE_DT_MAX_S);
+        return VDS_ERR_CONFIG;
+    }
     const double dt_est =
         (double)drive_period_steps(1.0 / veh->sensors.encoder_rate_hz, cfg->dt_s) * cfg->dt_s;
     const long samples = lround(veh->sensors.ground_latency_s / dt_est);

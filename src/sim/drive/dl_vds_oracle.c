@@ -15,7 +15,7 @@
 typedef struct {
     size_t n;
     long period_vds, period_loop;
-    double dt_loop;
+    double dt_loop, dt;
     vds_controller ctrl;
     vds_controller_output out;
     drive_pi loop[VDS_MAX_WHEELS];
@@ -35,6 +35,7 @@ static vds_status oracle_init(void *state, const vds_drive_setup *su, vds_drive_
     o->period_vds = drive_period_steps(1.0 / su->params->vds_rate_hz, su->dt_s);
     o->period_loop = drive_period_steps(1.0 / su->params->speed_loop_rate_hz, su->dt_s);
     o->dt_loop = (double)o->period_loop * su->dt_s;
+    o->dt = su->dt_s;
     const vds_normalization norm =
         su->params->vds_norm_auto
             ? (su->mode == VDS_DRIVE_FIXED_OMEGA0 ? VDS_NORM_RATIO_SUM : VDS_NORM_POWER)
@@ -114,13 +115,20 @@ static void oracle_step(void *state, const vds_drive_view *v, vds_drive_command 
 static size_t oracle_extras(const void *state, vds_drive_extra *out, size_t cap)
 {
     const oracle_state *o = state;
-    if (cap < 2)
-        return 0;
-    snprintf(out[0].name, sizeof out[0].name, "controller_updates");
-    out[0].value = (double)o->updates;
-    snprintf(out[1].name, sizeof out[1].name, "controller_held_updates");
-    out[1].value = (double)o->held;
-    return 2;
+    const struct {
+        const char *name;
+        double value;
+    } x[] = {{"controller_updates", (double)o->updates},
+             {"controller_held_updates", (double)o->held},
+             /* the rates as run: whole steps of dt (docs/dynamics.md, "Rates") */
+             {"control_rate_effective_hz", 1.0 / ((double)o->period_vds * o->dt)},
+             {"speed_loop_rate_effective_hz", 1.0 / ((double)o->period_loop * o->dt)}};
+    size_t k = 0;
+    for (; k < sizeof x / sizeof x[0] && k < cap; ++k) {
+        snprintf(out[k].name, sizeof out[k].name, "%s", x[k].name);
+        out[k].value = x[k].value;
+    }
+    return k;
 }
 
 const vds_driveline vds_driveline_vds_oracle = {

@@ -40,12 +40,15 @@ static const vds_driveline *const registry[] = {
 
 const vds_driveline *const *vds_drivelines(size_t *count)
 {
-    *count = sizeof registry / sizeof registry[0];
+    if (count)
+        *count = sizeof registry / sizeof registry[0];
     return registry;
 }
 
 int vds_driveline_index(const char *name)
 {
+    if (!name)
+        return -1;
     for (size_t k = 0; k < sizeof registry / sizeof registry[0]; ++k)
         if (strcmp(registry[k]->name, name) == 0)
             return (int)k;

@@ -9,6 +9,8 @@
 void vds_driver_init(vds_driver *d, vds_drive_mode mode, double target, double omega0_nominal,
                      double V_nominal, double P_nominal, double dt_s)
 {
+    if (!d)
+        return;
     memset(d, 0, sizeof *d);
     d->mode = mode;
     d->target = target;
@@ -44,7 +46,7 @@ void vds_driver_init(vds_driver *d, vds_drive_mode mode, double target, double o
 
 void vds_driver_step(vds_driver *d, long step, double V, double P_motor)
 {
-    if (d->mode == VDS_DRIVE_FIXED_OMEGA0)
+    if (!d || d->mode == VDS_DRIVE_FIXED_OMEGA0 || d->period < 1)
         return;
     d->E_period_J += P_motor * d->dt_s;
     if (step % d->period != 0)

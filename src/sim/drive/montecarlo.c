@@ -8,7 +8,7 @@
 #include <omp.h>
 #endif
 
-#include "vds/drive.h"
+#include "sim_impl.h"
 
 /* Welford's running mean and variance, in the order the values come. */
 typedef struct {
@@ -87,15 +87,27 @@ vds_status vds_drive_monte_carlo(const vds_vehicle_spec *veh, const vds_terrain_
                                  vds_drive_mc_summary *out, vds_drive_progress_fn progress,
                                  void *progress_ctx, char *err)
 {
+    char spare[VDS_ERRMSG_LEN];
+    if (!err)
+        err = spare;
+    if (!out) {
+        snprintf(err, VDS_ERRMSG_LEN, "vds_drive_monte_carlo: the summary is NULL");
+        return VDS_ERR_INVALID;
+    }
     memset(out, 0, sizeof *out);
     out->runs = runs;
     size_t n_dl;
     vds_drivelines(&n_dl);
-    vds_status st = vds_drive_check_config(cfg, err);
+    vds_status st = drive_check_inputs(veh, ter, course, cfg, err);
     if (st != VDS_OK)
         return st;
     if (runs == 0 || runs > 100000) {
         snprintf(err, VDS_ERRMSG_LEN, "Monte Carlo: runs %zu; allowed 1 to 100000", runs);
+        return VDS_ERR_CONFIG;
+    }
+    if (threads < 0 || threads > VDS_DRIVE_MAX_THREADS) {
+        snprintf(err, VDS_ERRMSG_LEN, "Monte Carlo: threads %d; allowed 0 (the OpenMP default) to %d",
+                 threads, VDS_DRIVE_MAX_THREADS);
         return VDS_ERR_CONFIG;
     }
     out->reference = -1;
@@ -121,11 +133,13 @@ vds_status vds_drive_monte_carlo(const vds_vehicle_spec *veh, const vds_terrain_
     c.progress = NULL; /* per task instead (one thread at a time) */
     const long long n_tasks = (long long)(runs * n_sel);
     size_t done = 0;
-    int failed = 0;
+    long long first = n_tasks; /* the first failing task in seed order */
     char first_err[VDS_ERRMSG_LEN] = "";
 #ifdef _OPENMP
-    const int nt = threads > 0 ? threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) reduction(| : failed)
+    int nt = threads > 0 ? threads : omp_get_max_threads();
+    if ((long long)nt > n_tasks)
+        nt = (int)n_tasks;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
 #else
     (void)threads;
 #endif
@@ -138,17 +152,19 @@ vds_status vds_drive_monte_carlo(const vds_vehicle_spec *veh, const vds_terrain_
 #pragma omp critical(vds_drive_progress)
 #endif
         {
-            if (s != VDS_OK && !first_err[0])
-                snprintf(first_err, sizeof first_err, "%s", e);
+            if (s != VDS_OK && t < first) {
+                first = t;
+                snprintf(first_err, sizeof first_err, "seed %lu: %.490s", cfg->seed + r, e);
+            }
             ++done;
             if (progress)
                 progress(done, (size_t)n_tasks, progress_ctx);
         }
-        failed |= s != VDS_OK;
     }
-    if (failed) {
+    if (first < n_tasks) {
         snprintf(err, VDS_ERRMSG_LEN, "%s", first_err);
-        st = VDS_ERR_INVALID;
+        const size_t r = (size_t)first / n_sel, k = sel[(size_t)first % n_sel];
+        st = all[r * n_dl + k].status;
     } else {
         summarize(all, runs, n_dl, cfg->drivelines, out->reference, out);
     }

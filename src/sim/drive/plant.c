@@ -8,11 +8,18 @@
 
 vds_status vds_plant_init(vds_plant *p, const vds_vehicle_spec *veh)
 {
+    if (!p)
+        return VDS_ERR_INVALID;
     memset(p, 0, sizeof *p);
+    if (!veh || vds_vehicle_spec_check(veh) != VDS_OK)
+        return VDS_ERR_INVALID;
     const size_t n = veh->model.n;
     const vds_geometry *g = &veh->geometry;
     const vds_dynamics *d = &veh->dynamics;
-    if (n < 2 || g->n_axles < 2 || !(g->wheelbase_m > 0.0) || !(veh->model.F_sum_N >= 0.0))
+    if (g->n_axles < 2 || !(g->wheelbase_m > 0.0) || !(g->tread_m > 0.0) ||
+        !(g->cornering_stiffness_N_rad > 0.0) || !(veh->model.F_sum_N >= 0.0) ||
+        !(d->yaw_inertia_kg_m2 > 0.0) || !(d->wheel_inertia_kg_m2 > 0.0) || !(d->sigma_x_m > 0.0) ||
+        !(d->sigma_y_m > 0.0) || !(d->h_cg_m > 0.0))
         return VDS_ERR_INVALID;
     p->n = n;
     p->mass_kg = veh->mass_kg;
@@ -84,6 +91,8 @@ vds_status vds_plant_init(vds_plant *p, const vds_vehicle_spec *veh)
 
 void vds_plant_steer(const vds_plant *p, double kappa, double *delta)
 {
+    if (!p || !delta || p->n > VDS_MAX_WHEELS)
+        return;
     for (size_t i = 0; i < p->n; ++i)
         delta[i] = p->steered[i] ? atan2(p->L_m * kappa, 1.0 - p->y_m[i] * kappa) : 0.0;
 }
@@ -99,12 +108,20 @@ static void contact(const vds_plant *p, double Vx, double Vy, double r, size_t i
 void vds_plant_contact_velocity(const vds_plant *p, const vds_plant_state *s, size_t i,
                                 double *v_l, double *v_c)
 {
+    if (!v_l || !v_c)
+        return;
+    if (!p || !s || i >= p->n || i >= VDS_MAX_WHEELS) {
+        *v_l = *v_c = NAN;
+        return;
+    }
     contact(p, s->V_x_m_s, s->V_y_m_s, s->r_rad_s, i, cos(s->delta_rad[i]), sin(s->delta_rad[i]),
             v_l, v_c);
 }
 
 double vds_plant_kinetic_energy(const vds_plant *p, const vds_plant_state *s)
 {
+    if (!p || !s || p->n > VDS_MAX_WHEELS)
+        return NAN;
     double E = 0.5 * p->mass_kg * (s->V_x_m_s * s->V_x_m_s + s->V_y_m_s * s->V_y_m_s) +
                0.5 * p->yaw_inertia_kg_m2 * s->r_rad_s * s->r_rad_s;
     for (size_t i = 0; i < p->n; ++i)
@@ -190,6 +207,9 @@ static void move_body(const vds_plant *p, vds_plant_state *s, const double *Fbx,
 void vds_plant_step(const vds_plant *p, vds_plant_state *s, const vds_plant_soil *soil,
                     vds_plant_drive *drive, double dt, vds_plant_flows *flows)
 {
+    if (!p || !s || !soil || !drive || p->n < 2 || p->n > VDS_MAX_WHEELS || !(dt > 0.0) ||
+        (drive->tree && drive->tree->n_wheels != p->n))
+        return;
     const size_t n = p->n;
     wheel_step w[VDS_MAX_WHEELS];
     double c[VDS_MAX_WHEELS] = {0}, d[VDS_MAX_WHEELS] = {0}, T[VDS_MAX_WHEELS], om1[VDS_MAX_WHEELS];

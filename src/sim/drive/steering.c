@@ -12,6 +12,12 @@ vds_steering vds_steering_default(void)
 void vds_steering_reference_point(const vds_plant *p, const vds_plant_state *s, double *x,
                                   double *y)
 {
+    if (!x || !y)
+        return;
+    if (!p || !s) {
+        *x = *y = NAN;
+        return;
+    }
     *x = s->X_m + p->x_ref_m * cos(s->psi_rad);
     *y = s->Y_m + p->x_ref_m * sin(s->psi_rad);
 }
@@ -19,6 +25,8 @@ void vds_steering_reference_point(const vds_plant *p, const vds_plant_state *s, 
 double vds_steering_update(const vds_steering *st, const vds_course *c, const vds_plant *p,
                            vds_plant_state *s, double s_ref)
 {
+    if (!st || !c || !p || !s)
+        return NAN;
     const double cp = cos(s->psi_rad), sp = sin(s->psi_rad);
     const double xr = s->X_m + p->x_ref_m * cp, yr = s->Y_m + p->x_ref_m * sp;
     const double ld = fmax(st->lookahead_min_m, st->lookahead_time_s * hypot(s->V_x_m_s, s->V_y_m_s));

@@ -2,8 +2,88 @@
 #include "vds/drive_track.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+/* One process against its quantity's range [lo, hi] (docs/terrain-file.md); 0 and a message if
+ * it leaves it. */
+static int check_process(const vds_process *q, const char *name, double lo, double hi,
+                         const char *terrain, char *err)
+{
+    const char *bad = NULL;
+    double value = q->mean;
+    if (q->kind != VDS_PROCESS_CONSTANT && q->kind != VDS_PROCESS_GAUSS_MARKOV) {
+        snprintf(err, VDS_ERRMSG_LEN, "terrain %.63s: %s: process kind %d; allowed: %d (constant), "
+                 "%d (gauss-markov)", terrain, name, (int)q->kind, VDS_PROCESS_CONSTANT,
+                 VDS_PROCESS_GAUSS_MARKOV);
+        return 0;
+    }
+    if (!(q->mean >= lo && q->mean <= hi)) {
+        bad = q->kind == VDS_PROCESS_CONSTANT ? "value" : "mean";
+    } else if (q->kind == VDS_PROCESS_GAUSS_MARKOV) {
+        if (!(q->std >= 0.0 && q->std <= hi - lo))
+            bad = "std", value = q->std;
+        else if (!(q->correlation_length_m >= 1e-3 && q->correlation_length_m <= 1e6))
+            bad = "correlation_length_m", value = q->correlation_length_m;
+        else if (!(q->min >= lo && q->min <= q->mean))
+            bad = "min", value = q->min;
+        else if (!(q->max >= q->mean && q->max <= hi))
+            bad = "max", value = q->max;
+    }
+    if (bad) {
+        snprintf(err, VDS_ERRMSG_LEN, "terrain %.63s: field '%s.%s': value %.6g; allowed: the ranges "
+                 "of docs/terrain-file.md (values %g to %g)", terrain, name, bad, value, lo, hi);
+        return 0;
+    }
+    if (q->n_patches > VDS_MAX_PATCHES) {
+        snprintf(err, VDS_ERRMSG_LEN, "terrain %.63s: %s: %zu patches; allowed: at most %d", terrain,
+                 name, q->n_patches, VDS_MAX_PATCHES);
+        return 0;
+    }
+    for (size_t k = 0; k < q->n_patches; ++k) {
+        const vds_patch *p = &q->patch[k];
+        if (!(p->value >= lo && p->value <= hi) || !(p->from_m >= -1e9) || !(p->to_m <= 1e9) ||
+            !(p->to_m > p->from_m)) {
+            snprintf(err, VDS_ERRMSG_LEN, "terrain %.63s: field '%s.patches[%zu]': value %.6g on "
+                     "[%.6g, %.6g) m; allowed: values %g to %g, -1e9 <= from_m < to_m <= 1e9",
+                     terrain, name, k, p->value, p->from_m, p->to_m, lo, hi);
+            return 0;
+        }
+    }
+    return 1;
+}
+
+vds_status vds_track_check_spec(const vds_terrain_spec *spec, const vds_vehicle_spec *veh,
+                                char *err)
+{
+    char spare[VDS_ERRMSG_LEN];
+    if (!err)
+        err = spare;
+    if (!spec || !veh) {
+        snprintf(err, VDS_ERRMSG_LEN, "vds_track_check_spec: the %s is NULL", spec ? "vehicle" : "terrain");
+        return VDS_ERR_INVALID;
+    }
+    const char *name = spec->name;
+    char own[64];
+    snprintf(own, sizeof own, "%.63s", name);
+    if ((spec->has_k != 0 && spec->has_k != 1) ||
+        (spec->rear_in_front_track != 0 && spec->rear_in_front_track != 1)) {
+        snprintf(err, VDS_ERRMSG_LEN, "terrain %s: has_k %d, rear_in_front_track %d; allowed: 0 or 1",
+                 own, spec->has_k, spec->rear_in_front_track);
+        return VDS_ERR_INVALID;
+    }
+    if (!check_process(&spec->mu_px, "mu_px", 1e-3, 5.0, own, err) ||
+        !check_process(&spec->radius, "radius_factor", 0.5, 2.0, own, err) ||
+        (spec->has_k && !check_process(&spec->k, "k", 0.01, 1000.0, own, err)))
+        return VDS_ERR_INVALID;
+    if (spec->rear_in_front_track && !(veh->geometry.wheelbase_m > 0.0)) {
+        snprintf(err, VDS_ERRMSG_LEN, "terrain %s: rear_in_front_track needs the vehicle's "
+                 "geometry.wheelbase_m", own);
+        return VDS_ERR_INVALID;
+    }
+    return VDS_OK;
+}
 
 static int is_uniform(const vds_terrain_spec *s)
 {
@@ -18,6 +98,8 @@ void vds_track_uniform_spec(const vds_terrain_spec *spec, const vds_vehicle_spec
                             vds_terrain_spec *u)
 {
     (void)veh;
+    if (!spec || !u)
+        return;
     *u = *spec;
     u->mu_px = vds_process_constant(fmin(fmax(spec->mu_px.mean, spec->mu_px.min), spec->mu_px.max));
     u->radius = vds_process_constant(fmin(fmax(spec->radius.mean, spec->radius.min), spec->radius.max));
@@ -29,7 +111,15 @@ void vds_track_uniform_spec(const vds_terrain_spec *spec, const vds_vehicle_spec
 vds_status vds_track_init(vds_track *t, const vds_terrain_spec *spec, const vds_vehicle_spec *veh,
                           double g_min, double g_max, double dx, unsigned long seed)
 {
+    if (!t)
+        return VDS_ERR_INVALID;
     memset(t, 0, sizeof *t);
+    if (!veh || veh->model.n < 1 || veh->model.n > VDS_MAX_WHEELS ||
+        vds_track_check_spec(spec, veh, NULL) != VDS_OK)
+        return VDS_ERR_INVALID;
+    for (size_t i = 0; i < veh->model.n; ++i)
+        if (veh->info[i].axle < 1 || veh->info[i].axle > VDS_MAX_AXLES)
+            return VDS_ERR_INVALID;
     t->n_wheels = veh->model.n;
     t->spec = *spec;
     t->g0_m = g_min;
@@ -44,7 +134,7 @@ vds_status vds_track_init(vds_track *t, const vds_terrain_spec *spec, const vds_
     t->uniform = is_uniform(spec);
     if (t->uniform)
         return VDS_OK;
-    if (!(g_max > g_min) || !(dx > 0.0))
+    if (!(dx > 0.0) || !(g_max - g_min >= 2.0 * dx) || !isfinite(g_max - g_min))
         return VDS_ERR_INVALID;
     vds_terrain_spec random = *spec; /* the random parts only: patches are applied by place */
     random.mu_px.n_patches = random.radius.n_patches = random.k.n_patches = 0;
@@ -56,6 +146,8 @@ vds_status vds_track_init(vds_track *t, const vds_terrain_spec *spec, const vds_
 
 void vds_track_free(vds_track *t)
 {
+    if (!t)
+        return;
     vds_terrain_free(&t->grid);
     for (size_t i = 0; i < VDS_MAX_WHEELS; ++i) {
         free(t->hist[i].p);
@@ -66,6 +158,8 @@ void vds_track_free(vds_track *t)
 
 int vds_track_needs_course(const vds_track *t)
 {
+    if (!t)
+        return 0;
     if (t->has_patches)
         return 1;
     for (size_t i = 0; i < t->n_wheels; ++i)
@@ -76,6 +170,8 @@ int vds_track_needs_course(const vds_track *t)
 
 vds_status vds_track_record(vds_track *t, size_t wheel, double p, double g)
 {
+    if (!t || wheel >= t->n_wheels || !isfinite(p) || !isfinite(g))
+        return VDS_ERR_INVALID;
     vds_track_history *h = &t->hist[wheel];
     if (h->n > 0 && !(p > h->p[h->n - 1] + 0.005))
         return VDS_OK; /* keep the history increasing in p */
@@ -154,6 +250,12 @@ static int patched(const vds_process *q, size_t i, int leader, double p, double 
 void vds_track_sample(vds_track *t, size_t i, double g, double p, double *mu, double *rf,
                       double *k)
 {
+    if (!mu || !rf || !k)
+        return;
+    if (!t || i >= t->n_wheels) {
+        *mu = *rf = *k = NAN;
+        return;
+    }
     const vds_terrain_spec *s = &t->spec;
     if (t->uniform) {
         *mu = s->mu_px.mean;

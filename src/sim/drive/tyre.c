@@ -6,6 +6,12 @@
 void vds_tyre_forces(const vds_traction *t, double C_alpha_N_rad, double s, double alpha,
                      vds_tyre_force *out)
 {
+    if (!out)
+        return;
+    if (!t) {
+        out->F_x_N = out->F_y_N = out->dFx_ds_N = NAN;
+        return;
+    }
     double G0_slope;
     vds_traction_force(t, 0.0, &G0_slope); /* G'(0) = mu R_z k for Eq. (25) */
     const double a = alpha * C_alpha_N_rad / G0_slope;
@@ -25,11 +31,13 @@ void vds_tyre_forces(const vds_traction *t, double C_alpha_N_rad, double s, doub
     out->dFx_ds_N = dG * c * c + G_over_S * (1.0 - c * c);
 }
 
-double vds_tyre_slip_limit(const vds_traction *t) { return fmax(1.0, 12.0 / t->k); }
+double vds_tyre_slip_limit(const vds_traction *t) { return t ? fmax(1.0, 12.0 / t->k) : NAN; }
 
 void vds_tyre_relax_coefficients(double s0, double omega0, double r_m, double v_l_m_s,
                                  double sigma_x_m, double dt_s, double *p, double *q)
 {
+    if (!p || !q)
+        return;
     /* sigma (s1 - s0) / dt = r omega1 - v_l - |omega0| r s1 */
     const double D = sigma_x_m / dt_s + fabs(omega0) * r_m;
     *p = (sigma_x_m * s0 / dt_s - v_l_m_s) / D;

@@ -7,8 +7,10 @@
 
 long drive_period_steps(double period_s, double dt_s)
 {
-    const long k = lround(period_s / dt_s);
-    return k < 1 ? 1 : k;
+    const double x = period_s / dt_s; /* the rule of docs/dynamics.md, "Rates" */
+    if (!(x >= 1.0))
+        return 1;
+    return x > 1e12 ? 1000000000000L : lround(x);
 }
 
 double drive_pi_update(drive_pi *pi, double ff, double e, double dt_s)

@@ -34,9 +34,9 @@
  * Diverged runs (docs/dynamics.md, "Diverged runs"). Every step is watched: a state that is not
  * finite, a wheel whose load would be negative (it lifts off: the vehicle tips), a speed far
  * beyond what the motors can give, more kinetic energy than the start's plus all the motors
- * gave, or an energy balance that does not close (|residual| > VDS_DRIVE_BALANCE_MAX E_ref plus
- * the energy the tyres' deflections can hold); at the end every metric must be finite. Such a
- * run stops there and returns VDS_ERR_NO_CONVERGENCE with a message saying what diverged, when,
+ * gave, or an energy balance that does not close (|residual| > VDS_DRIVE_BALANCE_MAX (E_ref +
+ * the start's kinetic energy)); at the end every metric must be finite and the balance close. A
+ * failing run stops there and returns VDS_ERR_NO_CONVERGENCE with a message saying what, when,
  * the vehicle's values that look wrong and what to change; a run that returns VDS_OK has finite
  * metrics (energy_Wh_per_km is NAN only when it covered 1 m or less) and a closing balance.
  *
@@ -64,8 +64,8 @@ extern "C" {
 /** The plant step's range [s]. */
 #define VDS_DRIVE_DT_MIN_S 1e-5
 #define VDS_DRIVE_DT_MAX_S 0.01
-/** The energy balance's bound: |residual| <= VDS_DRIVE_BALANCE_MAX E_ref plus the energy the
- *  tyres' deflections can hold (docs/dynamics.md, "Diverged runs"). Normal runs close to 1e-6. */
+/** The energy balance's bound: |residual| <= VDS_DRIVE_BALANCE_MAX (E_ref + the start's kinetic
+ *  energy) (docs/dynamics.md, "Diverged runs"). Normal runs close to 1e-6 of E_motor. */
 #define VDS_DRIVE_BALANCE_MAX 0.01
 /** Values a time series may hold per driveline: 2^25 doubles, 256 MiB (a 1000 m run of a 4x4
  *  sampled every 1 ms takes 1.6e7). */
@@ -96,6 +96,8 @@ typedef struct {
                                     rounded to whole steps (docs/dynamics.md, "Rates");
                                     default 0.01 */
     int keep_series;
+    size_t series_max_values;  /**< the series' cap, 1 to VDS_DRIVE_SERIES_MAX_VALUES values;
+                                    0 (default): VDS_DRIVE_SERIES_MAX_VALUES */
     vds_drive_run_progress_fn progress; /**< single runs only (not Monte Carlo); may be NULL */
     void *progress_ctx;
 } vds_drive_config;
@@ -222,8 +224,9 @@ void vds_drive_result_free(vds_drive_result *res);
  * One driveline (registry index k) on the terrain of `seed`; series may be NULL (else it is
  * filled every cfg->series_every_s, rounded to whole steps, and freed with
  * vds_drive_series_free even on failure). Statuses as vds_drive_run; a series that would pass
- * VDS_DRIVE_SERIES_MAX_VALUES is VDS_ERR_CONFIG, checked at the start for the run's expected
- * length and again while it grows. m->status is the returned status.
+ * its cap (cfg->series_max_values, else VDS_DRIVE_SERIES_MAX_VALUES) is VDS_ERR_CONFIG, checked
+ * at the start for the distance at the start speed and again while it grows. m->status is the
+ * returned status.
  */
 vds_status vds_drive_run_one(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
                              const vds_course *course, const vds_drive_config *cfg, size_t k,

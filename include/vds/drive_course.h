@@ -49,23 +49,30 @@ typedef struct {
 /**
  * A course from its command-line text: "straight", "circle:R", or the path of a course file.
  * The table covers [-VDS_COURSE_LEAD_M, length_m + margin_m].
- * @return VDS_OK; VDS_ERR_CONFIG (a bad circle radius or length; message in err);
- *         VDS_ERR_IO, VDS_ERR_INPUT (course file; message in err); VDS_ERR_NOMEM.
+ * @return VDS_OK; VDS_ERR_CONFIG (a bad circle radius, length or margin: 0 < length <=
+ *         VDS_COURSE_MAX_M, 0 <= margin <= VDS_COURSE_MAX_M; message in err); VDS_ERR_IO,
+ *         VDS_ERR_INPUT (course file; message in err); VDS_ERR_NOMEM; VDS_ERR_INVALID for a NULL
+ *         text or c. err may be NULL. On failure *c holds no table (vds_course_free is safe).
  */
 vds_status vds_course_make(const char *text, double length_m, double margin_m, vds_course *c,
                            char *err);
-/** A course file's text (source names it in messages). */
+/** A course file's text (source names it in messages); statuses as vds_course_make (NULL
+ *  json, source or c: VDS_ERR_INVALID). Waypoints at least 0.1 m apart, with a 1e-9 m
+ *  tolerance for rounding. */
 vds_status vds_course_parse(const char *json, const char *source, double length_m,
                             double margin_m, vds_course *c, char *err);
+/** Frees the table (NULL: nothing). */
 void vds_course_free(vds_course *c);
 
-/** Point, heading and curvature at distance s (linear between table points, clamped). */
+/** Point, heading and curvature at distance s (linear between table points, clamped); any
+ *  output may be NULL; a NULL c, one without a table or a non-finite s gives NAN. */
 void vds_course_at(const vds_course *c, double s_m, double *x_m, double *y_m, double *psi_rad,
                    double *kappa_1_m);
 
 /**
  * Projects (x, y) on the path: returns s, sets the signed lateral offset. *hint is the table
- * index to start from (updated; SIZE_MAX: search the whole table).
+ * index to start from (updated; SIZE_MAX: search the whole table). A NULL c, hint or offset, a
+ * course without a table or a non-finite point: NAN (and *offset NAN when offset is given).
  */
 double vds_course_project(const vds_course *c, double x_m, double y_m, size_t *hint,
                           double *offset_m);

@@ -66,24 +66,27 @@ typedef struct {
 /**
  * Builds the tree for the vehicle's wheels (axles from 1, sides left/right/center) with one
  * torque bias ratio for every differential (>= 1; HUGE_VAL locks them).
- * @return VDS_OK, or VDS_ERR_INVALID (fewer than two wheels, TBR < 1).
+ * @return VDS_OK, or VDS_ERR_INVALID (NULL veh or tree, fewer than two or more than
+ *         VDS_MAX_WHEELS wheels, a wheel off the axles 1 .. VDS_MAX_AXLES or the three sides,
+ *         TBR < 1 or NaN).
  */
 vds_status vds_diff_tree_build(const vds_vehicle_spec *veh, double torque_bias_ratio,
                                vds_diff_tree *tree);
 
 /**
  * Solves one step: wheel responses omega_i = c[i] + d[i] T_i (d > 0) and root torque T_root
- * give the wheel torques T[i] and end-of-step speeds omega[i]; returns the root's speed.
+ * give the wheel torques T[i] and end-of-step speeds omega[i]; returns the root's speed (NAN,
+ * nothing written, for a NULL pointer or a tree not built by vds_diff_tree_build).
  */
 double vds_diff_tree_solve(vds_diff_tree *tree, const double *c, const double *d, double T_root,
                            double *T, double *omega);
 
-/** Speed of the root for wheel speeds omega (the weighted mean). */
+/** Speed of the root for wheel speeds omega (the weighted mean); NAN for a NULL pointer. */
 double vds_diff_tree_root_speed(const vds_diff_tree *tree, const double *omega);
 
 /**
  * Friction power of the differentials [W] for the last solve's torques and the wheel speeds
- * omega (for a step: the mid-step speeds).
+ * omega (for a step: the mid-step speeds); NAN for a NULL pointer.
  */
 double vds_diff_tree_loss(const vds_diff_tree *tree, const double *omega);
 

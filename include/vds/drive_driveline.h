@@ -11,7 +11,7 @@
  * view is its own business: the baselines use wheel speeds and kinematic slips, `vds-oracle`
  * the true soil; an estimator-based driveline would keep its own sensor models (seeded from
  * setup->seed) and use only what they give. Controllers keep their own rates (counters in
- * their state; drive_period_steps).
+ * their state; every period is a whole number of plant steps, docs/dynamics.md "Rates").
  *
  * Adding a driveline: one source file with a vds_driveline value and one entry in the table of
  * drivelines.c.
@@ -36,7 +36,7 @@ typedef enum {
     VDS_DRIVE_POWER = 2         /**< a driver holds the motors' total power */
 } vds_drive_mode;
 
-/** "fixed-omega0", "speed", "power". */
+/** "fixed-omega0", "speed", "power"; "unknown" for any other value. */
 const char *vds_drive_mode_name(vds_drive_mode mode);
 
 /** The vds driveline's largest sense-to-actuate latency [s] (its queue holds 50 periods). */
@@ -119,11 +119,11 @@ typedef struct {
     void (*finish)(void *state);
 } vds_driveline;
 
-/** The registry: every driveline, in a fixed order. */
+/** The registry: every driveline, in a fixed order (count may be NULL). */
 const vds_driveline *const *vds_drivelines(size_t *count);
-/** The driveline of that name, or NULL. */
+/** The driveline of that name, or NULL (also for a NULL name). */
 const vds_driveline *vds_driveline_find(const char *name);
-/** Index in the registry, or -1. */
+/** Index in the registry, or -1 (also for a NULL name). */
 int vds_driveline_index(const char *name);
 
 /* The registered drivelines (drivelines.c lists them). */

@@ -40,13 +40,14 @@ typedef struct {
 
 /**
  * Sets the driver up. omega0_nominal and P_nominal are the locked driveline's quasi-static
- * transfer-case speed and power at the vehicle's omega_0, V_nominal its speed there.
+ * transfer-case speed and power at the vehicle's omega_0, V_nominal its speed there. NULL d:
+ * nothing.
  */
 void vds_driver_init(vds_driver *d, vds_drive_mode mode, double target, double omega0_nominal,
                      double V_nominal, double P_nominal, double dt_s);
 
 /** Called every step with the vehicle speed and the motors' power of the last step; updates
- *  the demand every 10 ms. */
+ *  the demand every 10 ms (rounded to whole steps). NULL d: nothing. */
 void vds_driver_step(vds_driver *d, long step, double V_m_s, double P_motor_W);
 
 #ifdef __cplusplus

@@ -29,17 +29,19 @@ typedef struct {
     double tau_s;           /**< first-order lag [s], >= 0 (0: none) */
 } vds_motor;
 
-/** The motor of wheel i of the vehicle. */
+/** The motor of wheel i of the vehicle; a NULL veh or i >= veh->model.n gives a motor with
+ *  every limit 0 (no torque). */
 vds_motor vds_motor_of_wheel(const vds_vehicle_spec *veh, size_t i);
-/** The central motor: every wheel's torque and power limit summed, the lowest speed limit. */
+/** The central motor: every wheel's torque and power limit summed, the lowest speed limit
+ *  (NULL veh: every limit 0). */
 vds_motor vds_motor_central(const vds_vehicle_spec *veh);
 
-/** The torque T [N m] after the limits at speed omega [rad/s]. */
+/** The torque T [N m] after the limits at speed omega [rad/s] (NAN for NULL m). */
 double vds_motor_limit(const vds_motor *m, double T_N_m, double omega_rad_s);
 
 /**
  * One step of the lag: returns the torque at the end of a step dt [s] for the command T_cmd
- * held over it, limits applied to the command and to the result.
+ * held over it, limits applied to the command and to the result (NAN for NULL m).
  */
 double vds_motor_step(const vds_motor *m, double T_N_m, double T_cmd_N_m, double omega_rad_s,
                       double dt_s);

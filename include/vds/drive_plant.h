@@ -100,24 +100,29 @@ typedef struct {
 } vds_plant_flows;
 
 /**
- * Sets the constants from a vehicle whose geometry and dynamics are given (vds_drive_check).
- * @return VDS_OK or VDS_ERR_INVALID.
+ * Sets the constants from a vehicle whose geometry and dynamics are given
+ * (vds_drive_prepare_vehicle).
+ * @return VDS_OK or VDS_ERR_INVALID (NULL p or veh, a vehicle failing vds_vehicle_spec_check,
+ *         geometry or dynamics missing, F_sum < 0, fewer than two axles).
  */
 vds_status vds_plant_init(vds_plant *p, const vds_vehicle_spec *veh);
 
-/** One step of dt [s]; flows may be NULL. */
+/** One step of dt [s]; flows may be NULL. NULL p, s, soil or drive, dt <= 0, or a tree of
+ *  another wheel count: nothing is done. */
 void vds_plant_step(const vds_plant *p, vds_plant_state *s, const vds_plant_soil *soil,
                     vds_plant_drive *drive, double dt_s, vds_plant_flows *flows);
 
-/** Kinetic energy [J]: body translation and yaw, wheel spin. */
+/** Kinetic energy [J]: body translation and yaw, wheel spin (NAN for NULL p or s). */
 double vds_plant_kinetic_energy(const vds_plant *p, const vds_plant_state *s);
 
-/** Contact point velocity of wheel i along and across the wheel for the state's velocities. */
+/** Contact point velocity of wheel i along and across the wheel for the state's velocities
+ *  (NAN for NULL p or s or i >= p->n; NULL v_l or v_c: nothing). */
 void vds_plant_contact_velocity(const vds_plant *p, const vds_plant_state *s, size_t i,
                                 double *v_l, double *v_c);
 
 /** Ackermann steer angles of the steered wheels for a path curvature kappa [1/m] at the rear
- *  reference point (delta_i = atan2(L kappa, 1 - y_i kappa)); other wheels 0. */
+ *  reference point (delta_i = atan2(L kappa, 1 - y_i kappa)); other wheels 0. NULL p or delta:
+ *  nothing. */
 void vds_plant_steer(const vds_plant *p, double kappa_1_m, double *delta_rad);
 
 #ifdef __cplusplus

@@ -30,13 +30,14 @@ typedef struct {
 
 vds_steering vds_steering_default(void);
 
-/** Position of the rear reference point in the course frame. */
+/** Position of the rear reference point in the course frame (NAN for NULL p or s; NULL x or y:
+ *  nothing). */
 void vds_steering_reference_point(const vds_plant *p, const vds_plant_state *s, double *x_m,
                                   double *y_m);
 
 /**
  * Commanded path curvature [1/m] for the state, with the reference point at course distance
- * s_ref_m; sets the steer angles of s.
+ * s_ref_m; sets the steer angles of s. NAN (nothing set) for a NULL pointer.
  */
 double vds_steering_update(const vds_steering *st, const vds_course *c, const vds_plant *p,
                            vds_plant_state *s, double s_ref_m);

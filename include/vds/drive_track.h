@@ -60,27 +60,32 @@ vds_status vds_track_check_spec(const vds_terrain_spec *spec, const vds_vehicle_
 
 /**
  * Samples the terrain for ground coordinates [g_min, g_max] with step dx [m] and seed.
- * @return VDS_OK, VDS_ERR_NOMEM, VDS_ERR_INVALID (bad range).
+ * @return VDS_OK, VDS_ERR_NOMEM (or more than 1e8 grid points), VDS_ERR_INVALID (NULL
+ *         pointer, a spec failing vds_track_check_spec, a bad wheel count or range).
  */
 vds_status vds_track_init(vds_track *t, const vds_terrain_spec *spec,
                           const vds_vehicle_spec *veh, double g_min_m, double g_max_m,
                           double dx_m, unsigned long seed);
+/** Frees the grid and histories (NULL: nothing). */
 void vds_track_free(vds_track *t);
 
-/** 1 if sampling needs the wheels' course coordinates (patches or following tracks). */
+/** 1 if sampling needs the wheels' course coordinates (patches or following tracks); 0 for
+ *  NULL. */
 int vds_track_needs_course(const vds_track *t);
 
-/** Records a leader's course coordinate p and ground coordinate g (call every step). */
+/** Records a leader's course coordinate p and ground coordinate g (call every step);
+ *  VDS_ERR_INVALID for NULL t, a wheel past n_wheels or a non-finite coordinate. */
 vds_status vds_track_record(vds_track *t, size_t wheel, double p_m, double g_m);
 
 /**
  * The soil under wheel i at its ground coordinate g and course coordinate p: mu_px, the radius
- * factor and k.
+ * factor and k. NULL outputs: nothing; NULL t or i >= n_wheels: NAN.
  */
 void vds_track_sample(vds_track *t, size_t i, double g_m, double p_m, double *mu_px,
                       double *r_factor, double *k);
 
-/** A terrain with every process at its mean (no randomness, no patches): "uniform soil". */
+/** A terrain with every process at its mean (no randomness, no patches): "uniform soil"
+ *  (NULL spec or uniform: nothing). */
 void vds_track_uniform_spec(const vds_terrain_spec *spec, const vds_vehicle_spec *veh,
                             vds_terrain_spec *uniform);
 

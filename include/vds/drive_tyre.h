@@ -39,14 +39,14 @@ typedef struct {
 
 /**
  * Forces at slips (s, alpha) for the law `t` (mu_px, R_z and k under the wheel) and cornering
- * stiffness C_alpha [N/rad] (> 0).
+ * stiffness C_alpha [N/rad] (> 0). NULL out: nothing; NULL t: NAN forces.
  */
 void vds_tyre_forces(const vds_traction *t, double C_alpha_N_rad, double s, double alpha,
                      vds_tyre_force *out);
 
 /**
  * Largest |s| a slip state reaches: beyond it the law is saturated (G within 6e-6 of mu R_z),
- * the contact slides and the deflection stops growing. max(1, 12 / k).
+ * the contact slides and the deflection stops growing. max(1, 12 / k); NAN for NULL t.
  */
 double vds_tyre_slip_limit(const vds_traction *t);
 
@@ -60,6 +60,7 @@ double vds_tyre_slip_limit(const vds_traction *t);
  * @param v_l_m_s     contact point speed along the wheel [m/s]
  * @param sigma_x_m   relaxation length [m], > 0
  * @param dt_s        step [s]
+ * NULL p or q: nothing.
  */
 void vds_tyre_relax_coefficients(double s0, double omega0, double r_m, double v_l_m_s,
                                  double sigma_x_m, double dt_s, double *p, double *q);

@@ -49,17 +49,22 @@ void vds_drive_series_free(vds_drive_series *s)
     memset(s, 0, sizeof *s);
 }
 
-/* Rows a series may hold: VDS_DRIVE_SERIES_MAX_VALUES values. */
-static size_t series_max_rows(const vds_drive_series *ser)
+/* Values a series may hold (the configuration's cap), and rows. */
+static size_t series_max_values(const vds_drive_config *cfg)
 {
-    return VDS_DRIVE_SERIES_MAX_VALUES / ser->n_cols;
+    return cfg->series_max_values ? cfg->series_max_values : VDS_DRIVE_SERIES_MAX_VALUES;
+}
+
+static size_t series_max_rows(const vds_drive_series *ser, const vds_drive_config *cfg)
+{
+    return series_max_values(cfg) / ser->n_cols;
 }
 
 static vds_status series_add(vds_drive_series *ser, const drive_sim *s)
 {
     const size_t n = s->plant.n;
     if (ser->n_rows == ser->cap_rows) {
-        const size_t max_rows = series_max_rows(ser);
+        const size_t max_rows = series_max_rows(ser, s->cfg);
         if (ser->cap_rows >= max_rows)
             return VDS_ERR_CONFIG; /* the cap: the caller says so */
         size_t cap = ser->cap_rows ? 2 * ser->cap_rows : 1024;
@@ -176,13 +181,13 @@ static vds_status series_start(vds_drive_series *ser, const drive_sim *s, long e
     ser->n_cols = vds_drive_series_columns(s->plant.n);
     ser->every_s = (double)every * s->dt;
     const double rows = s->cfg->distance_m / fmax(V0, 0.1) / ser->every_s + 1.0;
-    if (rows <= (double)series_max_rows(ser))
+    if (rows <= (double)series_max_rows(ser, s->cfg))
         return VDS_OK;
     snprintf(err, VDS_ERRMSG_LEN, "time series: %.3g m at %.3g m/s every %.6g s is about %.3g rows "
-             "of %zu values; allowed: at most %zu values (%d MiB) per driveline: a longer sampling "
-             "interval (series_every_s, --csv-every) or a shorter distance", s->cfg->distance_m,
-             V0, ser->every_s, rows, ser->n_cols, (size_t)VDS_DRIVE_SERIES_MAX_VALUES,
-             (int)(VDS_DRIVE_SERIES_MAX_VALUES * sizeof(double) >> 20));
+             "of %zu values; allowed: at most %zu values (%.4g MiB) per driveline: a longer "
+             "sampling interval (series_every_s, --csv-every) or a shorter distance",
+             s->cfg->distance_m, V0, ser->every_s, rows, ser->n_cols, series_max_values(s->cfg),
+             (double)series_max_values(s->cfg) * (double)sizeof(double) / 1048576.0);
     return VDS_ERR_CONFIG;
 }
 
@@ -197,11 +202,12 @@ static vds_status run_loop(drive_sim *s, drive_watch *w, sums *a, vds_drive_metr
         if (series && s->step % every == 0 && (st = series_add(series, s)) != VDS_OK) {
             if (st == VDS_ERR_CONFIG)
                 snprintf(err, VDS_ERRMSG_LEN, "driveline %s: time series: %zu rows of %zu values "
-                         "at t = %.6g s; allowed: at most %zu values (%d MiB) per driveline: a "
+                         "at t = %.6g s; allowed: at most %zu values (%.4g MiB) per driveline: a "
                          "longer sampling interval (series_every_s, --csv-every, now %.6g s) or a "
                          "shorter distance", s->dl->name, series->n_rows, series->n_cols,
-                         s->st.t_s, (size_t)VDS_DRIVE_SERIES_MAX_VALUES,
-                         (int)(VDS_DRIVE_SERIES_MAX_VALUES * sizeof(double) >> 20), series->every_s);
+                         s->st.t_s, series_max_values(cfg),
+                         (double)series_max_values(cfg) * (double)sizeof(double) / 1048576.0,
+                         series->every_s);
             break;
         }
         if ((st = drive_sim_step(s)) != VDS_OK)

@@ -314,6 +314,11 @@ vds_status vds_drive_check_config(const vds_drive_config *c, char *err)
         snprintf(buf, sizeof buf, "params.vds_norm: value %d; allowed: a vds_normalization",
                  (int)c->params.vds_norm);
         bad = buf;
+    } else if (c->series_max_values > VDS_DRIVE_SERIES_MAX_VALUES) {
+        snprintf(buf, sizeof buf, "series_max_values: value %zu; allowed: 0 (the cap, %zu) to %zu",
+                 c->series_max_values, (size_t)VDS_DRIVE_SERIES_MAX_VALUES,
+                 (size_t)VDS_DRIVE_SERIES_MAX_VALUES);
+        bad = buf;
     } else {
         bad = config_field_error(c, buf, sizeof buf);
     }

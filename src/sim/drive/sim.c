@@ -354,10 +354,11 @@ double drive_watch_residual(const drive_watch *w, const drive_sim *s, double *E_
     return w->E_motor - dKE - w->E_res - w->E_slip - w->E_lat - w->E_brake - w->E_diff;
 }
 
-/* The balance within its bound: 1 % of the energy the run moved plus the tyres' deflections. */
+/* The balance within its bound: 1 % of the energy the run moved and of its start's kinetic
+ * energy (the first steps of a coarse dt in a tight turn are a few 1e-3 of it). */
 static int balance_closes(const drive_watch *w, double residual, double E_ref)
 {
-    return fabs(residual) <= VDS_DRIVE_BALANCE_MAX * E_ref + w->E_tyre_J;
+    return fabs(residual) <= VDS_DRIVE_BALANCE_MAX * (E_ref + w->KE0_J);
 }
 
 drive_fault drive_watch_step(drive_watch *w, const drive_sim *s)
@@ -405,9 +406,9 @@ drive_fault drive_watch_step(drive_watch *w, const drive_sim *s)
     double E_ref;
     const double res = drive_watch_residual(w, s, &E_ref);
     if (!balance_closes(w, res, E_ref)) {
-        snprintf(w->what, sizeof w->what, "the energy balance does not close (residual %.4g J of "
-                 "%.4g J moved; allowed: %g of it plus %.4g J in the tyres)", res, E_ref,
-                 VDS_DRIVE_BALANCE_MAX, w->E_tyre_J);
+        snprintf(w->what, sizeof w->what, "the energy balance does not close (residual %.4g J; "
+                 "allowed: %g of the %.4g J moved and the start's %.4g J)", res,
+                 VDS_DRIVE_BALANCE_MAX, E_ref, w->KE0_J);
         return trip(w, s, DRIVE_BALANCE);
     }
     return DRIVE_OK;
@@ -448,8 +449,8 @@ drive_fault drive_watch_finish(drive_watch *w, const drive_sim *s, const vds_dri
     const double res = drive_watch_residual(w, s, &E_ref);
     if (!balance_closes(w, res, E_ref)) {
         snprintf(w->what, sizeof w->what, "the energy balance does not close at the end "
-                 "(energy_balance_error %.3g; allowed: %g, plus %.4g J in the tyres)",
-                 m->energy_balance_error, VDS_DRIVE_BALANCE_MAX, w->E_tyre_J);
+                 "(energy_balance_error %.3g; allowed: %g of the %.4g J moved and the start's "
+                 "%.4g J)", m->energy_balance_error, VDS_DRIVE_BALANCE_MAX, E_ref, w->KE0_J);
         return trip(w, s, DRIVE_BALANCE);
     }
     return DRIVE_OK;

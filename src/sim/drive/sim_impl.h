@@ -66,7 +66,7 @@ typedef enum {
 
 typedef struct {
     double KE0_J;        /* kinetic energy at the start */
-    double E_tyre_J;     /* the most the tyres' deflections can hold (the balance omits it) */
+    double E_tyre_J;     /* the most the tyres' deflections can hold and give back */
     double V_cap_m_s;    /* HUGE_VAL without motor speed limits */
     double V0_m_s, dt_s;
     double E_motor, E_in, E_res, E_slip, E_lat, E_brake, E_diff; /* [J] so far */
@@ -93,7 +93,7 @@ void drive_watch_init(drive_watch *w, const drive_sim *s);
 drive_fault drive_watch_step(drive_watch *w, const drive_sim *s);
 /* E_motor - dKE - the dissipated energies [J]; *E_ref: max(E_motor, the others' magnitudes). */
 double drive_watch_residual(const drive_watch *w, const drive_sim *s, double *E_ref);
-/* Checks the end of a run: finite metrics and the balance within VDS_DRIVE_BALANCE_MAX. */
+/* Checks the end of a run: finite metrics and |residual| <= VDS_DRIVE_BALANCE_MAX (E_ref + KE0). */
 drive_fault drive_watch_finish(drive_watch *w, const drive_sim *s, const vds_drive_metrics *m);
 /* "<who>: diverged at t = ...: <what>; likely: <cause>; <what to change>" into err. */
 void drive_watch_message(const drive_watch *w, const drive_sim *s, const char *who, char *err);

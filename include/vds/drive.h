@@ -83,7 +83,8 @@ typedef struct {
     double power_W;            /**< power mode: budget (> 0) */
     double distance_m;         /**< along the course, 0 < d <= VDS_COURSE_MAX_M; default 1000 */
     double dt_s;               /**< plant step, VDS_DRIVE_DT_MIN_S to _MAX_S; default 0.001 */
-    double terrain_dx_m;       /**< terrain grid along the tracks, 0 < dx <= 1 m; default 0.02 */
+    double terrain_dx_m;       /**< terrain grid along the tracks, 1e-3 <= dx <= 1 m (at most 1e8
+                                    points per wheel); default 0.02 */
     unsigned long seed;        /**< terrain seed; default 1 */
     unsigned drivelines;       /**< bit k: registry entry k (vds_drivelines); default all */
     vds_drive_params params;

@@ -137,6 +137,8 @@ vds_status vds_drive_monte_carlo(const vds_vehicle_spec *veh, const vds_terrain_
     char first_err[VDS_ERRMSG_LEN] = "";
 #ifdef _OPENMP
     int nt = threads > 0 ? threads : omp_get_max_threads();
+    if (nt > VDS_DRIVE_MAX_THREADS) /* OMP_NUM_THREADS too */
+        nt = VDS_DRIVE_MAX_THREADS;
     if ((long long)nt > n_tasks)
         nt = (int)n_tasks;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)

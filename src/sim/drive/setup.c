@@ -250,7 +250,7 @@ static const char *config_field_error(const vds_drive_config *c, char *buf, size
     const config_rule r[] = {
         {"distance_m", c->distance_m, 0.0, VDS_COURSE_MAX_M, 1, "m"},
         {"dt_s", c->dt_s, VDS_DRIVE_DT_MIN_S, VDS_DRIVE_DT_MAX_S, 0, "s"},
-        {"terrain_dx_m", c->terrain_dx_m, 0.0, 1.0, 1, "m"},
+        {"terrain_dx_m", c->terrain_dx_m, 1e-3, 1.0, 0, "m"},
         {"stuck_abort_s", c->stuck_abort_s, 2.0, 1e6, 1, "s (above the stuck criterion's 2 s)"},
         {"steady_max_s", c->steady_max_s, 1.0, 1e5, 1, "s"},
         {"time_limit_s", c->time_limit_s, 0.0, 1e7, 0, "s (0: max(120 s, 20 distance / V))"},

@@ -187,8 +187,9 @@ vds_status drive_sim_init(drive_sim *s, const vds_vehicle_spec *veh, const vds_t
                                    cfg->terrain_dx_m, seed);
     if (st != VDS_OK) {
         snprintf(err, VDS_ERRMSG_LEN, "terrain %.63s: cannot sample %.6g m of ground every %g m "
-                 "for %zu wheels (%s)", ter->name, g_max + VDS_COURSE_LEAD_M, cfg->terrain_dx_m,
-                 veh->model.n, vds_status_message(st));
+                 "for %zu wheels (%s; at most 1e8 points per wheel)", ter->name,
+                 g_max + VDS_COURSE_LEAD_M, cfg->terrain_dx_m, veh->model.n,
+                 vds_status_message(st));
         return st;
     }
     s->need_course = vds_track_needs_course(&s->track);
@@ -509,7 +510,7 @@ static int likely_causes(const drive_watch *w, const drive_sim *s, char *buf, si
 
 void drive_watch_message(const drive_watch *w, const drive_sim *s, const char *who, char *err)
 {
-    char causes[241];
+    char causes[300], text[1024]; /* composed whole, then cut to VDS_ERRMSG_LEN */
     const int n = likely_causes(w, s, causes, sizeof causes);
     if (w->fault == DRIVE_LIFT_OFF) { /* physics beyond the model, not a numerical failure */
         /* the accelerations that alone lift a wheel: R_z,static + dR_z/da a = 0 */
@@ -524,18 +525,21 @@ void drive_watch_message(const drive_watch *w, const drive_sim *s, const char *w
             if (p->dRz_dax[i] > 0.0)
                 ax_minus = fmin(ax_minus, R / p->dRz_dax[i]);
         }
-        snprintf(err, VDS_ERRMSG_LEN, "%.40s: left the model at t = %.6g s (step %ld): %.140s: the "
+        snprintf(text, sizeof text, "%.40s: left the model at t = %.6g s (step %ld): %.200s: the "
                  "vehicle would tip (a wheel lifts at |a_y| = %.3g, a_x = %.3g or -%.3g m/s^2 "
-                 "alone), and the model keeps every wheel on the ground%s%.200s", who, w->t_s,
+                 "alone), and the model keeps every wheel on the ground%s%.300s", who, w->t_s,
                  w->step, w->what, ay, ax_plus, ax_minus,
                  n > 0 ? "; likely: " : "; a gentler course or target", n > 0 ? causes : "");
-        return;
-    }
-    if (n > 0)
-        snprintf(err, VDS_ERRMSG_LEN, "%.40s: diverged at t = %.6g s (step %ld): %.140s; likely: "
-                 "%.240s; change it", who, w->t_s, w->step, w->what, causes);
-    else
-        snprintf(err, VDS_ERRMSG_LEN, "%.40s: diverged at t = %.6g s (step %ld): %.140s; try a "
+    } else if (n > 0) {
+        snprintf(text, sizeof text, "%.40s: diverged at t = %.6g s (step %ld): %.200s; likely: "
+                 "%.300s; change it", who, w->t_s, w->step, w->what, causes);
+    } else {
+        snprintf(text, sizeof text, "%.40s: diverged at t = %.6g s (step %ld): %.200s; try a "
                  "smaller dt (now %g s); if it persists, a dynamics or geometry value of the "
                  "vehicle is not physical", who, w->t_s, w->step, w->what, w->dt_s);
+    }
+    const size_t len = strlen(text);
+    const size_t keep = len < VDS_ERRMSG_LEN ? len : VDS_ERRMSG_LEN - 1;
+    memcpy(err, text, keep);
+    err[keep] = '\0';
 }

@@ -6,7 +6,8 @@ extension: the module carries the same compiled code as the vds program and the 
 needs no libvds.so at run time (only Debian's libcjson, libgsl and libgomp).
 
 Set VDS_BUILD_DIR to a folder configured and built by scripts/build.sh (it holds libvds.a and
-libvds-core.a) to link those archives instead of building them again.
+libvds-core.a) to link those archives instead of building them again: an absolute path, or one
+relative to the directory pip is started in (pip runs this script in python/).
 
 No network: everything comes from the repository and Debian's packages (scripts/deps.sh
 bindings).
@@ -60,6 +61,29 @@ def pkg_config_libs(*packages):
     return out.stdout.split()
 
 
+def caller_dir():
+    """The directory pip (or another build front end) was started in: setuptools runs this
+    script in python/, so a relative VDS_BUILD_DIR is resolved against the front end's working
+    directory (Linux: /proc/PARENT/cwd), else the shell's $PWD; None if neither is known."""
+    try:
+        return Path(os.readlink(f"/proc/{os.getppid()}/cwd"))
+    except OSError:
+        pwd = os.environ.get("PWD")
+        return Path(pwd) if pwd and os.path.isabs(pwd) and os.path.isdir(pwd) else None
+
+
+def given_build_dir(given):
+    """VDS_BUILD_DIR as an absolute folder, and how it was resolved (for the messages)."""
+    p = Path(given).expanduser()
+    if p.is_absolute():
+        return p.resolve(), ""
+    base = caller_dir()
+    if base is None:
+        fail(f"VDS_BUILD_DIR={given} is relative and the directory pip was started in is not "
+             "known: give an absolute path")
+    return (base / p).resolve(), f", relative to {base}, where pip was started"
+
+
 class BuildWithLibrary(build_ext):
     """build_ext that first provides the static archives of libvds and libvds-core."""
 
@@ -74,11 +98,13 @@ class BuildWithLibrary(build_ext):
     def library_dir(self):
         given = os.environ.get("VDS_BUILD_DIR")
         if given:
-            d = Path(given).resolve()
+            d, where = given_build_dir(given)
             missing = [a for a in ARCHIVES if not (d / a).is_file()]
             if missing:
-                fail(f"VDS_BUILD_DIR={given} has no {', '.join(missing)}: build it with "
-                     f"'bash scripts/build.sh {given}' or unset VDS_BUILD_DIR")
+                fail(f"VDS_BUILD_DIR={given} ({d}{where}) has no {', '.join(missing)}: build it "
+                     f"with 'bash scripts/build.sh DIR' in the repository, give that folder (an "
+                     f"absolute path, or one relative to the directory pip is started in), or "
+                     f"unset VDS_BUILD_DIR to build the library here")
             return d
         if not shutil.which("cmake"):
             fail("cmake is missing: run 'bash scripts/deps.sh bindings' first")

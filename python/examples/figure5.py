@@ -39,13 +39,13 @@ def axle_ratios(vehicle, u1, u2):
 def boundary_increase(vehicle, sweep):
     """The two zero-force ratios of a Case I or II sweep and the eta_vmp increase [%] from the
     larger swept ratio to the smaller (the paper's 'reasonable boundaries')."""
-    zeros = sorted(sweep["zero_force"], key=lambda z: z["p"])
+    zeros = sorted(sweep["zero_force"], key=lambda z: z["u"])
     if len(zeros) < 2:
         return None
     lo, hi = zeros[0], zeros[-1]
     eta_lo = vds.evaluate(vehicle, axle_ratios(vehicle, lo["u1"], lo["u2"]))["eta_vmp"]
     eta_hi = vds.evaluate(vehicle, axle_ratios(vehicle, hi["u1"], hi["u2"]))["eta_vmp"]
-    return lo["p"], hi["p"], 100.0 * (eta_lo / eta_hi - 1.0)
+    return lo["u"], hi["u"], 100.0 * (eta_lo / eta_hi - 1.0)
 
 
 def main(argv=None):
@@ -72,7 +72,7 @@ def main(argv=None):
         if case in ("I", "II"):
             b = boundary_increase(vehicle, s)
             for z in s["zero_force"]:
-                ax.axvline(z["p"], color=color, lw=0.7, ls=":")
+                ax.axvline(z["u"], color=color, lw=0.7, ls=":")
             if b:
                 paper = ("19 %" if case == "I" else
                          "42 %, which its own boundaries do not give: docs/model.md")

@@ -62,3 +62,28 @@ def same(a, b):
 def same_list(xs, ys):
     xs, ys = list(xs), list(ys)
     return len(xs) == len(ys) and all(same(x, y) for x, y in zip(xs, ys))
+
+
+def same_json(py, cli, path="", skip=()):
+    """Every key of the vds program's JSON object cli is in py with the same value: numbers as
+    printed (same), lists and arrays element by element, nested objects key by key; py may hold
+    more keys. skip: keys (at any depth) left out. Fails naming the path of the first
+    difference."""
+    if isinstance(cli, dict):
+        assert isinstance(py, dict), f"{path}: {type(py).__name__}, the program has an object"
+        for k, v in cli.items():
+            if k in skip or (path == "" and k == "schema_version"):
+                continue
+            assert k in py, f"{path}.{k}: missing (the program has {v!r})"
+            same_json(py[k], v, f"{path}.{k}", skip)
+    elif isinstance(cli, list):
+        py = list(py)
+        assert len(py) == len(cli), f"{path}: {len(py)} items, the program has {len(cli)}"
+        for i, (a, b) in enumerate(zip(py, cli)):
+            same_json(a, b, f"{path}[{i}]", skip)
+    elif isinstance(cli, bool) or isinstance(cli, str):
+        assert py == cli, f"{path}: {py!r}, the program has {cli!r}"
+    elif cli is None:
+        assert py is None, f"{path}: {py!r}, the program has null"
+    else:
+        assert not isinstance(py, bool) and same(py, cli), f"{path}: {py!r}, the program has {cli!r}"

@@ -18,15 +18,20 @@ def test_a_step_is_the_optimizer_in_the_same_conditions(cli):
     c = vds.Controller(v, norm="ratio-sum")
     assert c.n_wheels == 4 and c.norm == "ratio-sum"
     out = c.step()
-    ref = vds.optimize(v)
+    ref = vds.optimize(v, norm="ratio-sum")
     assert out["status"] == "ok" and not out["held"] and out["rejected"] == 0
     assert close(out["u"], ref["u"]) and close(out["torque_N_m"], ref["torque_N_m"])
     assert close(out["omega_rad_s"], ref["omega_rad_s"])
     assert out["eta_vmp"] == pytest.approx(ref["eta_vmp"], rel=1e-13)
     assert out["V_x_m_s"] == pytest.approx(ref["V_x_m_s"], rel=1e-13)
     assert close(out["state"]["F_x_N"], ref["F_x_N"], rel=1e-10)
-    j = cli.run("optimize", "--preset", "paper-4x4", "--json")
+    j = cli.run("optimize", "--preset", "paper-4x4", "--norm", "ratio-sum", "--json")
     assert out["eta_vmp"] == pytest.approx(j["eta_vmp"], rel=1e-13)
+    # the default normalization is power, as the program's: the open differentials' power
+    out = vds.Controller(v).step()
+    j = cli.run("optimize", "--preset", "paper-4x4", "--json")
+    assert out["power_ref_W"] == pytest.approx(j["normalization_target"], rel=1e-12)
+    assert out["eta_vmp"] == pytest.approx(j["eta_vmp"], rel=1e-10)
 
 
 def test_power_budget_per_step_follows_the_conditions():
@@ -39,7 +44,7 @@ def test_power_budget_per_step_follows_the_conditions():
         ref = vds.optimize(v.replace(mu_px=mu, F_sum_N=12000.0), norm="power")
         assert out["status"] == "ok", step
         assert close(out["u"], ref["u"], rel=1e-10) and out["power_ref_W"] == pytest.approx(
-            ref["target"], rel=1e-12)
+            ref["normalization_target"], rel=1e-12)
         assert out["eta_vmp"] == pytest.approx(ref["eta_vmp"], rel=1e-12)
     # a budget given with the step
     out = c.step(power_W=50000.0)
@@ -48,7 +53,7 @@ def test_power_budget_per_step_follows_the_conditions():
     # motor limits from the vehicle apply
     ev = vds.preset("paper-4x4-ev")
     out = vds.Controller(ev, norm="ratio-sum").step()
-    ref = vds.optimize(ev)
+    ref = vds.optimize(ev, norm="ratio-sum")
     assert close(out["u"], ref["u"], rel=1e-10)
 
 
@@ -97,6 +102,14 @@ def test_what_cannot_be_an_input_raises():
         c.step(mu_px="0.5,0.5,0.5,0.5")
     with pytest.raises(TypeError):
         c.step(F_sum_N="12000")
+    # a number no double holds cannot be an input at all (inf and NaN can: they are held)
+    with pytest.raises(vds.Error) as e:
+        c.step(F_sum_N=10 ** 400)
+    assert e.value.status == "invalid" and "F_sum_N: the value is beyond the range of a double" \
+        in str(e.value)
+    with pytest.raises(vds.Error) as e:
+        c.step(mu_px=[0.5, 0.5, -10 ** 400, 0.5])
+    assert e.value.status == "invalid" and "mu_px[2]" in str(e.value)
     with pytest.raises(TypeError):
         vds.Controller(None)
     with pytest.raises(vds.Error) as e:

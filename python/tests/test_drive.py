@@ -1,6 +1,7 @@
 """drive() against `vds drive --json` and its CSV: the time-domain vehicle, its metrics, the
 steady state, the series and the Monte Carlo; determinism; errors."""
 import csv
+import json
 
 import numpy as np
 import pytest
@@ -19,6 +20,7 @@ def assert_same_as_drive(r, j, vehicle):
     assert r["course"] == j["course"] and r["mode"]["name"] == j["mode"]["name"]
     assert r["mode"]["holds_equal"] == j["mode"]["holds_equal"]
     assert same(r["V_a_star_m_s"], j["V_a_star_m_s"]) and r["seed"] == j["seed"]
+    assert same(r["vds_latency_ms"], j["vds_latency_ms"]) and r["warnings"] == j["warnings"]
     assert set(r["drivelines"]) == set(j["drivelines"])
     for name, m in r["drivelines"].items():
         c = j["drivelines"][name]
@@ -107,20 +109,58 @@ def test_monte_carlo_matches_the_cli(cli):
             m1["drivelines"][name]["V_mean_m_s"]["mean"], rel=1e-12)
 
 
+def test_sensors_of_the_vehicle_file_match_the_cli(cli, tmp_path):
+    """A vehicle file's sensors section reaches the estimated VDS (vds driveline) as in the
+    program; another ground-speed sensor gives other estimates."""
+    d = vds.preset("paper-4x4-ev").to_dict()
+    assert "sensors" not in d  # the preset has the default sensors
+    d["sensors"] = {"ground_latency_s": 0.05, "ground_noise_m_s": 0.2, "encoder_rate_hz": 500.0}
+    v = vds.vehicle_from_dict(d)
+    f = tmp_path / "sensors.json"
+    f.write_text(json.dumps(v.to_dict()))
+    kw = dict(distance_m=10.0, drivelines=["vds"], steady=False)
+    r = vds.drive(v, **kw)
+    j = cli.run("drive", "--vehicle", f, "--distance", 10, "--drivelines", "vds", "--no-steady",
+                "--json", "--quiet")
+    assert_same_as_drive(r, j, v)
+    plain = vds.drive(vds.preset("paper-4x4-ev"), **kw)
+    assert r["drivelines"]["vds"]["estimator"]["speed_rms_error_m_s"] != \
+        plain["drivelines"]["vds"]["estimator"]["speed_rms_error_m_s"]
+    # a latency longer than the estimator's delay line: refused for the vds driveline only
+    d["sensors"]["ground_latency_s"] = 0.6
+    late = vds.vehicle_from_dict(d)
+    with pytest.raises(vds.Error) as e:
+        vds.drive(late, **kw)
+    assert e.value.status == "invalid_input" and "sensors.ground_latency_s" in str(e.value)
+    f.write_text(json.dumps(late.to_dict()))
+    cli.run("drive", "--vehicle", f, "--distance", 10, "--drivelines", "vds", "--no-steady",
+            "--quiet", expect=2)
+    assert vds.drive(late, distance_m=3.0, drivelines=["open"], steady=False)["drivelines"]["open"][
+        "completed"]
+
+
 def test_errors(data):
     v = vds.preset("paper-4x4-ev")
-    cases = [({"mode": "speed"}, "invalid_configuration"),
-             ({"power_W": 1000.0}, "invalid_configuration"),
-             ({"mode": "fly"}, "unknown_name"), ({"dt_s": 1.0}, "invalid_configuration"),
-             ({"distance_m": 0.0}, "invalid_configuration"),
-             ({"drivelines": ["vds-estimated"]}, "unknown_name"),
-             ({"course": "circle:1"}, "invalid_configuration"),
-             ({"course": str(data / "missing-course.json")}, "io_error"),
-             ({"series": True, "series_every_s": 1e-5}, "invalid_configuration")]
-    for kw, status in cases:
+    cases = [({"mode": "speed"}, "invalid_configuration", "mode='speed' needs speed_m_s"),
+             ({"mode": "power"}, "invalid_configuration", "mode='power' needs power_W"),
+             ({"power_W": 1000.0}, "invalid_configuration", "power_W goes with mode='power' only"),
+             ({"mode": "power", "power_W": 1e4, "speed_m_s": 3.0}, "invalid_configuration",
+              "speed_m_s goes with mode='speed' only (mode is 'power')"),
+             ({"mode": "fly"}, "unknown_name", "mode 'fly'"),
+             ({"dt_s": 1.0}, "invalid_configuration", "dt_s"),
+             ({"dt_s": 10 ** 400}, "invalid_configuration", "dt_s: the value is beyond"),
+             ({"distance_m": 0.0}, "invalid_configuration", "distance_m"),
+             ({"drivelines": ["vds-estimated"]}, "unknown_name", "allowed: open, locked"),
+             ({"course": "circle:1"}, "invalid_configuration", "course"),
+             ({"course": str(data / "missing-course.json")}, "io_error", "missing-course.json"),
+             ({"series": True, "series_every_s": 1e-5}, "invalid_configuration", "series_every_s"),
+             ({"runs": 10 ** 400}, "invalid_configuration", "runs: the value is out of range"),
+             ({"threads": 2000}, "invalid_configuration", "threads: value 2000"),
+             ({"seed": 10 ** 400}, "invalid_configuration", "seed")]
+    for kw, status, text in cases:
         with pytest.raises(vds.Error) as e:
             vds.drive(v, **{"distance_m": 5.0, **kw})
-        assert e.value.status == status, kw
+        assert e.value.status == status and text in str(e.value), (kw, str(e.value))
     # a vehicle without the dynamics the time-domain model needs: named, unless filled in
     d = v.to_dict()
     del d["dynamics"]

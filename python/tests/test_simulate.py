@@ -6,46 +6,56 @@ import numpy as np
 import pytest
 
 import vds
-from conftest import same
-
-STATS = {"steps": "steps", "immobilized_fraction": "immobilized_fraction",
-         "infeasible_fraction": "infeasible_fraction",
-         "motor_limited_fraction": "motor_limited_fraction", "eta_mean": "eta_mean",
-         "eta_std": "eta_std", "eta_min": "eta_min", "eta_max": "eta_max",
-         "V_mean_m_s": "V_mean", "V_std_m_s": "V_std", "V_min_m_s": "V_min",
-         "V_max_m_s": "V_max", "V_time_mean_m_s": "V_time_mean",
-         "slip_power_loss_mean_W": "slip_power_loss_mean",
-         "tractive_efficiency_mean": "tractive_efficiency_mean", "dF_LR_max_N": "dF_LR_max",
-         "alpha_max_deg": "alpha_max_deg"}
-
+from conftest import same_json
 
 def assert_same_as_simulate(r, j):
-    assert r["seed"] == j["seed"] and r["n_points"] == j["steps"] and r["norm"] == j["normalization"]
-    assert same(r["V_a_star_m_s"], j["V_a_star"])
-    # the power normalization adds vds-locked-power (the VDS with the locked driveline's power)
-    assert set(r["drivelines"]) - set(j["drivelines"]) <= {"vds-locked-power"}
-    for name in j["drivelines"]:
-        st = r["drivelines"][name]
-        for py, c in STATS.items():
-            assert same(st[py], j["drivelines"][name][c]), (name, py, st[py], j["drivelines"][name][c])
-        assert all(same(a, b) for a, b in zip(st["dF_LR_max_per_axle_N"],
-                                               j["drivelines"][name]["dF_LR_max_per_axle"]))
-    g = r["gain_over_open"]
-    assert same(g["gain_percent"], j["gain_percent"]) and same(g["gain_V_percent"], j["gain_V_percent"])
-    assert g["steps"] == j["paired_steps"]
+    """Every key of the program's JSON in the package's result (the statistics of every
+    driveline, the gains and what they hold equal, the warnings), and the same drivelines."""
+    same_json(r, j)
+    assert set(r["drivelines"]) == set(j["drivelines"])
 
 
 @pytest.mark.parametrize("kw,args", [
     ({}, []),
-    ({"norm": "power", "seed": 7}, ["--norm", "power", "--seed", 7]),
+    ({"norm": "ratio-sum", "seed": 7}, ["--norm", "ratio-sum", "--seed", 7]),
     ({"norm": "mean-speed", "target": 0.9}, ["--norm", "mean-speed", "--sum", 0.9]),
     ({"drivelines": ["open", "vds"], "dx_m": 0.05}, ["--drivelines", "open,vds", "--step", 0.05]),
+    ({"drivelines": "locked,equal-slip,vds", "norm": "ratio-sum", "target": 17.5},
+     ["--drivelines", "locked,equal-slip,vds", "--norm", "ratio-sum", "--sum", 17.5]),
 ])
 def test_matches_the_cli(cli, kw, args):
     v = vds.preset("paper-4x4")
     r = vds.simulate(v, distance_m=200.0, **kw)
     j = cli.run("simulate", "--preset", "paper-4x4", "--distance", 200, *args, "--json", "--quiet")
     assert_same_as_simulate(r, j)
+
+
+def test_default_is_equal_power_with_every_gain():
+    """norm="power" by default, as vds simulate: the VDS at the open differentials' power
+    (vds) and at the locked driveline's (vds-locked-power); the three gains are the paired
+    means of eta over the steps where both move."""
+    v = vds.preset("paper-4x4")
+    r = vds.simulate(v, distance_m=60.0, series=True)
+    assert r["normalization"] == "power" and r["normalization_target"] is None
+    assert set(r["drivelines"]) == {"open", "locked", "equal-slip", "vds", "vds-locked-power"}
+    ser = r["series"]
+    for base, vds_name, key in (("open", "vds", "over_open"),
+                                ("locked", "vds-locked-power", "over_locked"),
+                                ("equal-slip", "vds", "over_equal_slip")):
+        both = ser[base]["mobile"] & ser[vds_name]["mobile"]
+        g = r["gains"][key]
+        assert g["steps"] == both.sum()
+        eta_b = ser[base]["V_x_m_s"][both].mean() / r["V_a_star_m_s"]
+        eta_v = ser[vds_name]["V_x_m_s"][both].mean() / r["V_a_star_m_s"]
+        assert g["eta_base_mean"] == pytest.approx(eta_b, rel=1e-12)
+        assert g["eta_vds_mean"] == pytest.approx(eta_v, rel=1e-12)
+        assert r[f"gain_{key}_percent"] == g["gain_percent"] == pytest.approx(
+            100 * (eta_v / eta_b - 1), rel=1e-9, abs=1e-12)
+    # equal power: each VDS step uses its reference driveline's wheel power
+    for base, vds_name in (("open", "vds"), ("locked", "vds-locked-power")):
+        both = ser[base]["mobile"] & ser[vds_name]["mobile"]
+        P = lambda d: np.sum(ser[d]["torque_N_m"] * ser[d]["omega_rad_s"], axis=0)[both]  # noqa
+        assert np.allclose(P(vds_name), P(base), rtol=1e-6)
 
 
 def test_terrain_file_and_ev_vehicle_match_the_cli(cli, data):
@@ -66,25 +76,29 @@ def test_series_match_the_cli_csv(cli, tmp_path):
     cli.run("simulate", "--preset", "paper-4x4", "--distance", 20, "--csv", path, "--quiet")
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
-    assert len(rows) == r["n_points"] == 1001
-    col = lambda name: np.array([float(x[name]) for x in rows])  # noqa: E731
+    assert len(rows) == r["steps"] == 1001
+    col = lambda name: np.array([float(x[name]) if x[name] else np.nan for x in rows])  # noqa: E731
+    close = lambda a, name, atol=0.0: np.allclose(a, col(name), rtol=1e-7, atol=atol,  # noqa: E731
+                                                  equal_nan=True)
     ser, ter = r["series"], r["terrain_series"]
     assert np.allclose(ser["x_m"], col("x_m"), atol=1e-6)
     names = v.wheel_names
     r0 = v.describe()["wheels"]["r0_m"]
     for i, w in enumerate(names):  # the CSV prints 8 significant digits
-        assert np.allclose(ter["mu_px"][i], col(f"mu_{w}"), rtol=1e-7)
-        assert np.allclose(ter["r_factor"][i] * r0[i], col(f"r_{w}"), rtol=1e-7)
-    for d in ("open", "locked", "equal-slip", "vds"):
+        assert close(ter["mu_px"][i], f"mu_{w}")
+        assert close(ter["r_factor"][i] * r0[i], f"r_m_{w}")
+    assert set(r["drivelines"]) == {"open", "locked", "equal-slip", "vds", "vds-locked-power"}
+    for d in r["drivelines"]:
         s = ser[d]
         assert list(np.where(s["mobile"], "ok", "x")) == \
             ["ok" if x[f"{d}_status"] == "ok" else "x" for x in rows]
-        assert np.allclose(s["eta"], col(f"{d}_eta"), rtol=1e-7)
-        assert np.allclose(s["V_x_m_s"], col(f"{d}_V_x"), rtol=1e-7)
+        assert close(s["eta"], f"{d}_eta") and close(s["V_x_m_s"], f"{d}_V_x_m_s")
+        assert close(s["s_da"], f"{d}_s_da", 1e-12)
         for i, w in enumerate(names):
-            assert np.allclose(s["u"][i], col(f"{d}_u_{w}"), rtol=1e-7)
-            assert np.allclose(s["F_x_N"][i], col(f"{d}_F_{w}"), rtol=1e-7, atol=1e-4)
-            assert np.allclose(s["torque_N_m"][i], col(f"{d}_T_{w}"), rtol=1e-7, atol=1e-4)
+            assert close(s["u"][i], f"{d}_u_{w}") and close(s["s"][i], f"{d}_s_{w}", 1e-12)
+            assert close(s["F_x_N"][i], f"{d}_F_N_{w}", 1e-4)
+            assert close(s["torque_N_m"][i], f"{d}_T_N_m_{w}", 1e-4)
+            assert close(s["omega_rad_s"][i], f"{d}_omega_rad_s_{w}")
 
 
 def test_series_agree_with_the_statistics_and_the_terrain():
@@ -99,7 +113,7 @@ def test_series_agree_with_the_statistics_and_the_terrain():
         V = s["V_x_m_s"][moving]
         assert np.mean(V) == pytest.approx(st["V_mean_m_s"], rel=1e-12)
         assert np.mean(V) / r["V_a_star_m_s"] == pytest.approx(st["eta_mean"], rel=1e-12)
-        assert s["u"].shape == (4, r["n_points"])
+        assert s["u"].shape == (4, r["steps"])
     t = vds.terrain_preset("nsl").sample(v, distance_m=100.0, dx_m=0.02, seed=1)
     for k in ("mu_px", "r_factor", "k"):
         assert np.array_equal(t[k], r["terrain_series"][k])
@@ -117,27 +131,38 @@ def test_same_seed_same_series_other_seed_other_series():
     assert a["terrain_series"]["mu_px"].tobytes() == b["terrain_series"]["mu_px"].tobytes()
 
 
-def test_monte_carlo_matches_the_cli_for_any_thread_count(cli):
+def test_monte_carlo_matches_the_cli_for_any_thread_count(cli, tmp_path):
     v = vds.preset("paper-4x4")
     m1 = vds.monte_carlo(v, runs=6, threads=1, distance_m=100.0, seed=5)
     m2 = vds.monte_carlo(v, runs=6, threads=2, distance_m=100.0, seed=5)
     assert _plain(m1) == _plain(m2)
     j = cli.run("simulate", "--preset", "paper-4x4", "--distance", 100, "--runs", 6, "--seed", 5,
-                "--json", "--quiet")["monte_carlo"]
-    g = m1["gain_over_open"]
-    assert m1["runs"] == j["runs"] == 6 and m1["seed_first"] == j["seed_first"]
-    assert same(g["mean_percent"], j["gain_mean"]) and same(g["std_percent"], j["gain_std"])
-    assert same(g["ci95_lo_percent"], j["gain_ci95"][0])
-    assert same(g["ci95_hi_percent"], j["gain_ci95"][1])
-    for d, x in m1["eta_mean"].items():
-        assert same(x, j["eta_mean"][d]), d
-    # each run is the single course of its seed
+                "--json", "--quiet")
+    same_json(m1, j["monte_carlo"])
+    assert m1["warnings"] == j["warnings"] and m1["normalization"] == j["normalization"]
+    # per run: the rows of --runs N --csv (10 significant digits)
+    path = tmp_path / "runs.csv"
+    cli.run("simulate", "--preset", "paper-4x4", "--distance", 100, "--runs", 6, "--seed", 5,
+            "--csv", path, "--quiet")
+    with open(path, newline="") as f:
+        rows = list(csv.DictReader(f))
     p = m1["per_run"]
-    assert list(p["seed"]) == [5, 6, 7, 8, 9, 10]
+    assert list(p["seed"]) == [int(x["seed"]) for x in rows] == [5, 6, 7, 8, 9, 10]
+    col = lambda name: np.array([float(x[name]) for x in rows])  # noqa: E731
+    for k in ("gain_over_open_percent", "gain_over_locked_percent", "gain_over_equal_slip_percent"):
+        assert np.allclose(p[k], col(k), rtol=1e-9, atol=1e-12), k
+    for k in ("eta_mean", "immobilized_fraction", "motor_limited_fraction"):
+        assert set(p[k]) == set(m1["eta_mean"])
+        for d, x in p[k].items():
+            assert np.allclose(x, col(f"{d}_{k}"), rtol=1e-9, atol=1e-12), (d, k)
+    # each run is the single course of its seed
     one = vds.simulate(v, distance_m=100.0, seed=7)
-    assert p["gain_over_open_percent"][2] == one["gain_over_open"]["gain_percent"]
+    assert p["gain_over_open_percent"][2] == one["gain_over_open_percent"]
+    assert p["gain_over_locked_percent"][2] == one["gain_over_locked_percent"]
     assert p["eta_mean"]["vds"][2] == one["drivelines"]["vds"]["eta_mean"]
-    assert np.mean(p["gain_over_open_percent"]) == pytest.approx(g["mean_percent"], rel=1e-12)
+    g = m1["gain_over_open_percent"]
+    assert np.mean(p["gain_over_open_percent"]) == pytest.approx(g["mean"], rel=1e-12)
+    assert np.std(p["gain_over_open_percent"], ddof=1) == pytest.approx(g["std"], rel=1e-10)
 
 
 def _plain(d):
@@ -154,7 +179,10 @@ def test_configuration_errors():
     cases = [({"distance_m": 0.0}, "distance_m"), ({"dx_m": 20.0}, "dx_m"),
              ({"distance_m": 1e6, "dx_m": 1e-5}, "at most 2e7"),
              ({"norm": "none"}, "cannot drive a course"), ({"norm": "power", "target": 1.0}, "target"),
-             ({"drivelines": []}, "empty"), ({"seed": -1}, "seed"), ({"seed": 2 ** 32}, "seed")]
+             ({"target": 1.0}, "target"),  # the default budget is power
+             ({"drivelines": []}, "empty"), ({"seed": -1}, "seed"), ({"seed": 2 ** 32}, "seed"),
+             ({"seed": 10 ** 400}, "seed"), ({"distance_m": 10 ** 400}, "distance_m: the value is "
+                                                                        "beyond the range")]
     for kw, text in cases:
         with pytest.raises(vds.Error) as e:
             vds.simulate(v, **kw)
@@ -162,9 +190,11 @@ def test_configuration_errors():
     with pytest.raises(vds.Error) as e:
         vds.simulate(v, drivelines=["open", "diff"])
     assert e.value.status == "unknown_name" and "allowed: open, locked, equal-slip, vds" in str(e.value)
-    with pytest.raises(vds.Error) as e:
-        vds.monte_carlo(v, runs=0)
-    assert e.value.status == "invalid_configuration"
+    for kw, text in (({"runs": 0}, "runs: value 0"), ({"runs": 10 ** 400}, "runs: the value is out"),
+                     ({"threads": -1}, "threads"), ({"threads": 2 ** 70}, "threads")):
+        with pytest.raises(vds.Error) as e:
+            vds.monte_carlo(v, **kw)
+        assert e.value.status == "invalid_configuration" and text in str(e.value), kw
     with pytest.raises(TypeError):
         vds.simulate(v, seed=1.5)
     with pytest.raises(TypeError):

@@ -73,6 +73,26 @@ def test_replace_per_wheel_and_scalars():
     assert np.all(np.isinf(m.replace(T_max_N_m=None).describe()["wheels"]["T_max_N_m"]))
 
 
+def test_sensors_round_trip_and_survive_replace():
+    """The sensors section (the estimated VDS of drive) is part of the vehicle: describe() has
+    every field (the defaults without a section), to_dict() the ones that differ, and
+    replace() keeps them."""
+    d = vds.preset("paper-4x4-ev").to_dict()
+    defaults = vds.preset("paper-4x4-ev").describe()["sensors"]
+    assert defaults["encoder_counts_per_rev"] == 1024 and defaults["ground_latency_s"] == 0.1
+    d["sensors"] = {"encoder_rate_hz": 500.0, "ground_latency_s": 0.05}
+    v = vds.vehicle_from_dict(d)
+    assert v.to_dict()["sensors"] == d["sensors"]
+    s = v.describe()["sensors"]
+    assert s == {**defaults, **d["sensors"]}
+    w = v.replace(mu_px=0.4, F_sum_N=9000.0)
+    assert w.describe()["sensors"] == s and w.to_dict()["sensors"] == d["sensors"]
+    d["sensors"]["ground_latency_s"] = 20.0
+    with pytest.raises(vds.Error) as e:
+        vds.vehicle_from_dict(d)
+    assert e.value.status == "invalid_input" and "sensors" in str(e.value)
+
+
 def test_replace_is_checked_by_the_reader():
     v = vds.preset("paper-4x4")
     with pytest.raises(vds.Error) as e:

@@ -4,22 +4,27 @@ A thin binding of the C library vds (libvds and its real-time core libvds-core):
 model of the paper "A Virtual Driveline Concept to Maximize Mobility Performance of Autonomous
 Electric Vehicles" (Eqs. 3-30), the optimizer of the virtual gear ratios, the paper's Table 1
 sweeps, the stochastic 1000 m course with its Monte Carlo, the time-domain vehicle (`vds drive`)
-and the controller step a vehicle computer runs. Every number comes from the C library; this module only converts.
+and the controller step a vehicle computer runs. Every number comes from the C library; this
+module only converts.
 
 Conventions (docs/python.md):
-  - SI units, in the keys: "V_x_m_s" [m/s], "F_x_N" [N], "torque_N_m" [N m], "power_W" [W];
-    dimensionless quantities keep the paper's names ("eta_vmp", "s_da", "u", "m_H", "s").
+  - The results mirror the vds program's JSON (schema version 2): the same keys with the same
+    units in their names ("V_x_m_s" [m/s], "F_x_N" [N], "torque_N_m" [N m], "power_W" [W]),
+    the same defaults (the power normalization), the same warnings; dimensionless quantities
+    keep the paper's names ("eta_vmp", "s_da", "u", "m_H", "s").
   - Per-wheel values and series are NumPy arrays (float64), per wheel in the vehicle's order;
-    a per-wheel series has the shape (n_wheels, n_points).
+    a per-wheel series has the shape (n_wheels, steps).
   - Errors raise vds.Error with .status (the library's word, e.g. "invalid_input"), .code (the
     library's status number) and the library's message. A physical outcome of one evaluation
-    (the vehicle is immobilized, no ratios are feasible) raises vds.Error too, with a positive
-    .code and the defined part of the result in .result. Wrong Python types raise TypeError.
+    (the vehicle is immobilized, no ratios are feasible, a motor limit is exceeded) raises
+    vds.Error too, with a positive .code and the defined part of the result in .result. Wrong
+    Python types raise TypeError.
   - Input files are data: they are read by the library's strict JSON readers, never executed.
 """
 
 import json as _json
 import math as _math
+import operator as _operator
 import os as _os
 
 import numpy as _np
@@ -36,7 +41,7 @@ __all__ = [
 
 MAX_WHEELS = _vds.MAX_WHEELS
 DRIVELINES = ("open", "locked", "equal-slip", "vds")
-NORMALIZATIONS = ("ratio-sum", "mean-speed", "power", "none")
+NORMALIZATIONS = ("power", "mean-speed", "ratio-sum", "none")
 
 # vds_status codes used by the package's own checks (include/core/vds/status.h)
 _ERR_INVALID, _ERR_INPUT, _ERR_UNKNOWN_NAME, _ERR_CONFIG = -1, -5, -6, -7
@@ -72,6 +77,7 @@ def statuses():
 _PER_WHEEL = ("r0_m", "K_x_N", "mu_px", "R_z_N", "k")
 _MOTOR = ("T_max_N_m", "omega_max_rad_s", "P_max_W")
 _TOP = ("name", "mass_kg", "g_m_s2", "u_fd", "V_a_star_m_s", "omega_0_rad_s", "F_sum_N")
+_SENSORS_DEFAULT = _vds.sensors_default()  # a vehicle file without a sensors section
 
 
 class Vehicle:
@@ -109,8 +115,9 @@ class Vehicle:
 
         Keys: name, n_wheels, mass_kg, g_m_s2, u_fd, omega0_rad_s, F_sum_N, V_a_star_m_s,
         speed_from_V_a_star, resistance_from_parts, resistance {...}, geometry {...},
-        dynamics {...}, wheels {name, axle, side, traction_law, r0_m, K_x_N, mu_px, R_z_N, k,
-        T_max_N_m, omega_max_rad_s, P_max_W}; a motor limit of inf is none.
+        dynamics {...}, sensors {...} (the defaults when the file has none), wheels {name, axle,
+        side, traction_law, r0_m, K_x_N, mu_px, R_z_N, k, T_max_N_m, omega_max_rad_s, P_max_W};
+        a motor limit of inf is none.
         """
         return _arrays(self._c._spec())
 
@@ -137,6 +144,9 @@ class Vehicle:
         dyn = {k: v for k, v in s["dynamics"].items() if v > 0}
         if dyn:
             d["dynamics"] = dyn
+        sensors = {k: v for k, v in s["sensors"].items() if v != _SENSORS_DEFAULT[k]}
+        if sensors:
+            d["sensors"] = sensors
         wheels = []
         for i in range(s["n_wheels"]):
             e = {"name": w["name"][i], "axle": w["axle"][i], "side": w["side"][i]}
@@ -312,57 +322,74 @@ def _c_terrain(t, context):
 
 # --- the model, the open differentials, the optimizer ----------------------------------------
 
-def evaluate(vehicle, ratios):
-    """One set of virtual gear ratios through the model, Eqs. (3)-(30) (`vds eval`).
-
-    ratios: one u_i [-] per driven wheel, each in [1e-6, 1e6] u_fd.
-    Returns {status, n_wheels, r_a0_m (Eq. 24), r_a0_star_m (Eq. 27), V_a_m_s (Eq. 5),
-    V_a_star_m_s (Eq. 21), s_da (Eq. 26), V_x_m_s (Eq. 13), eta_vmp (Eq. 29), eta_vmp_eq30,
-    s_dv (Eq. 22), residual_N, iterations} and per-wheel arrays u, m_H (Eq. 11), s (Eq. 16),
-    F_x_N (Eq. 25), torque_N_m, omega_rad_s (Eq. 23), V_t_m_s (Eq. 3), power_W.
-    Raises vds.Error "immobilized" / "no_equilibrium" (positive codes) with the kinematic part
-    in .result when the vehicle cannot move with these ratios.
-    """
+def _outcome(call, *args):
+    """call(*args) with the C layer's tuples as arrays, also in the .result of a vds.Error."""
     try:
-        return _arrays(_vds.evaluate(_c_vehicle(vehicle, "vds.evaluate()"), ratios))
+        return _arrays(call(*args))
     except Error as e:
         e.result = _arrays(e.result)
         raise
+
+
+def evaluate(vehicle, ratios=None, driveline=None, *, mu_px=None, r0_m=None, F_sum_N=None,
+             grade_deg=None):
+    """One instant through the model, Eqs. (3)-(30), as `vds eval`.
+
+    ratios: one u_i [-] per driven wheel, each in [1e-6, 1e6] u_fd; or driveline instead:
+    "open" (open differentials of unity ratio), "locked" (every u_i = u_fd), both with one
+    central motor whose limits are the wheels' summed, or "vds" (the optimizer with the default
+    budget: the open differentials' wheel power; one motor per wheel).
+    The conditions, as the program's --mu, --radius, --F-sum, --grade (applied in that order):
+    mu_px [-] and r0_m [m] (one number or one per wheel; a vehicle given by V_a* keeps it when
+    the radii change), F_sum_N [N], grade_deg [deg] (F_sum changes by m g (sin(grade) -
+    sin(the vehicle's grade)), loads unchanged).
+    Returns {status, driveline, vehicle, omega_0_rad_s, F_sum_N, grade_deg (None unless given),
+    n_wheels, r_a0_m (Eq. 24), r_a0_star_m (Eq. 27), V_a_m_s (Eq. 5), V_a_star_m_s (Eq. 21),
+    s_da (Eq. 26), V_x_m_s (Eq. 13), eta_vmp (Eq. 29), eta_vmp_eq30, s_dv (Eq. 22), residual_N,
+    power_sum_W, iterations, motor_limits_exceeded, beyond_limits (per wheel), warnings} and
+    per-wheel arrays u, m_H (Eq. 11), s (Eq. 16), F_x_N (Eq. 25), torque_N_m, omega_rad_s
+    (Eq. 23), V_t_m_s (Eq. 3), power_W; with driveline "vds" also normalization,
+    normalization_target, held_equal.
+    Raises vds.Error with a positive code, as the program exits 3, when the vehicle cannot move
+    (immobilized, no_equilibrium, infeasible: .result holds the kinematic part) or a command is
+    beyond a motor limit (motor_limited: .result holds the whole state and the limits).
+    """
+    return _outcome(_vds.evaluate, _c_vehicle(vehicle, "vds.evaluate()"), ratios, driveline,
+                    mu_px, r0_m, F_sum_N, grade_deg)
 
 
 def open_differential(vehicle):
-    """The conventional driveline: open differentials of unity ratio (equal torques).
+    """The conventional driveline of the core (vds_open_differential): open differentials of
+    unity ratio, equal torques, no motor limits.
 
-    Returns the same keys as evaluate(); u holds the ratios omega_0 / omega_i that would give
-    the same wheel speeds.
+    Returns evaluate()'s model keys; u holds the ratios omega_0 / omega_i that would give the
+    same wheel speeds. evaluate(vehicle, driveline="open") is `vds eval --driveline open`: the
+    same state, with the central motor's limits, the conditions and warnings.
     """
-    try:
-        return _arrays(_vds.open_differential(_c_vehicle(vehicle, "vds.open_differential()")))
-    except Error as e:
-        e.result = _arrays(e.result)
-        raise
+    return _outcome(_vds.open_differential, _c_vehicle(vehicle, "vds.open_differential()"))
 
 
-def optimize(vehicle, norm="ratio-sum", target=None, u_min=None, u_max=None, no_skid=True):
+def optimize(vehicle, norm="power", target=None, u_min=None, u_max=None, no_skid=True, *,
+             mu_px=None, r0_m=None, F_sum_N=None, grade_deg=None):
     """Optimal virtual gear ratios: maximum eta_vmp for the vehicle's conditions (`vds optimize`).
 
-    norm: "ratio-sum" (sum u_i = U, default n u_fd), "mean-speed" (sum 1/u_i = K, default
-    n / u_fd), "power" (sum T_i omega_i = P [W], default the open differentials' wheel power)
-    or "none" (bounds only). target: U, K or P; None for the default.
+    norm: "power" (the default, as `vds optimize`: sum T_i omega_i = P [W], default the open
+    differentials' wheel power), "mean-speed" (sum 1/u_i = K, default n / u_fd), "ratio-sum"
+    (sum u_i = U, default n u_fd: the paper's Case III reading) or "none" (bounds only).
+    target: P, K or U; None for the default.
     u_min, u_max: ratio bounds, one number or one per wheel (default 0.1 u_fd and 2 u_fd).
     no_skid: every F_i >= 0 (default); False solves the non-convex problem globally (at most
     8 wheels, needs finite bounds).
-    Motor limits come from the vehicle (T_max_N_m, omega_max_rad_s, P_max_W).
-    Returns evaluate()'s keys at the optimum plus norm, target, no_skid, speed_bounded,
-    budget_used, log_lambda, work (law evaluations), active (bits per wheel) and active_names
-    (the active constraints of each wheel: u_min, u_max, no_skid, T_max, omega_max, P_max).
+    mu_px, r0_m, F_sum_N, grade_deg: the conditions, as in evaluate() (the program's --mu,
+    --radius, --F-sum, --grade). Motor limits come from the vehicle.
+    Returns evaluate()'s model keys at the optimum plus vehicle, omega_0_rad_s, F_sum_N,
+    grade_deg, normalization, normalization_target, held_equal, no_skid, speed_bounded,
+    budget_used, active_constraints ([{wheel, constraint}], as `vds optimize --json`), active
+    (bits per wheel), active_names (per wheel: u_min, u_max, no_skid, T_max, omega_max, P_max),
+    log_lambda, work (law evaluations) and warnings.
     """
-    try:
-        return _arrays(_vds.optimize(_c_vehicle(vehicle, "vds.optimize()"), _name(norm, "norm"),
-                                     target, u_min, u_max, bool(no_skid)))
-    except Error as e:
-        e.result = _arrays(e.result)
-        raise
+    return _outcome(_vds.optimize, _c_vehicle(vehicle, "vds.optimize()"), _name(norm, "norm"),
+                    target, u_min, u_max, bool(no_skid), mu_px, r0_m, F_sum_N, grade_deg)
 
 
 def _name(value, what):
@@ -374,29 +401,45 @@ def _name(value, what):
 # --- the paper's sweeps, the course, Monte Carlo ---------------------------------------------
 
 _CASES = {"I": 1, "II": 2, "III": 3, "1": 1, "2": 2, "3": 3, 1: 1, 2: 2, 3: 3}
-_SWEEP_ROWS = ("p", "u1", "u2", "s_da", "eta_vmp", "s_dv", "m_H_axle1", "m_H_axle2", "s_axle1",
-               "s_axle2", "F_x_axle1_N", "F_x_axle2_N")
 
 
-def sweep(vehicle, case, points=381, tol_p=1e-10):
+def _axles_text(axles):
+    """sweep()'s axles as the text of `vds sweep --axles`: None, "1,2:3", or ([1, 2], [3])."""
+    if axles is None or isinstance(axles, str):
+        return axles
+    try:
+        g1, g2 = axles
+        return ":".join(",".join(str(_operator.index(a)) for a in g) for g in (g1, g2))
+    except (TypeError, ValueError):
+        raise TypeError("vds.sweep(): axles must be None, a str such as '1,2:3' or two "
+                        "sequences of axle numbers such as ([1, 2], [3])") from None
+
+
+def sweep(vehicle, case, points=381, tol_p=1e-10, axles=None):
     """One of the paper's Table 1 sweeps (`vds sweep`): Figs. 2-6 data, Table 2, zero forces.
 
     case: "I" (u_1 swept, u_2 = u_fd), "II" (u_1 = u_fd, u_2 swept) or "III" (u_1 swept,
     u_2 = 2.1 u_fd - u_1); the swept parameter p runs from 0.1 u_fd to 2 u_fd on `points`
-    points. Returns arrays p, u1, u2, s_da, eta_vmp, s_dv, m_H_axle1/2, s_axle1/2,
-    F_x_axle1_N/2_N (NaN where the vehicle cannot move: see mobile and status_code), and
-    case, swept ("u1"/"u2"), p_min, p_max, ratio_sum, status, optimum (the maximum of eta_vmp
-    by Brent's method: {p, u1, u2, eta_vmp, s_dv, s_axle1, s_axle2, at_bound}, or None),
-    zero_force ([{axle, p, u1, u2}]: where an axle's force is zero).
+    points. axles: which axles get u_1 and which u_2, as `vds sweep --axles`: None (axle 1 and
+    axle 2), "1,2:3" or ([1, 2], [3]); the wheels on other axles keep u_fd.
+    Returns arrays named as the columns of `vds sweep --csv`: p, u1, u2, s_da, eta_vmp, s_dv;
+    per axle k u_axle<k>, m_H_axle<k>, s_axle<k>, F_axle<k>_N; per group g m_H_group<g>,
+    s_group<g>, F_group<g>_N (NaN where the vehicle cannot move: see mobile and status_code);
+    and case, vehicle, swept ("u1"/"u2"), points, n_axles, p_min, p_max, ratio_sum,
+    axle_groups {u1, u2, held_at_u_fd}, status, optimum (the maximum of eta_vmp by Brent's
+    method: {p, u1, u2, eta_vmp, s_dv, s1, s2 (the groups' mean slips), at_bound}, or None),
+    zero_force ([{group, axles, u (the swept ratio), u1, u2}]: where a group's force is zero)
+    and warnings.
     """
     key = case.upper() if isinstance(case, str) else case
     if isinstance(key, bool) or key not in _CASES:
-        _raise(_ERR_UNKNOWN_NAME, f"vds.sweep(): case {case!r} is unknown; allowed: I, II, III")
-    if isinstance(points, bool) or not isinstance(points, int):
-        raise TypeError("vds.sweep(): points must be an int")
-    d = _vds.sweep(_c_vehicle(vehicle, "vds.sweep()"), _CASES[key], points, tol_p)
-    for k in _SWEEP_ROWS:
-        d[k] = _doubles(d[k])
+        _raise(_ERR_UNKNOWN_NAME, f"vds.sweep(): case {repr(case)[:40]} is unknown; allowed: I, "
+                                  "II, III")
+    d = _vds.sweep(_c_vehicle(vehicle, "vds.sweep()"), _CASES[key], points, tol_p,
+                   _axles_text(axles))
+    for k, v in d.items():
+        if isinstance(v, bytearray):
+            d[k] = _doubles(v)
     d["status_code"] = _np.array(d["status_code"], dtype=_np.int64)
     d["mobile"] = d["status_code"] == 0
     return d
@@ -409,7 +452,7 @@ def _drivelines(drivelines):
 
 
 def _series(r):
-    nw, n = r["n_wheels"], r["n_points"]
+    nw, n = r["n_wheels"], r["steps"]
     for name, s in r["series"].items():
         s["status_code"] = _np.frombuffer(s["status_code"], dtype=_np.uint8)
         s["mobile"] = s["status_code"] == 0
@@ -417,28 +460,32 @@ def _series(r):
             s[k] = _doubles(s[k])
         for k in ("u", "s", "F_x_N", "torque_N_m", "omega_rad_s"):
             s[k] = _doubles(s[k], (nw, n))
-    r["series"]["x_m"] = _np.arange(n, dtype=_np.float64) * r["dx_m"]
+    r["series"]["x_m"] = _np.arange(n, dtype=_np.float64) * r["step_m"]
     r["terrain_series"] = _terrain_series(r["terrain_series"])
 
 
 def simulate(vehicle, terrain=None, distance_m=1000.0, dx_m=0.02, seed=1,
-             drivelines=DRIVELINES, norm="ratio-sum", target=None, no_skid=True, series=False):
+             drivelines=DRIVELINES, norm="power", target=None, no_skid=True, series=False):
     """The stochastic course (`vds simulate`): every driveline on the same terrain.
 
     terrain: a vds.Terrain, or None for the preset "nsl". Steps along distance every dx_m
-    (quasi-static); at most 2e7 steps. drivelines: names from DRIVELINES. norm: the VDS's (and
-    equal slip's) normalization, "ratio-sum" (the default, as `vds simulate`), "mean-speed" or
-    "power" (the reference driveline's power at each instant); target: U or K (None: n u_fd or
-    n / u_fd). series=True keeps every step.
-    Returns {vehicle, terrain, seed, distance_m, dx_m, n_points, n_wheels, norm, target,
-    no_skid, V_a_star_m_s, drivelines: {name: statistics}, gain_over_open, gain_over_locked,
-    gain_over_equal_slip ({steps, eta_base, eta, gain_percent, gain_V_percent}), series,
-    terrain_series}; the statistics have eta_mean/std/min/max, V_mean_m_s, ..., the fractions of
-    the course each driveline cannot move, dF_LR_max_N and alpha_max_deg (Eq. 31). A value that
-    is not defined (a driveline that never moves) is None. With series=True, series[name] has
-    status_code, mobile, eta, V_x_m_s, s_da (n_points,) and u, s, F_x_N, torque_N_m, omega_rad_s
-    (n_wheels, n_points), series["x_m"] the positions; terrain_series the ground under each
-    wheel (Terrain.sample). The same seed gives the same numbers, bit for bit.
+    (quasi-static); at most 2e7 steps. drivelines: names from DRIVELINES. norm: the budget of
+    equal slip and the VDS, "power" (the default, as `vds simulate`: the reference driveline's
+    wheel power at each instant; vds-locked-power, the VDS at the locked driveline's power, is
+    added for the gain over locked ratios), "mean-speed" or "ratio-sum"; target: K or U (None:
+    n / u_fd or n u_fd). series=True keeps every step.
+    Returns, as `vds simulate --json`: {vehicle, terrain, seed, distance_m, step_m, steps,
+    normalization, normalization_target, no_skid, omega_0_rad_s, V_a_star_m_s,
+    gain_over_open_percent, gain_over_locked_percent, gain_over_equal_slip_percent, gains
+    {over_open, over_locked, over_equal_slip: {steps, eta_base_mean, eta_vds_mean, gain_percent,
+    gain_V_percent, held_equal}}, drivelines {name: statistics}, warnings}, and n_wheels,
+    series, terrain_series. The statistics: steps, mobile_steps, the fractions of the course a
+    driveline cannot move (immobilized, infeasible, motor_limited), eta_mean/std/min/max,
+    V_mean_m_s, ..., dF_LR_max_N, alpha_max_deg (Eq. 31), alpha_yaw_deg; a value that is not
+    defined (a driveline that never moves) is None. With series=True, series[name] has
+    status_code, mobile, eta, V_x_m_s, s_da (steps,) and u, s, F_x_N, torque_N_m, omega_rad_s
+    (n_wheels, steps), series["x_m"] the positions; terrain_series the ground under each wheel
+    (Terrain.sample). The same seed gives the same numbers, bit for bit.
     """
     r = _vds.simulate(_c_vehicle(vehicle, "vds.simulate()"), _c_terrain(terrain, "vds.simulate()"),
                       distance_m, dx_m, seed, _drivelines(drivelines), _name(norm, "norm"), target,
@@ -452,27 +499,26 @@ def simulate(vehicle, terrain=None, distance_m=1000.0, dx_m=0.02, seed=1,
 
 
 def monte_carlo(vehicle, terrain=None, runs=20, threads=0, distance_m=1000.0, dx_m=0.02, seed=1,
-                drivelines=DRIVELINES, norm="ratio-sum", target=None, no_skid=True):
+                drivelines=DRIVELINES, norm="power", target=None, no_skid=True):
     """The course over seeds seed .. seed + runs - 1 (`vds simulate --runs N`), in parallel.
 
     threads: OpenMP threads (0: all cores); the results do not depend on it.
-    Returns {runs, seed_first, distance_m, dx_m, norm, gain_over_open, gain_over_locked,
-    gain_over_equal_slip ({n, mean_percent, std_percent, ci95_lo_percent, ci95_hi_percent}: the
-    95 % t-interval of the mean gain), eta_mean, immobilized_fraction, motor_limited_fraction
-    ({driveline: mean over runs}), per_run {seed, gain_over_open_percent,
-    gain_V_over_open_percent, eta_mean {driveline: array}} (arrays over the runs)}.
+    Returns, as the monte_carlo object of `vds simulate --runs N --json`: {runs, seed_first,
+    gain_over_open_percent, gain_over_locked_percent, gain_over_equal_slip_percent ({runs,
+    mean, std, ci95_lo, ci95_hi}: the 95 % t-interval of the mean gain [%]), eta_mean
+    {driveline: mean over the runs}}, and distance_m, step_m, normalization,
+    normalization_target, no_skid, immobilized_fraction, motor_limited_fraction ({driveline:
+    mean over the runs}), warnings (the vehicle's and the first run's), per_run (arrays over
+    the runs, the columns of `--runs N --csv`: seed, gain_over_open_percent,
+    gain_over_locked_percent, gain_over_equal_slip_percent, gain_V_over_open_percent,
+    eta_mean, immobilized_fraction, motor_limited_fraction {driveline: array}).
     """
-    if isinstance(runs, bool) or not isinstance(runs, int):
-        raise TypeError("vds.monte_carlo(): runs must be an int")
-    if isinstance(threads, bool) or not isinstance(threads, int):
-        raise TypeError("vds.monte_carlo(): threads must be an int")
     r = _vds.monte_carlo(_c_vehicle(vehicle, "vds.monte_carlo()"),
                          _c_terrain(terrain, "vds.monte_carlo()"), runs, threads, distance_m, dx_m,
                          seed, _drivelines(drivelines), _name(norm, "norm"), target, bool(no_skid))
     p = r["per_run"]
-    p["gain_over_open_percent"] = _doubles(p["gain_over_open_percent"])
-    p["gain_V_over_open_percent"] = _doubles(p["gain_V_over_open_percent"])
-    p["eta_mean"] = {k: _doubles(v) for k, v in p["eta_mean"].items()}
+    for k, v in list(p.items()):
+        p[k] = {d: _doubles(x) for d, x in v.items()} if isinstance(v, dict) else _doubles(v)
     p["seed"] = _np.arange(r["seed_first"], r["seed_first"] + r["runs"], dtype=_np.int64)
     return r
 
@@ -515,8 +561,8 @@ def drive(vehicle, terrain=None, course="straight", mode="fixed-omega0", speed_m
     geometry and dynamics (reference_dynamics=True fills missing dynamics with the reference
     values); steady=True also finds the steady speed on uniform soil.
     Returns {vehicle, terrain, course, mode {name, holds_equal, omega0_rad_s, speed_m_s,
-    power_W, F_sum_N}, distance_m, dt_s, seed, V_a_star_m_s, drivelines {name: metrics},
-    series, monte_carlo}. The metrics: status, completed, ended_stuck, steps, distance_m,
+    power_W, F_sum_N}, distance_m, dt_s, seed, V_a_star_m_s, vds_latency_ms, drivelines {name:
+    metrics}, warnings (the vehicle's), series, monte_carlo}. The metrics: status, completed, ended_stuck, steps, distance_m,
     time_s, V_mean_m_s, eta_mean, energy_Wh_per_km, motor_energy_J, motor_power_mean_W, the
     power losses (slip, lateral, circulating, brake, differential) and resistance power [W],
     kinetic_energy_change_J, energy_balance_error, stuck_events, path_rms_m, path_max_m,
@@ -530,9 +576,6 @@ def drive(vehicle, terrain=None, course="straight", mode="fixed-omega0", speed_m
     completed_fraction, energy_balance_error_max}}, per_run {name: {V_mean_m_s, eta_mean,
     energy_Wh_per_km, completed: arrays over the seeds}}}; the numbers do not depend on threads.
     """
-    for name, x in (("runs", runs), ("threads", threads)):
-        if isinstance(x, bool) or not isinstance(x, int):
-            raise TypeError(f"vds.drive(): {name} must be an int")
     if drivelines is not None:
         drivelines = _drivelines(drivelines)
     r = _vds.drive(_c_vehicle(vehicle, "vds.drive()"), _c_terrain(terrain, "vds.drive()"),

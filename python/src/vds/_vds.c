@@ -1,6 +1,6 @@
 /*
- * vds._vds: the module, vds.Error, the status list, and the calls of the real-time core:
- * evaluate (Eqs. 3-30), the open-differential driveline and the optimizer (Eqs. 23-30).
+ * vds._vds: the module, vds.Error, the conversions every call shares (numbers, whole numbers,
+ * normalization names, warnings), the status list and the presets' names.
  */
 #include "_vds.h"
 
@@ -10,7 +10,7 @@
 #include <stdio.h>
 #include <string.h>
 
-#include "vds/driveline.h"
+#include "vds/warnings.h"
 
 PyObject *vdspy_Error = NULL;
 
@@ -132,7 +132,8 @@ vdspy_Vehicle *vdspy_vehicle_arg(PyObject *o, const char *context)
     return (vdspy_Vehicle *)o;
 }
 
-static int number_value(PyObject *o, const char *context, const char *what, double *out)
+int vdspy_double(PyObject *o, const char *context, const char *what, vds_status st, double lo,
+                 double hi, double *out)
 {
     if (PyBool_Check(o) || !PyNumber_Check(o) || PyComplex_Check(o)) {
         PyErr_Format(PyExc_TypeError, "%s: %s must be a real number, not %s", context, what,
@@ -140,7 +141,55 @@ static int number_value(PyObject *o, const char *context, const char *what, doub
         return -1;
     }
     *out = PyFloat_AsDouble(o);
-    return *out == -1.0 && PyErr_Occurred() ? -1 : 0;
+    if (!(*out == -1.0 && PyErr_Occurred()))
+        return 0;
+    if (!PyErr_ExceptionMatches(PyExc_OverflowError))
+        return -1;
+    PyErr_Clear(); /* an int such as 10**400: no double holds it */
+    if (isnan(lo))
+        vdspy_raisef(st, context, "%s: the value is beyond the range of a double (|value| > "
+                     "1.8e308)", what);
+    else
+        vdspy_raisef(st, context, "%s: the value is beyond the range of a double (|value| > "
+                     "1.8e308); allowed: %.10g <= value <= %.10g", what, lo, hi);
+    return -1;
+}
+
+int vdspy_whole(PyObject *o, const char *context, const char *what, long long lo, long long hi,
+                vds_status st, long long *out)
+{
+    PyObject *i = PyBool_Check(o) ? NULL : PyNumber_Index(o);
+    if (!i) {
+        PyErr_Clear();
+        PyErr_Format(PyExc_TypeError, "%s: %s must be a whole number (int), not %s", context,
+                     what, Py_TYPE(o)->tp_name);
+        return -1;
+    }
+    int overflow = 0;
+    const long long v = PyLong_AsLongLongAndOverflow(i, &overflow);
+    Py_DECREF(i);
+    if (v == -1 && PyErr_Occurred())
+        return -1;
+    if (overflow || v < lo || v > hi) {
+        if (overflow)
+            vdspy_raisef(st, context, "%s: the value is out of range; allowed: %lld <= value <= "
+                         "%lld", what, lo, hi);
+        else
+            vdspy_raisef(st, context, "%s: value %lld is out of range; allowed: %lld <= value <= "
+                         "%lld", what, v, lo, hi);
+        return -1;
+    }
+    *out = v;
+    return 0;
+}
+
+int vdspy_seed(PyObject *o, const char *context, unsigned long *seed)
+{
+    long long v;
+    if (vdspy_whole(o, context, "seed", 0, 4294967295LL, VDS_ERR_CONFIG, &v) < 0)
+        return -1;
+    *seed = (unsigned long)v;
+    return 0;
 }
 
 static int check_range(double v, const char *context, const char *what, double lo, double hi,
@@ -156,7 +205,7 @@ static int check_range(double v, const char *context, const char *what, double l
 int vdspy_number(PyObject *o, const char *context, const char *what, double lo, double hi,
                  vds_status st, double *out)
 {
-    if (number_value(o, context, what, out) < 0)
+    if (vdspy_double(o, context, what, st, lo, hi, out) < 0)
         return -1;
     return check_range(*out, context, what, lo, hi, st);
 }
@@ -210,241 +259,29 @@ int vdspy_norm_arg(const char *name, const char *context, vds_normalization *nor
     return -1;
 }
 
-/* --- the model's state ------------------------------------------------------------------ */
-
-static int state_scalars(PyObject *d, const vds_state *st, int full)
+PyObject *vdspy_num_or_none(double x)
 {
-    if (vdspy_set(d, "status", PyUnicode_FromString(vds_status_word(st->status))) < 0 ||
-        vdspy_set(d, "n_wheels", PyLong_FromSize_t(st->n)) < 0 ||
-        vdspy_set(d, "r_a0_m", PyFloat_FromDouble(st->r_a0_m)) < 0 ||
-        vdspy_set(d, "r_a0_star_m", PyFloat_FromDouble(st->r_a0_star_m)) < 0 ||
-        vdspy_set(d, "V_a_m_s", PyFloat_FromDouble(st->V_a_m_s)) < 0 ||
-        vdspy_set(d, "V_a_star_m_s", PyFloat_FromDouble(st->V_a_star_m_s)) < 0)
-        return -1;
-    if (!full)
-        return 0;
-    if (vdspy_set(d, "s_da", PyFloat_FromDouble(st->s_da)) < 0 ||
-        vdspy_set(d, "V_x_m_s", PyFloat_FromDouble(st->V_x_m_s)) < 0 ||
-        vdspy_set(d, "eta_vmp", PyFloat_FromDouble(st->eta_vmp)) < 0 ||
-        vdspy_set(d, "eta_vmp_eq30", PyFloat_FromDouble(st->eta_vmp_eq30)) < 0 ||
-        vdspy_set(d, "s_dv", PyFloat_FromDouble(st->s_dv)) < 0 ||
-        vdspy_set(d, "residual_N", PyFloat_FromDouble(st->residual_N)) < 0 ||
-        vdspy_set(d, "iterations", PyLong_FromLong(st->iterations)) < 0)
-        return -1;
-    return 0;
+    return isfinite(x) ? PyFloat_FromDouble(x) : Py_NewRef(Py_None);
 }
 
-PyObject *vdspy_state_dict(const vds_state *st, int full)
+PyObject *vdspy_warnings_list(const vds_warnings *w)
 {
-    PyObject *d = PyDict_New();
-    const size_t n = st->n;
-    if (!d || state_scalars(d, st, full) < 0 || vdspy_set(d, "u", vdspy_tuple_d(st->u, n)) < 0 ||
-        vdspy_set(d, "m_H", vdspy_tuple_d(st->m_H, n)) < 0 ||
-        vdspy_set(d, "omega_rad_s", vdspy_tuple_d(st->omega_rad_s, n)) < 0 ||
-        vdspy_set(d, "V_t_m_s", vdspy_tuple_d(st->V_t_m_s, n)) < 0)
-        goto fail;
-    if (full && (vdspy_set(d, "s", vdspy_tuple_d(st->s, n)) < 0 ||
-                 vdspy_set(d, "F_x_N", vdspy_tuple_d(st->F_x_N, n)) < 0 ||
-                 vdspy_set(d, "torque_N_m", vdspy_tuple_d(st->torque_N_m, n)) < 0 ||
-                 vdspy_set(d, "power_W", vdspy_tuple_d(st->power_W, n)) < 0))
-        goto fail;
-    return d;
-fail:
-    Py_XDECREF(d);
-    return NULL;
-}
-
-/* The result dict of a state, or vds.Error: an error status, or a physical outcome with the
- * defined part of the state as .result. */
-static PyObject *state_or_raise(const vds_state *st, vds_status status, const char *context)
-{
-    if (status == VDS_OK)
-        return vdspy_state_dict(st, 1);
-    if (status < 0)
-        return vdspy_raise(status, context, NULL, NULL);
-    PyObject *partial = vdspy_state_dict(st, 0);
-    return partial ? vdspy_raise(status, context, NULL, partial) : NULL;
-}
-
-/* --- evaluate, open differentials ---------------------------------------------------------- */
-
-static PyObject *py_evaluate(PyObject *self, PyObject *args)
-{
-    (void)self;
-    static const char ctx[] = "vds.evaluate()";
-    PyObject *vo, *ratios;
-    if (!PyArg_ParseTuple(args, "OO", &vo, &ratios))
-        return NULL;
-    vdspy_Vehicle *v = vdspy_vehicle_arg(vo, ctx);
-    if (!v)
-        return NULL;
-    const vds_vehicle *m = &v->spec.model;
-    double u[VDS_MAX_WHEELS];
-    if (vdspy_numbers(ratios, ctx, "ratios", m->n, 0, VDS_U_REL_MIN * m->u_fd,
-                      VDS_U_REL_MAX * m->u_fd, u) < 0)
-        return NULL;
-    vds_state st;
-    const vds_status status = vds_evaluate(m, u, NULL, &st);
-    return state_or_raise(&st, status, ctx);
-}
-
-static PyObject *py_open_differential(PyObject *self, PyObject *args)
-{
-    (void)self;
-    static const char ctx[] = "vds.open_differential()";
-    PyObject *vo;
-    if (!PyArg_ParseTuple(args, "O", &vo))
-        return NULL;
-    vdspy_Vehicle *v = vdspy_vehicle_arg(vo, ctx);
-    if (!v)
-        return NULL;
-    vds_state st;
-    const vds_status status = vds_open_differential(&v->spec.model, &st);
-    return state_or_raise(&st, status, ctx);
-}
-
-/* --- optimize ----------------------------------------------------------------------------- */
-
-static int bounds_arg(const vds_vehicle_spec *spec, const char *context, PyObject *u_min,
-                      PyObject *u_max, vds_opt_problem *p)
-{
-    const size_t n = spec->model.n;
-    if (u_min != Py_None && vdspy_numbers(u_min, context, "u_min", n, 1, 0.0, 1e6, p->u_min) < 0)
-        return -1;
-    if (u_max != Py_None && vdspy_numbers(u_max, context, "u_max", n, 1, 1e-6, 1e6, p->u_max) < 0)
-        return -1;
-    for (size_t i = 0; i < n; ++i)
-        if (!(p->u_max[i] > p->u_min[i])) {
-            vdspy_raisef(VDS_ERR_CONFIG, context,
-                         "u_max[%zu] = %.10g must be above u_min[%zu] = %.10g", i, p->u_max[i], i,
-                         p->u_min[i]);
-            return -1;
-        }
-    return 0;
-}
-
-int vdspy_problem(const vds_vehicle_spec *spec, const char *context, const char *norm_name,
-                  PyObject *target, PyObject *u_min, PyObject *u_max, int no_skid,
-                  vds_opt_problem *p)
-{
-    vds_normalization norm;
-    if (vdspy_norm_arg(norm_name, context, &norm) < 0 ||
-        vds_opt_problem_for_vehicle(spec, norm, p) != VDS_OK)
-        return -1;
-    p->no_skid = no_skid;
-    if (bounds_arg(spec, context, u_min, u_max, p) < 0)
-        return -1;
-    if (target != Py_None) {
-        double t;
-        if (norm == VDS_NORM_NONE) {
-            vdspy_raise(VDS_ERR_CONFIG, context,
-                        "target has no meaning with norm 'none'; allowed with ratio-sum, "
-                        "mean-speed, power",
-                        NULL);
-            return -1;
-        }
-        if (vdspy_number(target, context, "target", 1e-6, 1e12, VDS_ERR_CONFIG, &t) < 0)
-            return -1;
-        if (norm == VDS_NORM_RATIO_SUM)
-            p->ratio_sum = t;
-        else if (norm == VDS_NORM_MEAN_SPEED)
-            p->inv_ratio_sum = t;
-        else
-            p->power_W = t;
-    }
-    if (!no_skid && spec->model.n > 8) {
-        vdspy_raisef(VDS_ERR_CONFIG, context,
-                     "no_skid=False supports at most 8 wheels (the vehicle has %zu)", spec->model.n);
-        return -1;
-    }
-    return 0;
-}
-
-static PyObject *active_names(const unsigned *active, size_t n)
-{
-    PyObject *list = PyList_New((Py_ssize_t)n);
-    for (size_t i = 0; list && i < n; ++i) {
-        PyObject *names = PyList_New(0);
-        for (unsigned bit = 1; names && bit <= VDS_ACTIVE_P_MAX; bit <<= 1) {
-            if (!(active[i] & bit))
-                continue;
-            PyObject *s = PyUnicode_FromString(vds_active_name(bit));
-            if (!s || PyList_Append(names, s) < 0) {
-                Py_XDECREF(s);
-                Py_CLEAR(names);
-                break;
-            }
-            Py_DECREF(s);
-        }
-        if (!names) {
-            Py_DECREF(list);
-            return NULL;
-        }
-        PyList_SET_ITEM(list, (Py_ssize_t)i, names);
+    PyObject *list = PyList_New(0);
+    for (size_t k = 0; list && k <= w->n; ++k) {
+        char more[96];
+        PyObject *e = NULL;
+        if (k < w->n)
+            e = Py_BuildValue("{s:s,s:s}", "code", w->w[k].code, "message", w->w[k].message);
+        else if (w->dropped) { /* as the vds program writes it */
+            snprintf(more, sizeof more, "%zu more warnings were not kept", w->dropped);
+            e = Py_BuildValue("{s:s,s:s}", "code", "more_warnings", "message", more);
+        } else
+            break;
+        if (!e || PyList_Append(list, e) < 0)
+            Py_CLEAR(list);
+        Py_XDECREF(e);
     }
     return list;
-}
-
-static double target_of(const vds_opt_problem *p)
-{
-    switch (p->norm) {
-    case VDS_NORM_RATIO_SUM: return p->ratio_sum;
-    case VDS_NORM_MEAN_SPEED: return p->inv_ratio_sum;
-    case VDS_NORM_POWER: return p->power_W;
-    case VDS_NORM_NONE: break;
-    }
-    return NAN;
-}
-
-static PyObject *optimum_dict(const vds_opt_problem *p, const vds_opt_result *r)
-{
-    PyObject *d = vdspy_state_dict(&r->state, 1);
-    const size_t n = r->state.n;
-    const double target = target_of(p);
-    if (!d || vdspy_set(d, "norm", PyUnicode_FromString(vds_normalization_name(p->norm))) < 0 ||
-        vdspy_set(d, "target", isnan(target) ? Py_NewRef(Py_None) : PyFloat_FromDouble(target)) < 0 ||
-        vdspy_set(d, "no_skid", PyBool_FromLong(p->no_skid)) < 0 ||
-        vdspy_set(d, "speed_bounded", PyBool_FromLong(r->speed_bounded)) < 0 ||
-        vdspy_set(d, "budget_used", p->norm == VDS_NORM_NONE ? Py_NewRef(Py_None)
-                                                             : PyFloat_FromDouble(r->budget_used)) < 0 ||
-        vdspy_set(d, "log_lambda", PyFloat_FromDouble(r->log_lambda)) < 0 ||
-        vdspy_set(d, "work", PyLong_FromLong(r->iterations)) < 0 ||
-        vdspy_set(d, "active", vdspy_tuple_u(r->active, n)) < 0 ||
-        vdspy_set(d, "active_names", active_names(r->active, n)) < 0) {
-        Py_XDECREF(d);
-        return NULL;
-    }
-    return d;
-}
-
-static PyObject *py_optimize(PyObject *self, PyObject *args)
-{
-    (void)self;
-    static const char ctx[] = "vds.optimize()";
-    PyObject *vo, *target, *u_min, *u_max;
-    const char *norm;
-    int no_skid;
-    if (!PyArg_ParseTuple(args, "OsOOOp", &vo, &norm, &target, &u_min, &u_max, &no_skid))
-        return NULL;
-    vdspy_Vehicle *v = vdspy_vehicle_arg(vo, ctx);
-    vds_opt_problem p;
-    if (!v || vdspy_problem(&v->spec, ctx, norm, target, u_min, u_max, no_skid, &p) < 0)
-        return NULL;
-    if (p.norm == VDS_NORM_POWER && !(p.power_W > 0.0))
-        return vdspy_raise(VDS_IMMOBILIZED, ctx,
-                           "the power normalization's default reference is the open-differential "
-                           "driveline, which is immobilized here; give target=P [W]",
-                           NULL);
-    vds_opt_result res;
-    vds_status st;
-    Py_BEGIN_ALLOW_THREADS
-    st = vds_optimize(&v->spec.model, &p, NULL, &res);
-    Py_END_ALLOW_THREADS
-    if (st == VDS_OK)
-        return optimum_dict(&p, &res);
-    if (st == VDS_BUDGET_REACHED) /* feasible, not certified: the point is in .result */
-        return vdspy_raise(st, ctx, NULL, optimum_dict(&p, &res));
-    return vdspy_raise(st, ctx, NULL, NULL);
 }
 
 /* --- the status list and presets ------------------------------------------------------------ */
@@ -485,11 +322,14 @@ static PyMethodDef methods[] = {
     {"terrain_parse", vdspy_terrain_parse, METH_VARARGS, "terrain_parse(text, source, vehicle)"},
     {"terrain_sample", vdspy_terrain_sample, METH_VARARGS,
      "terrain_sample(terrain, vehicle, distance_m, dx_m, seed)"},
-    {"evaluate", py_evaluate, METH_VARARGS, "evaluate(vehicle, ratios)"},
-    {"open_differential", py_open_differential, METH_VARARGS, "open_differential(vehicle)"},
-    {"optimize", py_optimize, METH_VARARGS,
-     "optimize(vehicle, norm, target, u_min, u_max, no_skid)"},
-    {"sweep", vdspy_sweep, METH_VARARGS, "sweep(vehicle, case, points, tol_p)"},
+    {"evaluate", vdspy_evaluate, METH_VARARGS,
+     "evaluate(vehicle, ratios, driveline, mu_px, r0_m, F_sum_N, grade_deg)"},
+    {"open_differential", vdspy_open_differential, METH_VARARGS, "open_differential(vehicle)"},
+    {"optimize", vdspy_optimize, METH_VARARGS,
+     "optimize(vehicle, norm, target, u_min, u_max, no_skid, mu_px, r0_m, F_sum_N, grade_deg)"},
+    {"sensors_default", vdspy_sensors_default, METH_NOARGS, "the sensors of a vehicle without a "
+     "sensors section"},
+    {"sweep", vdspy_sweep, METH_VARARGS, "sweep(vehicle, case, points, tol_p, axles)"},
     {"simulate", vdspy_simulate, METH_VARARGS,
      "simulate(vehicle, terrain, distance_m, dx_m, seed, drivelines, norm, target, no_skid, "
      "series)"},
@@ -498,7 +338,8 @@ static PyMethodDef methods[] = {
      "target, no_skid)"},
     {"drive", vdspy_drive, METH_VARARGS,
      "drive(vehicle, terrain, course, mode, speed_m_s, power_W, distance_m, dt_s, drivelines, "
-     "seed, steady, reference_dynamics, tcs_response_s, series, series_every_s, runs, threads)"},
+     "seed, steady, reference_dynamics, tcs_response_s, series, series_every_s, runs, threads, "
+     "latency_s)"},
     {NULL, NULL, 0, NULL},
 };
 

@@ -3,7 +3,8 @@
  * controller, one step() per control step. The C struct lives inside the Python object; the
  * inputs are handed to vds_controller_update unchanged, so its boundary checks decide: an input
  * out of range (NaN included) is rejected and the last valid commands are held, as on the
- * vehicle. Only what cannot be an input at all (a wrong count, a non-number) raises.
+ * vehicle. Only what cannot be an input at all (a wrong count, a non-number, a number no double
+ * holds) raises.
  */
 #include "_vds.h"
 
@@ -66,15 +67,10 @@ static int raw_numbers(PyObject *o, const char *what, size_t n, double *out)
         return -1;
     }
     for (size_t i = 0; i < n; ++i) {
-        PyObject *x = PySequence_Fast_GET_ITEM(seq, (Py_ssize_t)i);
-        if (PyBool_Check(x) || !PyNumber_Check(x)) {
-            Py_DECREF(seq);
-            PyErr_Format(PyExc_TypeError, "vds.Controller.step(): %s[%zu] must be a number, not %s",
-                         what, i, Py_TYPE(x)->tp_name);
-            return -1;
-        }
-        out[i] = PyFloat_AsDouble(x);
-        if (out[i] == -1.0 && PyErr_Occurred()) {
+        char item[64];
+        snprintf(item, sizeof item, "%s[%zu]", what, i);
+        if (vdspy_double(PySequence_Fast_GET_ITEM(seq, (Py_ssize_t)i), "vds.Controller.step()",
+                         item, VDS_ERR_INVALID, NAN, NAN, &out[i]) < 0) {
             Py_DECREF(seq);
             return -1;
         }
@@ -87,13 +83,8 @@ static int raw_number(PyObject *o, const char *what, double *out)
 {
     if (o == Py_None)
         return 0;
-    if (PyBool_Check(o) || !PyNumber_Check(o)) {
-        PyErr_Format(PyExc_TypeError, "vds.Controller.step(): %s must be a number, not %s", what,
-                     Py_TYPE(o)->tp_name);
-        return -1;
-    }
-    *out = PyFloat_AsDouble(o);
-    return *out == -1.0 && PyErr_Occurred() ? -1 : 0;
+    /* a number no double holds (10**400) cannot be an input at all: vds.Error */
+    return vdspy_double(o, "vds.Controller.step()", what, VDS_ERR_INVALID, NAN, NAN, out);
 }
 
 static PyObject *output_dict(const vds_controller_output *o, size_t n)

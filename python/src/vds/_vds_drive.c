@@ -11,11 +11,8 @@
 #include <string.h>
 
 #include "vds/drive.h"
+#include "vds/warnings.h"
 
-static PyObject *num_or_none(double x)
-{
-    return isfinite(x) ? PyFloat_FromDouble(x) : Py_NewRef(Py_None);
-}
 
 /* --- arguments ------------------------------------------------------------------------------ */
 
@@ -69,10 +66,24 @@ static int mode_arg(const char *mode, PyObject *speed, PyObject *power, const ch
         return -1;
     }
     const int want_speed = cfg->mode == VDS_DRIVE_SPEED, want_power = cfg->mode == VDS_DRIVE_POWER;
-    if ((speed != Py_None) != want_speed || (power != Py_None) != want_power) {
-        vdspy_raise(VDS_ERR_CONFIG, ctx,
-                    "speed_m_s goes with mode='speed' (the speed a driver holds) and power_W with "
-                    "mode='power' (the motors' total power); give each with its mode only", NULL);
+    if (want_speed && speed == Py_None) {
+        vdspy_raise(VDS_ERR_CONFIG, ctx, "mode='speed' needs speed_m_s, the speed a driver holds "
+                    "(0 < speed_m_s <= 30 m/s)", NULL);
+        return -1;
+    }
+    if (want_power && power == Py_None) {
+        vdspy_raise(VDS_ERR_CONFIG, ctx, "mode='power' needs power_W, the motors' total power "
+                    "(0 < power_W <= 1e7 W)", NULL);
+        return -1;
+    }
+    if (!want_speed && speed != Py_None) {
+        vdspy_raisef(VDS_ERR_CONFIG, ctx, "speed_m_s goes with mode='speed' only (mode is "
+                     "'%.40s'); leave it None", mode);
+        return -1;
+    }
+    if (!want_power && power != Py_None) {
+        vdspy_raisef(VDS_ERR_CONFIG, ctx, "power_W goes with mode='power' only (mode is "
+                     "'%.40s'); leave it None", mode);
         return -1;
     }
     if (want_speed &&
@@ -86,30 +97,14 @@ static int mode_arg(const char *mode, PyObject *speed, PyObject *power, const ch
 
 typedef struct {
     PyObject *vehicle, *terrain, *speed, *power, *distance, *dt, *drivelines, *seed, *tcs,
-        *every, *latency;
+        *every, *latency, *runs_o, *threads_o;
     const char *course, *mode;
-    int steady, reference_dynamics, series, threads;
-    Py_ssize_t runs;
+    int steady, reference_dynamics, series;
+    long long runs, threads;
 } drive_args;
 
-static int seed_value(PyObject *o, const char *ctx, unsigned long *seed)
-{
-    if (!PyLong_Check(o) || PyBool_Check(o)) {
-        PyErr_Format(PyExc_TypeError, "%s: seed must be a whole number", ctx);
-        return -1;
-    }
-    const unsigned long long s = PyLong_AsUnsignedLongLong(o);
-    if (PyErr_Occurred() || s > 4294967295ULL) {
-        PyErr_Clear();
-        vdspy_raise(VDS_ERR_CONFIG, ctx, "seed: out of range; allowed: 0 to 4294967295", NULL);
-        return -1;
-    }
-    *seed = (unsigned long)s;
-    return 0;
-}
-
 /* The configuration, with the checks of `vds drive`. */
-static int drive_config(const drive_args *a, const char *ctx, vds_drive_config *cfg)
+static int drive_config(drive_args *a, const char *ctx, vds_drive_config *cfg)
 {
     *cfg = vds_drive_config_default();
     char err[VDS_ERRMSG_LEN] = "";
@@ -122,16 +117,14 @@ static int drive_config(const drive_args *a, const char *ctx, vds_drive_config *
                      &cfg->params.latency_s) < 0 ||
         vdspy_number(a->every, ctx, "series_every_s", 1e-5, 10.0, VDS_ERR_CONFIG,
                      &cfg->series_every_s) < 0 ||
-        seed_value(a->seed, ctx, &cfg->seed) < 0 || drivelines_arg(a->drivelines, ctx, &cfg->drivelines) < 0)
+        vdspy_seed(a->seed, ctx, &cfg->seed) < 0 ||
+        vdspy_whole(a->runs_o, ctx, "runs", 1, 100000, VDS_ERR_CONFIG, &a->runs) < 0 ||
+        vdspy_whole(a->threads_o, ctx, "threads", 0, 1024, VDS_ERR_CONFIG, &a->threads) < 0 ||
+        drivelines_arg(a->drivelines, ctx, &cfg->drivelines) < 0)
         return -1;
     if (cfg->series_every_s < cfg->dt_s) {
         vdspy_raisef(VDS_ERR_CONFIG, ctx, "series_every_s %.10g is below the step dt_s %.10g",
                      cfg->series_every_s, cfg->dt_s);
-        return -1;
-    }
-    if (a->runs < 1 || a->runs > 100000 || a->threads < 0 || a->threads > 1024) {
-        vdspy_raise(VDS_ERR_CONFIG, ctx, "runs: allowed 1 to 100000; threads: 0 (all cores) to 1024",
-                    NULL);
         return -1;
     }
     cfg->steady = a->steady;
@@ -149,9 +142,9 @@ static PyObject *steady_dict(const vds_drive_steady_state *s, size_t n)
 {
     return Py_BuildValue("{s:O,s:d,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:N,s:N}", "converged",
                          s->converged ? Py_True : Py_False, "t_s", s->t_s, "V_m_s",
-                         num_or_none(s->V_m_s), "yaw_rate_rad_s", num_or_none(s->yaw_rate_rad_s),
-                         "motor_power_W", num_or_none(s->motor_power_W), "circulating_power_W",
-                         num_or_none(s->circulating_power_W), "s", vdspy_tuple_d(s->s, n),
+                         vdspy_num_or_none(s->V_m_s), "yaw_rate_rad_s", vdspy_num_or_none(s->yaw_rate_rad_s),
+                         "motor_power_W", vdspy_num_or_none(s->motor_power_W), "circulating_power_W",
+                         vdspy_num_or_none(s->circulating_power_W), "s", vdspy_tuple_d(s->s, n),
                          "F_x_N", vdspy_tuple_d(s->F_x_N, n), "F_y_N", vdspy_tuple_d(s->F_y_N, n),
                          "R_z_N", vdspy_tuple_d(s->R_z_N, n), "T_N_m", vdspy_tuple_d(s->T_N_m, n),
                          "omega_rad_s", vdspy_tuple_d(s->omega_rad_s, n));
@@ -188,10 +181,10 @@ static PyObject *metrics_dict(const vds_drive_metrics *m, size_t n, int with_ste
         vdspy_set(d, "steady", with_steady ? steady_dict(&m->steady, n) : Py_NewRef(Py_None)) < 0)
         goto fail;
     for (size_t k = 0; k < sizeof f / sizeof f[0]; ++k)
-        if (vdspy_set(d, f[k].key, num_or_none(f[k].v)) < 0)
+        if (vdspy_set(d, f[k].key, vdspy_num_or_none(f[k].v)) < 0)
             goto fail;
     for (size_t k = 0; k < m->n_extras; ++k)
-        if (vdspy_set(extra, m->extra[k].name, num_or_none(m->extra[k].value)) < 0)
+        if (vdspy_set(extra, m->extra[k].name, vdspy_num_or_none(m->extra[k].value)) < 0)
             goto fail;
     if (vdspy_set(d, "extra", extra) < 0) {
         extra = NULL;
@@ -226,9 +219,9 @@ static PyObject *series_dict(const vds_vehicle_spec *veh, const vds_drive_series
 
 static PyObject *stat_dict(const vds_drive_stat *s)
 {
-    return Py_BuildValue("{s:n,s:N,s:N,s:N,s:N}", "n", (Py_ssize_t)s->n, "mean", num_or_none(s->mean),
-                         "std", num_or_none(s->std), "ci95_lo", num_or_none(s->ci95_lo),
-                         "ci95_hi", num_or_none(s->ci95_hi));
+    return Py_BuildValue("{s:n,s:N,s:N,s:N,s:N}", "n", (Py_ssize_t)s->n, "mean", vdspy_num_or_none(s->mean),
+                         "std", vdspy_num_or_none(s->std), "ci95_lo", vdspy_num_or_none(s->ci95_lo),
+                         "ci95_hi", vdspy_num_or_none(s->ci95_hi));
 }
 
 static PyObject *mc_stats_dict(const vds_drive_mc_stats *s)
@@ -242,7 +235,7 @@ static PyObject *mc_stats_dict(const vds_drive_mc_stats *s)
         "V_gain_percent_vs_reference", stat_dict(&s->V_gain_percent),
         "energy_change_percent_vs_reference", stat_dict(&s->energy_change_percent),
         "completed_fraction", s->completed_fraction, "energy_balance_error_max",
-        num_or_none(s->energy_balance_error_max));
+        vdspy_num_or_none(s->energy_balance_error_max));
 }
 
 /* The Monte Carlo summary and, per driveline, arrays over the runs. */
@@ -308,11 +301,15 @@ static PyObject *result_dict(const vds_vehicle_spec *veh, const vds_terrain_spec
                                 "speed_m_s", cfg->mode == VDS_DRIVE_SPEED ? PyFloat_FromDouble(cfg->speed_m_s) : Py_NewRef(Py_None),
                                 "power_W", cfg->mode == VDS_DRIVE_POWER ? PyFloat_FromDouble(cfg->power_W) : Py_NewRef(Py_None),
                                 "F_sum_N", veh->model.F_sum_N);
-    return Py_BuildValue("{s:s,s:s,s:s,s:N,s:d,s:d,s:k,s:d,s:N,s:N,s:O}", "vehicle", veh->name,
-                         "terrain", ter->name, "course", course->name, "mode", m, "distance_m",
-                         cfg->distance_m, "dt_s", cfg->dt_s, "seed", cfg->seed, "V_a_star_m_s",
-                         res->V_a_star_m_s, "drivelines", dl, "series", series, "monte_carlo",
-                         Py_None);
+    vds_warnings w;
+    vds_warnings_init(&w);
+    vds_check_vehicle(veh, NAN, &w);
+    return Py_BuildValue("{s:s,s:s,s:s,s:N,s:d,s:d,s:k,s:d,s:d,s:N,s:N,s:O,s:N}", "vehicle",
+                         veh->name, "terrain", ter->name, "course", course->name, "mode", m,
+                         "distance_m", cfg->distance_m, "dt_s", cfg->dt_s, "seed", cfg->seed,
+                         "V_a_star_m_s", res->V_a_star_m_s, "vds_latency_ms",
+                         1e3 * cfg->params.latency_s, "drivelines", dl, "series", series,
+                         "monte_carlo", Py_None, "warnings", vdspy_warnings_list(&w));
 }
 
 /* --- the runs ------------------------------------------------------------------------------- */
@@ -361,7 +358,7 @@ static vds_status run_all(drive_work *w, const vds_terrain_spec *ter, const driv
         snprintf(w->err, sizeof w->err, "out of memory");
         return VDS_ERR_NOMEM;
     }
-    return vds_drive_monte_carlo(&w->veh, ter, &w->course, &w->cfg, (size_t)a->runs, a->threads,
+    return vds_drive_monte_carlo(&w->veh, ter, &w->course, &w->cfg, (size_t)a->runs, (int)a->threads,
                                  w->per_run, &w->mc, NULL, NULL, w->err);
 }
 
@@ -370,10 +367,10 @@ PyObject *vdspy_drive(PyObject *self, PyObject *args)
     (void)self;
     static const char ctx[] = "vds.drive()";
     drive_args a;
-    if (!PyArg_ParseTuple(args, "OOssOOOOOOppOpOniO", &a.vehicle, &a.terrain, &a.course, &a.mode,
+    if (!PyArg_ParseTuple(args, "OOssOOOOOOppOpOOOO", &a.vehicle, &a.terrain, &a.course, &a.mode,
                           &a.speed, &a.power, &a.distance, &a.dt, &a.drivelines, &a.seed,
-                          &a.steady, &a.reference_dynamics, &a.tcs, &a.series, &a.every, &a.runs,
-                          &a.threads, &a.latency))
+                          &a.steady, &a.reference_dynamics, &a.tcs, &a.series, &a.every, &a.runs_o,
+                          &a.threads_o, &a.latency))
         return NULL;
     vdspy_Vehicle *v = vdspy_vehicle_arg(a.vehicle, ctx);
     vdspy_Terrain *t = v ? vdspy_terrain_arg(a.terrain, v, ctx) : NULL;
@@ -387,6 +384,8 @@ PyObject *vdspy_drive(PyObject *self, PyObject *args)
     if (st == VDS_OK && (st = vds_drive_prepare_vehicle(&v->spec, a.reference_dynamics, &w->veh,
                                                         w->err)) != VDS_OK)
         vdspy_raise(st, ctx, w->err, NULL);
+    if (st == VDS_OK && (st = vds_drive_check_sensors(&w->veh, &w->cfg, w->err)) != VDS_OK)
+        vdspy_raisef(st, ctx, "%s: %s", v->spec.name, w->err);
     int have_course = 0;
     if (st == VDS_OK) {
         st = vds_course_make(a.course, w->cfg.distance_m,

@@ -84,6 +84,27 @@ fail:
     return NULL;
 }
 
+/* The sensors section (docs/vehicle-file.md), key for key. */
+static PyObject *sensors_dict(const vds_sensors *z)
+{
+    return Py_BuildValue("{s:d,s:d,s:d,s:d,s:d,s:d,s:d,s:d,s:d,s:d}", "encoder_counts_per_rev",
+                         z->encoder_counts_per_rev, "encoder_rate_hz", z->encoder_rate_hz,
+                         "torque_noise_rel", z->torque_noise_rel, "torque_bias_rel",
+                         z->torque_bias_rel, "imu_accel_noise_m_s2", z->imu_accel_noise_m_s2,
+                         "imu_accel_bias_m_s2", z->imu_accel_bias_m_s2, "imu_yaw_noise_rad_s",
+                         z->imu_yaw_noise_rad_s, "ground_rate_hz", z->ground_rate_hz,
+                         "ground_noise_m_s", z->ground_noise_m_s, "ground_latency_s",
+                         z->ground_latency_s);
+}
+
+PyObject *vdspy_sensors_default(PyObject *self, PyObject *noargs)
+{
+    (void)self;
+    (void)noargs;
+    const vds_sensors z = vds_sensors_default();
+    return sensors_dict(&z);
+}
+
 static PyObject *vehicle_spec_dict(vdspy_Vehicle *self, PyObject *noargs)
 {
     (void)noargs;
@@ -106,22 +127,24 @@ static PyObject *vehicle_spec_dict(vdspy_Vehicle *self, PyObject *noargs)
         y->yaw_inertia_kg_m2, "wheel_inertia_kg_m2", y->wheel_inertia_kg_m2, "sigma_x_m",
         y->sigma_x_m, "sigma_y_m", y->sigma_y_m, "motor_time_constant_s",
         y->motor_time_constant_s, "torque_bias_ratio", y->torque_bias_ratio);
+    PyObject *sensors = sensors_dict(&s->sensors);
     PyObject *wheels = wheels_dict(s);
-    if (!res || !geo || !dyn || !wheels) {
+    if (!res || !geo || !dyn || !sensors || !wheels) {
         Py_XDECREF(res);
         Py_XDECREF(geo);
         Py_XDECREF(dyn);
+        Py_XDECREF(sensors);
         Py_XDECREF(wheels);
         return NULL;
     }
-    return Py_BuildValue("{s:s,s:n,s:d,s:d,s:d,s:d,s:d,s:O,s:d,s:O,s:N,s:N,s:N,s:N}", "name",
+    return Py_BuildValue("{s:s,s:n,s:d,s:d,s:d,s:d,s:d,s:O,s:d,s:O,s:N,s:N,s:N,s:N,s:N}", "name",
                          s->name, "n_wheels", (Py_ssize_t)s->model.n, "mass_kg", s->mass_kg,
                          "g_m_s2", s->g_m_s2, "u_fd", s->model.u_fd, "omega0_rad_s",
                          s->model.omega0_rad_s, "F_sum_N", s->model.F_sum_N,
                          "speed_from_V_a_star", s->speed_from_V_a_star ? Py_True : Py_False,
                          "V_a_star_m_s", s->V_a_star_m_s, "resistance_from_parts",
                          s->resistance_from_parts ? Py_True : Py_False, "resistance", res,
-                         "geometry", geo, "dynamics", dyn, "wheels", wheels);
+                         "geometry", geo, "dynamics", dyn, "sensors", sensors, "wheels", wheels);
 }
 
 static PyObject *vehicle_name(vdspy_Vehicle *self, void *closure)

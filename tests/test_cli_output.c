@@ -100,6 +100,53 @@ static void no_control_characters_in_messages(void **state)
     }
 }
 
+/* Numbers are plain decimals (no hex, blanks, inf), the drive's power budget is at least 1 W,
+ * seed ranges end at 4294967295, and a course no driveline can finish exits 3. */
+static void numbers_ranges_and_outcomes(void **state)
+{
+    (void)state;
+    static const struct {
+        const char *args;
+        int code;
+    } cases[] = {
+        {"eval --ratios 0x10", 1},
+        {"eval --ratios ' 4.3'", 1},
+        {"eval --ratios inf", 1},
+        {"eval --ratios 4.3", 0},
+        {"eval --F-sum 5e-324 --ratios 4.3", 1},
+        {"drive --mode power:0x10 --distance 1", 1},
+        {"drive --mode 'power: 1' --distance 1", 1},
+        {"drive --mode power:0.5 --distance 1", 1},
+        {"drive --mode power:50000 --distance 1 --drivelines locked --no-steady --quiet", 0},
+        {"drive --mode power:1 --distance 1 --drivelines locked --no-steady --quiet", 3},
+        {"drive --latency-ms 0x1f --distance 1", 1},
+        {"drive --latency-ms 10,,20 --distance 1", 1},
+        {"drive --seed 4294967293 --runs 6 --distance 1", 1},
+        {"simulate --seed 4294967295 --runs 2 --distance 1", 1},
+        {"simulate --seed 4294967295 --distance 1 --quiet", 0},
+    };
+    char out[8192];
+    for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
+        const int code = run(cases[k].args, out, sizeof out);
+        if (code != cases[k].code)
+            fail_msg("vds %s: exit %d, expected %d: %s", cases[k].args, code, cases[k].code, out);
+        if (cases[k].code == 1 && !strstr(out, "allowed"))
+            fail_msg("vds %s: the message does not say what is allowed: %s", cases[k].args, out);
+    }
+    /* a terrain nobody can cross: every driveline ends stuck, exit 3 with the reason */
+    char ice[128], args[256];
+    snprintf(ice, sizeof ice, "%s/ice.json", dir);
+    FILE *f = fopen(ice, "w");
+    assert_non_null(f);
+    fputs("{\"name\":\"ice\",\"mu_px\":{\"process\":\"constant\",\"value\":0.001},"
+          "\"radius_factor\":{\"process\":\"constant\",\"value\":1}}", f);
+    fclose(f);
+    snprintf(args, sizeof args, "drive --terrain '%s' --distance 50 --drivelines open,locked "
+             "--no-steady --quiet", ice);
+    assert_int_equal(run(args, out, sizeof out), 3);
+    assert_non_null(strstr(out, "every driveline ended stuck"));
+}
+
 int main(void)
 {
     signal(SIGPIPE, SIG_IGN);
@@ -107,6 +154,7 @@ int main(void)
         cmocka_unit_test(fifo_without_reader_is_an_error),
         cmocka_unit_test(empty_file_name_is_refused),
         cmocka_unit_test(no_control_characters_in_messages),
+        cmocka_unit_test(numbers_ranges_and_outcomes),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

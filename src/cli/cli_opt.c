@@ -99,6 +99,35 @@ void cli_allowed_text(const cli_opt *o, char *buf, size_t cap)
 
 /* ---- values -------------------------------------------------------------------------------- */
 
+int cli_decimal_syntax(const char *t)
+{
+    /* [+-] (digits [. digits*] | . digits) [(e|E) [+-] digits], nothing else: no blanks, no hex,
+     * no inf or nan (strtod takes all of those) */
+    size_t i = 0, digits = 0;
+    if (t[i] == '+' || t[i] == '-')
+        ++i;
+    while (t[i] >= '0' && t[i] <= '9')
+        ++i, ++digits;
+    if (t[i] == '.') {
+        ++i;
+        while (t[i] >= '0' && t[i] <= '9')
+            ++i, ++digits;
+    }
+    if (digits == 0)
+        return 0;
+    if (t[i] == 'e' || t[i] == 'E') {
+        ++i;
+        if (t[i] == '+' || t[i] == '-')
+            ++i;
+        size_t e = 0;
+        while (t[i] >= '0' && t[i] <= '9')
+            ++i, ++e;
+        if (e == 0)
+            return 0;
+    }
+    return t[i] == '\0';
+}
+
 int cli_parse_real(const char *cmd, const char *label, const char *text, const cli_opt *o,
                    double *out)
 {
@@ -108,9 +137,16 @@ int cli_parse_real(const char *cmd, const char *label, const char *text, const c
     errno = 0;
     const double v = strtod(text, &end);
     const int range_err = errno == ERANGE;
-    if (end == text || *end != '\0' || isnan(v) || (isinf(v) && !range_err)) {
-        fprintf(stderr, "vds %s: option %s: value '%s' is not a finite number; allowed: %s\n", cmd,
-                label, cli_text(text).s, allowed);
+    if (!cli_decimal_syntax(text) || end == text || *end != '\0' || isnan(v) ||
+        (isinf(v) && !range_err)) {
+        fprintf(stderr, "vds %s: option %s: value '%s' is not a finite number; allowed: %s (a "
+                        "decimal number)\n", cmd, label, cli_text(text).s, allowed);
+        return 0;
+    }
+    if (range_err && !isinf(v) && o->lo < 0.0 && v > o->lo) { /* underflow inside a range about 0 */
+        fprintf(stderr, "vds %s: option %s: value %s underflows (its magnitude is below the "
+                "smallest normal double, 2.2e-308); give 0 or a larger value; allowed: %s\n",
+                cmd, label, cli_text(text).s, allowed);
         return 0;
     }
     /* ERANGE: overflow (|v| = HUGE_VAL) or underflow (|v| below the smallest normal double);

@@ -66,7 +66,7 @@ static const cli_opt drive_opts[] = {
     {.name = "mode", .kind = CLI_TEXT, .offset = offsetof(drive_args, mode), .metavar = "M",
      .help = "what is held equal: fixed-omega0 (omega_0, the paper's setting), speed (a driver "
              "holds --speed), power:P (the motors' total power held at P W)",
-     .sval = "fixed-omega0", .allowed = "fixed-omega0, speed, power:P with 0 < P <= 1e7"},
+     .sval = "fixed-omega0", .allowed = "fixed-omega0, speed, power:P with 1 <= P <= 1e7"},
     {.name = "speed", .kind = CLI_REAL, .offset = offsetof(drive_args, speed), .metavar = "V",
      .help = "target speed of --mode speed [m/s]", .dval = NAN, .deflt = "none", .lo = 0.0,
      .lo_open = 1, .hi = 30.0},
@@ -112,7 +112,8 @@ static const cli_exit_doc drive_exits[] = {
     {1, cli_exit_usage},
     {2, "invalid vehicle, terrain or course file, or a vehicle without the geometry and dynamics "
         "vds drive needs"},
-    {3, "the vehicle cannot move on the nominal soil: no state to start from"},
+    {3, "the vehicle cannot move on the nominal soil (no state to start from), or every driveline "
+        "ended stuck before the end of the course"},
     {4, cli_exit_io},
 };
 
@@ -135,17 +136,17 @@ static int parse_mode(const char *text, vds_drive_config *cfg)
         cfg->mode = VDS_DRIVE_SPEED;
         return 1;
     }
-    if (strncmp(text, "power:", 6) == 0) {
+    if (strncmp(text, "power:", 6) == 0 && cli_decimal_syntax(text + 6)) {
         char *end;
         const double P = strtod(text + 6, &end);
-        if (end != text + 6 && *end == '\0' && P > 0.0 && P <= 1e7) {
+        if (end != text + 6 && *end == '\0' && P >= 1.0 && P <= 1e7) {
             cfg->mode = VDS_DRIVE_POWER;
             cfg->power_W = P;
             return 1;
         }
     }
     fprintf(stderr, "vds drive: option --mode: value '%s' is not allowed; allowed: fixed-omega0, "
-                    "speed, power:P with 0 < P <= 1e7 (P in W)\n", cli_text(text).s);
+                    "speed, power:P with 1 <= P <= 1e7 (P in W, a decimal number)\n", cli_text(text).s);
     return 0;
 }
 
@@ -155,15 +156,17 @@ static int parse_latencies(drive_args *a)
     const char *p = a->latency_ms;
     a->n_latency = 0;
     for (;;) {
-        char *end;
-        const double L = strtod(p, &end);
-        if (end == p || !(L >= 0.0 && L <= 1000.0 * VDS_DRIVE_LATENCY_MAX_S) ||
-            (*end != ',' && *end != '\0') || a->n_latency == SWEEP_MAX)
+        char item[64];
+        const size_t len = strcspn(p, ",");
+        snprintf(item, sizeof item, "%.*s", (int)(len < 63 ? len : 63), p);
+        const double L = strtod(item, NULL);
+        if (len >= 63 || !cli_decimal_syntax(item) ||
+            !(L >= 0.0 && L <= 1000.0 * VDS_DRIVE_LATENCY_MAX_S) || a->n_latency == SWEEP_MAX)
             break;
         a->latency_s[a->n_latency++] = 1e-3 * L;
-        if (*end == '\0')
+        if (p[len] == '\0')
             return 1;
-        p = end + 1;
+        p += len + 1;
     }
     fprintf(stderr, "vds drive: option --latency-ms: value '%s' is not allowed; allowed: 1 to %d "
                     "comma-separated numbers 0 <= L <= %g (ms)\n", cli_text(a->latency_ms).s,
@@ -184,6 +187,12 @@ static int configure(drive_args *a, vds_drive_config *cfg)
         }
     if (!parse_mode(a->mode, cfg) || !parse_latencies(a))
         return VDS_EXIT_USAGE;
+    if ((double)a->seed + (double)a->runs - 1.0 > 4294967295.0) {
+        fprintf(stderr, "vds drive: options --seed %ld and --runs %ld: the last seed would be %.0f; "
+                        "allowed: seeds up to 4294967295\n", a->seed, a->runs,
+                (double)a->seed + (double)a->runs - 1.0);
+        return VDS_EXIT_USAGE;
+    }
     if (a->n_latency > 1 && a->runs > 1) {
         fprintf(stderr, "vds drive: option --latency-ms: a sweep (%zu values) needs --runs 1\n",
                 a->n_latency);
@@ -606,6 +615,16 @@ static void print_sweep(cli_out *o, const latency_sweep *sw)
         sweep_row(o, "tcs", 1e3 * sweep_tcs_response_s[j], &sw->tcs[j]);
 }
 
+/* 1 when every selected driveline of the first run stopped for good before the end. */
+static int every_driveline_stuck(const vds_drive_config *cfg, const vds_drive_result *res)
+{
+    for (size_t k = 0; k < res->n_drivelines; ++k)
+        if (((cfg->drivelines >> k) & 1u) &&
+            (res->metrics[k].completed || !res->metrics[k].ended_stuck))
+            return 0;
+    return 1;
+}
+
 int cmd_drive(cli_out *so, int argc, char **argv)
 {
     drive_args a;
@@ -674,6 +693,11 @@ int cmd_drive(cli_out *so, int argc, char **argv)
             if (sw->n)
                 print_sweep(so, sw);
         }
+    }
+    if (code == VDS_EXIT_OK && every_driveline_stuck(&cfg, res)) {
+        fprintf(stderr, "vds drive: every driveline ended stuck before the end of the course (the "
+                        "vehicle cannot cross this terrain in this mode; distances above)\n");
+        code = VDS_EXIT_PHYSICS;
     }
     free(sw);
     free(per_run);

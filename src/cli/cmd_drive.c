@@ -14,6 +14,7 @@
 #include "commands.h"
 #include "escape.h"
 #include "outputs.h"
+#include "outputs_drive.h"
 #include "vds/drive.h"
 #include "vds/warnings.h"
 
@@ -65,7 +66,7 @@ static const cli_opt drive_opts[] = {
     {.name = "mode", .kind = CLI_TEXT, .offset = offsetof(drive_args, mode), .metavar = "M",
      .help = "what is held equal: fixed-omega0 (omega_0, the paper's setting), speed (a driver "
              "holds --speed), power:P (the motors' total power held at P W)",
-     .sval = "fixed-omega0", .allowed = "fixed-omega0, speed, power:P with 0 < P <= 1e7"},
+     .sval = "fixed-omega0", .allowed = "fixed-omega0, speed, power:P with 1 <= P <= 1e7"},
     {.name = "speed", .kind = CLI_REAL, .offset = offsetof(drive_args, speed), .metavar = "V",
      .help = "target speed of --mode speed [m/s]", .dval = NAN, .deflt = "none", .lo = 0.0,
      .lo_open = 1, .hi = 30.0},
@@ -111,7 +112,8 @@ static const cli_exit_doc drive_exits[] = {
     {1, cli_exit_usage},
     {2, "invalid vehicle, terrain or course file, or a vehicle without the geometry and dynamics "
         "vds drive needs"},
-    {3, "the vehicle cannot move on the nominal soil: no state to start from"},
+    {3, "the vehicle cannot move on the nominal soil (no state to start from), or every driveline "
+        "ended stuck before the end of the course"},
     {4, cli_exit_io},
 };
 
@@ -134,17 +136,17 @@ static int parse_mode(const char *text, vds_drive_config *cfg)
         cfg->mode = VDS_DRIVE_SPEED;
         return 1;
     }
-    if (strncmp(text, "power:", 6) == 0) {
+    if (strncmp(text, "power:", 6) == 0 && cli_decimal_syntax(text + 6)) {
         char *end;
         const double P = strtod(text + 6, &end);
-        if (end != text + 6 && *end == '\0' && P > 0.0 && P <= 1e7) {
+        if (end != text + 6 && *end == '\0' && P >= 1.0 && P <= 1e7) {
             cfg->mode = VDS_DRIVE_POWER;
             cfg->power_W = P;
             return 1;
         }
     }
     fprintf(stderr, "vds drive: option --mode: value '%s' is not allowed; allowed: fixed-omega0, "
-                    "speed, power:P with 0 < P <= 1e7 (P in W)\n", cli_text(text).s);
+                    "speed, power:P with 1 <= P <= 1e7 (P in W, a decimal number)\n", cli_text(text).s);
     return 0;
 }
 
@@ -154,15 +156,17 @@ static int parse_latencies(drive_args *a)
     const char *p = a->latency_ms;
     a->n_latency = 0;
     for (;;) {
-        char *end;
-        const double L = strtod(p, &end);
-        if (end == p || !(L >= 0.0 && L <= 1000.0 * VDS_DRIVE_LATENCY_MAX_S) ||
-            (*end != ',' && *end != '\0') || a->n_latency == SWEEP_MAX)
+        char item[64];
+        const size_t len = strcspn(p, ",");
+        snprintf(item, sizeof item, "%.*s", (int)(len < 63 ? len : 63), p);
+        const double L = strtod(item, NULL);
+        if (len >= 63 || !cli_decimal_syntax(item) ||
+            !(L >= 0.0 && L <= 1000.0 * VDS_DRIVE_LATENCY_MAX_S) || a->n_latency == SWEEP_MAX)
             break;
         a->latency_s[a->n_latency++] = 1e-3 * L;
-        if (*end == '\0')
+        if (p[len] == '\0')
             return 1;
-        p = end + 1;
+        p += len + 1;
     }
     fprintf(stderr, "vds drive: option --latency-ms: value '%s' is not allowed; allowed: 1 to %d "
                     "comma-separated numbers 0 <= L <= %g (ms)\n", cli_text(a->latency_ms).s,
@@ -183,6 +187,12 @@ static int configure(drive_args *a, vds_drive_config *cfg)
         }
     if (!parse_mode(a->mode, cfg) || !parse_latencies(a))
         return VDS_EXIT_USAGE;
+    if ((double)a->seed + (double)a->runs - 1.0 > 4294967295.0) {
+        fprintf(stderr, "vds drive: options --seed %ld and --runs %ld: the last seed would be %.0f; "
+                        "allowed: seeds up to 4294967295\n", a->seed, a->runs,
+                (double)a->seed + (double)a->runs - 1.0);
+        return VDS_EXIT_USAGE;
+    }
     if (a->n_latency > 1 && a->runs > 1) {
         fprintf(stderr, "vds drive: option --latency-ms: a sweep (%zu values) needs --runs 1\n",
                 a->n_latency);
@@ -277,97 +287,6 @@ static void progress_end(const progress *p)
 
 /* ---- outputs ----------------------------------------------------------------------------- */
 
-/* The steady state on uniform soil, per wheel by name. */
-static void json_steady(cJSON *o, const vds_vehicle_spec *veh, const vds_drive_steady_state *s)
-{
-    cJSON_AddBoolToObject(o, "converged", s->converged);
-    cli_json_number(o, "t_s", s->t_s);
-    cli_json_number(o, "V_m_s", s->V_m_s);
-    cli_json_number(o, "yaw_rate_rad_s", s->yaw_rate_rad_s);
-    cli_json_number(o, "motor_power_W", s->motor_power_W);
-    cli_json_number(o, "circulating_power_W", s->circulating_power_W);
-    cJSON *w = cJSON_AddObjectToObject(o, "wheels");
-    for (size_t i = 0; i < veh->model.n; ++i) {
-        cJSON *e = cJSON_AddObjectToObject(w, veh->info[i].name);
-        cli_json_number(e, "s", s->s[i]);
-        cli_json_number(e, "F_x_N", s->F_x_N[i]);
-        cli_json_number(e, "F_y_N", s->F_y_N[i]);
-        cli_json_number(e, "R_z_N", s->R_z_N[i]);
-        cli_json_number(e, "T_N_m", s->T_N_m[i]);
-        cli_json_number(e, "omega_rad_s", s->omega_rad_s[i]);
-    }
-}
-
-/* A driveline's own figures under "extra"; the estimator's (names "estimator_...") under
- * "estimator", those of wheel i ("estimator_wheel<i>_...") under estimator.wheels.<name>. */
-static void json_extras(cJSON *o, const vds_vehicle_spec *veh, const vds_drive_metrics *m)
-{
-    cJSON *x = cJSON_AddObjectToObject(o, "extra"), *est = NULL, *wheels = NULL;
-    static const char pre[] = "estimator_", wpre[] = "estimator_wheel";
-    for (size_t k = 0; k < m->n_extras; ++k) {
-        const char *name = m->extra[k].name;
-        if (strncmp(name, pre, sizeof pre - 1) != 0) {
-            cli_json_number(x, name, m->extra[k].value);
-            continue;
-        }
-        if (!est)
-            est = cJSON_AddObjectToObject(o, "estimator");
-        char *end;
-        const unsigned long i = strncmp(name, wpre, sizeof wpre - 1) == 0
-                                    ? strtoul(name + sizeof wpre - 1, &end, 10) : 0;
-        if (strncmp(name, wpre, sizeof wpre - 1) != 0 || i >= veh->model.n || *end != '_') {
-            cli_json_number(est, name + sizeof pre - 1, m->extra[k].value);
-            continue;
-        }
-        if (!wheels)
-            wheels = cJSON_AddObjectToObject(est, "wheels");
-        cJSON *w = cJSON_GetObjectItemCaseSensitive(wheels, veh->info[i].name);
-        if (!w)
-            w = cJSON_AddObjectToObject(wheels, veh->info[i].name);
-        cli_json_number(w, end + 1, m->extra[k].value);
-    }
-}
-
-static void json_metrics(cJSON *o, const vds_vehicle_spec *veh, const vds_drive_metrics *m,
-                         int with_steady)
-{
-    cJSON_AddStringToObject(o, "status", vds_status_word(m->status));
-    cJSON_AddBoolToObject(o, "completed", m->completed);
-    cJSON_AddBoolToObject(o, "ended_stuck", m->ended_stuck);
-    const struct {
-        const char *key;
-        double v;
-    } f[] = {
-        {"distance_m", m->distance_m},
-        {"time_s", m->time_s},
-        {"V_mean_m_s", m->V_mean_m_s},
-        {"eta_mean", m->eta_mean},
-        {"energy_Wh_per_km", m->energy_Wh_per_km},
-        {"motor_power_mean_W", m->motor_power_mean_W},
-        {"slip_power_loss_mean_W", m->slip_power_loss_mean_W},
-        {"lateral_power_loss_mean_W", m->lateral_power_loss_mean_W},
-        {"circulating_power_mean_W", m->circulating_power_mean_W},
-        {"brake_power_loss_mean_W", m->brake_power_loss_mean_W},
-        {"differential_power_loss_mean_W", m->differential_power_loss_mean_W},
-        {"resistance_power_mean_W", m->resistance_power_mean_W},
-        {"kinetic_energy_change_J", m->kinetic_energy_change_J},
-        {"energy_balance_error", m->energy_balance_error},
-        {"stuck_events", (double)m->stuck_events},
-        {"path_rms_m", m->path_rms_m},
-        {"path_max_m", m->path_max_m},
-        {"V_steady_m_s", m->V_steady_m_s},
-        {"steps", (double)m->steps},
-        {"differential_unresolved", (double)m->differential_unresolved},
-        {"terrain_beyond_grid", (double)m->terrain_beyond_grid},
-    };
-    for (size_t k = 0; k < sizeof f / sizeof f[0]; ++k)
-        cli_json_number(o, f[k].key, f[k].v);
-    cJSON_AddBoolToObject(o, "steady_converged", m->steady_converged);
-    if (with_steady)
-        json_steady(cJSON_AddObjectToObject(o, "steady"), veh, &m->steady);
-    json_extras(o, veh, m);
-}
-
 static void json_stat(cJSON *o, const char *key, const vds_drive_stat *s)
 {
     cJSON *j = cJSON_AddObjectToObject(o, key);
@@ -436,7 +355,7 @@ static cJSON *json_all(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
     cJSON *d = cJSON_AddObjectToObject(o, "drivelines");
     for (size_t k = 0; k < n; ++k)
         if ((cfg->drivelines >> k) & 1u)
-            json_metrics(cJSON_AddObjectToObject(d, all[k]->name), veh, &res->metrics[k],
+            out_drive_metrics_json(cJSON_AddObjectToObject(d, all[k]->name), veh, &res->metrics[k],
                          cfg->steady);
     if (mc)
         cJSON_AddItemToObject(o, "monte_carlo", json_mc(mc, cfg->drivelines));
@@ -495,37 +414,7 @@ static void print_text(cli_out *o, const vds_vehicle_spec *veh, const vds_terrai
 static int series_csv(const char *path, const vds_vehicle_spec *veh, const vds_drive_config *cfg,
                       const vds_drive_result *res)
 {
-    cli_out f;
-    if (cli_out_open(&f, "drive", path) != 0)
-        return VDS_EXIT_IO;
-    const size_t nc = vds_drive_series_columns(veh->model.n);
-    cli_out_puts(&f, "driveline,mode");
-    for (size_t j = 0; j < nc; ++j) {
-        char name[96];
-        vds_drive_series_column_name(veh, j, name, sizeof name);
-        cli_out_putc(&f, ',');
-        out_csv_field(&f, name); /* wheel names come from the vehicle file */
-    }
-    cli_out_putc(&f, '\n');
-    size_t n;
-    const vds_driveline *const *all = vds_drivelines(&n);
-    for (size_t k = 0; k < n; ++k) {
-        const vds_drive_series *s = &res->series[k];
-        if (!((cfg->drivelines >> k) & 1u))
-            continue;
-        for (size_t r = 0; r < s->n_rows; ++r) {
-            cli_out_printf(&f, "%s,%s", all[k]->name, vds_drive_mode_name(cfg->mode));
-            for (size_t j = 0; j < nc; ++j) {
-                const double v = s->data[r * nc + j];
-                if (isfinite(v))
-                    cli_out_printf(&f, ",%.9g", v);
-                else
-                    cli_out_putc(&f, ',');
-            }
-            cli_out_putc(&f, '\n');
-        }
-    }
-    return cli_out_close(&f);
+    return out_drive_series_csv("drive", path, veh, cfg->mode, res->series, cfg->drivelines);
 }
 
 /* Several runs: one row per run and driveline. */
@@ -694,14 +583,14 @@ static cJSON *json_sweep(const vds_vehicle_spec *veh, const latency_sweep *sw)
     for (size_t j = 0; j < sw->n; ++j) {
         cJSON *e = cJSON_CreateObject();
         cli_json_number(e, "latency_ms", 1e3 * sw->latency_s[j]);
-        json_metrics(e, veh, &sw->vds[j], 0);
+        out_drive_metrics_json(e, veh, &sw->vds[j], 0);
         cJSON_AddItemToArray(v, e);
     }
     cJSON *t = cJSON_AddArrayToObject(o, "tcs");
     for (size_t j = 0; j < SWEEP_TCS; ++j) {
         cJSON *e = cJSON_CreateObject();
         cli_json_number(e, "response_ms", 1e3 * sweep_tcs_response_s[j]);
-        json_metrics(e, veh, &sw->tcs[j], 0);
+        out_drive_metrics_json(e, veh, &sw->tcs[j], 0);
         cJSON_AddItemToArray(t, e);
     }
     return o;
@@ -724,6 +613,16 @@ static void print_sweep(cli_out *o, const latency_sweep *sw)
         sweep_row(o, "vds", 1e3 * sw->latency_s[j], &sw->vds[j]);
     for (size_t j = 0; j < SWEEP_TCS; ++j)
         sweep_row(o, "tcs", 1e3 * sweep_tcs_response_s[j], &sw->tcs[j]);
+}
+
+/* 1 when every selected driveline of the first run stopped for good before the end. */
+static int every_driveline_stuck(const vds_drive_config *cfg, const vds_drive_result *res)
+{
+    for (size_t k = 0; k < res->n_drivelines; ++k)
+        if (((cfg->drivelines >> k) & 1u) &&
+            (res->metrics[k].completed || !res->metrics[k].ended_stuck))
+            return 0;
+    return 1;
 }
 
 int cmd_drive(cli_out *so, int argc, char **argv)
@@ -794,6 +693,11 @@ int cmd_drive(cli_out *so, int argc, char **argv)
             if (sw->n)
                 print_sweep(so, sw);
         }
+    }
+    if (code == VDS_EXIT_OK && every_driveline_stuck(&cfg, res)) {
+        fprintf(stderr, "vds drive: every driveline ended stuck before the end of the course (the "
+                        "vehicle cannot cross this terrain in this mode; distances above)\n");
+        code = VDS_EXIT_PHYSICS;
     }
     free(sw);
     free(per_run);

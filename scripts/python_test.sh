@@ -3,7 +3,8 @@
 # missing Debian packages (scripts/deps.sh bindings), builds vds (the program the tests compare
 # with), installs the package offline into a new virtual environment exactly as the README says
 # (its setup builds the C library with the repository's CMake and links it in), and runs the
-# pytest suite (python/tests) and the Fig. 5 example from outside the source tree.
+# pytest suite (python/tests; test_setup.py builds wheels with the environment's pip against
+# build/'s archives) and the Fig. 5 example from outside the source tree.
 # PYTHON selects the interpreter (default /usr/bin/python3: Debian's, which sees python3-numpy).
 set -euo pipefail
 cd "$(dirname "$0")/.."

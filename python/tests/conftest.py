@@ -86,4 +86,5 @@ def same_json(py, cli, path="", skip=()):
     elif cli is None:
         assert py is None, f"{path}: {py!r}, the program has null"
     else:
-        assert not isinstance(py, bool) and same(py, cli), f"{path}: {py!r}, the program has {cli!r}"
+        assert not isinstance(py, bool) and same(py, cli), \
+            f"{path}: {py!r}, the program has {cli!r}"

@@ -6,7 +6,6 @@ import numpy as np
 import pytest
 
 import vds
-from conftest import same
 
 
 def close(a, b, rel=1e-12):

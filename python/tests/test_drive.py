@@ -156,7 +156,10 @@ def test_errors(data):
              ({"series": True, "series_every_s": 1e-5}, "invalid_configuration", "series_every_s"),
              ({"runs": 10 ** 400}, "invalid_configuration", "runs: the value is out of range"),
              ({"threads": 2000}, "invalid_configuration", "threads: value 2000"),
-             ({"seed": 10 ** 400}, "invalid_configuration", "seed")]
+             ({"seed": 10 ** 400}, "invalid_configuration", "seed"),
+             ({"mode": "power", "power_W": 0.5}, "invalid_configuration", "power_W: value 0.5"),
+             ({"seed": 4294967295, "runs": 2}, "invalid_configuration",
+              "the last seed would be 4294967296")]
     for kw, status, text in cases:
         with pytest.raises(vds.Error) as e:
             vds.drive(v, **{"distance_m": 5.0, **kw})

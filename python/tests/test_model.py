@@ -114,6 +114,7 @@ def test_open_driveline_is_the_core_s_open_differential():
 
 @pytest.mark.parametrize("kw", [
     {"mu_px": [0.3, 0.6, 0.45, 0.5], "ratios": [4.3] * 4},
+    {"F_sum_N": 0.0, "driveline": "vds"},  # no load: the open differentials' 0 W is a budget
     {"r0_m": [0.50, 0.51, 0.49, 0.5], "driveline": "locked"},
     {"F_sum_N": 9000.0, "driveline": "vds"},
     {"grade_deg": 3.0, "ratios": [4.2, 4.2, 4.4, 4.4]},
@@ -245,11 +246,13 @@ def test_huge_numbers_are_errors_naming_the_argument():
     assert e.value.status == "invalid" and "ratios[0]: the value is beyond the range of a double" \
         in str(e.value) and "allowed: 4.3e-06 <= value <= 4300000" in str(e.value)
     for kw, name in (({"F_sum_N": 10 ** 400}, "F_sum_N"), ({"grade_deg": -10 ** 400}, "grade_deg"),
-                     ({"mu_px": 10 ** 400}, "mu_px"), ({"r0_m": [0.5, 0.5, 0.5, 10 ** 400]}, "r0_m[3]"),
+                     ({"mu_px": 10 ** 400}, "mu_px"),
+                     ({"r0_m": [0.5, 0.5, 0.5, 10 ** 400]}, "r0_m[3]"),
                      ({"F_sum_N": float("1e400")}, "F_sum_N"), ({"grade_deg": 1e300}, "grade_deg")):
         with pytest.raises(vds.Error) as e:
             vds.evaluate(v, [4.3] * 4, **kw)
-        assert e.value.status == "invalid" and str(e.value).startswith(f"vds.evaluate(): {name}"), kw
+        assert e.value.status == "invalid", kw
+        assert str(e.value).startswith(f"vds.evaluate(): {name}"), kw
     with pytest.raises(vds.Error) as e:
         vds.optimize(v, target=10 ** 400)
     assert e.value.status == "invalid_configuration" and "target" in str(e.value)

@@ -3,7 +3,7 @@ import numpy as np
 import pytest
 
 import vds
-from conftest import same, same_json
+from conftest import same_json
 
 WHEEL = ("u", "omega_rad_s", "torque_N_m", "power_W", "s", "F_x_N", "m_H")
 
@@ -36,6 +36,7 @@ CASES = [
     ("paper-4x4-ev", {"norm": "ratio-sum"}, ["--norm", "ratio-sum"]),
     ("paper-4x4-ev", {"F_sum_N": 30000.0}, ["--F-sum", 30000]),
     ("paper-4x4", {"grade_deg": 4.0, "norm": "mean-speed"}, ["--grade", 4, "--norm", "mean-speed"]),
+    ("paper-4x4", {"F_sum_N": 0.0}, ["--F-sum", 0]),  # no load: a budget of 0 W (eta_above_one)
 ]
 
 
@@ -123,7 +124,7 @@ def test_problem_errors():
         vds.optimize(v, norm=3)
 
 
-def test_physical_outcomes():
+def test_physical_outcomes(cli):
     v = vds.preset("paper-4x4").replace(F_sum_N=60000.0)
     with pytest.raises(vds.Error) as e:
         vds.optimize(v, norm="ratio-sum")
@@ -131,6 +132,19 @@ def test_physical_outcomes():
     with pytest.raises(vds.Error) as e:  # no open-differential power to normalize with
         vds.optimize(v)
     assert e.value.status == "immobilized" and "give target=P" in str(e.value)
+    j = cli.run("optimize", "--preset", "paper-4x4", "--F-sum", 60000, "--json", expect=3)
+    assert j["status"] == e.value.status
+    assert j["message"].replace("give --sum P", "give target=P [W]") in str(e.value)
+    # open differentials that cannot move (FL on ice), a VDS that can with a budget given
+    mu = [0.05, 0.5, 0.5, 0.5]
+    with pytest.raises(vds.Error) as e:
+        vds.optimize(vds.preset("paper-4x4"), mu_px=mu)
+    assert e.value.status == "immobilized" and "open differentials are immobilized" in str(e.value)
+    r = vds.optimize(vds.preset("paper-4x4"), target=50000.0, mu_px=mu)
+    j = cli.run("optimize", "--preset", "paper-4x4", "--mu", ",".join(map(str, mu)), "--sum", 50000,
+                "--json")
+    assert_same_as_optimize(r, j)
+    assert r["power_sum_W"] == pytest.approx(50000.0, rel=1e-9)
     # a ratio sum the bounds cannot meet: infeasible
     with pytest.raises(vds.Error) as e:
         vds.optimize(vds.preset("paper-4x4"), norm="ratio-sum", target=100.0)

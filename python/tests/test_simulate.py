@@ -70,35 +70,43 @@ def test_terrain_file_and_ev_vehicle_match_the_cli(cli, data):
 
 
 def test_series_match_the_cli_csv(cli, tmp_path):
+    """Every column of the series CSV; 100 m, where the open differentials stop at 29 steps: the
+    CSV leaves those cells empty, the series hold NaN there (mobile False)."""
     v = vds.preset("paper-4x4")
-    r = vds.simulate(v, distance_m=20.0, series=True)
+    r = vds.simulate(v, distance_m=100.0, series=True)
     path = tmp_path / "series.csv"
-    cli.run("simulate", "--preset", "paper-4x4", "--distance", 20, "--csv", path, "--quiet")
+    cli.run("simulate", "--preset", "paper-4x4", "--distance", 100, "--csv", path, "--quiet")
     with open(path, newline="") as f:
         rows = list(csv.DictReader(f))
-    assert len(rows) == r["steps"] == 1001
+    assert len(rows) == r["steps"] == 5001
     col = lambda name: np.array([float(x[name]) if x[name] else np.nan for x in rows])  # noqa: E731
-    close = lambda a, name, atol=0.0: np.allclose(a, col(name), rtol=1e-7, atol=atol,  # noqa: E731
-                                                  equal_nan=True)
     ser, ter = r["series"], r["terrain_series"]
     assert np.allclose(ser["x_m"], col("x_m"), atol=1e-6)
     names = v.wheel_names
     r0 = v.describe()["wheels"]["r0_m"]
     for i, w in enumerate(names):  # the CSV prints 8 significant digits
-        assert close(ter["mu_px"][i], f"mu_{w}")
-        assert close(ter["r_factor"][i] * r0[i], f"r_m_{w}")
+        assert np.allclose(ter["mu_px"][i], col(f"mu_{w}"), rtol=1e-7)
+        assert np.allclose(ter["r_factor"][i] * r0[i], col(f"r_m_{w}"), rtol=1e-7)
     assert set(r["drivelines"]) == {"open", "locked", "equal-slip", "vds", "vds-locked-power"}
+    assert (~ser["open"]["mobile"]).sum() == 29
     for d in r["drivelines"]:
         s = ser[d]
-        assert list(np.where(s["mobile"], "ok", "x")) == \
+        m = s["mobile"]
+        assert list(np.where(m, "ok", "x")) == \
             ["ok" if x[f"{d}_status"] == "ok" else "x" for x in rows]
+
+        def close(a, name, atol=0.0):
+            printed = col(name)
+            return np.array_equal(np.isnan(printed), ~m) and np.array_equal(np.isnan(a), ~m) and \
+                np.allclose(a[m], printed[m], rtol=1e-7, atol=atol)
         assert close(s["eta"], f"{d}_eta") and close(s["V_x_m_s"], f"{d}_V_x_m_s")
         assert close(s["s_da"], f"{d}_s_da", 1e-12)
         for i, w in enumerate(names):
-            assert close(s["u"][i], f"{d}_u_{w}") and close(s["s"][i], f"{d}_s_{w}", 1e-12)
-            assert close(s["F_x_N"][i], f"{d}_F_N_{w}", 1e-4)
-            assert close(s["torque_N_m"][i], f"{d}_T_N_m_{w}", 1e-4)
-            assert close(s["omega_rad_s"][i], f"{d}_omega_rad_s_{w}")
+            assert close(s["u"][i], f"{d}_u_{w}"), (d, w)
+            assert close(s["s"][i], f"{d}_s_{w}", 1e-12), (d, w)
+            assert close(s["F_x_N"][i], f"{d}_F_N_{w}", 1e-4), (d, w)
+            assert close(s["torque_N_m"][i], f"{d}_T_N_m_{w}", 1e-4), (d, w)
+            assert close(s["omega_rad_s"][i], f"{d}_omega_rad_s_{w}"), (d, w)
 
 
 def test_series_agree_with_the_statistics_and_the_terrain():
@@ -191,7 +199,8 @@ def test_configuration_errors():
         vds.simulate(v, drivelines=["open", "diff"])
     assert e.value.status == "unknown_name" and "allowed: open, locked, equal-slip, vds" in str(e.value)
     for kw, text in (({"runs": 0}, "runs: value 0"), ({"runs": 10 ** 400}, "runs: the value is out"),
-                     ({"threads": -1}, "threads"), ({"threads": 2 ** 70}, "threads")):
+                     ({"threads": -1}, "threads"), ({"threads": 2 ** 70}, "threads"),
+                     ({"seed": 4294967290, "runs": 7}, "the last seed would be 4294967296")):
         with pytest.raises(vds.Error) as e:
             vds.monte_carlo(v, **kw)
         assert e.value.status == "invalid_configuration" and text in str(e.value), kw

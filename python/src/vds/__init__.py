@@ -452,14 +452,18 @@ def _drivelines(drivelines):
 
 
 def _series(r):
+    """The course's series as arrays; NaN at the steps where a driveline does not move (the
+    library holds 0 there, `vds simulate --csv` leaves the cells empty)."""
     nw, n = r["n_wheels"], r["steps"]
     for name, s in r["series"].items():
         s["status_code"] = _np.frombuffer(s["status_code"], dtype=_np.uint8)
         s["mobile"] = s["status_code"] == 0
         for k in ("eta", "V_x_m_s", "s_da"):
             s[k] = _doubles(s[k])
+            s[k][~s["mobile"]] = _np.nan
         for k in ("u", "s", "F_x_N", "torque_N_m", "omega_rad_s"):
             s[k] = _doubles(s[k], (nw, n))
+            s[k][:, ~s["mobile"]] = _np.nan
     r["series"]["x_m"] = _np.arange(n, dtype=_np.float64) * r["step_m"]
     r["terrain_series"] = _terrain_series(r["terrain_series"])
 
@@ -484,7 +488,7 @@ def simulate(vehicle, terrain=None, distance_m=1000.0, dx_m=0.02, seed=1,
     V_mean_m_s, ..., dF_LR_max_N, alpha_max_deg (Eq. 31), alpha_yaw_deg; a value that is not
     defined (a driveline that never moves) is None. With series=True, series[name] has
     status_code, mobile, eta, V_x_m_s, s_da (steps,) and u, s, F_x_N, torque_N_m, omega_rad_s
-    (n_wheels, steps), series["x_m"] the positions; terrain_series the ground under each wheel
+    (n_wheels, steps), NaN where the driveline does not move, series["x_m"] the positions; terrain_series the ground under each wheel
     (Terrain.sample). The same seed gives the same numbers, bit for bit.
     """
     r = _vds.simulate(_c_vehicle(vehicle, "vds.simulate()"), _c_terrain(terrain, "vds.simulate()"),

@@ -73,7 +73,7 @@ static int mode_arg(const char *mode, PyObject *speed, PyObject *power, const ch
     }
     if (want_power && power == Py_None) {
         vdspy_raise(VDS_ERR_CONFIG, ctx, "mode='power' needs power_W, the motors' total power "
-                    "(0 < power_W <= 1e7 W)", NULL);
+                    "(1 <= power_W <= 1e7 W)", NULL);
         return -1;
     }
     if (!want_speed && speed != Py_None) {
@@ -90,7 +90,7 @@ static int mode_arg(const char *mode, PyObject *speed, PyObject *power, const ch
         vdspy_number(speed, ctx, "speed_m_s", 1e-9, 30.0, VDS_ERR_CONFIG, &cfg->speed_m_s) < 0)
         return -1;
     if (want_power &&
-        vdspy_number(power, ctx, "power_W", 1e-9, 1e7, VDS_ERR_CONFIG, &cfg->power_W) < 0)
+        vdspy_number(power, ctx, "power_W", 1.0, 1e7, VDS_ERR_CONFIG, &cfg->power_W) < 0)
         return -1;
     return 0;
 }
@@ -125,6 +125,12 @@ static int drive_config(drive_args *a, const char *ctx, vds_drive_config *cfg)
     if (cfg->series_every_s < cfg->dt_s) {
         vdspy_raisef(VDS_ERR_CONFIG, ctx, "series_every_s %.10g is below the step dt_s %.10g",
                      cfg->series_every_s, cfg->dt_s);
+        return -1;
+    }
+    if ((double)cfg->seed + (double)a->runs - 1.0 > 4294967295.0) {
+        vdspy_raisef(VDS_ERR_CONFIG, ctx, "seed %lu and runs %lld: the last seed would be %.0f; "
+                     "allowed: seeds up to 4294967295", cfg->seed, a->runs,
+                     (double)cfg->seed + (double)a->runs - 1.0);
         return -1;
     }
     cfg->steady = a->steady;

@@ -74,8 +74,8 @@ int vdspy_conditions(const vds_vehicle_spec *in, const char *ctx, PyObject *mu, 
     double v[VDS_MAX_WHEELS];
     *out = *in;
     *grade_deg = NAN;
-    /* the order of the vds program (docs/simulation.md, "Parametric overrides"): mu, radius,
-     * F_sum (at the file's grade), grade */
+    /* the order of the vds program (cli_apply_overrides): mu, radius, F_sum (at the file's
+     * grade), grade */
     if (mu != Py_None) {
         if (vdspy_numbers(mu, ctx, "mu_px", n, 1, 1e-3, 5.0, v) < 0)
             return -1;
@@ -145,6 +145,26 @@ static PyObject *limit_names(unsigned f)
     return list;
 }
 
+/* The power normalization's default budget, as the vds program sets it: the open
+ * differentials' wheel power (0 W without load is a budget). When the open differentials
+ * cannot move there is none: vds.Error with their status (positive) and the way out. 0 or -1. */
+static int power_reference(const vds_vehicle_spec *spec, const char *ctx, const char *way_out,
+                           double *P_W)
+{
+    vds_state open;
+    const vds_status st = vds_open_differential(&spec->model, &open);
+    *P_W = 0.0;
+    if (st == VDS_OK) {
+        for (size_t i = 0; i < spec->model.n; ++i)
+            *P_W += open.power_W[i];
+        return 0;
+    }
+    vdspy_raisef(st, ctx, "the power normalization's default budget is the open differentials' "
+                 "wheel power, and the open differentials are %s here (%s); %s",
+                 vds_status_word(st), vds_status_message(st), way_out);
+    return -1;
+}
+
 /* --- evaluate: given ratios or a driveline ---------------------------------------------------- */
 
 enum { EVAL_RATIOS = -1, EVAL_OPEN = 0, EVAL_LOCKED = 1, EVAL_VDS = 2 };
@@ -194,13 +214,9 @@ static int eval_run(const vds_vehicle_spec *spec, PyObject *ratios, const char *
         e->status = vds_evaluate(m, u, NULL, &e->st);
     } else if (e->driveline == EVAL_VDS) {
         vds_opt_problem_for_vehicle(spec, VDS_NORM_POWER, &e->problem);
-        if (!(e->problem.power_W > 0.0)) {
-            vdspy_raise(VDS_IMMOBILIZED, ctx,
-                        "driveline 'vds': the default budget is the open differentials' wheel "
-                        "power, and they are immobilized here; use vds.optimize(vehicle, "
-                        "norm='power', target=P)", NULL);
+        if (power_reference(spec, ctx, "use vds.optimize(vehicle, norm='power', target=P)",
+                            &e->problem.power_W) < 0)
             return -1;
-        }
         vds_opt_result r;
         Py_BEGIN_ALLOW_THREADS
         e->status = vds_optimize(m, &e->problem, NULL, &r);
@@ -259,14 +275,15 @@ static PyObject *eval_dict(const vds_vehicle_spec *spec, const eval_result *e, d
             PyList_SET_ITEM(beyond, (Py_ssize_t)i, names);
         all |= e->wheel_limits[i];
     }
-    if (!beyond || vdspy_set(d, "status", PyUnicode_FromString(vds_status_word(e->status))) < 0 ||
+    /* vdspy_set steals beyond, also when it fails */
+    const int rc = beyond ? vdspy_set(d, "beyond_limits", beyond) : -1;
+    beyond = NULL;
+    if (rc < 0 || vdspy_set(d, "status", PyUnicode_FromString(vds_status_word(e->status))) < 0 ||
         vdspy_set(d, "driveline", PyUnicode_FromString(words[e->driveline + 1])) < 0 ||
         condition_keys(d, spec, grade) < 0 ||
         vdspy_set(d, "motor_limits_exceeded", limit_names(all)) < 0 ||
-        vdspy_set(d, "beyond_limits", beyond) < 0 ||
         vdspy_set(d, "warnings", vdspy_warnings_list(&w)) < 0)
         goto fail;
-    beyond = NULL;
     if (e->driveline == EVAL_VDS) {
         char held[320];
         vds_fair_held_equal(VDS_NORM_POWER, NAN, VDS_DRIVELINE_OPEN, spec->model.n,
@@ -278,7 +295,6 @@ static PyObject *eval_dict(const vds_vehicle_spec *spec, const eval_result *e, d
     }
     return d;
 fail:
-    Py_XDECREF(beyond);
     Py_XDECREF(d);
     return NULL;
 }
@@ -464,8 +480,8 @@ static PyObject *optimum_dict(const vds_vehicle_spec *spec, const vds_opt_proble
         vdspy_set(d, "no_skid", PyBool_FromLong(p->no_skid)) < 0 ||
         vdspy_set(d, "speed_bounded", PyBool_FromLong(r->speed_bounded)) < 0 ||
         vdspy_set(d, "budget_used", p->norm == VDS_NORM_NONE ? Py_NewRef(Py_None)
-                                                             : PyFloat_FromDouble(r->budget_used)) < 0 ||
-        vdspy_set(d, "log_lambda", PyFloat_FromDouble(r->log_lambda)) < 0 ||
+                                                             : vdspy_num_or_none(r->budget_used)) < 0 ||
+        vdspy_set(d, "log_lambda", vdspy_num_or_none(r->log_lambda)) < 0 ||
         vdspy_set(d, "work", PyLong_FromLong(r->iterations)) < 0 ||
         vdspy_set(d, "active", vdspy_tuple_u(r->active, n)) < 0 ||
         vdspy_set(d, "active_names", active_names(r->active, n)) < 0 ||
@@ -494,11 +510,9 @@ PyObject *vdspy_optimize(PyObject *self, PyObject *args)
     if (!v || vdspy_conditions(&v->spec, ctx, mu, r0, F_sum, grade, &spec, &grade_deg) < 0 ||
         vdspy_problem(&spec, ctx, norm, target, u_min, u_max, no_skid, &p) < 0)
         return NULL;
-    if (p.norm == VDS_NORM_POWER && !(p.power_W > 0.0))
-        return vdspy_raise(VDS_IMMOBILIZED, ctx,
-                           "the power normalization's default reference is the open-differential "
-                           "driveline, which is immobilized here; give target=P [W]",
-                           NULL);
+    if (p.norm == VDS_NORM_POWER && target == Py_None &&
+        power_reference(&spec, ctx, "give target=P [W]", &p.power_W) < 0)
+        return NULL;
     vds_opt_result res;
     vds_status st;
     Py_BEGIN_ALLOW_THREADS

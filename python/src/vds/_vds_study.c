@@ -594,6 +594,10 @@ PyObject *vdspy_monte_carlo(PyObject *self, PyObject *args)
         vdspy_whole(threads_o, ctx, "threads", 0, 1024, VDS_ERR_CONFIG, &threads) < 0 ||
         course_config(v, ctx, distance, dx, seed, drivelines, norm, target, no_skid, &cfg) < 0)
         return NULL;
+    if ((double)cfg.seed + (double)runs - 1.0 > 4294967295.0)
+        return vdspy_raisef(VDS_ERR_CONFIG, ctx, "seed %lu and runs %lld: the last seed would be "
+                            "%.0f; allowed: seeds up to 4294967295", cfg.seed, runs,
+                            (double)cfg.seed + (double)runs - 1.0);
     vds_sim_result *all = calloc((size_t)runs, sizeof *all);
     if (!all)
         return PyErr_NoMemory();

@@ -5,7 +5,7 @@
  *
  * Optimal virtual gear ratios (`vds optimize`): the maximum of eta_vmp for the vehicle's
  * conditions. vehicle: a preset name or a vehicle struct. options (a struct, each field
- * optional): norm ('ratio-sum' (default), 'mean-speed', 'power', 'none'), target (U, K or P [W];
+ * optional): norm ('power' (default, as the vds program), 'ratio-sum', 'mean-speed', 'none'), target (U, K or P [W];
  * default n u_fd, n / u_fd, the open differentials' power), u_min, u_max (a scalar or one per
  * wheel; default 0.1 u_fd and 2 u_fd), no_skid (default true). The vehicle's motor limits apply.
  * result: vds_evaluate_mex's fields at the optimum plus norm, target, no_skid, speed_bounded,
@@ -16,6 +16,7 @@
 #include <math.h>
 
 #include "vds_mex.h"
+#include "vds/driveline.h"
 
 static const char fn[] = "vds_optimize_mex";
 static const char usage[] = "[result, status] = vds_optimize_mex(vehicle, options)";
@@ -74,10 +75,23 @@ void mexFunction(int nlhs, mxArray *plhs[], int nrhs, const mxArray *prhs[])
     vds_vehicle_spec spec;
     vds_mex_vehicle_arg(fn, prhs[0], &spec);
     vds_opt_problem p;
-    vds_mex_problem(fn, &spec, nrhs > 1 ? prhs[1] : NULL, "ratio-sum", 0, &p);
-    if (p.norm == VDS_NORM_POWER && !(p.power_W > 0.0))
-        vds_mex_fail(VDS_IMMOBILIZED, fn, "the power normalization's default reference is the "
-                     "open-differential driveline, which is immobilized here; give options.target");
+    vds_mex_problem(fn, &spec, nrhs > 1 ? prhs[1] : NULL, "power", 0, &p);
+    if (p.norm == VDS_NORM_POWER && !(p.power_W > 0.0)) {
+        /* 0 W: either no load (a budget) or open differentials that cannot move (none) */
+        vds_state open;
+        const vds_status so = vds_open_differential(&spec.model, &open);
+        if (so != VDS_OK && nlhs < 2)
+            vds_mex_fail(so, fn, "the power normalization's default budget is the open "
+                         "differentials' wheel power, and they are %s here; give options.target",
+                         vds_status_word(so));
+        if (so != VDS_OK) { /* the status asked for: the open differentials' state, as the CLI */
+            plhs[0] = mxCreateStructMatrix(1, 1, 0, NULL);
+            mxAddField(plhs[0], "status");
+            mxSetField(plhs[0], 0, "status", mxCreateString(vds_status_word(so)));
+            plhs[1] = mxCreateString(vds_status_word(so));
+            return;
+        }
+    }
     vds_opt_result res;
     const vds_status st = vds_optimize(&spec.model, &p, NULL, &res);
     if (st < 0 || (st > 0 && nlhs < 2))

@@ -79,13 +79,13 @@ function t = test_evaluate(t)
   j = cli('eval --preset paper-4x4 --ratios 4.3,4.3,4.3,4.3 --json');
   t = check(t, r.eta_vmp == j.eta_vmp, 'eval: eta_vmp equals the CLI value exactly');
   t = check(t, abs(r.eta_vmp - 0.917142718091) < 1e-12, 'eval: eta_vmp = 0.917142718091');
-  keys = {'r_a0_m', 'r_a0'; 'V_a_m_s', 'V_a'; 'V_a_star_m_s', 'V_a_star'; 's_da', 's_da'; ...
-          'V_x_m_s', 'V_x'; 'eta_vmp_eq30', 'eta_vmp_eq30'; 's_dv', 's_dv'; 'residual_N', 'residual_N'};
+  keys = {'r_a0_m', 'r_a0_m'; 'V_a_m_s', 'V_a_m_s'; 'V_a_star_m_s', 'V_a_star_m_s'; 's_da', 's_da'; ...
+          'V_x_m_s', 'V_x_m_s'; 'eta_vmp_eq30', 'eta_vmp_eq30'; 's_dv', 's_dv'; 'residual_N', 'residual_N'};
   for k = 1:rows(keys)
     t = check(t, same(r.(keys{k, 1}), j.(keys{k, 2})), ['eval: ' keys{k, 1}]);
   end
-  wk = {'u', 'u'; 'm_H', 'm_H'; 's', 's'; 'F_x_N', 'F_x'; 'torque_N_m', 'torque'; ...
-        'omega_rad_s', 'omega'; 'V_t_m_s', 'V_t'};
+  wk = {'u', 'u'; 'm_H', 'm_H'; 's', 's'; 'F_x_N', 'F_x_N'; 'torque_N_m', 'torque_N_m'; ...
+        'omega_rad_s', 'omega_rad_s'; 'V_t_m_s', 'V_t_m_s'};
   for k = 1:rows(wk)
     t = check(t, same(r.(wk{k, 1}), wheel_values(j, wk{k, 2})), ['eval: per wheel ' wk{k, 1}]);
   end
@@ -94,7 +94,7 @@ function t = test_evaluate(t)
   u = v.u_fd * (0.9 + 0.05 * (0:5));
   r = vds_evaluate_mex(v, u);
   j = cli(['eval --vehicle data/example-6x6.json --ratios ' strjoin(arrayfun(@(x) sprintf('%.17g', x), u, 'UniformOutput', false), ',') ' --json']);
-  t = check(t, same(r.eta_vmp, j.eta_vmp) && same(r.F_x_N, wheel_values(j, 'F_x')), ...
+  t = check(t, same(r.eta_vmp, j.eta_vmp) && same(r.F_x_N, wheel_values(j, 'F_x_N')), ...
             'eval: example-6x6.json equals the CLI');
   t = check(t, abs(sum(r.F_x_N) - v.F_sum_N) <= 1e-9 * abs(v.F_sum_N), 'eval: sum F_x = F_sum (Eq. 26)');
 end
@@ -130,8 +130,8 @@ function t = test_optimize(t)
   for k = 1:rows(cases)
     o = vds_optimize_mex('paper-4x4', cases{k, 1});
     j = cli(['optimize --preset paper-4x4 ' cases{k, 2} ' --json']);
-    ok = same(o.eta_vmp, j.eta_vmp) && same(o.V_x_m_s, j.V_x) && same(o.u, wheel_values(j, 'u')) ...
-         && same(o.torque_N_m, wheel_values(j, 'torque')) && same(o.power_W, wheel_values(j, 'power')) ...
+    ok = same(o.eta_vmp, j.eta_vmp) && same(o.V_x_m_s, j.V_x_m_s) && same(o.u, wheel_values(j, 'u')) ...
+         && same(o.torque_N_m, wheel_values(j, 'torque_N_m')) && same(o.power_W, wheel_values(j, 'power_W')) ...
          && strcmp(o.norm, j.normalization) && o.speed_bounded == j.speed_bounded;
     t = check(t, ok, ['optimize ' cases{k, 2} ' equals the CLI']);
   end
@@ -142,7 +142,7 @@ function t = test_optimize(t)
   t = check(t, same(o.eta_vmp, j.eta_vmp) && n_active == numel(j.active_constraints), ...
             'optimize paper-4x4-ev: the active motor limits of the CLI');
   % Table 2 from the optimizer: the ratio sum of Case III over four wheels
-  o = vds_optimize_mex('paper-4x4', struct('target', 2 * 2.1 * 4.3));
+  o = vds_optimize_mex('paper-4x4', struct('norm', 'ratio-sum', 'target', 2 * 2.1 * 4.3));
   t = check(t, abs(o.eta_vmp - 0.880) < 5e-4 && abs(o.u(1) - 4.774) < 5e-4 && abs(o.u(3) - 4.256) < 5e-4, ...
             'optimize: Table 2 (0.880 at 4.774, 4.256)');
 end
@@ -159,7 +159,7 @@ function t = test_physical_outcomes(t)
   [~, rc] = cli('optimize --preset paper-4x4 --mu 0.1,0.1,0.1,0.1 --json', 3);
   t = check(t, strcmp(s, 'immobilized') && strcmp(r.status, 'immobilized') && rc == 3, ...
             'optimize: immobilized as the CLI (exit 3)');
-  [~, s] = vds_optimize_mex('paper-4x4', struct('target', 100));
+  [~, s] = vds_optimize_mex('paper-4x4', struct('norm', 'ratio-sum', 'target', 100));
   t = check(t, strcmp(s, 'infeasible'), 'optimize: a ratio sum the bounds cannot meet is infeasible');
 end
 
@@ -168,7 +168,7 @@ function t = test_controller(t)
   state = vds_controller_init_mex(v, struct('norm', 'ratio-sum'));
   t = check(t, isa(state, 'uint8') && columns(state) == 1, 'controller: the state is a uint8 column');
   [out, state1] = vds_controller_step_mex(state);
-  o = vds_optimize_mex(v);
+  o = vds_optimize_mex(v, struct('norm', 'ratio-sum'));
   t = check(t, strcmp(out.status, 'ok') && ~out.held && max(abs(out.u - o.u) ./ o.u) < 1e-12 ...
             && abs(out.eta_vmp - o.eta_vmp) < 1e-13, 'controller: a step is the optimizer');
   % a value, not a handle: the same state and input give the same step

@@ -490,8 +490,25 @@ static void inputs_are_checked(void **state)
     k = cfg;
     k.series_max_values = VDS_DRIVE_SERIES_MAX_VALUES + 1;
     assert_int_equal(vds_drive_check_config(&k, err), VDS_ERR_CONFIG);
+    /* a power budget below 1 W is refused, as in the CLI's power:P */
+    k = cfg;
+    k.mode = VDS_DRIVE_POWER;
+    k.power_W = 0.5;
+    assert_int_equal(vds_drive_check_config(&k, err), VDS_ERR_CONFIG);
+    assert_non_null(strstr(err, "1 <= P"));
+    k.power_W = 1.0;
+    assert_int_equal(vds_drive_check_config(&k, err), VDS_OK);
     /* course text */
     vds_course d;
+    const char *radius[] = {"circle: 5", "circle:0x10", "circle:inf", "circle:+5", "circle:5 ",
+                            "circle:", "circle:1.5", "circle:nan"};
+    for (size_t j = 0; j < sizeof radius / sizeof radius[0]; ++j)
+        if (vds_course_make(radius[j], 10.0, 10.0, &d, err) != VDS_ERR_CONFIG ||
+            !strstr(err, "2 <= R <= 1e6"))
+            fail_msg("'%s' accepted or not named: %s", radius[j], err);
+    assert_int_equal(vds_course_make("circle:2.5e1", 10.0, 10.0, &d, err), VDS_OK);
+    assert_true(d.radius_m == 25.0);
+    vds_course_free(&d);
     assert_int_equal(vds_course_make("straight", 10.0, NAN, &d, err), VDS_ERR_CONFIG);
     assert_non_null(strstr(err, "margin"));
     assert_int_equal(vds_course_make("straight", NAN, 10.0, &d, err), VDS_ERR_CONFIG);
@@ -521,6 +538,22 @@ static void waypoint_spacing(void **state)
                                       10.0, &c, err), VDS_ERR_INPUT);
     assert_non_null(strstr(err, "0.0999"));
     assert_non_null(strstr(err, "at least 0.1 m"));
+    /* a path that doubles back at waypoint 1 is refused there (it used to run to the time limit
+     * at 0.008 m/s with exit 0); a right angle is the largest turn accepted */
+    assert_int_equal(vds_course_parse("{\"waypoints\": [{\"x_m\": 0, \"y_m\": 0}, {\"x_m\": 5, "
+                                      "\"y_m\": 0}, {\"x_m\": 0, \"y_m\": 0}]}", "back.json", 10.0,
+                                      10.0, &c, err), VDS_ERR_INPUT);
+    assert_non_null(strstr(err, "waypoints[1]"));
+    assert_non_null(strstr(err, "turns by 180 degrees"));
+    assert_int_equal(vds_course_parse("{\"waypoints\": [{\"x_m\": 0, \"y_m\": 0}, {\"x_m\": 5, "
+                                      "\"y_m\": 0}, {\"x_m\": 5, \"y_m\": 20}]}", "right.json",
+                                      10.0, 10.0, &c, err), VDS_OK);
+    vds_course_free(&c);
+    assert_int_equal(vds_course_parse("{\"waypoints\": [{\"x_m\": 0, \"y_m\": 0}, {\"x_m\": 5, "
+                                      "\"y_m\": 0}, {\"x_m\": 4, \"y_m\": 1}, {\"x_m\": 4, "
+                                      "\"y_m\": 20}]}", "sharp.json", 10.0, 10.0, &c, err),
+                     VDS_ERR_INPUT);
+    assert_non_null(strstr(err, "at most 90 degrees"));
 }
 
 /* The series is capped: asking for terabytes is a configuration error at once (the hostile

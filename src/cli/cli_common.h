@@ -20,7 +20,7 @@ enum {
     VDS_EXIT_INPUT = 2,      /* a vehicle or terrain file is invalid */
     VDS_EXIT_PHYSICS = 3,    /* the vehicle cannot move (immobilized, no equilibrium, infeasible) */
     VDS_EXIT_IO = 4,         /* a file cannot be read or written */
-    VDS_EXIT_NUMERIC = 5     /* a solver did not converge (a bug: please report it) */
+    VDS_EXIT_NUMERIC = 5     /* a solver or the drive integration did not converge */
 };
 
 /* The meanings --help prints for the codes every command shares. */

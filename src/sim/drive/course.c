@@ -116,8 +116,12 @@ vds_status vds_course_make(const char *text, double length_m, double margin_m, v
     }
     if (strncmp(text, "circle:", 7) == 0) {
         char *end;
-        const double R = strtod(text + 7, &end);
-        if (end == text + 7 || *end != '\0' || !(R >= 2.0 && R <= 1e6)) {
+        /* a plain decimal only: no blanks, sign, hex or "inf" that strtod would take */
+        const char *digits = text + 7;
+        const int plain = (*digits >= '0' && *digits <= '9') || *digits == '.';
+        const int decimal = plain && strspn(digits, "0123456789.eE+-") == strlen(digits);
+        const double R = strtod(digits, &end);
+        if (!decimal || end == digits || *end != '\0' || !(R >= 2.0 && R <= 1e6)) {
             snprintf(err, VDS_ERRMSG_LEN, "course '%.40s': the radius must be a number of metres, "
                                           "2 <= R <= 1e6", text);
             return VDS_ERR_CONFIG;

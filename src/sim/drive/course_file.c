@@ -134,6 +134,43 @@ static void resample(vds_course *c, const double *x, const double *y, size_t m)
     }
 }
 
+/* A polyline that turns by more than 90 degrees within the 1 m curvature window doubles back
+ * on itself (a hairpin drawn as one corner, or a path that reverses): pure pursuit cannot
+ * follow it and the run would only end at the time limit. Such a file is refused, naming the
+ * waypoint nearest to the turn; a right angle (exactly 90 degrees) passes. */
+static vds_status check_turns(jr_ctx *jc, vds_course *c, const double *x, const double *y,
+                              size_t m)
+{
+    const double window_m = 20.0 * c->ds_m; /* the +-10 samples of resample() */
+    const double limit_1_m = 0.5 * PI / window_m + 1e-9;
+    if (!(c->kappa_max_1_m > limit_1_m))
+        return VDS_OK;
+    size_t j_max = 0;
+    for (size_t j = 0; j < c->n; ++j)
+        if (fabs(c->kappa_1_m[j]) > fabs(c->kappa_1_m[j_max]))
+            j_max = j;
+    size_t j_end = j_max; /* the middle of a plateau of windows that all hold the turn */
+    while (j_end + 1 < c->n && fabs(c->kappa_1_m[j_end + 1]) >= fabs(c->kappa_1_m[j_max]) - 1e-9)
+        ++j_end;
+    const double s_turn_m = c->s0_m + 0.5 * (double)(j_max + j_end) * c->ds_m;
+    size_t k_near = 0; /* the waypoint nearest along the path */
+    double s_k = 0.0, best = fabs(s_turn_m);
+    for (size_t k = 1; k < m; ++k) {
+        s_k += hypot(x[k] - x[k - 1], y[k] - y[k - 1]);
+        if (fabs(s_k - s_turn_m) < best) {
+            best = fabs(s_k - s_turn_m);
+            k_near = k;
+        }
+    }
+    char p[64];
+    snprintf(p, sizeof p, "waypoints[%zu]", k_near);
+    jr_fail(jc, p, "the path turns by %.0f degrees within %g m here; allowed: at most 90 degrees "
+                   "(a path that doubles back cannot be followed: round the turn with more points)",
+            fabs(c->kappa_1_m[j_max]) * window_m * 180.0 / PI, window_m);
+    vds_course_free(c);
+    return VDS_ERR_INPUT;
+}
+
 static vds_status from_waypoints(jr_ctx *jc, const cJSON *arr, double length_m, double margin_m,
                                  vds_course *c)
 {
@@ -155,8 +192,10 @@ static vds_status from_waypoints(jr_ctx *jc, const cJSON *arr, double length_m, 
                             hypot(x[j] - x[j - 1], y[j] - y[j - 1]), COURSE_MIN_SPACING_M);
                     ok = 0;
                 }
-            if (ok && (st = course_alloc(c, length_m, margin_m)) == VDS_OK)
+            if (ok && (st = course_alloc(c, length_m, margin_m)) == VDS_OK) {
                 resample(c, x, y, m);
+                st = check_turns(jc, c, x, y, m);
+            }
         }
     }
     free(x);

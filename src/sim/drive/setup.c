@@ -303,8 +303,8 @@ vds_status vds_drive_check_config(const vds_drive_config *c, char *err)
         snprintf(buf, sizeof buf, "speed mode: the target speed_m_s %.6g; allowed: 0 < V <= 30 m/s",
                  c->speed_m_s);
         bad = buf;
-    } else if (c->mode == VDS_DRIVE_POWER && !(c->power_W > 0.0 && c->power_W <= 1e7)) {
-        snprintf(buf, sizeof buf, "power mode: the budget power_W %.6g; allowed: 0 < P <= 1e7 W",
+    } else if (c->mode == VDS_DRIVE_POWER && !(c->power_W >= 1.0 && c->power_W <= 1e7)) {
+        snprintf(buf, sizeof buf, "power mode: the budget power_W %.6g; allowed: 1 <= P <= 1e7 W",
                  c->power_W);
         bad = buf;
     } else if (c->params.vds_norm_auto != 0 && c->params.vds_norm_auto != 1) {

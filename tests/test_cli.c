@@ -1335,7 +1335,8 @@ static void help_lists_every_option_and_exit_code(void **state)
         const char *cmd;
         unsigned codes;
     } cases[] = {
-        {"eval", 0x3f}, {"sweep", 0x3f}, {"optimize", 0x3f}, {"simulate", 0x1f}, {"report", 0x1f},
+        {"eval", 0x3f}, {"sweep", 0x3f}, {"optimize", 0x3f}, {"simulate", 0x3f}, {"report", 0x3f},
+        {"drive", 0x3f},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
         char args[64];

@@ -15,7 +15,8 @@ const char cli_exit_input[] =
     "invalid input file: syntax, unknown key, missing field, value out of range";
 const char cli_exit_io[] =
     "a file cannot be read or written (standard output included), or out of memory";
-const char cli_exit_numeric[] = "a solver or the time-domain integration did not converge; the message says what, where and which value looks wrong (with valid input, a bug: please report it)";
+const char cli_exit_numeric[] = "a solver did not converge; the message says which and where "
+                                 "(with valid input, a bug: please report it)";
 
 int cli_apply_overrides(const char *cmd, const cli_command *c, const cli_override_opt *o,
                         vds_vehicle_spec *spec, double *grade_deg)

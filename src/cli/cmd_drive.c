@@ -115,6 +115,9 @@ static const cli_exit_doc drive_exits[] = {
     {3, "the vehicle cannot move on the nominal soil (no state to start from), or every driveline "
         "ended stuck before the end of the course"},
     {4, cli_exit_io},
+    {5, "a run diverged (a state not finite, a wheel lifting off, overspeed, energy from nowhere or "
+        "an energy balance beyond 1 %): the message says what, when and which vehicle value looks "
+        "wrong (docs/dynamics.md, Diverged runs)"},
 };
 
 static const cli_command drive_cmd = {

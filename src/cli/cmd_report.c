@@ -89,6 +89,8 @@ static const cli_exit_doc report_exits[] = {
         "change the exit code)"},
     {4, "a file cannot be read or written (the previous files stay as they were), out of "
         "memory, or gnuplot missing or failing (install gnuplot-nox, or use --no-figures)"},
+    {5, "a solver of the quasi-static study did not converge (with valid input, a bug: please "
+        "report it); a time-domain run that diverges is marked in its table instead"},
 };
 
 static const cli_command report_cmd = {

@@ -75,6 +75,7 @@ static const cli_exit_doc simulate_exits[] = {
     {3, "a requested driveline cannot move anywhere on the course: immobilized, infeasible or "
         "motor-limited at every step (of every run); the results are printed"},
     {4, cli_exit_io},
+    {5, cli_exit_numeric},
 };
 
 static const cli_command simulate_cmd = {

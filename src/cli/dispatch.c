@@ -37,7 +37,8 @@ static const char *const main_help =
     "  3  physically impossible: the vehicle cannot move (immobilized), no equilibrium,\n"
     "     or no ratios satisfy the constraints\n"
     "  4  a file cannot be read or written (standard output included)\n"
-    "  5  a solver did not converge (please report it)\n"
+    "  5  a solver did not converge, or a vds drive run diverged (the message says\n"
+    "     what and where; with valid input, a bug: please report it)\n"
     "\n"
     "  --help      this text\n"
     "  --version   print the version\n";

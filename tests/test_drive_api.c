@@ -490,6 +490,29 @@ static void inputs_are_checked(void **state)
     k = cfg;
     k.series_max_values = VDS_DRIVE_SERIES_MAX_VALUES + 1;
     assert_int_equal(vds_drive_check_config(&k, err), VDS_ERR_CONFIG);
+    /* a speed target below twice the stuck criterion (0.1 m/s) is refused */
+    k = cfg;
+    k.mode = VDS_DRIVE_SPEED;
+    k.speed_m_s = 0.19;
+    assert_int_equal(vds_drive_check_config(&k, err), VDS_ERR_CONFIG);
+    assert_non_null(strstr(err, "0.2 <= V <= 30"));
+    k.speed_m_s = 0.2;
+    assert_int_equal(vds_drive_check_config(&k, err), VDS_OK);
+    /* speed mode without a resistance: the VDS's power budget would never bind */
+    vds_vehicle_spec no_load = ev;
+    no_load.model.F_sum_N = 0.0;
+    k.speed_m_s = 1.0;
+    assert_int_equal(vds_drive_run_one(&no_load, &nsl, &c, &k, 0, 1, &m, NULL, err), VDS_ERR_CONFIG);
+    assert_non_null(strstr(err, "needs F_sum_N > 0"));
+    /* a start beyond the model's speed domain (no motor limits, 10 MW: 664 m/s) is refused */
+    vds_vehicle_spec unlimited;
+    assert_int_equal(vds_vehicle_preset("paper-4x4", &unlimited), VDS_OK);
+    assert_int_equal(vds_drive_prepare_vehicle(&unlimited, 1, &unlimited, err), VDS_OK);
+    k = cfg;
+    k.mode = VDS_DRIVE_POWER;
+    k.power_W = 1e7;
+    assert_int_equal(vds_drive_run_one(&unlimited, &nsl, &c, &k, 0, 1, &m, NULL, err), VDS_ERR_CONFIG);
+    assert_non_null(strstr(err, "beyond the model's domain of 100 m/s"));
     /* a power budget below 1 W is refused, as in the CLI's power:P */
     k = cfg;
     k.mode = VDS_DRIVE_POWER;
@@ -554,6 +577,24 @@ static void waypoint_spacing(void **state)
                                       "\"y_m\": 20}]}", "sharp.json", 10.0, 10.0, &c, err),
                      VDS_ERR_INPUT);
     assert_non_null(strstr(err, "at most 90 degrees"));
+    /* waypoints anywhere, heading anywhere: moved and turned so the path starts at the origin
+     * along +x, where the vehicle starts (a file starting at (1000, 1000) used to leave the
+     * vehicle 1000 m beside its path until the time limit) */
+    vds_course ref, moved;
+    assert_int_equal(vds_course_parse("{\"waypoints\": [{\"x_m\": 0, \"y_m\": 0}, {\"x_m\": 30, "
+                                      "\"y_m\": 0}, {\"x_m\": 50, \"y_m\": 3.5}]}", "ref.json", 60.0,
+                                      10.0, &ref, err), VDS_OK);
+    assert_int_equal(vds_course_parse("{\"waypoints\": [{\"x_m\": 1000, \"y_m\": 1000}, {\"x_m\": "
+                                      "1000, \"y_m\": 970}, {\"x_m\": 1003.5, \"y_m\": 950}]}",
+                                      "moved.json", 60.0, 10.0, &moved, err), VDS_OK);
+    assert_int_equal(ref.n, moved.n);
+    for (size_t j = 0; j < ref.n; ++j) {
+        assert_close(moved.x_m[j], ref.x_m[j], 1e-9);
+        assert_close(moved.y_m[j], ref.y_m[j], 1e-9);
+        assert_close(moved.kappa_1_m[j], ref.kappa_1_m[j], 1e-9);
+    }
+    vds_course_free(&ref);
+    vds_course_free(&moved);
 }
 
 /* The series is capped: asking for terabytes is a configuration error at once (the hostile

@@ -177,6 +177,27 @@ static void latency_is_a_setting(void **state)
     vds_course_free(&c);
 }
 
+/* A start far from the nominal omega_0's speed (speed mode at 10 m/s, the nominal about
+ * 4.4 m/s): the estimator starts from the run's initial speed and the controller never holds.
+ * It used to start at 4.4 m/s, the controller found no state there and held 311 of 371
+ * updates on a stale command, and the vehicle ran away to 16 m/s at 55 597 Wh/km. */
+static void a_fast_start_holds_its_speed(void **state)
+{
+    (void)state;
+    vds_course c;
+    assert_int_equal(vds_course_make("straight", 60.0, 50.0, &c, err), VDS_OK);
+    vds_drive_config cfg = vds_drive_config_default();
+    cfg.distance_m = 60.0;
+    cfg.mode = VDS_DRIVE_SPEED;
+    cfg.speed_m_s = 10.0;
+    const vds_drive_metrics locked = run(&nsl, &c, &cfg, "locked");
+    const vds_drive_metrics vds = run(&nsl, &c, &cfg, "vds");
+    assert_true(fabs(vds.V_mean_m_s - 10.0) < 0.02 * 10.0);
+    assert_true(extra(&vds, "controller_held_updates") == 0.0);
+    assert_true(vds.energy_Wh_per_km < 1.1 * locked.energy_Wh_per_km);
+    vds_course_free(&c);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -185,6 +206,7 @@ int main(void)
         cmocka_unit_test(tight_turn_beats_locked),
         cmocka_unit_test(mud_patch_never_stuck),
         cmocka_unit_test(latency_is_a_setting),
+        cmocka_unit_test(a_fast_start_holds_its_speed),
     };
     return cmocka_run_group_tests(tests, setup, NULL);
 }

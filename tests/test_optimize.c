@@ -436,6 +436,20 @@ static void bad_problems_and_impossible_states(void **state)
     for (size_t i = 0; i < 4; ++i)
         p.u_max[i] = HUGE_VAL; /* skidding without a lowest slip (no u_max, no torque limit) */
     assert_int_equal(vds_optimize(&down, &p, NULL, &r), VDS_ERR_INVALID);
+    /* no load: the wheels need no power at any speed, so every budget P >= 0 gives the optimum
+     * with bounds only (P = 10 W used to be "infeasible" while P = 0 was ok) */
+    vds_vehicle free_rolling = s.model;
+    free_rolling.F_sum_N = 0.0;
+    vds_opt_problem_default(&free_rolling, VDS_NORM_POWER, &p);
+    p.power_W = 0.0;
+    assert_int_equal(vds_optimize(&free_rolling, &p, NULL, &rn), VDS_OK);
+    const double budgets_W[] = {1e-3, 10.0, 5e4};
+    for (size_t b = 0; b < 3; ++b) {
+        p.power_W = budgets_W[b];
+        assert_int_equal(vds_optimize(&free_rolling, &p, NULL, &r), VDS_OK);
+        assert_true(r.speed_bounded);
+        assert_close(r.state.V_x_m_s, rn.state.V_x_m_s, 1e-9 * rn.state.V_x_m_s);
+    }
     assert_string_equal(vds_normalization_name(VDS_NORM_MEAN_SPEED), "mean-speed");
     vds_normalization nm;
     assert_int_equal(vds_normalization_parse("power", &nm), 0);

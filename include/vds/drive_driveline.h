@@ -74,6 +74,7 @@ typedef struct {
     double dt_s;
     unsigned long seed;                   /**< for drivelines with random parts (sensors) */
     double T_wheel0_N_m[VDS_MAX_WHEELS];  /**< wheel torques of the initial state */
+    double V0_m_s;                        /**< vehicle speed of the initial state [m/s] */
 } vds_drive_setup;
 
 /** Set by a driveline's init. */

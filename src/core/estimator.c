@@ -158,6 +158,12 @@ vds_status vds_estimator_init(vds_estimator *e, const vds_vehicle_spec *spec,
         e->mu[i] = p->mu_prior;
         e->muP[i] = p->mu_std_prior * p->mu_std_prior;
     }
+    /* the low-passed F_sum starts from the vehicle's nominal resistance: starting it from the
+     * first sample (the force observers not yet converged, about a sixth of the resistance)
+     * made the controller spin the wheels of a vehicle without motor limits for the first
+     * 0.3 s (215 kW at 40 kW asked) */
+    e->F_sum_f = spec->model.F_sum_N;
+    e->F_sum_n = 1;
     e->V = initial_speed_m_s;
     e->F_sum_gain = p->f_sum_tau_s > 0.0 ? fmin(1.0, p->dt_s / p->f_sum_tau_s) : 1.0;
     e->b = 0.0;

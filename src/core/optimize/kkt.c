@@ -571,8 +571,9 @@ vds_status opt_kkt_solve(opt_ctx *c, double *V_out, int *speed_bounded)
         if (st != VDS_OK)
             return st;
         const double V = opt_speed_from_budget(c);
-        if (c->p->norm == VDS_NORM_POWER && c->p->power_W == 0.0 && c->veh->F_sum_N <= 0.0) {
-            /* no load, no power: the budget never binds, the bounds decide */
+        if (c->p->norm == VDS_NORM_POWER && c->p->power_W >= 0.0 && c->veh->F_sum_N <= 0.0) {
+            /* no load (or downhill): the wheels need no power at any speed, so a budget P >= 0
+             * never binds and the bounds decide (V from the budget is P / 0 here) */
         } else if (!(V > 0.0) || !isfinite(V)) {
             return VDS_INFEASIBLE;
         } else if (speed_bounds_hold(c, V)) {

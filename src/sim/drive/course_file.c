@@ -134,6 +134,20 @@ static void resample(vds_course *c, const double *x, const double *y, size_t m)
     }
 }
 
+/* The vehicle starts at the origin heading along +x (every course): the polyline is moved and
+ * turned so that its first point is the origin and its first segment points along +x. Without
+ * it a file starting elsewhere ran beside its path until the time limit. */
+static void to_course_frame(double *x, double *y, size_t m)
+{
+    const double x0 = x[0], y0 = y[0];
+    const double psi0 = atan2(y[1] - y0, x[1] - x0), c = cos(psi0), s = sin(psi0);
+    for (size_t j = 0; j < m; ++j) {
+        const double dx = x[j] - x0, dy = y[j] - y0;
+        x[j] = c * dx + s * dy;
+        y[j] = -s * dx + c * dy;
+    }
+}
+
 /* A polyline that turns by more than 90 degrees within the 1 m curvature window doubles back
  * on itself (a hairpin drawn as one corner, or a path that reverses): pure pursuit cannot
  * follow it and the run would only end at the time limit. Such a file is refused, naming the
@@ -193,6 +207,7 @@ static vds_status from_waypoints(jr_ctx *jc, const cJSON *arr, double length_m, 
                     ok = 0;
                 }
             if (ok && (st = course_alloc(c, length_m, margin_m)) == VDS_OK) {
+                to_course_frame(x, y, m);
                 resample(c, x, y, m);
                 st = check_turns(jc, c, x, y, m);
             }

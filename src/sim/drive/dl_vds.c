@@ -99,9 +99,10 @@ static vds_status vds_init(void *state, const vds_drive_setup *su, vds_drive_lay
     }
     /* the estimator's memory in samples: traction_every / (1 - forgetting) */
     o->smooth_gain = (1.0 - ep.forgetting) / (double)ep.traction_every;
-    double V0 = 0.0;
-    for (size_t i = 0; i < o->n; ++i)
-        V0 += su->plant->r0_m[i] * veh->model.omega0_rad_s / veh->model.u_fd / (double)o->n;
+    /* the estimator starts from the run's initial speed, as a vehicle computer takes its first
+     * ground-speed fix (a start from the nominal omega_0's speed instead sent the estimated VDS
+     * from 10 m/s into wheel spin: the controller found no state at 4.4 m/s and held) */
+    const double V0 = su->V0_m_s;
     if (vds_estimator_init(&o->est, veh, &ep, V0) != VDS_OK) {
         snprintf(err, VDS_ERRMSG_LEN, "vds: the estimator refused the vehicle (its dynamics "
                  "section needs h_cg_m and wheel_inertia_kg_m2)");
@@ -203,8 +204,10 @@ static void control(est_state *o, const vds_drive_view *v)
     in.power_W = o->power_norm ? fmax(v->demand.power_W, 1.0) : 0.0;
     vds_controller_output out;
     ++o->updates;
-    if (vds_controller_update(&o->ctrl, &in, &out) != VDS_OK)
+    if (vds_controller_update(&o->ctrl, &in, &out) != VDS_OK) {
         ++o->held;
+        drive_vds_fallback(&o->ctrl.nominal, v->demand.omega0_rad_s, &out);
+    }
     const size_t tail = (o->q_head + o->q_len) % LATENCY_QUEUE;
     o->queue[tail] = out;
     o->due[tail] = v->step + o->latency_steps;

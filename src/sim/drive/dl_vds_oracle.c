@@ -98,8 +98,10 @@ static void oracle_step(void *state, const vds_drive_view *v, vds_drive_command 
         vds_controller_input in;
         oracle_input(o, v, &in);
         ++o->updates;
-        if (vds_controller_update(&o->ctrl, &in, &o->out) != VDS_OK)
+        if (vds_controller_update(&o->ctrl, &in, &o->out) != VDS_OK) {
             ++o->held;
+            drive_vds_fallback(&o->ctrl.nominal, v->demand.omega0_rad_s, &o->out);
+        }
     }
     if (v->step % o->period_loop == 0)
         for (size_t i = 0; i < o->n; ++i)

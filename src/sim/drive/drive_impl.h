@@ -45,6 +45,16 @@ void drive_delay_free(drive_delay *d);
  * kp = J w, ki = J w^2 / 5 (w = 2 pi f), output limits +-T_max (dl_mechanical.c). */
 drive_pi drive_speed_loop(double J_total, double bandwidth_hz, double T_max);
 
+#include "vds/controller.h"
+
+/* The VDS drivelines' fallback for a held controller step (vds_controller_update found no
+ * valid solution for the step's inputs: an estimate far off, a budget the optimizer cannot
+ * meet): every wheel at the driver's transfer-case speed over u_fd, the locked driveline's
+ * kinematics, so the vehicle follows the driver instead of keeping a stale command; the last
+ * torques stay as the speed loops' feedforward. Counted as controller_held_updates. */
+void drive_vds_fallback(const vds_vehicle *nominal, double omega0_rad_s,
+                        vds_controller_output *out);
+
 /* Kinematic slip (V_t - v_l) / max(|V_t|, 0.1 m/s) of wheel i: what a traction control sees. */
 double drive_kinematic_slip(const vds_drive_view *v, size_t i);
 #endif

@@ -299,8 +299,9 @@ vds_status vds_drive_check_config(const vds_drive_config *c, char *err)
         snprintf(buf, sizeof buf, "drivelines: mask 0x%x; allowed: bits 0 to %zu (the registry), at "
                  "least one", c->drivelines, n - 1);
         bad = buf;
-    } else if (c->mode == VDS_DRIVE_SPEED && !(c->speed_m_s > 0.0 && c->speed_m_s <= 30.0)) {
-        snprintf(buf, sizeof buf, "speed mode: the target speed_m_s %.6g; allowed: 0 < V <= 30 m/s",
+    } else if (c->mode == VDS_DRIVE_SPEED && !(c->speed_m_s >= 0.2 && c->speed_m_s <= 30.0)) {
+        /* below twice the stuck criterion (0.1 m/s) every run would end "stuck" */
+        snprintf(buf, sizeof buf, "speed mode: the target speed_m_s %.6g; allowed: 0.2 <= V <= 30 m/s",
                  c->speed_m_s);
         bad = buf;
     } else if (c->mode == VDS_DRIVE_POWER && !(c->power_W >= 1.0 && c->power_W <= 1e7)) {
@@ -370,6 +371,15 @@ vds_status drive_check_inputs(const vds_vehicle_spec *veh, const vds_terrain_spe
         st = vds_track_check_spec(ter, veh, err);
     if (st == VDS_OK)
         st = drive_check_course(course, cfg->distance_m, err);
+    if (st == VDS_OK && cfg->mode == VDS_DRIVE_SPEED && !(veh->model.F_sum_N > 0.0)) {
+        /* the VDS drivelines hold the driver's power as their budget; with no resistance the
+         * quasi-static optimum needs no power at any speed and sits at the speed bounds (power
+         * mode is refused the same way by the operating point: nothing to scale) */
+        snprintf(err, VDS_ERRMSG_LEN, "vehicle %.63s: resistance F_sum_N %.6g N; the speed mode "
+                 "needs F_sum_N > 0 (the VDS's power budget binds only against a resistance); use "
+                 "fixed-omega0", veh->name, veh->model.F_sum_N);
+        st = VDS_ERR_CONFIG;
+    }
     return st;
 }
 

@@ -57,6 +57,13 @@ vds_status drive_operating_point(const vds_vehicle_spec *veh, const vds_drive_co
                      veh->info[i].omega_max_rad_s, veh->info[i].name);
             return VDS_MOTOR_LIMITED;
         }
+    if (!(op->V_x_m_s <= DRIVE_V_MODEL_MAX_M_S)) {
+        snprintf(err, VDS_ERRMSG_LEN, "vehicle %.63s: the %s mode starts at %.6g m/s (the locked "
+                 "driveline's equilibrium at the target), beyond the model's domain of %g m/s; "
+                 "lower the mode's target (or V_a_star_m_s) or give the motors limits", veh->name,
+                 vds_drive_mode_name(cfg->mode), op->V_x_m_s, DRIVE_V_MODEL_MAX_M_S);
+        return VDS_ERR_CONFIG;
+    }
     return VDS_OK;
 }
 
@@ -142,6 +149,7 @@ static vds_status start_driveline(drive_sim *s, size_t k, unsigned long seed, co
     su.seed = (unsigned long)((uint64_t)seed * 0x9E3779B97F4A7C15ULL + k);
     for (size_t i = 0; i < s->plant.n; ++i)
         su.T_wheel0_N_m[i] = op->T_N_m[i];
+    su.V0_m_s = op->V_x_m_s;
     vds_status st = s->dl->init(s->dl_state, &su, &s->layout, err);
     if (st != VDS_OK)
         return st;
@@ -307,6 +315,10 @@ void drive_watch_init(drive_watch *w, const drive_sim *s)
     }
     /* wheels are not driven beyond omega_max: a body far faster than they roll diverged */
     w->V_cap_m_s = isfinite(omega_top) ? 2.0 * fmax(w->V0_m_s, omega_top * r_top) + 1.0 : HUGE_VAL;
+    /* the model's domain: an off-road vehicle on soil laws without speed dependence (a vehicle
+     * without motor limits given 10 MW otherwise ran at 664 m/s with status ok) */
+    w->V_cap_by_motors = w->V_cap_m_s < DRIVE_V_MODEL_MAX_M_S;
+    w->V_cap_m_s = fmin(w->V_cap_m_s, DRIVE_V_MODEL_MAX_M_S);
 }
 
 static drive_fault trip(drive_watch *w, const drive_sim *s, drive_fault f)
@@ -394,8 +406,13 @@ drive_fault drive_watch_step(drive_watch *w, const drive_sim *s)
     }
     const double V = hypot(st->V_x_m_s, st->V_y_m_s);
     if (V > w->V_cap_m_s) {
-        snprintf(w->what, sizeof w->what, "the speed %.4g m/s is far beyond what the motors can "
-                 "give (%.4g m/s)", V, w->V_cap_m_s);
+        if (w->V_cap_by_motors)
+            snprintf(w->what, sizeof w->what, "the speed %.4g m/s is far beyond what the motors "
+                     "can give (%.4g m/s)", V, w->V_cap_m_s);
+        else
+            snprintf(w->what, sizeof w->what, "the speed %.4g m/s is beyond the model's domain "
+                     "(%.4g m/s: soil laws without speed dependence; give the motors limits or "
+                     "ask less power)", V, w->V_cap_m_s);
         return trip(w, s, DRIVE_OVERSPEED);
     }
     const double KE = vds_plant_kinetic_energy(p, st);

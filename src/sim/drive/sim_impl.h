@@ -6,6 +6,10 @@
 #include "vds/drive_driver.h"
 #include "vds/drive_track.h"
 
+/* The time-domain vehicle's speed domain [m/s]: beyond it a run is stopped as diverged
+ * (docs/dynamics.md, "Diverged runs"). */
+#define DRIVE_V_MODEL_MAX_M_S 100.0
+
 /* The mode's operating point: the locked driveline's quasi-static equilibrium on the nominal
  * soil, scaled to the target (the start state of every driveline, the driver's feed-forward). */
 typedef struct {
@@ -67,7 +71,8 @@ typedef enum {
 typedef struct {
     double KE0_J;        /* kinetic energy at the start */
     double E_tyre_J;     /* the most the tyres' deflections can hold and give back */
-    double V_cap_m_s;    /* HUGE_VAL without motor speed limits */
+    double V_cap_m_s;    /* the motors' reach, at most DRIVE_V_MODEL_MAX_M_S */
+    int V_cap_by_motors; /* 1: the motors set V_cap_m_s; 0: the model's domain */
     double V0_m_s, dt_s;
     double E_motor, E_in, E_res, E_slip, E_lat, E_brake, E_diff; /* [J] so far */
     drive_fault fault;

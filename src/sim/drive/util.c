@@ -24,6 +24,15 @@ double drive_pi_update(drive_pi *pi, double ff, double e, double dt_s)
     return fmax(pi->lo, fmin(pi->hi, v));
 }
 
+void drive_vds_fallback(const vds_vehicle *nominal, double omega0_rad_s,
+                        vds_controller_output *out)
+{
+    for (size_t i = 0; i < nominal->n; ++i) {
+        out->u[i] = nominal->u_fd;
+        out->omega_rad_s[i] = omega0_rad_s / nominal->u_fd; /* Eq. (23) at u_i = u_fd */
+    }
+}
+
 int drive_delay_init(drive_delay *d, size_t len, double initial)
 {
     d->len = len < 1 ? 1 : len;

@@ -1290,7 +1290,24 @@ static void option_errors_name_the_option_and_what_is_allowed(void **state)
         {"report", "report --quiet=1", "option --quiet takes no value"},
         {"report", "report --drive-distance 0", "option --drive-distance: value 0 is out of range; allowed: 0 < value <= 1e5"},
         {"report", "report --drive-circle 1", "option --drive-circle: value 1 is out of range; allowed: 2 <= value <= 1e6"},
-        {"report", "report --drive-speed 31", "option --drive-speed: value 31 is out of range; allowed: 0 < value <= 30"},
+        {"report", "report --drive-speed 31", "option --drive-speed: value 31 is out of range; allowed: 0.2 <= value <= 30"},
+        /* below twice the 0.1 m/s stuck criterion a speed-mode run always ends stuck */
+        {"report", "report --drive-speed 0.19", "option --drive-speed: value 0.19 is out of range; allowed: 0.2 <= value <= 30"},
+        /* the power budget of vds drive --mode power:P, 1 <= P <= 1e7 W */
+        {"report", "report --drive-power 0.5", "option --drive-power: value 0.5 is out of range; allowed: 1 <= value <= 1e7"},
+        {"report", "report --drive-power 1e-300", "option --drive-power: value 1e-300 is out of range; allowed: 1 <= value <= 1e7"},
+        {"report", "report --drive-power 1.1e7", "option --drive-power: value 1.1e7 is out of range; allowed: 1 <= value <= 1e7"},
+        {"drive", "drive --mode speed --speed 0.1", "option --speed: value 0.1 is out of range; allowed: 0.2 <= value <= 30"},
+        /* no subnormal number, with the underflow named where the range reaches zero */
+        {"drive", "drive --distance 5e-324", "option --distance: value 5e-324 underflows (its magnitude is below the smallest normal double, 2.2e-308); give a value of larger magnitude; allowed: 0 < value <= 1e5"},
+        {"drive", "drive --tcs-response 5e-324", "option --tcs-response: value 5e-324 underflows"},
+        {"drive", "drive --latency-ms 5e-324", "option --latency-ms (item 1): value 5e-324 underflows (its magnitude is below the smallest normal double, 2.2e-308); give 0 or a value of larger magnitude; allowed: 0 <= value <= 500"},
+        {"eval", "eval --ratios 4.3 --F-sum -1e-400", "option --F-sum: value -1e-400 underflows"},
+        /* a list names each item once */
+        {"drive", "drive --drivelines open,open", "option --drivelines: 'open' is given more than once; give each once; allowed: one or more of open, locked"},
+        {"simulate", "simulate --drivelines vds,open,vds", "option --drivelines: 'vds' is given more than once"},
+        {"drive", "drive --latency-ms 0,25,0", "option --latency-ms: value 0 repeats (items 1 and 3); allowed: 1 to 16 different comma-separated numbers 0 <= L <= 500 (ms)"},
+        {"drive", "drive --latency-ms 25,25.0", "option --latency-ms: value 25.0 repeats (items 1 and 2)"},
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
         run(cases[k].args, &r);

@@ -6,6 +6,7 @@
 
 #include <signal.h>
 #include <stdlib.h>
+#include <string.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -147,6 +148,104 @@ static void numbers_ranges_and_outcomes(void **state)
     assert_non_null(strstr(out, "every driveline ended stuck"));
 }
 
+/* The option entries of `vds CMD --help` whose values are numbers ("value <=" in the allowed
+ * text): for each, its name and lower bound. Returns how many. */
+static size_t numeric_options(const char *help, char names[][32], double *lo, size_t cap)
+{
+    size_t n = 0;
+    const char *p = strstr(help, "\nOptions:\n");
+    assert_non_null(p);
+    const char *end = strstr(p, "\nExit codes:");
+    assert_non_null(end);
+    for (p = strstr(p, "\n  --"); p && p < end && n < cap;) {
+        const char *next = strstr(p + 1, "\n  --");
+        const char *stop = next && next < end ? next : end;
+        char entry[2048];
+        const size_t len = (size_t)(stop - p) < sizeof entry ? (size_t)(stop - p) : sizeof entry - 1;
+        memcpy(entry, p, len);
+        entry[len] = '\0';
+        size_t w = 0; /* the entry on one line, blanks collapsed (the help wraps it) */
+        for (size_t r = 0; entry[r]; ++r)
+            if (!(entry[r] == ' ' || entry[r] == '\n') || (w > 0 && entry[w - 1] != ' '))
+                entry[w++] = entry[r] == '\n' ? ' ' : entry[r];
+        entry[w] = '\0';
+        const char *a = strstr(entry, "allowed: ");
+        const char *v = a ? strstr(a, " value <=") : NULL;
+        if (v) {
+            const char *name = entry + 2; /* after "--" (the entry's leading blanks collapsed) */
+            const size_t nlen = strcspn(name, " ");
+            snprintf(names[n], sizeof names[n], "%.*s", (int)(nlen < 31 ? nlen : 31), name);
+            const char *b = v - 1; /* the bound before "<= value" or "< value" */
+            while (b > a && *b != ' ')
+                --b;
+            while (b > a && b[-1] != ' ')
+                --b;
+            lo[n++] = strtod(b, NULL);
+        }
+        p = next && next < end ? next : NULL;
+    }
+    return n;
+}
+
+/* No option takes a subnormal number (|v| < 2.2e-308, docs/hardening.md): each numeric option
+ * of every command refuses 5e-324, -5e-324 and 1e-310, saying it underflows where the range
+ * reaches zero and that it is out of range elsewhere; 0 itself stays allowed where the range
+ * has it (--F-sum 0, --latency-ms 0). */
+static void no_option_takes_a_subnormal(void **state)
+{
+    (void)state;
+    static const char *const commands[] = {"eval", "optimize", "sweep", "simulate", "report",
+                                           "drive"};
+    static char help[1 << 16], out[8192];
+    char names[48][32], args[256];
+    double lo[48];
+    size_t tested = 0, underflow = 0;
+    for (size_t c = 0; c < sizeof commands / sizeof commands[0]; ++c) {
+        snprintf(args, sizeof args, "%.20s --help", commands[c]);
+        assert_int_equal(run(args, help, sizeof help), 0);
+        const size_t n = numeric_options(help, names, lo, 48);
+        if (n == 0 && strcmp(commands[c], "sweep") != 0) /* sweep has whole numbers only */
+            fail_msg("vds %s --help: no numeric option found", commands[c]);
+        for (size_t k = 0; k < n; ++k) {
+            static const char *const tiny[] = {"5e-324", "-5e-324", "1e-310"};
+            for (size_t t = 0; t < 3; ++t) {
+                /* the required options (lists are read once the vehicle is known) */
+                const char *base = strcmp(commands[c], "sweep") == 0 ? "--case I"
+                                   : strcmp(commands[c], "eval") == 0 && strcmp(names[k], "ratios") != 0
+                                       ? "--ratios 4.3" : "";
+                snprintf(args, sizeof args, "%.20s %s --%.31s %.10s", commands[c], base, names[k],
+                         tiny[t]);
+                const int code = run(args, out, sizeof out);
+                const int reaches_zero = tiny[t][0] == '-' ? lo[k] < 0.0 : lo[k] <= 0.0;
+                const char *want = reaches_zero ? "underflows" : "is out of range";
+                if (code != 1 || !strstr(out, want) || !strstr(out, tiny[t]))
+                    fail_msg("vds %s: exit %d, want 1 and '%s': %s", args, code, want, out);
+                underflow += reaches_zero ? 1u : 0u;
+                ++tested;
+            }
+        }
+    }
+    if (tested < 3 * 24 || underflow < 16) /* 26 numeric options in the tables now */
+        fail_msg("%zu probes, %zu of them about zero: fewer options than the tables have", tested,
+                 underflow);
+    static const struct {
+        const char *args;
+        int code;
+    } more[] = {
+        {"drive --latency-ms 5e-324", 1},
+        {"drive --latency-ms 0,1e-320", 1},
+        {"eval --F-sum 0 --ratios 4.3", 0},
+        {"eval --F-sum -0 --ratios 4.3", 0},
+        {"eval --F-sum 2.2250738585072014e-308 --ratios 4.3", 0}, /* the smallest normal */
+        {"drive --latency-ms 0 --distance 0.5 --drivelines vds --no-steady --quiet", 0},
+    };
+    for (size_t k = 0; k < sizeof more / sizeof more[0]; ++k) {
+        const int code = run(more[k].args, out, sizeof out);
+        if (code != more[k].code || (code == 1 && !strstr(out, "underflows")))
+            fail_msg("vds %s: exit %d, expected %d: %s", more[k].args, code, more[k].code, out);
+    }
+}
+
 int main(void)
 {
     signal(SIGPIPE, SIG_IGN);
@@ -155,6 +254,7 @@ int main(void)
         cmocka_unit_test(empty_file_name_is_refused),
         cmocka_unit_test(no_control_characters_in_messages),
         cmocka_unit_test(numbers_ranges_and_outcomes),
+        cmocka_unit_test(no_option_takes_a_subnormal),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

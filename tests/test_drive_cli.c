@@ -181,6 +181,66 @@ static void errors(void **state)
     assert_non_null(strstr(r.out, "usage: vds drive"));
 }
 
+static void write_file(const char *path, const char *text, size_t len)
+{
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(text, 1, len, f), len);
+    assert_int_equal(fclose(f), 0);
+}
+
+/* The message of a bad vehicle or course file names the file by its path (the library's
+ * drive-preparation messages name the vehicle, its course message "course file"). */
+static void errors_name_the_file(void **state)
+{
+    (void)state;
+    static run_result r;
+    static char text[1 << 14];
+    /* a course file with a NUL byte */
+    static const char nul[] = "{\"curvature\": [{\"s_m\": 0, \"kappa_1_m\": 0}]}\0 ";
+    write_file(tmp("nul course.json"), nul, sizeof nul - 1);
+    drive(&r, "--course '%s' --distance 1 --quiet", tmp("nul course.json"));
+    assert_int_equal(r.code, 2);
+    char want[512];
+    snprintf(want, sizeof want, "vds drive: option --course: %s: holds a NUL byte; allowed: JSON "
+             "text", tmp("nul course.json"));
+    if (!strstr(r.err, want))
+        fail_msg("want '%s', got '%s'", want, r.err);
+    /* the paper's vehicle with a negative resistance, which vds drive refuses */
+    FILE *f = fopen(VDS_SOURCE_DIR "/data/paper-4x4-ev.json", "rb");
+    assert_non_null(f);
+    const size_t n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = '\0';
+    char *F = strstr(text, "13828.239");
+    assert_non_null(F);
+    memcpy(F, "-100     ", 9);
+    write_file(tmp("F_sum.json"), text, n);
+    drive(&r, "--vehicle '%s' --distance 1 --quiet", tmp("F_sum.json"));
+    assert_int_equal(r.code, 2);
+    snprintf(want, sizeof want, "vds drive: %s: vehicle paper-4x4-ev: field 'F_sum_N': value -100",
+             tmp("F_sum.json"));
+    if (!strstr(r.err, want))
+        fail_msg("want '%s', got '%s'", want, r.err);
+    /* two wheels on one axle: nothing to steer with */
+    static const char one_axle[] =
+        "{\"name\":\"one-axle\",\"mass_kg\":5326.756574923547,\"g_m_s2\":9.81,\"u_fd\":4.3,"
+        "\"V_a_star_m_s\":4.4705,\"resistance\":{\"F_sum_N\":13828.239},\"geometry\":{\"tread_m\":"
+        "2.0,\"wheelbase_m\":3.9,\"cornering_stiffness_N_rad\":179000},\"dynamics\":{\"h_cg_m\":1.1,"
+        "\"yaw_inertia_kg_m2\":14000,\"wheel_inertia_kg_m2\":12,\"sigma_x_m\":0.4,\"sigma_y_m\":0.6,"
+        "\"motor_time_constant_s\":0.005,\"torque_bias_ratio\":2.5},\"wheels\":["
+        "{\"name\":\"L\",\"axle\":1,\"side\":\"left\",\"R_z_N\":26127.741,\"r0_m\":0.5,"
+        "\"K_x_N\":290000.0,\"mu_px\":0.5,\"k\":4.79915402,\"traction_law\":\"exponential\"},"
+        "{\"name\":\"R\",\"axle\":1,\"side\":\"right\",\"R_z_N\":26127.741,\"r0_m\":0.5,"
+        "\"K_x_N\":290000.0,\"mu_px\":0.5,\"k\":4.79915402,\"traction_law\":\"exponential\"}]}";
+    write_file(tmp("one-axle.json"), one_axle, sizeof one_axle - 1);
+    drive(&r, "--vehicle '%s' --distance 1 --quiet", tmp("one-axle.json"));
+    assert_int_equal(r.code, 2);
+    snprintf(want, sizeof want, "vds drive: %s: vehicle one-axle: ", tmp("one-axle.json"));
+    if (!strstr(r.err, want) || !strstr(r.err, "two axles"))
+        fail_msg("want '%s' and 'two axles', got '%s'", want, r.err);
+}
+
 /* The mud patch through the command line: open differentials stop in it, the VDS does not. */
 static void mud_patch(void **state)
 {
@@ -210,6 +270,7 @@ int main(void)
         cmocka_unit_test(series_csv),
         cmocka_unit_test(monte_carlo_threads),
         cmocka_unit_test(errors),
+        cmocka_unit_test(errors_name_the_file),
         cmocka_unit_test(mud_patch),
     };
     const int failed = cmocka_run_group_tests(tests, NULL, NULL);

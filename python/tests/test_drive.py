@@ -158,8 +158,16 @@ def test_errors(data):
              ({"threads": 2000}, "invalid_configuration", "threads: value 2000"),
              ({"seed": 10 ** 400}, "invalid_configuration", "seed"),
              ({"mode": "power", "power_W": 0.5}, "invalid_configuration", "power_W: value 0.5"),
+             ({"mode": "speed", "speed_m_s": 0.19}, "invalid_configuration",
+              "speed_m_s: value 0.19 is out of range; allowed: 0.2 <= value <= 30"),
              ({"seed": 4294967295, "runs": 2}, "invalid_configuration",
-              "the last seed would be 4294967296")]
+              "the last seed would be 4294967296"),
+             ({"drivelines": ["open", "open"]}, "invalid_configuration",
+              "drivelines: 'open' is given more than once"),
+             ({"drivelines": "vds,tcs,vds"}, "invalid_configuration",
+              "drivelines: 'vds' is given more than once"),
+             ({"latency_s": 5e-324}, "invalid_configuration", "latency_s: value 4.94e-324 underflows"),
+             ({"distance_m": 1e-310}, "invalid_configuration", "distance_m: value 1e-310 underflows")]
     for kw, status, text in cases:
         with pytest.raises(vds.Error) as e:
             vds.drive(v, **{"distance_m": 5.0, **kw})

@@ -190,7 +190,9 @@ def test_configuration_errors():
              ({"target": 1.0}, "target"),  # the default budget is power
              ({"drivelines": []}, "empty"), ({"seed": -1}, "seed"), ({"seed": 2 ** 32}, "seed"),
              ({"seed": 10 ** 400}, "seed"), ({"distance_m": 10 ** 400}, "distance_m: the value is "
-                                                                        "beyond the range")]
+                                                                        "beyond the range"),
+             ({"drivelines": ["open", "vds", "open"]}, "drivelines: 'open' is given more than once"),
+             ({"dx_m": 5e-324}, "dx_m: value 4.94e-324 underflows")]
     for kw, text in cases:
         with pytest.raises(vds.Error) as e:
             vds.simulate(v, **kw)

@@ -3,6 +3,7 @@
 #include "escape.h"
 
 #include <errno.h>
+#include <float.h>
 #include <getopt.h>
 #include <math.h>
 #include <stdio.h>
@@ -85,7 +86,7 @@ void cli_allowed_text(const cli_opt *o, char *buf, size_t cap)
         return;
     case CLI_CHOICES:
         choices_text(o->choices, list, sizeof list);
-        snprintf(buf, cap, "one or more of %s, separated by commas", list);
+        snprintf(buf, cap, "one or more of %s, separated by commas, each once", list);
         return;
     case CLI_TEXT:
         snprintf(buf, cap, "%s", o->names ? o->names() : o->allowed ? o->allowed : "a value");
@@ -143,21 +144,36 @@ int cli_parse_real(const char *cmd, const char *label, const char *text, const c
                         "decimal number)\n", cmd, label, cli_text(text).s, allowed);
         return 0;
     }
-    if (range_err && !isinf(v) && o->lo < 0.0 && v > o->lo) { /* underflow inside a range about 0 */
-        fprintf(stderr, "vds %s: option %s: value %s underflows (its magnitude is below the "
-                "smallest normal double, 2.2e-308); give 0 or a larger value; allowed: %s\n",
-                cmd, label, cli_text(text).s, allowed);
-        return 0;
-    }
-    /* ERANGE: overflow (|v| = HUGE_VAL) or underflow (|v| below the smallest normal double);
-     * either is outside every range of the table except a lower bound of 0 */
-    const int in = (o->lo_open ? v > o->lo : v >= o->lo) && v <= o->hi;
-    if (!in || (range_err && (isinf(v) || o->lo != 0.0))) {
+    if (range_err && isinf(v)) { /* overflow: |v| = HUGE_VAL, outside every range of the tables */
         fprintf(stderr, "vds %s: option %s: value %s is out of range; allowed: %s\n", cmd, label,
                 cli_text(text).s, allowed);
         return 0;
     }
-    *out = v;
+    /* Underflow: strtod's ERANGE with a finite result (0 or a subnormal), or a subnormal result
+     * (|v| below the smallest normal double, 2.2e-308) however strtod got it. Never accepted: a
+     * subnormal is no quantity of the model and loses precision in every operation. When the
+     * range holds values of that sign below 2.2e-308 in magnitude (a range about or from zero)
+     * the message says it underflows, otherwise that it is out of range. */
+    const int in = (o->lo_open ? v > o->lo : v >= o->lo) && v <= o->hi;
+    if (range_err || fpclassify(v) == FP_SUBNORMAL) {
+        const int negative = text[0] == '-';
+        const int tiny_in = negative ? o->lo < 0.0 && o->hi > -DBL_MIN : o->lo < DBL_MIN && o->hi > 0.0;
+        const int zero_in = (o->lo_open ? 0.0 > o->lo : 0.0 >= o->lo) && 0.0 <= o->hi;
+        if (tiny_in)
+            fprintf(stderr, "vds %s: option %s: value %s underflows (its magnitude is below the "
+                    "smallest normal double, 2.2e-308); give %sa value of larger magnitude; allowed: %s\n",
+                    cmd, label, cli_text(text).s, zero_in ? "0 or " : "", allowed);
+        else
+            fprintf(stderr, "vds %s: option %s: value %s is out of range; allowed: %s\n", cmd,
+                    label, cli_text(text).s, allowed);
+        return 0;
+    }
+    if (!in) {
+        fprintf(stderr, "vds %s: option %s: value %s is out of range; allowed: %s\n", cmd, label,
+                cli_text(text).s, allowed);
+        return 0;
+    }
+    *out = v == 0.0 ? 0.0 : v; /* -0 is 0 */
     return 1;
 }
 
@@ -205,6 +221,13 @@ static int parse_choices(const char *cmd, const cli_opt *o, const char *text, un
             snprintf(item, sizeof item, "%.*s", (int)(len < 127 ? len : 127), p);
             fprintf(stderr, "vds %s: option --%s: '%s' is not allowed; allowed: %s\n", cmd,
                     o->name, cli_text(item).s, allowed);
+            return 0;
+        }
+        if (*mask & (1u << value)) { /* a list names each choice once */
+            char item[128];
+            snprintf(item, sizeof item, "%.*s", (int)(len < 127 ? len : 127), p);
+            fprintf(stderr, "vds %s: option --%s: '%s' is given more than once; give each once; "
+                    "allowed: %s\n", cmd, o->name, cli_text(item).s, allowed);
             return 0;
         }
         *mask |= 1u << value;

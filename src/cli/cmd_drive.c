@@ -68,8 +68,8 @@ static const cli_opt drive_opts[] = {
              "holds --speed), power:P (the motors' total power held at P W)",
      .sval = "fixed-omega0", .allowed = "fixed-omega0, speed, power:P with 1 <= P <= 1e7"},
     {.name = "speed", .kind = CLI_REAL, .offset = offsetof(drive_args, speed), .metavar = "V",
-     .help = "target speed of --mode speed [m/s]", .dval = NAN, .deflt = "none", .lo = 0.0,
-     .lo_open = 1, .hi = 30.0},
+     .help = "target speed of --mode speed [m/s] (below 0.2 m/s the vehicle would count as "
+     "stuck)", .dval = NAN, .deflt = "none", .lo = 0.2, .hi = 30.0},
     {.name = "distance", .kind = CLI_REAL, .offset = offsetof(drive_args, distance),
      .metavar = "M", .help = "course distance [m]", .dval = 1000.0, .lo = 0.0, .lo_open = 1,
      .hi = 1e5},
@@ -98,7 +98,8 @@ static const cli_opt drive_opts[] = {
     {.name = "latency-ms", .kind = CLI_TEXT, .offset = offsetof(drive_args, latency_ms),
      .metavar = "LIST", .help = "sense-to-actuate latency of the vds driveline [ms]; several "
      "values (0,25,50,100,150) add a latency sweep: vds at each, tcs at 100 and 120 ms beside "
-     "(one run only)", .sval = "10", .allowed = "1 to 16 comma-separated values 0 <= L <= 500"},
+     "(one run only)", .sval = "10",
+     .allowed = "1 to 16 different comma-separated values 0 <= L <= 500"},
     {.name = "no-steady", .kind = CLI_SET, .offset = offsetof(drive_args, no_steady),
      .help = "skip the steady state on uniform soil (V_steady_m_s)"},
     {.name = "json", .kind = CLI_SET, .offset = offsetof(drive_args, json),
@@ -153,27 +154,41 @@ static int parse_mode(const char *text, vds_drive_config *cfg)
     return 0;
 }
 
-/* --latency-ms: comma-separated milliseconds, each 0 <= L <= 500, into seconds. */
+/* --latency-ms: comma-separated milliseconds, each 0 <= L <= 500 (the option parser's numbers:
+ * no subnormal), no value twice, into seconds. */
 static int parse_latencies(drive_args *a)
 {
+    const cli_opt item_opt = {.name = "latency-ms", .kind = CLI_REAL, .lo = 0.0,
+                              .hi = 1000.0 * VDS_DRIVE_LATENCY_MAX_S};
     const char *p = a->latency_ms;
     a->n_latency = 0;
     for (;;) {
-        char item[64];
+        char item[64], label[64];
         const size_t len = strcspn(p, ",");
-        snprintf(item, sizeof item, "%.*s", (int)(len < 63 ? len : 63), p);
-        const double L = strtod(item, NULL);
-        if (len >= 63 || !cli_decimal_syntax(item) ||
-            !(L >= 0.0 && L <= 1000.0 * VDS_DRIVE_LATENCY_MAX_S) || a->n_latency == SWEEP_MAX)
+        if (len == 0 || len >= sizeof item || a->n_latency == SWEEP_MAX)
             break;
+        memcpy(item, p, len);
+        item[len] = '\0';
+        snprintf(label, sizeof label, "--latency-ms (item %zu)", a->n_latency + 1);
+        double L;
+        if (!cli_parse_real("drive", label, item, &item_opt, &L))
+            return 0;
+        for (size_t j = 0; j < a->n_latency; ++j)
+            if (a->latency_s[j] == 1e-3 * L) {
+                fprintf(stderr, "vds drive: option --latency-ms: value %s repeats (items %zu and "
+                                "%zu); allowed: 1 to %d different comma-separated numbers "
+                                "0 <= L <= %g (ms)\n", cli_text(item).s, j + 1, a->n_latency + 1,
+                        SWEEP_MAX, 1000.0 * VDS_DRIVE_LATENCY_MAX_S);
+                return 0;
+            }
         a->latency_s[a->n_latency++] = 1e-3 * L;
         if (p[len] == '\0')
             return 1;
         p += len + 1;
     }
     fprintf(stderr, "vds drive: option --latency-ms: value '%s' is not allowed; allowed: 1 to %d "
-                    "comma-separated numbers 0 <= L <= %g (ms)\n", cli_text(a->latency_ms).s,
-            SWEEP_MAX, 1000.0 * VDS_DRIVE_LATENCY_MAX_S);
+                    "different comma-separated numbers 0 <= L <= %g (ms)\n",
+            cli_text(a->latency_ms).s, SWEEP_MAX, 1000.0 * VDS_DRIVE_LATENCY_MAX_S);
     return 0;
 }
 
@@ -466,7 +481,11 @@ static int load(const drive_args *a, vds_vehicle_spec *veh, vds_terrain_spec *te
         return code;
     char err[VDS_ERRMSG_LEN];
     if (vds_drive_prepare_vehicle(&raw, a->reference_dynamics, veh, err) != VDS_OK) {
-        fprintf(stderr, "vds drive: %s\n", err);
+        /* the library names the vehicle; a file is named by its path too */
+        if (a->vehicle.file)
+            fprintf(stderr, "vds drive: %s: %s\n", cli_text(a->vehicle.file).s, err);
+        else
+            fprintf(stderr, "vds drive: %s\n", err);
         return VDS_EXIT_INPUT;
     }
     cli_course_opt co;
@@ -656,7 +675,13 @@ int cmd_drive(cli_out *so, int argc, char **argv)
     const vds_status cst = vds_course_make(a.course, cfg.distance_m,
                                            100.0 + 40.0 * cfg.steering.lookahead_time_s, &course, err);
     if (cst != VDS_OK) {
-        fprintf(stderr, "vds drive: option --course: %s\n", err);
+        /* the library's messages about a course file name its path, except this one */
+        static const char unnamed[] = "course file: ";
+        if (strncmp(err, unnamed, sizeof unnamed - 1) == 0)
+            fprintf(stderr, "vds drive: option --course: %s: %s\n", cli_text(a.course).s,
+                    err + sizeof unnamed - 1);
+        else
+            fprintf(stderr, "vds drive: option --course: %s\n", err);
         return cst == VDS_ERR_CONFIG ? VDS_EXIT_USAGE : cli_exit_for_status(cst);
     }
     size_t n_dl, n_sel = 0;

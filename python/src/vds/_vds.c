@@ -195,6 +195,11 @@ int vdspy_seed(PyObject *o, const char *context, unsigned long *seed)
 static int check_range(double v, const char *context, const char *what, double lo, double hi,
                        vds_status st)
 {
+    if (fpclassify(v) == FP_SUBNORMAL) { /* as the vds program: never a subnormal */
+        vdspy_raisef(st, context, "%s: value %.3g underflows (its magnitude is below the smallest "
+                     "normal double, 2.2e-308); allowed: %.10g <= value <= %.10g", what, v, lo, hi);
+        return -1;
+    }
     if (isfinite(v) && v >= lo && v <= hi)
         return 0;
     vdspy_raisef(st, context, "%s: value %.10g is out of range; allowed: %.10g <= value <= %.10g", what, v,

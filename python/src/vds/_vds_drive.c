@@ -41,6 +41,13 @@ static int drivelines_arg(PyObject *o, const char *ctx, unsigned *mask)
                         "ev-torque, ev-slip, vds-oracle, vds", NULL);
             return -1;
         }
+        if (*mask & (1u << k)) { /* as the program's --drivelines: each name once */
+            vdspy_raisef(VDS_ERR_CONFIG, ctx, "drivelines: '%.40s' is given more than once; give "
+                         "each once; allowed: open, locked, lsd, tcs, ev-torque, ev-slip, "
+                         "vds-oracle, vds", name);
+            Py_DECREF(seq);
+            return -1;
+        }
         *mask |= 1u << k;
     }
     Py_DECREF(seq);
@@ -68,7 +75,7 @@ static int mode_arg(const char *mode, PyObject *speed, PyObject *power, const ch
     const int want_speed = cfg->mode == VDS_DRIVE_SPEED, want_power = cfg->mode == VDS_DRIVE_POWER;
     if (want_speed && speed == Py_None) {
         vdspy_raise(VDS_ERR_CONFIG, ctx, "mode='speed' needs speed_m_s, the speed a driver holds "
-                    "(0 < speed_m_s <= 30 m/s)", NULL);
+                    "(0.2 <= speed_m_s <= 30 m/s)", NULL);
         return -1;
     }
     if (want_power && power == Py_None) {
@@ -87,7 +94,7 @@ static int mode_arg(const char *mode, PyObject *speed, PyObject *power, const ch
         return -1;
     }
     if (want_speed &&
-        vdspy_number(speed, ctx, "speed_m_s", 1e-9, 30.0, VDS_ERR_CONFIG, &cfg->speed_m_s) < 0)
+        vdspy_number(speed, ctx, "speed_m_s", 0.2, 30.0, VDS_ERR_CONFIG, &cfg->speed_m_s) < 0)
         return -1;
     if (want_power &&
         vdspy_number(power, ctx, "power_W", 1.0, 1e7, VDS_ERR_CONFIG, &cfg->power_W) < 0)

@@ -257,6 +257,12 @@ static int drivelines_arg(PyObject *o, const char *ctx, unsigned *mask)
                         NULL);
             return -1;
         }
+        if (*mask & (1u << d)) { /* as the program's --drivelines: each name once */
+            vdspy_raisef(VDS_ERR_CONFIG, ctx, "drivelines: '%.40s' is given more than once; give "
+                         "each once; allowed: open, locked, equal-slip, vds", name);
+            Py_DECREF(seq);
+            return -1;
+        }
         *mask |= 1u << d;
     }
     Py_DECREF(seq);

@@ -11,7 +11,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cli_common.h"
 #include "cli_out.h"
+#include "outputs.h"
 
 static char dir[64];
 
@@ -246,6 +248,41 @@ static void no_option_takes_a_subnormal(void **state)
     }
 }
 
+/* -0 and what rounds to it print as 0 in every writer: CSV cells, JSON numbers (cJSON alone
+ * prints "-0"), text (docs/hardening.md, "Never NaN"). */
+static void negative_zero_prints_as_zero(void **state)
+{
+    (void)state;
+    cJSON *o = cJSON_CreateObject();
+    cli_json_number(o, "a", -0.0);
+    cJSON *arr = cJSON_AddArrayToObject(o, "b");
+    cJSON_AddItemToArray(arr, cli_json_value(-0.0));
+    cJSON_AddItemToArray(arr, cli_json_value(-1e-300));
+    cJSON_AddItemToArray(arr, cli_json_value(NAN));
+    char *text = cJSON_PrintUnformatted(o);
+    assert_string_equal(text, "{\"a\":0,\"b\":[0,-1e-300,null]}");
+    free(text);
+    cJSON_Delete(o);
+    assert_string_equal(cli_fixed(-0.0, 3).s, "0.000");
+    assert_string_equal(cli_fixed(-1e-9, 3).s, "0.000");
+    assert_string_equal(cli_general(-0.0, 6).s, "0");
+    char path[128], cells[64];
+    snprintf(path, sizeof path, "%s/zero.csv", dir);
+    cli_out f;
+    assert_int_equal(cli_out_open(&f, "test", path), 0);
+    out_csv_number(&f, -0.0, 9);
+    cli_out_putc(&f, ',');
+    out_csv_number(&f, -2.5e-7, 9);
+    cli_out_putc(&f, ',');
+    out_csv_number(&f, NAN, 9);
+    assert_int_equal(cli_out_close(&f), 0);
+    FILE *in = fopen(path, "r");
+    assert_non_null(in);
+    assert_non_null(fgets(cells, sizeof cells, in));
+    fclose(in);
+    assert_string_equal(cells, "0,-2.5e-07,");
+}
+
 int main(void)
 {
     signal(SIGPIPE, SIG_IGN);
@@ -255,6 +292,7 @@ int main(void)
         cmocka_unit_test(no_control_characters_in_messages),
         cmocka_unit_test(numbers_ranges_and_outcomes),
         cmocka_unit_test(no_option_takes_a_subnormal),
+        cmocka_unit_test(negative_zero_prints_as_zero),
     };
     return cmocka_run_group_tests(tests, setup, teardown);
 }

@@ -108,6 +108,38 @@ static void series_csv(void **state)
     unlink(tmp("series.csv"));
 }
 
+/* No cell of the series prints "-0": on a circle the lateral forces start at -0 (the
+ * reproduction of a hostile-input review), and so may other columns. */
+static void series_csv_has_no_negative_zero(void **state)
+{
+    (void)state;
+    static run_result r;
+    drive(&r, "--distance 10 --no-steady --course circle:12 --csv '%s' --csv-every 0.001 "
+              "--drivelines open,tcs,vds --quiet --json", tmp("circle.csv"));
+    assert_int_equal(r.code, 0);
+    for (const char *p = strstr(r.out, "-0"); p; p = strstr(p + 1, "-0"))
+        if (!(p[2] == '.' || p[2] == 'e' || (p[2] >= '0' && p[2] <= '9')))
+            fail_msg("the JSON prints -0: %.40s", p);
+    FILE *f = fopen(tmp("circle.csv"), "r");
+    assert_non_null(f);
+    static char line[1 << 14];
+    size_t rows = 0;
+    assert_non_null(fgets(line, sizeof line, f));
+    while (fgets(line, sizeof line, f)) {
+        ++rows;
+        for (char *cell = line; cell; cell = strchr(cell, ',') ? strchr(cell, ',') + 1 : NULL)
+            if (cell[0] == '-') {
+                char *end;
+                const double v = strtod(cell, &end);
+                if (v == 0.0)
+                    fail_msg("row %zu has a negative zero: %.60s", rows, cell);
+            }
+    }
+    fclose(f);
+    assert_true(rows > 3 * 2000); /* 10 m at up to 4.5 m/s, a row per ms, three drivelines */
+    unlink(tmp("circle.csv"));
+}
+
 /* Monte Carlo prints the same bytes on 1 and 2 threads; its CSV has a row per run and driveline. */
 static void monte_carlo_threads(void **state)
 {
@@ -268,6 +300,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(json_keys),
         cmocka_unit_test(series_csv),
+        cmocka_unit_test(series_csv_has_no_negative_zero),
         cmocka_unit_test(monte_carlo_threads),
         cmocka_unit_test(errors),
         cmocka_unit_test(errors_name_the_file),

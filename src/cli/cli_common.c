@@ -179,8 +179,11 @@ int cli_print_json(const char *cmd, cli_out *o, cJSON *obj)
 
 void cli_json_number(cJSON *obj, const char *key, double v)
 {
-    if (isfinite(v))
-        cJSON_AddNumberToObject(obj, key, v);
-    else
-        cJSON_AddNullToObject(obj, key);
+    cJSON_AddItemToObject(obj, key, cli_json_value(v));
+}
+
+cJSON *cli_json_value(double v)
+{
+    /* cJSON prints -0 as "-0": every output prints 0 (docs/hardening.md, "Never NaN") */
+    return isfinite(v) ? cJSON_CreateNumber(v == 0.0 ? 0.0 : v) : cJSON_CreateNull();
 }

@@ -122,7 +122,9 @@ int cli_power_reference(const char *cmd, cli_out *o, int json, const vds_vehicle
  * out of memory; a failed write is reported when o is closed). */
 int cli_print_json(const char *cmd, cli_out *o, cJSON *obj);
 
-/* Adds a number, or null when it is not finite (never NaN in JSON). */
+/* Adds a number, or null when it is not finite (never NaN in JSON); -0 as 0. */
 void cli_json_number(cJSON *obj, const char *key, double v);
+/* The same as a value (for arrays). */
+cJSON *cli_json_value(double v);
 
 #endif

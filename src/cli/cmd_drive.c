@@ -460,11 +460,9 @@ static int runs_csv(const char *path, const vds_drive_config *cfg, const vds_dri
                                 m->path_rms_m, m->energy_balance_error};
             cli_out_printf(&f, "%lu,%s,%s,%d", cfg->seed + r, all[k]->name,
                            vds_drive_mode_name(cfg->mode), m->completed);
-            for (size_t j = 0; j < sizeof v / sizeof v[0]; ++j) {
-                if (isfinite(v[j]))
-                    cli_out_printf(&f, ",%.9g", v[j]);
-                else
-                    cli_out_putc(&f, ',');
+            for (size_t j = 0; j < sizeof v / sizeof v[0]; ++j) { /* empty or a number, not "-0" */
+                cli_out_putc(&f, ',');
+                out_csv_number(&f, v[j], 9);
             }
             cli_out_printf(&f, ",%zu\n", m->stuck_events);
         }

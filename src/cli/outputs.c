@@ -215,7 +215,7 @@ static void stats_json(cJSON *o, const vds_sim_stats *s, int n_axles)
     cli_json_number(o, "tractive_efficiency_mean", s->tractive_efficiency_mean);
     cJSON *a = cJSON_AddArrayToObject(o, "dF_LR_max_per_axle_N");
     for (int k = 0; k < n_axles; ++k)
-        cJSON_AddItemToArray(a, cJSON_CreateNumber(s->dF_LR_max_N[k]));
+        cJSON_AddItemToArray(a, cli_json_value(s->dF_LR_max_N[k]));
     cli_json_number(o, "dF_LR_max_N", s->dF_LR_max_all_N);
     cli_json_number(o, "yaw_moment_max_N_m", s->yaw_moment_max_N_m);
     cli_json_number(o, "alpha_max_deg", s->alpha_max_deg);

@@ -124,12 +124,9 @@ int out_drive_series_csv(const char *cmd, const char *path, const vds_vehicle_sp
             continue;
         for (size_t r = 0; r < s->n_rows; ++r) {
             cli_out_printf(&f, "%s,%s", all[k]->name, vds_drive_mode_name(mode));
-            for (size_t j = 0; j < nc; ++j) {
-                const double v = s->data[r * nc + j];
-                if (isfinite(v))
-                    cli_out_printf(&f, ",%.9g", v);
-                else
-                    cli_out_putc(&f, ',');
+            for (size_t j = 0; j < nc; ++j) { /* empty when not finite, never "-0" */
+                cli_out_putc(&f, ',');
+                out_csv_number(&f, s->data[r * nc + j], 9);
             }
             cli_out_putc(&f, '\n');
         }

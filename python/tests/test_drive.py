@@ -2,6 +2,7 @@
 steady state, the series and the Monte Carlo; determinism; errors."""
 import csv
 import json
+import re
 
 import numpy as np
 import pytest
@@ -183,3 +184,34 @@ def test_errors(data):
     assert r["drivelines"]["open"]["completed"]
     with pytest.raises(TypeError):
         vds.drive(v, runs=2.0)
+
+
+def test_flags_are_bools_and_series_needs_one_run():
+    v = vds.preset("paper-4x4-ev")
+    p = vds.preset("paper-4x4")
+    calls = [(lambda x: vds.optimize(p, no_skid=x), "vds.optimize(): no_skid"),
+             (lambda x: vds.simulate(p, distance_m=1.0, no_skid=x), "vds.simulate(): no_skid"),
+             (lambda x: vds.simulate(p, distance_m=1.0, series=x), "vds.simulate(): series"),
+             (lambda x: vds.monte_carlo(p, runs=2, distance_m=1.0, no_skid=x),
+              "vds.monte_carlo(): no_skid"),
+             (lambda x: vds.drive(v, distance_m=1.0, steady=x), "vds.drive(): steady"),
+             (lambda x: vds.drive(v, distance_m=1.0, reference_dynamics=x),
+              "vds.drive(): reference_dynamics"),
+             (lambda x: vds.drive(v, distance_m=1.0, series=x), "vds.drive(): series"),
+             (lambda x: vds.Controller(p, no_skid=x), "vds.Controller(): no_skid")]
+    for call, what in calls:
+        for bad in ("false", "no", 0, 1, None, [], 1.0):
+            with pytest.raises(TypeError, match=re.escape(f"{what} must be True or False, not")):
+                call(bad)
+    # True, False and NumPy's bools are flags: no_skid=np.False_ is the non-convex problem
+    assert vds.optimize(p, no_skid=np.False_)["no_skid"] is False
+    assert vds.optimize(p, no_skid=np.bool_(True))["no_skid"] is True
+    r = vds.drive(v, distance_m=1.0, drivelines=["open"], steady=np.False_, series=np.True_)
+    assert r["series"]["open"]["t_s"].size > 0 and r["drivelines"]["open"]["steady"] is None
+    # a series is one run's: with runs > 1 the program's --csv writes a row per run instead
+    with pytest.raises(vds.Error) as e:
+        vds.drive(v, distance_m=1.0, drivelines=["open"], steady=False, series=True, runs=2)
+    assert e.value.status == "invalid_configuration"
+    assert "series=True needs runs=1 (runs is 2)" in str(e.value)
+    m = vds.drive(v, distance_m=1.0, drivelines=["open"], steady=False, runs=2)
+    assert m["series"] is None and m["monte_carlo"]["per_run"]["open"]["V_mean_m_s"].size == 2

@@ -18,7 +18,8 @@ Conventions (docs/python.md):
     library's status number) and the library's message. A physical outcome of one evaluation
     (the vehicle is immobilized, no ratios are feasible, a motor limit is exceeded) raises
     vds.Error too, with a positive .code and the defined part of the result in .result. Wrong
-    Python types raise TypeError.
+    Python types raise TypeError (a flag such as no_skid or series is True or False, never an
+    object read by its truth value).
   - Input files are data: they are read by the library's strict JSON readers, never executed.
 """
 
@@ -389,7 +390,16 @@ def optimize(vehicle, norm="power", target=None, u_min=None, u_max=None, no_skid
     log_lambda, work (law evaluations) and warnings.
     """
     return _outcome(_vds.optimize, _c_vehicle(vehicle, "vds.optimize()"), _name(norm, "norm"),
-                    target, u_min, u_max, bool(no_skid), mu_px, r0_m, F_sum_N, grade_deg)
+                    target, u_min, u_max, _bool(no_skid, "no_skid", "vds.optimize()"), mu_px,
+                    r0_m, F_sum_N, grade_deg)
+
+
+def _bool(value, what, context):
+    """A flag: True or False (a NumPy bool too), never an object read by its truth value
+    ("false" and "no" are true in Python)."""
+    if isinstance(value, (bool, _np.bool_)):
+        return bool(value)
+    raise TypeError(f"{context}: {what} must be True or False, not {type(value).__name__}")
 
 
 def _name(value, what):
@@ -493,7 +503,8 @@ def simulate(vehicle, terrain=None, distance_m=1000.0, dx_m=0.02, seed=1,
     """
     r = _vds.simulate(_c_vehicle(vehicle, "vds.simulate()"), _c_terrain(terrain, "vds.simulate()"),
                       distance_m, dx_m, seed, _drivelines(drivelines), _name(norm, "norm"), target,
-                      bool(no_skid), bool(series))
+                      _bool(no_skid, "no_skid", "vds.simulate()"),
+                      _bool(series, "series", "vds.simulate()"))
     raw = {k: r.pop(k) for k in ("series", "terrain_series")}
     r = _arrays(r)
     r.update(raw)
@@ -519,7 +530,8 @@ def monte_carlo(vehicle, terrain=None, runs=20, threads=0, distance_m=1000.0, dx
     """
     r = _vds.monte_carlo(_c_vehicle(vehicle, "vds.monte_carlo()"),
                          _c_terrain(terrain, "vds.monte_carlo()"), runs, threads, distance_m, dx_m,
-                         seed, _drivelines(drivelines), _name(norm, "norm"), target, bool(no_skid))
+                         seed, _drivelines(drivelines), _name(norm, "norm"), target,
+                         _bool(no_skid, "no_skid", "vds.monte_carlo()"))
     p = r["per_run"]
     for k, v in list(p.items()):
         p[k] = {d: _doubles(x) for d, x in v.items()} if isinstance(v, dict) else _doubles(v)
@@ -574,7 +586,7 @@ def drive(vehicle, terrain=None, course="straight", mode="fixed-omega0", speed_m
     motor_power_W, circulating_power_W, per wheel s, F_x_N, F_y_N, R_z_N, T_N_m, omega_rad_s},
     extra {driveline-specific numbers}; the vds driveline (the VDS on estimates, latency_s
     its sense-to-actuate latency, 0 to 0.5 s) also has estimator {mu_rms_error, ...,
-    wheels {name: {mu_rms_error}}}, as `vds drive --json`. series=True (runs=1): series[name] is {column: array}
+    wheels {name: {mu_rms_error}}}, as `vds drive --json`. series=True (needs runs=1): series[name] is {column: array}
     sampled every series_every_s. runs > 1 adds monte_carlo {runs, paired_reference,
     drivelines {name: {V_mean_m_s, eta_mean, ...: {n, mean, std, ci95_lo, ci95_hi},
     completed_fraction, energy_balance_error_max}}, per_run {name: {V_mean_m_s, eta_mean,
@@ -584,8 +596,9 @@ def drive(vehicle, terrain=None, course="straight", mode="fixed-omega0", speed_m
         drivelines = _drivelines(drivelines)
     r = _vds.drive(_c_vehicle(vehicle, "vds.drive()"), _c_terrain(terrain, "vds.drive()"),
                    _name(course, "course"), _name(mode, "mode"), speed_m_s, power_W, distance_m,
-                   dt_s, drivelines, seed, bool(steady), bool(reference_dynamics), tcs_response_s,
-                   bool(series), series_every_s, runs, threads, latency_s)
+                   dt_s, drivelines, seed, _bool(steady, "steady", "vds.drive()"),
+                   _bool(reference_dynamics, "reference_dynamics", "vds.drive()"), tcs_response_s,
+                   _bool(series, "series", "vds.drive()"), series_every_s, runs, threads, latency_s)
     raw_series, raw_mc = r.pop("series"), r.pop("monte_carlo")
     wheel_names = _c_vehicle(vehicle, "vds.drive()").wheel_names
     for m in r["drivelines"].values():
@@ -623,7 +636,8 @@ class Controller:
 
     def __init__(self, vehicle, norm="power", target=None, u_min=None, u_max=None, no_skid=True):
         c = _c_vehicle(vehicle, "vds.Controller()")
-        self._c = _vds.Controller(c, _name(norm, "norm"), target, u_min, u_max, bool(no_skid))
+        self._c = _vds.Controller(c, _name(norm, "norm"), target, u_min, u_max,
+                                  _bool(no_skid, "no_skid", "vds.Controller()"))
         self.vehicle = vehicle
 
     @property

@@ -140,8 +140,15 @@ static int drive_config(drive_args *a, const char *ctx, vds_drive_config *cfg)
                      (double)cfg->seed + (double)a->runs - 1.0);
         return -1;
     }
+    if (a->series && a->runs > 1) { /* as `vds drive`: a series is one run's (--csv with --runs
+                                       N writes one row per run instead) */
+        vdspy_raisef(VDS_ERR_CONFIG, ctx, "series=True needs runs=1 (runs is %lld): the series is "
+                     "the first run's; with runs > 1 each run's metrics are in "
+                     "monte_carlo['per_run']", a->runs);
+        return -1;
+    }
     cfg->steady = a->steady;
-    cfg->keep_series = a->series && a->runs == 1;
+    cfg->keep_series = a->series != 0;
     if (vds_drive_check_config(cfg, err) != VDS_OK) {
         vdspy_raise(VDS_ERR_CONFIG, ctx, err, NULL);
         return -1;

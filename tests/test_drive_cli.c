@@ -254,6 +254,15 @@ static void errors_name_the_file(void **state)
              tmp("F_sum.json"));
     if (!strstr(r.err, want))
         fail_msg("want '%s', got '%s'", want, r.err);
+    /* no resistance in speed mode: refused when the run starts, the file named too */
+    memcpy(F, "0        ", 9);
+    write_file(tmp("F_sum0.json"), text, n);
+    drive(&r, "--vehicle '%s' --mode speed --speed 3 --distance 1 --quiet", tmp("F_sum0.json"));
+    assert_int_equal(r.code, 1);
+    snprintf(want, sizeof want, "vds drive: %s: vehicle paper-4x4-ev: resistance F_sum_N 0 N",
+             tmp("F_sum0.json"));
+    if (!strstr(r.err, want))
+        fail_msg("want '%s', got '%s'", want, r.err);
     /* two wheels on one axle: nothing to steer with */
     static const char one_axle[] =
         "{\"name\":\"one-axle\",\"mass_kg\":5326.756574923547,\"g_m_s2\":9.81,\"u_fd\":4.3,"

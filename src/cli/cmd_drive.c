@@ -471,6 +471,16 @@ static int runs_csv(const char *path, const vds_drive_config *cfg, const vds_dri
 
 /* ---- the command ------------------------------------------------------------------------- */
 
+/* A library message; one about the vehicle ("vehicle NAME: ...") also names its file, when the
+ * vehicle came from one (`context` "latency sweep: " or ""). */
+static void vehicle_error(const char *vehicle_file, const char *context, const char *err)
+{
+    if (vehicle_file && strncmp(err, "vehicle ", 8) == 0)
+        fprintf(stderr, "vds drive: %s%s: %s\n", context, cli_text(vehicle_file).s, err);
+    else
+        fprintf(stderr, "vds drive: %s%s\n", context, err);
+}
+
 static int load(const drive_args *a, vds_vehicle_spec *veh, vds_terrain_spec *ter)
 {
     vds_vehicle_spec raw;
@@ -495,9 +505,9 @@ static int load(const drive_args *a, vds_vehicle_spec *veh, vds_terrain_spec *te
     return cli_load_course("drive", &co, veh, ter);
 }
 
-static int run_single(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
-                      const vds_course *course, vds_drive_config *cfg, vds_drive_result *res,
-                      progress *p)
+static int run_single(const char *vehicle_file, const vds_vehicle_spec *veh,
+                      const vds_terrain_spec *ter, const vds_course *course,
+                      vds_drive_config *cfg, vds_drive_result *res, progress *p)
 {
     char err[VDS_ERRMSG_LEN];
     memset(res, 0, sizeof *res);
@@ -529,7 +539,7 @@ static int run_single(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
     }
     progress_end(p);
     if (st != VDS_OK) {
-        fprintf(stderr, "vds drive: %s\n", err);
+        vehicle_error(vehicle_file, "", err);
         return cli_exit_for_status(st);
     }
     return VDS_EXIT_OK;
@@ -552,7 +562,7 @@ static int run_many(const drive_args *a, const vds_vehicle_spec *veh, const vds_
                                    *per_run, mc, p->enabled ? mc_progress : NULL, p, err);
     progress_end(p);
     if (st != VDS_OK) {
-        fprintf(stderr, "vds drive: %s\n", err);
+        vehicle_error(a->vehicle.file, "", err);
         return cli_exit_for_status(st);
     }
     return VDS_EXIT_OK;
@@ -587,7 +597,7 @@ static int run_sweep(const drive_args *a, const vds_vehicle_spec *veh, const vds
         st = vds_drive_run_one(veh, ter, course, &c, (size_t)k_tcs, c.seed, &sw->tcs[j], NULL, err);
     }
     if (st != VDS_OK) {
-        fprintf(stderr, "vds drive: latency sweep: %s\n", err);
+        vehicle_error(a->vehicle.file, "latency sweep: ", err);
         return cli_exit_for_status(st);
     }
     return VDS_EXIT_OK;
@@ -696,7 +706,7 @@ int cmd_drive(cli_out *so, int argc, char **argv)
         return VDS_EXIT_IO;
     }
     cfg.keep_series = a.csv && a.runs == 1;
-    code = run_single(&veh, &ter, &course, &cfg, res, &p);
+    code = run_single(a.vehicle.file, &veh, &ter, &course, &cfg, res, &p);
     if (code == VDS_EXIT_OK && a.runs > 1)
         code = run_many(&a, &veh, &ter, &course, &cfg, &p, &per_run, &mc);
     latency_sweep *sw = calloc(1, sizeof *sw);

@@ -108,6 +108,38 @@ static void series_csv(void **state)
     unlink(tmp("series.csv"));
 }
 
+/* No cell of the series prints "-0": on a circle the lateral forces start at -0 (the
+ * reproduction of a hostile-input review), and so may other columns. */
+static void series_csv_has_no_negative_zero(void **state)
+{
+    (void)state;
+    static run_result r;
+    drive(&r, "--distance 10 --no-steady --course circle:12 --csv '%s' --csv-every 0.001 "
+              "--drivelines open,tcs,vds --quiet --json", tmp("circle.csv"));
+    assert_int_equal(r.code, 0);
+    for (const char *p = strstr(r.out, "-0"); p; p = strstr(p + 1, "-0"))
+        if (!(p[2] == '.' || p[2] == 'e' || (p[2] >= '0' && p[2] <= '9')))
+            fail_msg("the JSON prints -0: %.40s", p);
+    FILE *f = fopen(tmp("circle.csv"), "r");
+    assert_non_null(f);
+    static char line[1 << 14];
+    size_t rows = 0;
+    assert_non_null(fgets(line, sizeof line, f));
+    while (fgets(line, sizeof line, f)) {
+        ++rows;
+        for (char *cell = line; cell; cell = strchr(cell, ',') ? strchr(cell, ',') + 1 : NULL)
+            if (cell[0] == '-') {
+                char *end;
+                const double v = strtod(cell, &end);
+                if (v == 0.0)
+                    fail_msg("row %zu has a negative zero: %.60s", rows, cell);
+            }
+    }
+    fclose(f);
+    assert_true(rows > 3 * 2000); /* 10 m at up to 4.5 m/s, a row per ms, three drivelines */
+    unlink(tmp("circle.csv"));
+}
+
 /* Monte Carlo prints the same bytes on 1 and 2 threads; its CSV has a row per run and driveline. */
 static void monte_carlo_threads(void **state)
 {
@@ -181,6 +213,75 @@ static void errors(void **state)
     assert_non_null(strstr(r.out, "usage: vds drive"));
 }
 
+static void write_file(const char *path, const char *text, size_t len)
+{
+    FILE *f = fopen(path, "wb");
+    assert_non_null(f);
+    assert_int_equal(fwrite(text, 1, len, f), len);
+    assert_int_equal(fclose(f), 0);
+}
+
+/* The message of a bad vehicle or course file names the file by its path (the library's
+ * drive-preparation messages name the vehicle, its course message "course file"). */
+static void errors_name_the_file(void **state)
+{
+    (void)state;
+    static run_result r;
+    static char text[1 << 14];
+    /* a course file with a NUL byte */
+    static const char nul[] = "{\"curvature\": [{\"s_m\": 0, \"kappa_1_m\": 0}]}\0 ";
+    write_file(tmp("nul course.json"), nul, sizeof nul - 1);
+    drive(&r, "--course '%s' --distance 1 --quiet", tmp("nul course.json"));
+    assert_int_equal(r.code, 2);
+    char want[512];
+    snprintf(want, sizeof want, "vds drive: option --course: %s: holds a NUL byte; allowed: JSON "
+             "text", tmp("nul course.json"));
+    if (!strstr(r.err, want))
+        fail_msg("want '%s', got '%s'", want, r.err);
+    /* the paper's vehicle with a negative resistance, which vds drive refuses */
+    FILE *f = fopen(VDS_SOURCE_DIR "/data/paper-4x4-ev.json", "rb");
+    assert_non_null(f);
+    const size_t n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = '\0';
+    char *F = strstr(text, "13828.239");
+    assert_non_null(F);
+    memcpy(F, "-100     ", 9);
+    write_file(tmp("F_sum.json"), text, n);
+    drive(&r, "--vehicle '%s' --distance 1 --quiet", tmp("F_sum.json"));
+    assert_int_equal(r.code, 2);
+    snprintf(want, sizeof want, "vds drive: %s: vehicle paper-4x4-ev: field 'F_sum_N': value -100",
+             tmp("F_sum.json"));
+    if (!strstr(r.err, want))
+        fail_msg("want '%s', got '%s'", want, r.err);
+    /* no resistance in speed mode: refused when the run starts, the file named too */
+    memcpy(F, "0        ", 9);
+    write_file(tmp("F_sum0.json"), text, n);
+    drive(&r, "--vehicle '%s' --mode speed --speed 3 --distance 1 --quiet", tmp("F_sum0.json"));
+    assert_int_equal(r.code, 1);
+    snprintf(want, sizeof want, "vds drive: %s: vehicle paper-4x4-ev: resistance F_sum_N 0 N",
+             tmp("F_sum0.json"));
+    if (!strstr(r.err, want))
+        fail_msg("want '%s', got '%s'", want, r.err);
+    /* two wheels on one axle: nothing to steer with */
+    static const char one_axle[] =
+        "{\"name\":\"one-axle\",\"mass_kg\":5326.756574923547,\"g_m_s2\":9.81,\"u_fd\":4.3,"
+        "\"V_a_star_m_s\":4.4705,\"resistance\":{\"F_sum_N\":13828.239},\"geometry\":{\"tread_m\":"
+        "2.0,\"wheelbase_m\":3.9,\"cornering_stiffness_N_rad\":179000},\"dynamics\":{\"h_cg_m\":1.1,"
+        "\"yaw_inertia_kg_m2\":14000,\"wheel_inertia_kg_m2\":12,\"sigma_x_m\":0.4,\"sigma_y_m\":0.6,"
+        "\"motor_time_constant_s\":0.005,\"torque_bias_ratio\":2.5},\"wheels\":["
+        "{\"name\":\"L\",\"axle\":1,\"side\":\"left\",\"R_z_N\":26127.741,\"r0_m\":0.5,"
+        "\"K_x_N\":290000.0,\"mu_px\":0.5,\"k\":4.79915402,\"traction_law\":\"exponential\"},"
+        "{\"name\":\"R\",\"axle\":1,\"side\":\"right\",\"R_z_N\":26127.741,\"r0_m\":0.5,"
+        "\"K_x_N\":290000.0,\"mu_px\":0.5,\"k\":4.79915402,\"traction_law\":\"exponential\"}]}";
+    write_file(tmp("one-axle.json"), one_axle, sizeof one_axle - 1);
+    drive(&r, "--vehicle '%s' --distance 1 --quiet", tmp("one-axle.json"));
+    assert_int_equal(r.code, 2);
+    snprintf(want, sizeof want, "vds drive: %s: vehicle one-axle: ", tmp("one-axle.json"));
+    if (!strstr(r.err, want) || !strstr(r.err, "two axles"))
+        fail_msg("want '%s' and 'two axles', got '%s'", want, r.err);
+}
+
 /* The mud patch through the command line: open differentials stop in it, the VDS does not. */
 static void mud_patch(void **state)
 {
@@ -208,8 +309,10 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(json_keys),
         cmocka_unit_test(series_csv),
+        cmocka_unit_test(series_csv_has_no_negative_zero),
         cmocka_unit_test(monte_carlo_threads),
         cmocka_unit_test(errors),
+        cmocka_unit_test(errors_name_the_file),
         cmocka_unit_test(mud_patch),
     };
     const int failed = cmocka_run_group_tests(tests, NULL, NULL);

@@ -2,6 +2,7 @@
 steady state, the series and the Monte Carlo; determinism; errors."""
 import csv
 import json
+import re
 
 import numpy as np
 import pytest
@@ -158,8 +159,16 @@ def test_errors(data):
              ({"threads": 2000}, "invalid_configuration", "threads: value 2000"),
              ({"seed": 10 ** 400}, "invalid_configuration", "seed"),
              ({"mode": "power", "power_W": 0.5}, "invalid_configuration", "power_W: value 0.5"),
+             ({"mode": "speed", "speed_m_s": 0.19}, "invalid_configuration",
+              "speed_m_s: value 0.19 is out of range; allowed: 0.2 <= value <= 30"),
              ({"seed": 4294967295, "runs": 2}, "invalid_configuration",
-              "the last seed would be 4294967296")]
+              "the last seed would be 4294967296"),
+             ({"drivelines": ["open", "open"]}, "invalid_configuration",
+              "drivelines: 'open' is given more than once"),
+             ({"drivelines": "vds,tcs,vds"}, "invalid_configuration",
+              "drivelines: 'vds' is given more than once"),
+             ({"latency_s": 5e-324}, "invalid_configuration", "latency_s: value 4.94e-324 underflows"),
+             ({"distance_m": 1e-310}, "invalid_configuration", "distance_m: value 1e-310 underflows")]
     for kw, status, text in cases:
         with pytest.raises(vds.Error) as e:
             vds.drive(v, **{"distance_m": 5.0, **kw})
@@ -175,3 +184,34 @@ def test_errors(data):
     assert r["drivelines"]["open"]["completed"]
     with pytest.raises(TypeError):
         vds.drive(v, runs=2.0)
+
+
+def test_flags_are_bools_and_series_needs_one_run():
+    v = vds.preset("paper-4x4-ev")
+    p = vds.preset("paper-4x4")
+    calls = [(lambda x: vds.optimize(p, no_skid=x), "vds.optimize(): no_skid"),
+             (lambda x: vds.simulate(p, distance_m=1.0, no_skid=x), "vds.simulate(): no_skid"),
+             (lambda x: vds.simulate(p, distance_m=1.0, series=x), "vds.simulate(): series"),
+             (lambda x: vds.monte_carlo(p, runs=2, distance_m=1.0, no_skid=x),
+              "vds.monte_carlo(): no_skid"),
+             (lambda x: vds.drive(v, distance_m=1.0, steady=x), "vds.drive(): steady"),
+             (lambda x: vds.drive(v, distance_m=1.0, reference_dynamics=x),
+              "vds.drive(): reference_dynamics"),
+             (lambda x: vds.drive(v, distance_m=1.0, series=x), "vds.drive(): series"),
+             (lambda x: vds.Controller(p, no_skid=x), "vds.Controller(): no_skid")]
+    for call, what in calls:
+        for bad in ("false", "no", 0, 1, None, [], 1.0):
+            with pytest.raises(TypeError, match=re.escape(f"{what} must be True or False, not")):
+                call(bad)
+    # True, False and NumPy's bools are flags: no_skid=np.False_ is the non-convex problem
+    assert vds.optimize(p, no_skid=np.False_)["no_skid"] is False
+    assert vds.optimize(p, no_skid=np.bool_(True))["no_skid"] is True
+    r = vds.drive(v, distance_m=1.0, drivelines=["open"], steady=np.False_, series=np.True_)
+    assert r["series"]["open"]["t_s"].size > 0 and r["drivelines"]["open"]["steady"] is None
+    # a series is one run's: with runs > 1 the program's --csv writes a row per run instead
+    with pytest.raises(vds.Error) as e:
+        vds.drive(v, distance_m=1.0, drivelines=["open"], steady=False, series=True, runs=2)
+    assert e.value.status == "invalid_configuration"
+    assert "series=True needs runs=1 (runs is 2)" in str(e.value)
+    m = vds.drive(v, distance_m=1.0, drivelines=["open"], steady=False, runs=2)
+    assert m["series"] is None and m["monte_carlo"]["per_run"]["open"]["V_mean_m_s"].size == 2

@@ -68,8 +68,8 @@ static const cli_opt drive_opts[] = {
              "holds --speed), power:P (the motors' total power held at P W)",
      .sval = "fixed-omega0", .allowed = "fixed-omega0, speed, power:P with 1 <= P <= 1e7"},
     {.name = "speed", .kind = CLI_REAL, .offset = offsetof(drive_args, speed), .metavar = "V",
-     .help = "target speed of --mode speed [m/s]", .dval = NAN, .deflt = "none", .lo = 0.0,
-     .lo_open = 1, .hi = 30.0},
+     .help = "target speed of --mode speed [m/s] (below 0.2 m/s the vehicle would count as "
+     "stuck)", .dval = NAN, .deflt = "none", .lo = 0.2, .hi = 30.0},
     {.name = "distance", .kind = CLI_REAL, .offset = offsetof(drive_args, distance),
      .metavar = "M", .help = "course distance [m]", .dval = 1000.0, .lo = 0.0, .lo_open = 1,
      .hi = 1e5},
@@ -98,7 +98,8 @@ static const cli_opt drive_opts[] = {
     {.name = "latency-ms", .kind = CLI_TEXT, .offset = offsetof(drive_args, latency_ms),
      .metavar = "LIST", .help = "sense-to-actuate latency of the vds driveline [ms]; several "
      "values (0,25,50,100,150) add a latency sweep: vds at each, tcs at 100 and 120 ms beside "
-     "(one run only)", .sval = "10", .allowed = "1 to 16 comma-separated values 0 <= L <= 500"},
+     "(one run only)", .sval = "10",
+     .allowed = "1 to 16 different comma-separated values 0 <= L <= 500"},
     {.name = "no-steady", .kind = CLI_SET, .offset = offsetof(drive_args, no_steady),
      .help = "skip the steady state on uniform soil (V_steady_m_s)"},
     {.name = "json", .kind = CLI_SET, .offset = offsetof(drive_args, json),
@@ -153,27 +154,41 @@ static int parse_mode(const char *text, vds_drive_config *cfg)
     return 0;
 }
 
-/* --latency-ms: comma-separated milliseconds, each 0 <= L <= 500, into seconds. */
+/* --latency-ms: comma-separated milliseconds, each 0 <= L <= 500 (the option parser's numbers:
+ * no subnormal), no value twice, into seconds. */
 static int parse_latencies(drive_args *a)
 {
+    const cli_opt item_opt = {.name = "latency-ms", .kind = CLI_REAL, .lo = 0.0,
+                              .hi = 1000.0 * VDS_DRIVE_LATENCY_MAX_S};
     const char *p = a->latency_ms;
     a->n_latency = 0;
     for (;;) {
-        char item[64];
+        char item[64], label[64];
         const size_t len = strcspn(p, ",");
-        snprintf(item, sizeof item, "%.*s", (int)(len < 63 ? len : 63), p);
-        const double L = strtod(item, NULL);
-        if (len >= 63 || !cli_decimal_syntax(item) ||
-            !(L >= 0.0 && L <= 1000.0 * VDS_DRIVE_LATENCY_MAX_S) || a->n_latency == SWEEP_MAX)
+        if (len == 0 || len >= sizeof item || a->n_latency == SWEEP_MAX)
             break;
+        memcpy(item, p, len);
+        item[len] = '\0';
+        snprintf(label, sizeof label, "--latency-ms (item %zu)", a->n_latency + 1);
+        double L;
+        if (!cli_parse_real("drive", label, item, &item_opt, &L))
+            return 0;
+        for (size_t j = 0; j < a->n_latency; ++j)
+            if (a->latency_s[j] == 1e-3 * L) {
+                fprintf(stderr, "vds drive: option --latency-ms: value %s repeats (items %zu and "
+                                "%zu); allowed: 1 to %d different comma-separated numbers "
+                                "0 <= L <= %g (ms)\n", cli_text(item).s, j + 1, a->n_latency + 1,
+                        SWEEP_MAX, 1000.0 * VDS_DRIVE_LATENCY_MAX_S);
+                return 0;
+            }
         a->latency_s[a->n_latency++] = 1e-3 * L;
         if (p[len] == '\0')
             return 1;
         p += len + 1;
     }
     fprintf(stderr, "vds drive: option --latency-ms: value '%s' is not allowed; allowed: 1 to %d "
-                    "comma-separated numbers 0 <= L <= %g (ms)\n", cli_text(a->latency_ms).s,
-            SWEEP_MAX, 1000.0 * VDS_DRIVE_LATENCY_MAX_S);
+                    "different comma-separated numbers 0 <= L <= %g (ms)\n",
+            cli_text(a->latency_ms).s, SWEEP_MAX, 1000.0 * VDS_DRIVE_LATENCY_MAX_S);
     return 0;
 }
 
@@ -445,11 +460,9 @@ static int runs_csv(const char *path, const vds_drive_config *cfg, const vds_dri
                                 m->path_rms_m, m->energy_balance_error};
             cli_out_printf(&f, "%lu,%s,%s,%d", cfg->seed + r, all[k]->name,
                            vds_drive_mode_name(cfg->mode), m->completed);
-            for (size_t j = 0; j < sizeof v / sizeof v[0]; ++j) {
-                if (isfinite(v[j]))
-                    cli_out_printf(&f, ",%.9g", v[j]);
-                else
-                    cli_out_putc(&f, ',');
+            for (size_t j = 0; j < sizeof v / sizeof v[0]; ++j) { /* empty or a number, not "-0" */
+                cli_out_putc(&f, ',');
+                out_csv_number(&f, v[j], 9);
             }
             cli_out_printf(&f, ",%zu\n", m->stuck_events);
         }
@@ -457,6 +470,16 @@ static int runs_csv(const char *path, const vds_drive_config *cfg, const vds_dri
 }
 
 /* ---- the command ------------------------------------------------------------------------- */
+
+/* A library message; one about the vehicle ("vehicle NAME: ...") also names its file, when the
+ * vehicle came from one (`context` "latency sweep: " or ""). */
+static void vehicle_error(const char *vehicle_file, const char *context, const char *err)
+{
+    if (vehicle_file && strncmp(err, "vehicle ", 8) == 0)
+        fprintf(stderr, "vds drive: %s%s: %s\n", context, cli_text(vehicle_file).s, err);
+    else
+        fprintf(stderr, "vds drive: %s%s\n", context, err);
+}
 
 static int load(const drive_args *a, vds_vehicle_spec *veh, vds_terrain_spec *ter)
 {
@@ -466,7 +489,11 @@ static int load(const drive_args *a, vds_vehicle_spec *veh, vds_terrain_spec *te
         return code;
     char err[VDS_ERRMSG_LEN];
     if (vds_drive_prepare_vehicle(&raw, a->reference_dynamics, veh, err) != VDS_OK) {
-        fprintf(stderr, "vds drive: %s\n", err);
+        /* the library names the vehicle; a file is named by its path too */
+        if (a->vehicle.file)
+            fprintf(stderr, "vds drive: %s: %s\n", cli_text(a->vehicle.file).s, err);
+        else
+            fprintf(stderr, "vds drive: %s\n", err);
         return VDS_EXIT_INPUT;
     }
     cli_course_opt co;
@@ -478,9 +505,9 @@ static int load(const drive_args *a, vds_vehicle_spec *veh, vds_terrain_spec *te
     return cli_load_course("drive", &co, veh, ter);
 }
 
-static int run_single(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
-                      const vds_course *course, vds_drive_config *cfg, vds_drive_result *res,
-                      progress *p)
+static int run_single(const char *vehicle_file, const vds_vehicle_spec *veh,
+                      const vds_terrain_spec *ter, const vds_course *course,
+                      vds_drive_config *cfg, vds_drive_result *res, progress *p)
 {
     char err[VDS_ERRMSG_LEN];
     memset(res, 0, sizeof *res);
@@ -512,7 +539,7 @@ static int run_single(const vds_vehicle_spec *veh, const vds_terrain_spec *ter,
     }
     progress_end(p);
     if (st != VDS_OK) {
-        fprintf(stderr, "vds drive: %s\n", err);
+        vehicle_error(vehicle_file, "", err);
         return cli_exit_for_status(st);
     }
     return VDS_EXIT_OK;
@@ -535,7 +562,7 @@ static int run_many(const drive_args *a, const vds_vehicle_spec *veh, const vds_
                                    *per_run, mc, p->enabled ? mc_progress : NULL, p, err);
     progress_end(p);
     if (st != VDS_OK) {
-        fprintf(stderr, "vds drive: %s\n", err);
+        vehicle_error(a->vehicle.file, "", err);
         return cli_exit_for_status(st);
     }
     return VDS_EXIT_OK;
@@ -570,7 +597,7 @@ static int run_sweep(const drive_args *a, const vds_vehicle_spec *veh, const vds
         st = vds_drive_run_one(veh, ter, course, &c, (size_t)k_tcs, c.seed, &sw->tcs[j], NULL, err);
     }
     if (st != VDS_OK) {
-        fprintf(stderr, "vds drive: latency sweep: %s\n", err);
+        vehicle_error(a->vehicle.file, "latency sweep: ", err);
         return cli_exit_for_status(st);
     }
     return VDS_EXIT_OK;
@@ -656,7 +683,13 @@ int cmd_drive(cli_out *so, int argc, char **argv)
     const vds_status cst = vds_course_make(a.course, cfg.distance_m,
                                            100.0 + 40.0 * cfg.steering.lookahead_time_s, &course, err);
     if (cst != VDS_OK) {
-        fprintf(stderr, "vds drive: option --course: %s\n", err);
+        /* the library's messages about a course file name its path, except this one */
+        static const char unnamed[] = "course file: ";
+        if (strncmp(err, unnamed, sizeof unnamed - 1) == 0)
+            fprintf(stderr, "vds drive: option --course: %s: %s\n", cli_text(a.course).s,
+                    err + sizeof unnamed - 1);
+        else
+            fprintf(stderr, "vds drive: option --course: %s\n", err);
         return cst == VDS_ERR_CONFIG ? VDS_EXIT_USAGE : cli_exit_for_status(cst);
     }
     size_t n_dl, n_sel = 0;
@@ -673,7 +706,7 @@ int cmd_drive(cli_out *so, int argc, char **argv)
         return VDS_EXIT_IO;
     }
     cfg.keep_series = a.csv && a.runs == 1;
-    code = run_single(&veh, &ter, &course, &cfg, res, &p);
+    code = run_single(a.vehicle.file, &veh, &ter, &course, &cfg, res, &p);
     if (code == VDS_EXIT_OK && a.runs > 1)
         code = run_many(&a, &veh, &ter, &course, &cfg, &p, &per_run, &mc);
     latency_sweep *sw = calloc(1, sizeof *sw);

@@ -683,13 +683,8 @@ int cmd_drive(cli_out *so, int argc, char **argv)
     const vds_status cst = vds_course_make(a.course, cfg.distance_m,
                                            100.0 + 40.0 * cfg.steering.lookahead_time_s, &course, err);
     if (cst != VDS_OK) {
-        /* the library's messages about a course file name its path, except this one */
-        static const char unnamed[] = "course file: ";
-        if (strncmp(err, unnamed, sizeof unnamed - 1) == 0)
-            fprintf(stderr, "vds drive: option --course: %s: %s\n", cli_text(a.course).s,
-                    err + sizeof unnamed - 1);
-        else
-            fprintf(stderr, "vds drive: option --course: %s\n", err);
+        /* the library's messages about a course file name its path (escaped) */
+        fprintf(stderr, "vds drive: option --course: %s\n", err);
         return cst == VDS_ERR_CONFIG ? VDS_EXIT_USAGE : cli_exit_for_status(cst);
     }
     size_t n_dl, n_sel = 0;

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "../../io/input_file.h"
+#include "../../io/json_read.h"
 #include "drive_impl.h"
 
 void vds_course_free(vds_course *c)
@@ -140,7 +141,9 @@ vds_status vds_course_make(const char *text, double length_m, double margin_m, v
     if (st != VDS_OK)
         return st; /* "PATH: cannot open the file: ..." (escaped) */
     if (strlen(json) != len) {
-        snprintf(err, VDS_ERRMSG_LEN, "course file: holds a NUL byte; allowed: JSON text");
+        char shown[256];
+        jr_escape_source(shown, sizeof shown, text);
+        snprintf(err, VDS_ERRMSG_LEN, "%s: holds a NUL byte; allowed: JSON text", shown);
         free(json);
         return VDS_ERR_INPUT;
     }

@@ -65,12 +65,19 @@ static void empty_file_name_is_refused(void **state)
     cli_out o;
     assert_int_equal(cli_out_open(&o, "test", ""), -1);
     char out[4096];
-    assert_int_equal(run("sweep --case III --csv ''", out, sizeof out), 4);
-    assert_non_null(strstr(out, "vds sweep: an empty file name"));
+    /* on the command line an empty value is a usage error naming the option */
+    assert_int_equal(run("sweep --case III --csv ''", out, sizeof out), 1);
+    assert_non_null(strstr(out, "vds sweep: option --csv: an empty value"));
+    assert_int_equal(run("eval --vehicle '' --ratios 4.3", out, sizeof out), 1);
+    assert_non_null(strstr(out, "vds eval: option --vehicle: an empty value; allowed: a readable"));
+    /* the last seed of a report's Monte Carlo within 32 bits, as drive's and simulate's */
+    assert_int_equal(run("report --seed 4294967295 --out /nonexistent/r", out, sizeof out), 1);
+    assert_non_null(strstr(out, "the last seed would be 4294967314"));
 }
 
-/* An escape sequence in a choice, a list item, an output path and an unknown command: every
- * message shows it as '?', never the ESC byte. */
+/* An escape sequence in a choice, a list item, an output path, an unknown command, a course
+ * and an axle group: every message shows it escaped ('?' from the command line, \xNN from the
+ * library), never the ESC byte. */
 static void no_control_characters_in_messages(void **state)
 {
     (void)state;
@@ -83,6 +90,8 @@ static void no_control_characters_in_messages(void **state)
         "sweep --case III --csv /nonexistent/$'\\033[31m'",
         "$'\\033[31m'",
         "eval --ratios $'4\\033[2J'",
+        "drive --course $'circle:\\033[31m'",
+        "sweep --case I --axles $'1:\\033[31m'",
     };
     for (size_t k = 0; k < sizeof cases / sizeof cases[0]; ++k) {
         char args[512], out[4096];
@@ -98,7 +107,7 @@ static void no_control_characters_in_messages(void **state)
             fail_msg("%s: exit %d", cases[k], WIFEXITED(st) ? WEXITSTATUS(st) : -1);
         if (memchr(out, 0x1b, n))
             fail_msg("%s: an ESC byte in \"%s\"", cases[k], out);
-        if (!strchr(out, '?'))
+        if (!strchr(out, '?') && !strstr(out, "\\x1B")) /* the CLI's '?', the library's \xNN */
             fail_msg("%s: the value is not shown escaped: \"%s\"", cases[k], out);
     }
 }

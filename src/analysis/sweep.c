@@ -8,6 +8,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../io/json_read.h"
+
 vds_sweep vds_sweep_paper(const vds_vehicle_spec *spec, vds_sweep_case which)
 {
     const double u_fd = spec->model.u_fd;
@@ -75,8 +77,10 @@ static int parse_group(const char *text, size_t len, int n_axles, unsigned *mask
         char *stop = NULL;
         const long a = digits ? strtol(item, &stop, 10) : 0;
         if (!digits || *stop != '\0' || a < 1 || a > n_axles) {
+            char shown[160];
+            jr_escape_source(shown, sizeof shown, item); /* control characters as '?' */
             snprintf(err, cap, "group %d: '%s' is not an axle of the vehicle (whole numbers 1 to %d)",
-                     which, item, n_axles);
+                     which, shown, n_axles);
             return -1;
         }
         if (*mask & (1u << (a - 1))) {

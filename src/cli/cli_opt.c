@@ -302,7 +302,15 @@ static int store(const char *cmd, const cli_opt *o, const char *val, void *dest)
     case CLI_SET: *AT(dest, o, int) = 1; return 1;
     case CLI_CLEAR: *AT(dest, o, int) = 0; return 1;
     case CLI_TEXT:
-    case CLI_LIST: *AT(dest, o, const char *) = val; return 1;
+    case CLI_LIST:
+        if (val[0] == '\0') { /* an empty file name, folder or list is never meant */
+            char allowed[256];
+            cli_allowed_text(o, allowed, sizeof allowed);
+            fprintf(stderr, "vds %s: option %s: an empty value; allowed: %s\n", cmd, label, allowed);
+            return 0;
+        }
+        *AT(dest, o, const char *) = val;
+        return 1;
     case CLI_REAL: return cli_parse_real(cmd, label, val, o, AT(dest, o, double));
     case CLI_WHOLE: return parse_whole(cmd, o, val, AT(dest, o, long));
     case CLI_CHOICES: return parse_choices(cmd, o, val, AT(dest, o, unsigned));

@@ -110,10 +110,13 @@ static const cli_opt drive_opts[] = {
 
 static const cli_exit_doc drive_exits[] = {
     {0, cli_exit_ok},
-    {1, cli_exit_usage},
+    {1, "bad command line: unknown option, missing or malformed value, value out of range; or a "
+        "mode the vehicle cannot run (speed mode with F_sum <= 0, a start beyond the model's "
+        "100 m/s domain)"},
     {2, "invalid vehicle, terrain or course file, or a vehicle without the geometry and dynamics "
         "vds drive needs"},
-    {3, "the vehicle cannot move on the nominal soil (no state to start from), or every driveline "
+    {3, "the vehicle cannot move on the nominal soil (no state to start from), the mode's start "
+        "turns the wheels at or above a motor's speed limit (motor-limited), or every driveline "
         "ended stuck before the end of the course"},
     {4, cli_exit_io},
     {5, "a run diverged (a state not finite, a wheel lifting off, overspeed, energy from nowhere or "

@@ -84,8 +84,8 @@ static const cli_exit_doc report_exits[] = {
     {0, cli_exit_ok},
     {1, cli_exit_usage},
     {2, cli_exit_input},
-    {3, "a driveline cannot move on the course at all (immobilized or infeasible at every "
-        "step); the report is written (the time-domain part reports its runs and does not "
+    {3, "a driveline cannot move on the course at all (immobilized, infeasible or "
+        "motor-limited at every step); the report is written (the time-domain part reports its runs and does not "
         "change the exit code)"},
     {4, "a file cannot be read or written (the previous files stay as they were), out of "
         "memory, or gnuplot missing or failing (install gnuplot-nox, or use --no-figures)"},
@@ -238,8 +238,8 @@ static int stuck(const vds_study *s)
     int code = VDS_EXIT_OK;
     for (int d = 0; d < VDS_N_DRIVELINES; ++d)
         if (out_driveline_stuck(&s->course, d)) {
-            fprintf(stderr, "vds report: the %s driveline cannot move on this course: immobilized "
-                            "or infeasible at every one of its %zu steps\n",
+            fprintf(stderr, "vds report: the %s driveline cannot move on this course: immobilized, "
+                            "infeasible or motor-limited at every one of its %zu steps\n",
                     vds_driveline_name(d), s->course.n_points);
             code = VDS_EXIT_PHYSICS;
         }
@@ -252,6 +252,12 @@ int cmd_report(cli_out *so, int argc, char **argv)
     const int parsed = cli_parse(&report_cmd, so, argc, argv, &a);
     if (parsed != CLI_PARSED)
         return parsed == CLI_HELP ? VDS_EXIT_OK : VDS_EXIT_USAGE;
+    if ((double)a.course.seed + (double)a.course.runs - 1.0 > 4294967295.0) {
+        fprintf(stderr, "vds report: options --seed %ld and --runs %ld: the last seed would be "
+                        "%.0f; allowed: seeds up to 4294967295\n", a.course.seed, a.course.runs,
+                (double)a.course.seed + (double)a.course.runs - 1.0);
+        return VDS_EXIT_USAGE;
+    }
     vds_vehicle_spec veh;
     vds_terrain_spec ter;
     int code = cli_load_vehicle("report", &a.vehicle, &veh);

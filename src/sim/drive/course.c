@@ -123,8 +123,10 @@ vds_status vds_course_make(const char *text, double length_m, double margin_m, v
         const int decimal = plain && strspn(digits, "0123456789.eE+-") == strlen(digits);
         const double R = strtod(digits, &end);
         if (!decimal || end == digits || *end != '\0' || !(R >= 2.0 && R <= 1e6)) {
-            snprintf(err, VDS_ERRMSG_LEN, "course '%.40s': the radius must be a number of metres, "
-                                          "2 <= R <= 1e6", text);
+            char shown[64];
+            jr_escape_source(shown, sizeof shown, text); /* control characters as '?' */
+            snprintf(err, VDS_ERRMSG_LEN, "course '%s': the radius must be a number of metres, "
+                                          "2 <= R <= 1e6", shown);
             return VDS_ERR_CONFIG;
         }
         c->kind = VDS_COURSE_CIRCLE;

@@ -88,19 +88,13 @@ static void ev_step(void *state, const vds_drive_view *v, vds_drive_command *cmd
 static size_t ev_extras(const void *state, vds_drive_extra *out, size_t cap)
 {
     const ev_state *m = state;
-    const struct {
-        const char *name;
-        double value;
-    } x[] = {{"speed_loop_rate_effective_hz", 1.0 / m->dt_loop},
-             {"torque_cut_active_time_s", m->cut_on_s},
-             {"ev_slip_response_effective_s", (double)m->response_steps * m->dt_loop}};
+    const drive_named_value x[] = {
+        {"speed_loop_rate_effective_hz", 1.0 / m->dt_loop},
+        {"torque_cut_active_time_s", m->cut_on_s},
+        {"ev_slip_response_effective_s", (double)m->response_steps * m->dt_loop}
+    };
     const size_t n = m->slip_limit ? 3 : 1;
-    size_t k = 0;
-    for (; k < n && k < cap; ++k) {
-        snprintf(out[k].name, sizeof out[k].name, "%s", x[k].name);
-        out[k].value = x[k].value;
-    }
-    return k;
+    return drive_extras_put(x, n, out, cap);
 }
 
 static void ev_finish(void *state)

@@ -257,32 +257,27 @@ static size_t vds_extras(const void *state, vds_drive_extra *out, size_t cap)
 {
     const est_state *o = state;
     const double m = o->samples ? (double)o->samples : 1.0;
-    const struct {
-        const char *name;
-        double value;
-    } x[] = {{"controller_updates", (double)o->updates},
-             {"controller_held_updates", (double)o->held},
-             {"estimator_mu_rms_error", sqrt(o->mu_err2 / m)},
-             {"estimator_mu_rms_error_vs_smoothed", sqrt(o->mu_err2_smooth / m)},
-             {"estimator_r0_rms_error_rel", sqrt(o->r_err2 / m)},
-             {"estimator_speed_rms_error_m_s", sqrt(o->V_err2 / m)},
-             {"estimator_identifiable_fraction", o->ident / m},
-             {"estimator_patch_edges", (double)o->edges},
-             {"estimator_patch_converge_mean_s",
-              o->converged ? o->converge_sum / (double)o->converged : 0.0},
-             {"estimator_patch_converge_max_s", o->converge_max},
-             {"estimator_patch_not_converged", (double)(o->edges - o->converged)},
-             /* the rates as run: whole steps of dt (docs/dynamics.md, "Rates") */
-             {"encoder_rate_effective_hz", 1.0 / ((double)o->period_est * o->dt)},
-             {"ground_rate_effective_hz", 1.0 / ((double)o->period_ground * o->dt)},
-             {"control_rate_effective_hz", 1.0 / ((double)o->period_vds * o->dt)},
-             {"speed_loop_rate_effective_hz", 1.0 / ((double)o->period_loop * o->dt)},
-             {"latency_effective_s", (double)o->latency_steps * o->dt}};
-    size_t k = 0;
-    for (; k < sizeof x / sizeof x[0] && k < cap; ++k) {
-        snprintf(out[k].name, sizeof out[k].name, "%s", x[k].name);
-        out[k].value = x[k].value;
-    }
+    const drive_named_value x[] = {
+        {"controller_updates", (double)o->updates},
+        {"controller_held_updates", (double)o->held},
+        {"estimator_mu_rms_error", sqrt(o->mu_err2 / m)},
+        {"estimator_mu_rms_error_vs_smoothed", sqrt(o->mu_err2_smooth / m)},
+        {"estimator_r0_rms_error_rel", sqrt(o->r_err2 / m)},
+        {"estimator_speed_rms_error_m_s", sqrt(o->V_err2 / m)},
+        {"estimator_identifiable_fraction", o->ident / m},
+        {"estimator_patch_edges", (double)o->edges},
+        {"estimator_patch_converge_mean_s",
+         o->converged ? o->converge_sum / (double)o->converged : 0.0},
+        {"estimator_patch_converge_max_s", o->converge_max},
+        {"estimator_patch_not_converged", (double)(o->edges - o->converged)},
+        /* the rates as run: whole steps of dt (docs/dynamics.md, "Rates") */
+        {"encoder_rate_effective_hz", 1.0 / ((double)o->period_est * o->dt)},
+        {"ground_rate_effective_hz", 1.0 / ((double)o->period_ground * o->dt)},
+        {"control_rate_effective_hz", 1.0 / ((double)o->period_vds * o->dt)},
+        {"speed_loop_rate_effective_hz", 1.0 / ((double)o->period_loop * o->dt)},
+        {"latency_effective_s", (double)o->latency_steps * o->dt}
+    };
+    size_t k = drive_extras_put(x, sizeof x / sizeof x[0], out, cap);
     for (size_t i = 0; i < o->n && k < cap; ++i, ++k) { /* per wheel, by index */
         snprintf(out[k].name, sizeof out[k].name, "estimator_wheel%d_mu_rms_error", (int)i);
         out[k].value = sqrt(o->mu_err2_wheel[i] / m);

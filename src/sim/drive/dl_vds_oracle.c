@@ -117,20 +117,14 @@ static void oracle_step(void *state, const vds_drive_view *v, vds_drive_command 
 static size_t oracle_extras(const void *state, vds_drive_extra *out, size_t cap)
 {
     const oracle_state *o = state;
-    const struct {
-        const char *name;
-        double value;
-    } x[] = {{"controller_updates", (double)o->updates},
-             {"controller_held_updates", (double)o->held},
-             /* the rates as run: whole steps of dt (docs/dynamics.md, "Rates") */
-             {"control_rate_effective_hz", 1.0 / ((double)o->period_vds * o->dt)},
-             {"speed_loop_rate_effective_hz", 1.0 / ((double)o->period_loop * o->dt)}};
-    size_t k = 0;
-    for (; k < sizeof x / sizeof x[0] && k < cap; ++k) {
-        snprintf(out[k].name, sizeof out[k].name, "%s", x[k].name);
-        out[k].value = x[k].value;
-    }
-    return k;
+    const drive_named_value x[] = {
+        {"controller_updates", (double)o->updates},
+        {"controller_held_updates", (double)o->held},
+        /* the rates as run: whole steps of dt (docs/dynamics.md, "Rates") */
+        {"control_rate_effective_hz", 1.0 / ((double)o->period_vds * o->dt)},
+        {"speed_loop_rate_effective_hz", 1.0 / ((double)o->period_loop * o->dt)}
+    };
+    return drive_extras_put(x, sizeof x / sizeof x[0], out, cap);
 }
 
 const vds_driveline vds_driveline_vds_oracle = {

@@ -55,6 +55,15 @@ drive_pi drive_speed_loop(double J_total, double bandwidth_hz, double T_max);
 void drive_vds_fallback(const vds_vehicle *nominal, double omega0_rad_s,
                         vds_controller_output *out);
 
+/* A driveline's extras as a table (name, value): drive_extras_put copies the first n into out,
+ * at most cap, and returns how many it wrote (each driveline's `extras`). */
+typedef struct {
+    const char *name;
+    double value;
+} drive_named_value;
+
+size_t drive_extras_put(const drive_named_value *x, size_t n, vds_drive_extra *out, size_t cap);
+
 /* Kinematic slip (V_t - v_l) / max(|V_t|, 0.1 m/s) of wheel i: what a traction control sees. */
 double drive_kinematic_slip(const vds_drive_view *v, size_t i);
 #endif

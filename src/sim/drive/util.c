@@ -1,6 +1,7 @@
 /* Small helpers of the time-domain vehicle (drive_impl.h). */
 #include <stdint.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 
 #include "drive_impl.h"
@@ -31,6 +32,16 @@ void drive_vds_fallback(const vds_vehicle *nominal, double omega0_rad_s,
         out->u[i] = nominal->u_fd;
         out->omega_rad_s[i] = omega0_rad_s / nominal->u_fd; /* Eq. (23) at u_i = u_fd */
     }
+}
+
+size_t drive_extras_put(const drive_named_value *x, size_t n, vds_drive_extra *out, size_t cap)
+{
+    size_t k = 0;
+    for (; k < n && k < cap; ++k) {
+        snprintf(out[k].name, sizeof out[k].name, "%s", x[k].name);
+        out[k].value = x[k].value;
+    }
+    return k;
 }
 
 int drive_delay_init(drive_delay *d, size_t len, double initial)

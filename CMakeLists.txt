@@ -78,7 +78,7 @@ if(NOT VDS_CORE_ONLY)
   find_package(OpenMP REQUIRED COMPONENTS C)
 
   # --- full library: files, analysis, simulation (cJSON, GSL, OpenMP) ---------------------------
-  set(VDS_SOURCES src/io/input_file.c src/io/json_strict.c src/io/json_read.c
+  set(VDS_SOURCES src/io/decimal.c src/io/input_file.c src/io/json_strict.c src/io/json_read.c
     src/io/vehicle_file.c src/io/terrain_file.c
     src/analysis/sweep.c src/analysis/paper_reference.c src/analysis/study.c
     src/analysis/fair.c src/analysis/warnings.c src/analysis/study_drive.c

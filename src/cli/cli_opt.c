@@ -1,6 +1,7 @@
 #define _POSIX_C_SOURCE 200809L
 #include "cli_opt.h"
 #include "escape.h"
+#include "../io/decimal.h"
 
 #include <errno.h>
 #include <float.h>
@@ -100,35 +101,6 @@ void cli_allowed_text(const cli_opt *o, char *buf, size_t cap)
 
 /* ---- values -------------------------------------------------------------------------------- */
 
-int cli_decimal_syntax(const char *t)
-{
-    /* [+-] (digits [. digits*] | . digits) [(e|E) [+-] digits], nothing else: no blanks, no hex,
-     * no inf or nan (strtod takes all of those) */
-    size_t i = 0, digits = 0;
-    if (t[i] == '+' || t[i] == '-')
-        ++i;
-    while (t[i] >= '0' && t[i] <= '9')
-        ++i, ++digits;
-    if (t[i] == '.') {
-        ++i;
-        while (t[i] >= '0' && t[i] <= '9')
-            ++i, ++digits;
-    }
-    if (digits == 0)
-        return 0;
-    if (t[i] == 'e' || t[i] == 'E') {
-        ++i;
-        if (t[i] == '+' || t[i] == '-')
-            ++i;
-        size_t e = 0;
-        while (t[i] >= '0' && t[i] <= '9')
-            ++i, ++e;
-        if (e == 0)
-            return 0;
-    }
-    return t[i] == '\0';
-}
-
 int cli_parse_real(const char *cmd, const char *label, const char *text, const cli_opt *o,
                    double *out)
 {
@@ -138,7 +110,7 @@ int cli_parse_real(const char *cmd, const char *label, const char *text, const c
     errno = 0;
     const double v = strtod(text, &end);
     const int range_err = errno == ERANGE;
-    if (!cli_decimal_syntax(text) || end == text || *end != '\0' || isnan(v) ||
+    if (!decimal_syntax(text) || end == text || *end != '\0' || isnan(v) ||
         (isinf(v) && !range_err)) {
         fprintf(stderr, "vds %s: option %s: value '%s' is not a finite number; allowed: %s (a "
                         "decimal number)\n", cmd, label, cli_text(text).s, allowed);

@@ -97,8 +97,5 @@ int cli_parse_real(const char *cmd, const char *label, const char *text, const c
 /* The n numbers of a CLI_LIST option's text, each within its range; 1, or 0 after a message. */
 int cli_parse_list(const char *cmd, const cli_opt *opt, const char *text, size_t n, double *out);
 
-/* 1 if t is a plain decimal number: [+-] digits with an optional point and exponent; no
- * blanks, hex, inf or nan (what strtod would also take). */
-int cli_decimal_syntax(const char *t);
 
 #endif

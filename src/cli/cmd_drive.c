@@ -10,6 +10,7 @@
 
 #include <gsl/gsl_errno.h>
 
+#include "../io/decimal.h"
 #include "cli_common.h"
 #include "commands.h"
 #include "escape.h"
@@ -143,7 +144,7 @@ static int parse_mode(const char *text, vds_drive_config *cfg)
         cfg->mode = VDS_DRIVE_SPEED;
         return 1;
     }
-    if (strncmp(text, "power:", 6) == 0 && cli_decimal_syntax(text + 6)) {
+    if (strncmp(text, "power:", 6) == 0 && decimal_syntax(text + 6)) {
         char *end;
         const double P = strtod(text + 6, &end);
         if (end != text + 6 && *end == '\0' && P >= 1.0 && P <= 1e7) {

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../../io/decimal.h"
 #include "../../io/input_file.h"
 #include "../../io/json_read.h"
 #include "drive_impl.h"
@@ -117,10 +118,9 @@ vds_status vds_course_make(const char *text, double length_m, double margin_m, v
     }
     if (strncmp(text, "circle:", 7) == 0) {
         char *end;
-        /* a plain decimal only: no blanks, sign, hex or "inf" that strtod would take */
+        /* a plain unsigned decimal only: no blanks, sign, hex or "inf" that strtod would take */
         const char *digits = text + 7;
-        const int plain = (*digits >= '0' && *digits <= '9') || *digits == '.';
-        const int decimal = plain && strspn(digits, "0123456789.eE+-") == strlen(digits);
+        const int decimal = digits[0] != '+' && digits[0] != '-' && decimal_syntax(digits);
         const double R = strtod(digits, &end);
         if (!decimal || end == digits || *end != '\0' || !(R >= 2.0 && R <= 1e6)) {
             char shown[64];

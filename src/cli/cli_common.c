@@ -142,6 +142,16 @@ int cli_power_reference(const char *cmd, cli_out *o, int json, const vds_vehicle
     return VDS_EXIT_PHYSICS;
 }
 
+int cli_check_last_seed(const char *cmd, long seed, long runs)
+{
+    const double last = (double)seed + (double)runs - 1.0;
+    if (last <= 4294967295.0)
+        return VDS_EXIT_OK;
+    fprintf(stderr, "vds %s: options --seed %ld and --runs %ld: the last seed would be %.0f; "
+                    "allowed: seeds up to 4294967295\n", cmd, seed, runs, last);
+    return VDS_EXIT_USAGE;
+}
+
 int cli_exit_for_status(vds_status st)
 {
     switch (st) {

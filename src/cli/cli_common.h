@@ -106,6 +106,10 @@ int cli_load_course(const char *cmd, const cli_course_opt *c, const vds_vehicle_
 int cli_load_vehicle(const char *cmd, const cli_vehicle_opt *v, vds_vehicle_spec *spec);
 
 /* Maps a library status to an exit code: the one place where that happens. */
+/* The Monte Carlo's last seed, seed + runs - 1, within the terrain generator's 32 bits:
+ * VDS_EXIT_OK, or VDS_EXIT_USAGE after a message naming --seed and --runs. */
+int cli_check_last_seed(const char *cmd, long seed, long runs);
+
 int cli_exit_for_status(vds_status st);
 
 /**

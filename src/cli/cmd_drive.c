@@ -209,12 +209,8 @@ static int configure(drive_args *a, vds_drive_config *cfg)
         }
     if (!parse_mode(a->mode, cfg) || !parse_latencies(a))
         return VDS_EXIT_USAGE;
-    if ((double)a->seed + (double)a->runs - 1.0 > 4294967295.0) {
-        fprintf(stderr, "vds drive: options --seed %ld and --runs %ld: the last seed would be %.0f; "
-                        "allowed: seeds up to 4294967295\n", a->seed, a->runs,
-                (double)a->seed + (double)a->runs - 1.0);
+    if (cli_check_last_seed("drive", a->seed, a->runs) != VDS_EXIT_OK)
         return VDS_EXIT_USAGE;
-    }
     if (a->n_latency > 1 && a->runs > 1) {
         fprintf(stderr, "vds drive: option --latency-ms: a sweep (%zu values) needs --runs 1\n",
                 a->n_latency);

@@ -252,12 +252,8 @@ int cmd_report(cli_out *so, int argc, char **argv)
     const int parsed = cli_parse(&report_cmd, so, argc, argv, &a);
     if (parsed != CLI_PARSED)
         return parsed == CLI_HELP ? VDS_EXIT_OK : VDS_EXIT_USAGE;
-    if ((double)a.course.seed + (double)a.course.runs - 1.0 > 4294967295.0) {
-        fprintf(stderr, "vds report: options --seed %ld and --runs %ld: the last seed would be "
-                        "%.0f; allowed: seeds up to 4294967295\n", a.course.seed, a.course.runs,
-                (double)a.course.seed + (double)a.course.runs - 1.0);
+    if (cli_check_last_seed("report", a.course.seed, a.course.runs) != VDS_EXIT_OK)
         return VDS_EXIT_USAGE;
-    }
     vds_vehicle_spec veh;
     vds_terrain_spec ter;
     int code = cli_load_vehicle("report", &a.vehicle, &veh);

@@ -241,12 +241,8 @@ static void print_text(cli_out *o, const vds_vehicle_spec *veh, const vds_terrai
 /* The checks of the options that need each other or the vehicle. Returns an exit code. */
 static int check(const simulate_args *a, const vds_vehicle_spec *veh)
 {
-    if ((double)a->course.seed + (double)a->course.runs - 1.0 > 4294967295.0) {
-        fprintf(stderr, "vds simulate: options --seed %ld and --runs %ld: the last seed would be "
-                        "%.0f; allowed: seeds up to 4294967295\n", a->course.seed,
-                a->course.runs, (double)a->course.seed + (double)a->course.runs - 1.0);
+    if (cli_check_last_seed("simulate", a->course.seed, a->course.runs) != VDS_EXIT_OK)
         return VDS_EXIT_USAGE;
-    }
     if (!isnan(a->sum) && a->norm == VDS_NORM_POWER) {
         fprintf(stderr, "vds simulate: option --sum: the power normalization uses the open "
                         "driveline's power at each instant; --sum is for ratio-sum and mean-speed\n");

@@ -11,6 +11,7 @@
 
 #define COURSE_MAX_POINTS 10000
 #define COURSE_MIN_SPACING_M 0.1 /* waypoints; compared with a tolerance of 1e-9 m */
+#define COURSE_KAPPA_HALF_WINDOW 10 /* table samples each side of a waypoint curvature */
 #define PI 3.14159265358979323846
 
 typedef struct {
@@ -125,7 +126,7 @@ static void resample(vds_course *c, const double *x, const double *y, size_t m)
         const double d = c->psi_rad[j] - c->psi_rad[j - 1];
         c->psi_rad[j] -= 2.0 * PI * floor((d + PI) / (2.0 * PI));
     }
-    const size_t w = 10;
+    const size_t w = COURSE_KAPPA_HALF_WINDOW;
     c->kappa_max_1_m = 0.0;
     for (size_t j = 0; j < c->n; ++j) {
         const size_t a = j >= w ? j - w : 0, b = j + w < c->n ? j + w : c->n - 1;
@@ -155,7 +156,7 @@ static void to_course_frame(double *x, double *y, size_t m)
 static vds_status check_turns(jr_ctx *jc, vds_course *c, const double *x, const double *y,
                               size_t m)
 {
-    const double window_m = 20.0 * c->ds_m; /* the +-10 samples of resample() */
+    const double window_m = 2.0 * COURSE_KAPPA_HALF_WINDOW * c->ds_m; /* resample()'s */
     const double limit_1_m = 0.5 * PI / window_m + 1e-9;
     if (!(c->kappa_max_1_m > limit_1_m))
         return VDS_OK;

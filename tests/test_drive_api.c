@@ -1,6 +1,7 @@
 /* vds drive's library boundary: diverged runs are reported as such, every public function of
  * include/vds/drive*.h checks its pointers and inputs, the time series is capped and the rates a
  * run uses are the ones it reports. */
+#include "test_drive_util.h"
 #include "test_util.h"
 
 #include <gsl/gsl_errno.h>
@@ -640,15 +641,6 @@ static void the_series_is_capped(void **state)
     assert_true(s.n_rows > 3500);
     vds_drive_series_free(&s);
     vds_course_free(&c);
-}
-
-static double extra(const vds_drive_metrics *m, const char *name)
-{
-    for (size_t k = 0; k < m->n_extras; ++k)
-        if (strcmp(m->extra[k].name, name) == 0)
-            return m->extra[k].value;
-    fail_msg("no extra %s", name);
-    return NAN;
 }
 
 /* Rates are whole steps of dt, and the results say which: with dt 1 ms an encoder at 1e6 Hz

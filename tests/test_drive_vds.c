@@ -1,6 +1,7 @@
 /* The estimated VDS (the vds driveline: sensors, estimators, controller, latency) in closed loop
  * on the time-domain vehicle, against the oracle VDS and the locked driveline. The figures the
  * assertions hold are in docs/estimation.md ("Results"). */
+#include "test_drive_util.h"
 #include "test_util.h"
 
 #include <gsl/gsl_errno.h>
@@ -36,15 +37,6 @@ static vds_drive_metrics run(const vds_terrain_spec *t, const vds_course *c,
     if (!m.completed || m.stuck_events != 0)
         fail_msg("%s: completed %d, stuck events %zu", name, m.completed, m.stuck_events);
     return m;
-}
-
-static double extra(const vds_drive_metrics *m, const char *name)
-{
-    for (size_t k = 0; k < m->n_extras; ++k)
-        if (strcmp(m->extra[k].name, name) == 0)
-            return m->extra[k].value;
-    fail_msg("no extra %s", name);
-    return NAN;
 }
 
 /* On nsl at fixed omega_0 (the paper's setting): within 1 % of the oracle's mean speed and not

@@ -2,6 +2,8 @@
 
 #include "vds/roots.h"
 
+#include "traction_impl.h"
+
 #include <math.h>
 #include <string.h>
 
@@ -120,36 +122,42 @@ double vds_resistance_total(const vds_resistance *res, double mass_kg, double g_
  * Force balance of Eq. (26) in the unknown x = V_x / V_a = 1 - s_da.
  * With a_i = 1 - m_Hi = V_a / V_ti, Eq. (16) reads s_i = 1 - a_i x, so
  * G(x) = sum F_i(1 - a_i x) - F_sum is strictly decreasing in x. One transcendental call per
- * wheel per evaluation (vds_traction_force).
+ * wheel per evaluation (vds_traction_force). With d2G_dx2 (not NULL) also G'' = sum a_i^2 F_i'',
+ * from F'' = -k sign(s) F' (Eq. 25), without another call.
  */
 static double force_balance(const vds_vehicle *veh, const double *a, double x, double *dG_dx,
-                            double *F_N)
+                            double *d2G_dx2, double *F_N)
 {
-    double G = -veh->F_sum_N, dG = 0.0;
+    double G = -veh->F_sum_N, dG = 0.0, d2G = 0.0;
     for (size_t i = 0; i < veh->n; ++i) {
         double dF;
-        const double F = vds_traction_force(&veh->wheel[i].traction, 1.0 - a[i] * x, &dF);
+        const double s = 1.0 - a[i] * x;
+        const double F = traction_force(&veh->wheel[i].traction, s, &dF);
         G += F;
         dG -= a[i] * dF;
+        d2G -= a[i] * a[i] * (s < 0.0 ? -1.0 : 1.0) * veh->wheel[i].traction.k * dF;
         if (F_N)
             F_N[i] = F;
     }
     *dG_dx = dG;
+    if (d2G_dx2)
+        *d2G_dx2 = d2G;
     return G;
 }
 
 /* Every number of a state that the caller reads is finite (the "never NaN with VDS_OK" rule). */
 int vds_state_is_finite(const vds_state *st)
 {
-    int ok = isfinite(st->r_a0_m) && isfinite(st->r_a0_star_m) && isfinite(st->s_da) &&
-             isfinite(st->V_a_m_s) && isfinite(st->V_a_star_m_s) && isfinite(st->V_x_m_s) &&
-             isfinite(st->eta_vmp) && isfinite(st->eta_vmp_eq30) && isfinite(st->s_dv) &&
-             isfinite(st->residual_N);
+    /* v * 0 is +-0 for a finite v and NaN for an infinite or NaN one, so the sum of the
+     * products is 0 exactly when every value is finite: one branch instead of 10 + 8 n */
+    double z = st->r_a0_m * 0.0 + st->r_a0_star_m * 0.0 + st->s_da * 0.0 + st->V_a_m_s * 0.0 +
+               st->V_a_star_m_s * 0.0 + st->V_x_m_s * 0.0 + st->eta_vmp * 0.0 +
+               st->eta_vmp_eq30 * 0.0 + st->s_dv * 0.0 + st->residual_N * 0.0;
     for (size_t i = 0; i < st->n && i < VDS_MAX_WHEELS; ++i)
-        ok = ok && isfinite(st->u[i]) && isfinite(st->m_H[i]) && isfinite(st->s[i]) &&
-             isfinite(st->F_x_N[i]) && isfinite(st->torque_N_m[i]) &&
-             isfinite(st->omega_rad_s[i]) && isfinite(st->V_t_m_s[i]) && isfinite(st->power_W[i]);
-    return ok;
+        z += st->u[i] * 0.0 + st->m_H[i] * 0.0 + st->s[i] * 0.0 + st->F_x_N[i] * 0.0 +
+             st->torque_N_m[i] * 0.0 + st->omega_rad_s[i] * 0.0 + st->V_t_m_s[i] * 0.0 +
+             st->power_W[i] * 0.0;
+    return z == 0.0;
 }
 
 /* The bracket [x_lo, x_hi] of the Eq. (26) root: G(x_lo) > 0 >= G(x_hi). x_hi = 1 / a_min puts
@@ -161,13 +169,13 @@ static vds_status bracket(const vds_vehicle *veh, const double *a, double a_min,
     double dG;
     *x_lo = 0.0;
     *x_hi = 1.0 / a_min;
-    *G_hi = veh->F_sum_N > 0.0 ? -1.0 : force_balance(veh, a, *x_hi, &dG, NULL);
+    *G_hi = veh->F_sum_N > 0.0 ? -1.0 : force_balance(veh, a, *x_hi, &dG, NULL, NULL);
     for (int it = 0; *G_hi > 0.0; ++it) {
         if (it >= max_iter)
             return VDS_ERR_NO_CONVERGENCE;
         *x_lo = *x_hi;
         *x_hi *= 2.0;
-        *G_hi = force_balance(veh, a, *x_hi, &dG, NULL);
+        *G_hi = force_balance(veh, a, *x_hi, &dG, NULL, NULL);
     }
     return VDS_OK;
 }
@@ -229,9 +237,12 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
     if ((st = bracket(veh, a, a_min, o.max_iter, &x_lo, &x_hi, &G_hi)) != VDS_OK)
         return out->status = st;
 
-    /* Safeguarded Newton (roots.h) on [x_lo, x_hi]. First guess: equal slips s on the law with
-     * the capacity-weighted k, sum mu R_z (1 - e^{-k s}) = F_sum, exact when every ratio is u_fd
-     * on equal wheels (two or three Newton steps otherwise). */
+    /* Safeguarded Halley (roots.h's Newton stepper given Halley's effective slope
+     * G' - G G'' / (2 G'), so that its step -G / slope is Halley's: cubic convergence, one
+     * evaluation fewer than Newton from the same start; the bracket and the step test are
+     * Newton's) on [x_lo, x_hi]. First guess: equal slips s on the law with the capacity-weighted
+     * k, sum mu R_z (1 - e^{-k s}) = F_sum, exact when every ratio is u_fd on equal wheels (two
+     * or three steps otherwise). */
     vds_root_opts ro = vds_root_opts_default();
     ro.tol_x_abs = o.tol_x;
     ro.tol_x_rel = o.tol_x;
@@ -246,9 +257,11 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
     vds_root_outcome outcome;
     double F[VDS_MAX_WHEELS], sum_F = 0.0;
     for (;;) {
-        double dG;
-        const double G = force_balance(veh, a, x, &dG, F);
-        vds_root_take(&r, x, G, dG);
+        double dG, d2G;
+        const double G = force_balance(veh, a, x, &dG, &d2G, F);
+        const double halley = 1.0 - G * d2G / (2.0 * dG * dG);
+        /* the correction only where it is a modest one (near the root); Newton elsewhere */
+        vds_root_take(&r, x, G, halley > 0.5 && halley < 2.0 ? dG * halley : dG);
         if ((outcome = vds_root_test(&r)) != VDS_ROOT_CONTINUE)
             break;
         x = vds_root_next(&r);

@@ -1,5 +1,7 @@
 #include "vds/traction.h"
 
+#include "traction_impl.h"
+
 #include <math.h>
 #include <stddef.h>
 
@@ -13,21 +15,7 @@ const char *vds_traction_law_name(vds_traction_law law)
 
 double vds_traction_force(const vds_traction *t, double s, double *dF_ds)
 {
-    const double F_max = t->mu_px * t->R_z_N;
-    switch (t->law) {
-    case VDS_TRACTION_EXPONENTIAL: {
-        /* Eq. (25): F = sign(s) mu_px R_z (1 - e^{-k|s|}); one transcendental call: -expm1 keeps
-         * the digits of F near s = 0, and dF/ds = mu_px R_z k e^{-k|s|} = mu_px R_z k (1 + expm1) */
-        const double em1 = expm1(-t->k * fabs(s));
-        if (dF_ds)
-            *dF_ds = F_max * t->k * (1.0 + em1);
-        const double F = -F_max * em1;
-        return s < 0.0 ? -F : F;
-    }
-    }
-    if (dF_ds)
-        *dF_ds = 0.0;
-    return 0.0;
+    return traction_force(t, s, dF_ds);
 }
 
 void vds_traction_ratios(const vds_traction *t, double s, double *log_dF, double *F_over_dF,

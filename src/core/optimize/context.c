@@ -27,11 +27,17 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
         const vds_wheel *wh = &veh->wheel[i];
         opt_wheel *w = &c->w[i];
         w->r = wh->r0_m;
-        w->log_r = log(wh->r0_m);
         w->k = wh->traction.k;
         w->F_max = wh->traction.mu_px * wh->traction.R_z_N;
         w->slope0 = w->F_max * w->k;
-        w->log_slope0 = log(w->slope0);
+        w->log_m0 = c->cost == VDS_NORM_MEAN_SPEED ? -log(w->r * w->slope0)
+                    : c->cost == VDS_NORM_POWER    ? 0.0
+                                                   : log(w->r / w->slope0);
+        w->log_r = w->log_slope0 = 0.0;
+        if (!p->no_skid) {
+            w->log_r = log(w->r);
+            w->log_slope0 = log(w->slope0);
+        }
         c->scale_N += w->F_max;
         /* the torque limit as a force bounds the slip: hi0 where F = T_max / r, or s_max */
         const double F_T = p->T_max_N_m[i] / wh->r0_m;
@@ -40,6 +46,7 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
             w->hi0 = vds_traction_slip(&wh->traction, F_T);
         c->s[i] = 0.0;
         c->s_P[i] = 0.0;
+        c->s_F[i] = NAN;
         w->lo0 = p->no_skid ? 0.0 : -HUGE_VAL;
         if (!p->no_skid && F_T < w->F_max)
             w->lo0 = vds_traction_slip(&wh->traction, -F_T);
@@ -54,11 +61,22 @@ double opt_force(opt_ctx *c, size_t i, double s, double *dF)
 {
     /* Eq. (25), exponential law: -expm1 keeps the digits of F near s = 0 */
     const opt_wheel *w = &c->w[i];
-    ++c->iterations;
-    const double em1 = expm1(-w->k * fabs(s));
+    if (s == 0.0) { /* the no-skid bound: no transcendental call */
+        ++c->iterations;
+        if (dF)
+            *dF = w->slope0;
+        return 0.0;
+    }
+    if (s != c->s_F[i]) { /* not the last slip: evaluate */
+        ++c->iterations;
+        const double em1 = expm1(-w->k * fabs(s));
+        c->s_F[i] = s;
+        c->dF_s[i] = w->slope0 * (1.0 + em1);
+        c->F_s[i] = s < 0.0 ? w->F_max * em1 : -w->F_max * em1;
+    }
     if (dF)
-        *dF = w->slope0 * (1.0 + em1);
-    return s < 0.0 ? w->F_max * em1 : -w->F_max * em1;
+        *dF = c->dF_s[i];
+    return c->F_s[i];
 }
 
 double opt_ln_m(opt_ctx *c, size_t i, double s, double *dlnm)
@@ -66,12 +84,17 @@ double opt_ln_m(opt_ctx *c, size_t i, double s, double *dlnm)
     const opt_wheel *w = &c->w[i];
     ++c->iterations;
     const double q = 1.0 - s;
+    if (s == 0.0 && c->cost != VDS_NORM_RATIO_SUM) { /* the no-skid bound, without a log */
+        if (dlnm)
+            *dlnm = c->cost == VDS_NORM_MEAN_SPEED ? 2.0 + w->k : 2.0;
+        return w->log_m0;
+    }
     switch (c->cost) {
     case VDS_NORM_MEAN_SPEED:
         /* m = 1 / (r q^2 F'),  F' = mu R_z k e^{-k s} */
         if (dlnm)
             *dlnm = 2.0 / q + w->k;
-        return -w->log_r - 2.0 * log(q) - w->log_slope0 + w->k * s;
+        return w->log_m0 - 2.0 * log(q) + w->k * s;
     case VDS_NORM_POWER: {
         /* m = d(F/q)/dF = 1/q + (F/F') / q^2 = (q + R) / q^2,  R = F/F' = (e^{ks} - 1) / k */
         const double R = expm1(w->k * s) / w->k;
@@ -86,7 +109,7 @@ double opt_ln_m(opt_ctx *c, size_t i, double s, double *dlnm)
     /* ratio-sum: m = r / F' = (r / (mu R_z k)) e^{k s}: no transcendental call */
     if (dlnm)
         *dlnm = w->k;
-    return w->log_r - w->log_slope0 + w->k * s;
+    return w->log_m0 + w->k * s;
 }
 
 double opt_phi(opt_ctx *c, size_t i, double s)

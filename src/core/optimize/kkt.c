@@ -59,7 +59,7 @@ static int ratio_sum_all_free(opt_ctx *c)
     double s[VDS_MAX_WHEELS];
     for (size_t i = 0; i < c->n; ++i) {
         const opt_wheel *w = &c->w[i];
-        s[i] = (mu - w->log_r + w->log_slope0) / w->k;
+        s[i] = (mu - w->log_m0) / w->k;
         if (!(s[i] >= c->lo[i] && s[i] <= c->hi[i]))
             return 0;
     }
@@ -107,14 +107,14 @@ static double wheel_slip_at(opt_ctx *c, size_t i, double mu, double *ds)
     const opt_wheel *w = &c->w[i];
     if (c->cost == VDS_NORM_RATIO_SUM) {
         *ds = 1.0 / w->k;
-        return fmin(fmax((mu - w->log_r + w->log_slope0) / w->k, c->lo[i]), c->hi[i]);
+        return fmin(fmax((mu - w->log_m0) / w->k, c->lo[i]), c->hi[i]);
     }
     vds_root r;
     vds_root_set(&r, VDS_ROOT_NEWTON, c->lo[i], c->L_lo[i] - mu, c->hi[i], c->L_hi[i] - mu,
                  &c->roots);
     double s = c->s[i], d = 1.0;
     if (!(s > c->lo[i] && s < c->hi[i])) /* the law's linearization at s = 0 */
-        s = fmin(fmax((mu + w->log_r + w->log_slope0) / (w->k + 2.0), c->lo[i]), c->hi[i]);
+        s = fmin(fmax((mu - w->log_m0) / (w->k + 2.0), c->lo[i]), c->hi[i]);
     for (;;) {
         const double g = opt_ln_m(c, i, s, &d) - mu;
         vds_root_take(&r, s, g, d);
@@ -186,73 +186,176 @@ static void ratio_sum_sweep(opt_ctx *c, const double *dF_lo, const double *dF_hi
     c->have_mu = 1;
 }
 
+/* KKT sign of wheel i fixed at its lower (side < 0) or upper bound: mu <= ln m there (lower),
+ * mu >= ln m there (upper). ln m from the box's values when they are ready (informed). */
+static int kkt_sign_holds(opt_ctx *c, size_t i, int side, double mu, int informed)
+{
+    const double L = informed ? (side < 0 ? c->L_lo[i] : c->L_hi[i])
+                              : opt_ln_m(c, i, side < 0 ? c->lo[i] : c->hi[i], NULL);
+    return side < 0 ? !(mu > L) : !(mu < L);
+}
+
+static int kkt_signs_hold(opt_ctx *c, const int *fixed, double mu, int informed)
+{
+    for (size_t i = 0; i < c->n; ++i)
+        if (fixed[i] && !kkt_sign_holds(c, i, fixed[i], mu, informed))
+            return 0;
+    return 1;
+}
+
+/* |d^2 ln m_i / ds^2| at s > 0 with F'(s) = dF known (no transcendental call): mean-speed 2/q^2;
+ * power k((1 + k R) q + R) / (q + R)^2 + 2/q^2 with R = F/F' (opt_force's cached value). */
+static double ln_m_curvature(opt_ctx *c, size_t i, double s, double dF)
+{
+    const double q = 1.0 - s, k = c->w[i].k;
+    switch (c->cost) {
+    case VDS_NORM_MEAN_SPEED: return 2.0 / (q * q);
+    case VDS_NORM_POWER: {
+        const double R = opt_force(c, i, s, NULL) / dF;
+        return k * ((1.0 + k * R) * q + R) / ((q + R) * (q + R)) + 2.0 / (q * q);
+    }
+    case VDS_NORM_RATIO_SUM:
+    case VDS_NORM_NONE: break;
+    }
+    return 0.0;
+}
+
+/* How joint_newton starts. */
+typedef enum {
+    JN_QUICK_WARM, /* from c->s and mu; no values at the bounds: gives up at any bound */
+    JN_QUICK_COLD, /* the same from cold slips, mu from the first step */
+    JN_INFORMED    /* from mu with the box's values (bound_values): the active set of mu */
+} jn_start;
+
 /*
  * Active-set Newton on (s_free, mu): ln m_i(s_i) = mu for the free wheels and sum F_i = F_sum,
- * linearized together (one law evaluation per wheel per step). A free wheel that a step takes
- * past a bound is fixed there; at convergence a fixed wheel whose KKT sign is wrong (mu above
- * L_lo at its lower bound, below L_hi at its upper one) is freed again. Accepted only when it
- * converges with every sign right, within OPT_JOINT_NEWTON_STEPS + 2n steps; otherwise 0 and
- * the safeguarded method runs (the same KKT point).
+ * linearized together (one law evaluation per wheel per step).
+ *  - Quick starts (the first solve of a call, at the bounds that do not depend on V): from the
+ *    slips in c->s and, warm, the multiplier mu; cold, the first step takes mu as the mean of the
+ *    wheels' ln m_i weighted by their force sensitivities (a start whose slips are optimal, as
+ *    equal slips are for power with a common k, then converges at once). No value at a bound is
+ *    computed; a wheel on a bound at the start is fixed there, and the quick start gives up
+ *    (returns 0) when a step reaches a bound or a fixed wheel's KKT sign is wrong: the active
+ *    set is changing, a job for the informed start.
+ *  - The informed start: the active set of mu from the box's values; a free wheel that a step
+ *    takes past a bound is fixed there, and at convergence a fixed wheel whose KKT sign is wrong
+ *    (mu above ln m at its lower bound, below it at its upper one) is freed again.
+ * Each step is Chebyshev's (third order: the Newton step plus the Newton step of its own
+ * second-order residual, from the exact curvatures of the law and of ln m; no law evaluation).
+ * Converged when |G| <= ftol and every |ln m_i - mu| <= 4 tol_rel (1 + |mu|), or when a bound of
+ * the last step's remainder (its cross and third-order terms, with |F'''| = k^2 F' and
+ * |ln m'''| <= 3 (2/q + k) ln m'') is within a tenth of those: accepted then without another
+ * evaluation. Accepted only with every KKT sign right, within
+ * OPT_JOINT_NEWTON_STEPS + 2n steps; otherwise 0 and the safeguarded method runs (the same KKT
+ * point: the problem is strictly convex in the forces). Converging implies feasibility.
  */
-static int joint_newton(opt_ctx *c, double mu)
+static int joint_newton(opt_ctx *c, double mu, jn_start start)
 {
-    const double F_sum = c->veh->F_sum_N;
-    double s[VDS_MAX_WHEELS];
+    const int quick = start != JN_INFORMED;
+    const double F_sum = c->veh->F_sum_N, g_tol = 4.0 * c->p->tol_rel;
+    double s[VDS_MAX_WHEELS], F_fix[VDS_MAX_WHEELS], ds_dummy;
     int fixed[VDS_MAX_WHEELS];
-    double ds;
     for (size_t i = 0; i < c->n; ++i) {
+        if (quick) {
+            s[i] = fmin(fmax(c->s[i], c->lo[i]), c->hi[i]); /* fmax, fmin: a NaN start is lo */
+            fixed[i] = s[i] <= c->lo[i] ? -1 : s[i] >= c->hi[i] ? 1 : 0;
+            F_fix[i] = fixed[i] ? opt_force(c, i, s[i], NULL) : 0.0;
+            continue;
+        }
         fixed[i] = mu <= c->L_lo[i] ? -1 : mu >= c->L_hi[i] ? 1 : 0;
         s[i] = fixed[i] < 0 ? c->lo[i] : fixed[i] > 0 ? c->hi[i] : c->s[i];
+        F_fix[i] = fixed[i] < 0 ? c->F_lo[i] : c->F_hi[i];
         if (!fixed[i] && !(s[i] > c->lo[i] && s[i] < c->hi[i]))
-            s[i] = wheel_slip_at(c, i, mu, &ds);
+            s[i] = wheel_slip_at(c, i, mu, &ds_dummy);
     }
     const int steps = OPT_JOINT_NEWTON_STEPS + 2 * (int)c->n;
     for (int it = 0; it < steps; ++it) {
-        double G = -F_sum, A = 0.0, B = 0.0, g[VDS_MAX_WHEELS], d[VDS_MAX_WHEELS], worst = 0.0;
+        double G = -F_sum, A = 0.0, B = 0.0, g[VDS_MAX_WHEELS], d[VDS_MAX_WHEELS],
+               dF[VDS_MAX_WHEELS], worst = 0.0;
         for (size_t i = 0; i < c->n; ++i) {
-            double dF = 0.0;
-            G += fixed[i] < 0 ? c->F_lo[i] : fixed[i] > 0 ? c->F_hi[i] : opt_force(c, i, s[i], &dF);
-            if (fixed[i])
+            if (fixed[i]) {
+                G += F_fix[i];
                 continue;
-            g[i] = opt_ln_m(c, i, s[i], &d[i]) - mu;
-            A += dF / d[i]; /* d(sum F)/d(mu) along the linearized slips */
-            B += dF * g[i] / d[i];
-            worst = fmax(worst, fabs(g[i]));
-        }
-        if (fabs(G) <= c->ftol_N && worst <= 4.0 * c->p->tol_rel * (1.0 + fabs(mu))) {
-            int freed = 0;
-            for (size_t i = 0; i < c->n; ++i) /* KKT signs of the wheels at bounds */
-                if ((fixed[i] < 0 && mu > c->L_lo[i]) || (fixed[i] > 0 && mu < c->L_hi[i])) {
-                    fixed[i] = 0;
-                    freed = 1;
-                }
-            if (!freed) {
-                memcpy(c->s, s, c->n * sizeof s[0]);
-                c->mu = mu;
-                c->have_mu = 1;
-                return 1;
             }
-            continue;
+            G += opt_force(c, i, s[i], &dF[i]);
+            g[i] = opt_ln_m(c, i, s[i], &d[i]); /* ln m_i; minus mu below */
+            A += dF[i] / d[i]; /* d(sum F)/d(mu) along the linearized slips */
         }
         if (!(A > 0.0))
-            return 0;
-        /* delta s_i = (delta mu - g_i) / d_i,  sum F'_i delta s_i = -G */
-        const double dmu = (B - G) / A;
-        mu += dmu;
+            return 0; /* every wheel fixed, or a degenerate slope */
+        if (it == 0 && start == JN_QUICK_COLD) {
+            mu = 0.0;
+            for (size_t i = 0; i < c->n; ++i)
+                if (!fixed[i])
+                    mu += dF[i] / d[i] * g[i] / A;
+        }
         for (size_t i = 0; i < c->n; ++i) {
             if (fixed[i])
                 continue;
-            s[i] += (dmu - g[i]) / d[i];
-            if (!(s[i] > c->lo[i])) { /* past a bound: fixed there */
-                s[i] = c->lo[i];
-                fixed[i] = -1;
-            } else if (!(s[i] < c->hi[i])) {
-                s[i] = c->hi[i];
-                fixed[i] = 1;
+            g[i] -= mu;
+            B += dF[i] * g[i] / d[i];
+            worst = fmax(worst, fabs(g[i]));
+        }
+        if (fabs(G) <= c->ftol_N && worst <= g_tol * (1.0 + fabs(mu))) {
+            if (kkt_signs_hold(c, fixed, mu, !quick))
+                break;
+            if (quick)
+                return 0;
+            for (size_t i = 0; i < c->n; ++i) /* free the wheels whose sign is wrong */
+                if (fixed[i] && !kkt_sign_holds(c, i, fixed[i], mu, 1))
+                    fixed[i] = 0;
+            continue;
+        }
+        /* Chebyshev's step (third order): the Newton step of the linearization,
+         *   delta s_i = (delta mu - g_i) / d_i,  sum F'_i delta s_i = -G,
+         * plus the same linear solve for its second-order residuals h_i = g_i'' ds_i^2 / 2 and
+         * H = sum F_i'' ds_i^2 / 2 (F'' = -k F', Eq. 25): no law evaluation */
+        const double dmu1 = (B - G) / A;
+        double ds1[VDS_MAX_WHEELS], h[VDS_MAX_WHEELS], c2[VDS_MAX_WHEELS], H = 0.0, Bh = 0.0;
+        for (size_t i = 0; i < c->n; ++i) {
+            if (fixed[i])
+                continue;
+            ds1[i] = (dmu1 - g[i]) / d[i];
+            c2[i] = ln_m_curvature(c, i, s[i], dF[i]);
+            h[i] = 0.5 * c2[i] * ds1[i] * ds1[i];
+            H -= 0.5 * c->w[i].k * dF[i] * ds1[i] * ds1[i];
+            Bh += dF[i] * h[i] / d[i];
+        }
+        const double dmu2 = (Bh - H) / A;
+        mu += dmu1 + dmu2;
+        int clipped = 0;
+        double G_rest = 0.0, g_rest = 0.0; /* bounds of the step's remainders */
+        for (size_t i = 0; i < c->n; ++i) {
+            if (fixed[i])
+                continue;
+            const double ds2 = (dmu2 - h[i]) / d[i], ds = ds1[i] + ds2;
+            const double cross = fabs(2.0 * ds1[i] * ds2 + ds2 * ds2), cube = fabs(ds * ds * ds);
+            const double q = 1.0 - s[i], k = c->w[i].k;
+            /* |F'''| = k^2 F'; |ln m'''| <= 3 (2/q + k) ln m'' (mean-speed and power, s >= 0) */
+            G_rest += 0.5 * k * dF[i] * cross + k * k * dF[i] * cube / 6.0;
+            g_rest = fmax(g_rest, 0.5 * c2[i] * cross + 0.5 * (2.0 / q + k) * c2[i] * cube);
+            s[i] += ds;
+            if (!(s[i] > c->lo[i]) || !(s[i] < c->hi[i])) { /* past a bound: fixed there */
+                if (quick)
+                    return 0;
+                fixed[i] = s[i] < c->hi[i] ? -1 : 1;
+                s[i] = fixed[i] < 0 ? c->lo[i] : c->hi[i];
+                F_fix[i] = fixed[i] < 0 ? c->F_lo[i] : c->F_hi[i];
+                clipped = 1;
             }
         }
+        /* the step lands within a tenth of the tolerances: accepted without another evaluation,
+         * unless it changed the active set or a fixed wheel's KKT sign is wrong */
+        if (!clipped && G_rest <= 0.1 * c->ftol_N && g_rest <= 0.1 * g_tol * (1.0 + fabs(mu)) &&
+            kkt_signs_hold(c, fixed, mu, !quick))
+            break;
+        if (it == steps - 1)
+            return 0;
     }
-    return 0;
+    memcpy(c->s, s, c->n * sizeof s[0]);
+    c->mu = mu;
+    c->have_mu = 1;
+    return 1;
 }
 
 /* The safeguarded method: the breakpoint segment where G changes sign by bisection over the
@@ -302,16 +405,21 @@ static vds_status bracketed_solve(opt_ctx *c, double mu_a, double mu_b)
     return VDS_OK;
 }
 
-/* A cold starting multiplier: the mean ln m of a force split in proportion to capacity. */
+/* Cold starting slips: a force split in proportion to capacity (equal slips), clipped. */
+static void cold_slips(opt_ctx *c)
+{
+    const double ks = -log1p(-c->veh->F_sum_N / c->scale_N); /* F_i / F_max,i = F_sum / scale */
+    for (size_t i = 0; i < c->n; ++i)
+        c->s[i] = fmin(fmax(ks / c->w[i].k, c->lo[i]), c->hi[i]);
+}
+
+/* A cold starting multiplier for the informed start: the mean ln m at the cold slips. */
 static double cold_mu(opt_ctx *c)
 {
+    cold_slips(c);
     double mu = 0.0;
-    for (size_t i = 0; i < c->n; ++i) {
-        const double share = c->veh->F_sum_N * c->w[i].F_max / c->scale_N;
-        const double s0 = fmin(fmax(-log1p(-share / c->w[i].F_max) / c->w[i].k, c->lo[i]), c->hi[i]);
-        c->s[i] = s0;
-        mu += opt_ln_m(c, i, s0, NULL) / (double)c->n;
-    }
+    for (size_t i = 0; i < c->n; ++i)
+        mu += opt_ln_m(c, i, c->s[i], NULL) / (double)c->n;
     return mu;
 }
 
@@ -323,6 +431,14 @@ vds_status opt_kkt_inner(opt_ctx *c)
             return VDS_INFEASIBLE;
     if (c->cost == VDS_NORM_RATIO_SUM && ratio_sum_all_free(c))
         return VDS_OK;
+    if (c->cost != VDS_NORM_RATIO_SUM && !c->forces_ready) {
+        /* mean-speed, power at the V-free bounds: the quick joint Newton first */
+        const int cold = !(c->have_mu && isfinite(c->mu));
+        if (cold)
+            cold_slips(c);
+        if (joint_newton(c, c->mu, cold ? JN_QUICK_COLD : JN_QUICK_WARM))
+            return VDS_OK;
+    }
     bound_values(c);
     const double F_sum = c->veh->F_sum_N;
     double F_lo = 0.0, F_hi = 0.0, mu_a = HUGE_VAL, mu_b = -HUGE_VAL;
@@ -348,7 +464,7 @@ vds_status opt_kkt_inner(opt_ctx *c)
         return VDS_OK;
     }
     const double mu0 = c->have_mu && c->mu > mu_a && c->mu < mu_b ? c->mu : cold_mu(c);
-    if (joint_newton(c, mu0))
+    if (joint_newton(c, mu0, JN_INFORMED))
         return VDS_OK;
     return bracketed_solve(c, mu_a, mu_b);
 }

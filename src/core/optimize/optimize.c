@@ -140,9 +140,14 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
     }
     if (p->no_skid && veh->F_sum_N < 0.0)
         return res->status = VDS_INFEASIBLE; /* braking needs skidding wheels */
-    /* warm start; not for power, whose cold start (a force split in proportion to capacity:
-     * equal slips) is the optimum itself for a common k (Wong) and never slower */
-    if (warm && warm->valid && isfinite(warm->log_lambda) && p->norm != VDS_NORM_POWER) {
+    /* warm start; not for power with a common k, whose cold start (a force split in proportion
+     * to capacity: equal slips) is then the optimum itself (equal slips, equal marginal costs)
+     * and converges in one joint Newton pass */
+    int common_k = 1;
+    for (size_t i = 1; i < c.n; ++i)
+        common_k &= c.w[i].k == c.w[0].k;
+    if (warm && warm->valid && isfinite(warm->log_lambda) &&
+        !(p->norm == VDS_NORM_POWER && common_k)) {
         c.mu = warm->log_lambda;
         c.have_mu = 1;
         for (size_t i = 0; i < c.n; ++i)

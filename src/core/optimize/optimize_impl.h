@@ -35,9 +35,12 @@
 
 /* Per-wheel constants of the exponential law (Eq. 25) and of the problem, once per call. */
 typedef struct {
-    double r, log_r;        /* rolling radius r_i^0 [m] and its log */
+    double r;               /* rolling radius r_i^0 [m] */
     double k, F_max;        /* law coefficient, mu_px R_z [N] */
-    double slope0, log_slope0; /* dF/ds at s = 0: mu_px R_z k [N], and its log */
+    double slope0;          /* dF/ds at s = 0: mu_px R_z k [N] */
+    double log_m0;          /* ln m_i(0), the cost's marginal at zero slip: ln(r / slope0)
+                               (ratio-sum), -ln(r slope0) (mean-speed), 0 (power); one log */
+    double log_r, log_slope0; /* ln r, ln slope0: only with skid allowed (skid.c) */
     double lo0, hi0;        /* slip bounds that do not depend on V */
     double u_lo;            /* lowest ratio: max(u_min, omega_0 / omega_max) */
     double u_max, P_max;    /* highest ratio, driving-power limit [W] */
@@ -59,6 +62,9 @@ typedef struct {
     int forces_ready;               /* 1: F_lo .. dF_hi belong to the current lo, hi */
     double L_lo[VDS_MAX_WHEELS], L_hi[VDS_MAX_WHEELS]; /* ln m there */
     double s[VDS_MAX_WHEELS];       /* slippages of the current solution */
+    double s_F[VDS_MAX_WHEELS], F_s[VDS_MAX_WHEELS], dF_s[VDS_MAX_WHEELS];
+                                    /* opt_force's last slip, force and slope per wheel (a
+                                       repeated call costs no law evaluation); s_F NaN: none */
     double mu;                      /* ln lambda of the current solution */
     int have_mu;
     int unique_mu;                  /* 0: every wheel at a bound, any mu in an interval fits */
@@ -79,7 +85,8 @@ typedef struct {
 
 /* ---- context.c ---------------------------------------------------------------------------- */
 void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p);
-/* F_i(s) [N] and dF_i/ds into *dF (if not NULL): one transcendental call. Any sign of s. */
+/* F_i(s) [N] and dF_i/ds into *dF (if not NULL): one transcendental call, none at s = 0 or
+ * at the wheel's last slip (cached). Any sign of s. */
 double opt_force(opt_ctx *c, size_t i, double s, double *dF);
 /* ln m_i(s) for s >= 0 and d ln m_i / ds (if not NULL), for the cost of c. */
 double opt_ln_m(opt_ctx *c, size_t i, double s, double *dlnm);

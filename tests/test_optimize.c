@@ -268,6 +268,69 @@ static void random_instances_against_nlopt(void **state)
     assert_true(bounded >= 100);
 }
 
+/* The larger vehicles (n = 12 and 16, no skid: the skid solve is limited to 8 wheels) against
+ * NLopt's SLSQP on the worst-case generator's problems (tests/random_problem.h: tight ratio
+ * bounds, torque, power and motor-speed limits), every normalization: never worse than NLopt by
+ * more than 1e-9 in eta, never a violated constraint, and infeasible only where NLopt finds no
+ * point either. The speed-dependent bounds (power caps, ratio bounds) are active on many of them:
+ * the path the random small-n test reaches less often. */
+static void large_instances_against_nlopt(void **state)
+{
+    (void)state;
+    uint64_t rng = 0x1A26E16ULL;
+    int compared = 0, bounded = 0;
+    double worst = -HUGE_VAL;
+    for (int t = 0; t < 160; ++t) {
+        const size_t n = t % 2 ? 16 : 12;
+        const vds_normalization norm = (vds_normalization)((t / 2) % 4);
+        vds_vehicle v;
+        vds_opt_problem p;
+        test_random_problem(&rng, n, norm, &v, &p);
+        if (p.norm == VDS_NORM_POWER && !(p.power_W > 0.0))
+            continue;
+        vds_opt_result r;
+        const vds_status st = vds_optimize(&v, &p, NULL, &r);
+        if (st != VDS_OK && st != VDS_INFEASIBLE && st != VDS_IMMOBILIZED)
+            fail_msg("instance %d (n=%zu, %s): status %s", t, n, vds_normalization_name(norm),
+                     vds_status_name(st));
+        double starts[3 * VDS_MAX_WHEELS];
+        int ns = 0;
+        if (st == VDS_OK) {
+            memcpy(starts, r.state.u, n * sizeof(double));
+            ++ns;
+        }
+        for (int k = 0; k < 2; ++k, ++ns) {
+            for (size_t i = 0; i < n; ++i)
+                starts[(size_t)ns * n + i] = v.u_fd * (k == 0 ? 1.0 : test_uniform(&rng, 0.8, 1.25));
+            normalize(&v, &p, starts + (size_t)ns * n);
+        }
+        const ref_result ref = ref_optimize(&v, &p, starts, ns, 1e-11, 1e-15, 3000);
+        if (st != VDS_OK) {
+            if (ref.ok)
+                fail_msg("instance %d (n=%zu, %s): vds says %s, NLopt found eta %.12f", t, n,
+                         vds_normalization_name(norm), vds_status_name(st), ref.eta_vmp);
+            continue;
+        }
+        const double viol = ref_violation(&v, &p, r.state.u);
+        if (viol > 1e-9)
+            fail_msg("instance %d (n=%zu, %s): vds violates a constraint by %.3g", t, n,
+                     vds_normalization_name(norm), viol);
+        bounded += r.speed_bounded;
+        if (!ref.ok)
+            continue;
+        ++compared;
+        const double d = ref.eta_vmp - r.state.eta_vmp;
+        worst = fmax(worst, d);
+        if (d > 1e-9)
+            fail_msg("instance %d (n=%zu, %s, bounded %d): NLopt eta %.15f > vds %.15f by %.3g", t,
+                     n, vds_normalization_name(norm), r.speed_bounded, ref.eta_vmp,
+                     r.state.eta_vmp, d);
+    }
+    printf("n = 12, 16 against NLopt: %d compared (%d speed-bounded), max(eta_nlopt - eta_vds) = "
+           "%.3g\n", compared, bounded, worst);
+    assert_true(compared >= 100 && bounded >= 20);
+}
+
 /* The optimum beats every fixed-ratio configuration that satisfies the same normalization and
  * constraints (random configurations, scaled onto the normalization). */
 static void optimum_beats_feasible_fixed_ratios(void **state)
@@ -494,6 +557,7 @@ int main(void)
         cmocka_unit_test(table2_from_the_optimizer),
         cmocka_unit_test(ratio_sum_equalizes_slope_over_radius),
         cmocka_unit_test(random_instances_against_nlopt),
+        cmocka_unit_test(large_instances_against_nlopt),
         cmocka_unit_test(optimum_beats_feasible_fixed_ratios),
         cmocka_unit_test(work_is_bounded),
         cmocka_unit_test(ratio_sum_scales),

@@ -25,6 +25,11 @@
  *   VDS_ROOT_ILLINOIS   regula falsi with the Illinois weight halving, and a bisection every
  *                       fourth step (for functions without a derivative, or with infinite values
  *                       at one side: a non-finite end value gives a bisection);
+ *   VDS_ROOT_NEWTON_ILLINOIS  Newton where VDS_ROOT_NEWTON would take its step; where it would
+ *                       bisect, the Illinois point instead, and a bisection on every fourth such
+ *                       fallback (for a function whose slope grows steeply toward one end, such
+ *                       as a square-root edge, where Newton steps overshoot the bracket and
+ *                       bisection alone converges only linearly);
  *   VDS_ROOT_BISECTION  the middle of the bracket.
  * Which end a point replaces is decided by the sign of its value: a value < 0 replaces the end
  * whose value is < 0. Callers that classify points otherwise (for example "feasible" against
@@ -38,7 +43,9 @@
  *
  * Worst case: a bisection at least every second Newton step and every fourth Illinois step, so
  * a bracket of width W reaches width tol_x in at most 2 log2(W / tol_x) (Newton) or
- * 4 log2(W / tol_x) (Illinois) evaluations (docs/optimizer.md, "Bounds on the work").
+ * 4 log2(W / tol_x) (Illinois) evaluations (docs/optimizer.md, "Bounds on the work"); with
+ * NEWTON_ILLINOIS at most 4 log2(W / tol_x) fallbacks, and each Newton step at most half the
+ * step before last.
  *
  * Real-time core: libm only, no allocation, no global state.
  */
@@ -52,7 +59,8 @@ extern "C" {
 typedef enum {
     VDS_ROOT_NEWTON = 0,
     VDS_ROOT_ILLINOIS = 1,
-    VDS_ROOT_BISECTION = 2
+    VDS_ROOT_BISECTION = 2,
+    VDS_ROOT_NEWTON_ILLINOIS = 3
 } vds_root_method;
 
 /** Stopping rules of a solve. */
@@ -81,6 +89,7 @@ typedef struct {
     double x, fx, dfx;     /**< the last point taken, its value and derivative */
     double step, step_old; /**< the last two step lengths (Newton safeguard) */
     int side;              /**< Illinois: which end was replaced last (-1 a, +1 b, 0 none) */
+    int fallbacks;         /**< NEWTON_ILLINOIS: points taken that were not Newton steps */
     int iter;              /**< evaluations taken */
     int have_x;            /**< 1 once a point was taken */
 } vds_root;

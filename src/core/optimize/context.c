@@ -26,6 +26,7 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
     for (size_t i = 0; i < c->n; ++i) {
         const vds_wheel *wh = &veh->wheel[i];
         opt_wheel *w = &c->w[i];
+        c->s_F[i] = NAN; /* opt_force's cache: empty */
         w->r = wh->r0_m;
         w->k = wh->traction.k;
         w->F_max = wh->traction.mu_px * wh->traction.R_z_N;
@@ -45,8 +46,7 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
         if (isfinite(F_T) && F_T < opt_force(c, i, p->s_max, NULL))
             w->hi0 = vds_traction_slip(&wh->traction, F_T);
         c->s[i] = 0.0;
-        c->s_P[i] = 0.0;
-        c->s_F[i] = NAN;
+        c->s_P[i] = c->V_P[i] = c->dsP_dV[i] = 0.0;
         w->lo0 = p->no_skid ? 0.0 : -HUGE_VAL;
         if (!p->no_skid && F_T < w->F_max)
             w->lo0 = vds_traction_slip(&wh->traction, -F_T);

@@ -13,9 +13,11 @@
  * (lambda = sum(r_i / k_i) / (sum mu_px R_z,i - F_sum), O(n), no exp), then sorts the 2n
  * breakpoints and sweeps them: exact, O(n^2) comparisons for the sort (n <= 16) and O(n)
  * arithmetic, no iteration.
- * mean-speed and power: s_i(mu) has no closed form. A joint Newton step on (s, mu) with the
- * active set of the current mu (at most OPT_JOINT_NEWTON_STEPS steps, from the warm start or a
- * proportional split) usually converges in 2-4 steps; otherwise the safeguarded method runs:
+ * mean-speed and power: s_i(mu) has no closed form. A joint iteration on (s, mu) with
+ * Chebyshev's third-order steps (joint_newton: a quick start at the V-free bounds, else the
+ * active set of the current mu; at most OPT_JOINT_NEWTON_STEPS + 2n steps, from the warm start
+ * or a proportional split) usually converges in 1-2 evaluations; otherwise the safeguarded
+ * method runs:
  * a bisection over the sorted breakpoints for the segment where G changes sign (at most
  * log2(2n) + 1 evaluations of G), then safeguarded Newton in mu on that segment (roots.h), each
  * evaluation solving every free wheel by safeguarded Newton. Both give the same KKT point.
@@ -109,12 +111,18 @@ static double wheel_slip_at(opt_ctx *c, size_t i, double mu, double *ds)
         *ds = 1.0 / w->k;
         return fmin(fmax((mu - w->log_m0) / w->k, c->lo[i]), c->hi[i]);
     }
+    /* converged at |ln m_i - mu| <= 4 tol_rel (1 + |mu|), the joint iteration's criterion: ln m
+     * carries rounding of that order, so a tolerance on s alone (1e-15 s) is out of reach and
+     * the safeguard would bisect to the last double (about 20 more evaluations) */
+    vds_root_opts ro = c->roots;
+    ro.tol_f = 4.0 * c->p->tol_rel * (1.0 + fabs(mu));
     vds_root r;
-    vds_root_set(&r, VDS_ROOT_NEWTON, c->lo[i], c->L_lo[i] - mu, c->hi[i], c->L_hi[i] - mu,
-                 &c->roots);
+    vds_root_set(&r, VDS_ROOT_NEWTON, c->lo[i], c->L_lo[i] - mu, c->hi[i], c->L_hi[i] - mu, &ro);
     double s = c->s[i], d = 1.0;
-    if (!(s > c->lo[i] && s < c->hi[i])) /* the law's linearization at s = 0 */
-        s = fmin(fmax((mu - w->log_m0) / (w->k + 2.0), c->lo[i]), c->hi[i]);
+    if (!(s > c->lo[i] && s < c->hi[i])) /* ln m's linearization at s = 0: slope 2 + k, 2 */
+        s = fmin(fmax((mu - w->log_m0) / (c->cost == VDS_NORM_MEAN_SPEED ? w->k + 2.0 : 2.0),
+                      c->lo[i]),
+                 c->hi[i]);
     for (;;) {
         const double g = opt_ln_m(c, i, s, &d) - mu;
         vds_root_take(&r, s, g, d);
@@ -432,7 +440,7 @@ vds_status opt_kkt_inner(opt_ctx *c)
     if (c->cost == VDS_NORM_RATIO_SUM && ratio_sum_all_free(c))
         return VDS_OK;
     if (c->cost != VDS_NORM_RATIO_SUM && !c->forces_ready) {
-        /* mean-speed, power at the V-free bounds: the quick joint Newton first */
+        /* mean-speed, power at the V-free bounds: the quick joint iteration first */
         const int cold = !(c->have_mu && isfinite(c->mu));
         if (cold)
             cold_slips(c);
@@ -639,10 +647,13 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
         V_hi = V_high;
         f_hi = f_high;
     }
-    /* safeguarded Newton in ln V with psi's slope where the probe has one (bisection where it
-     * has none: a multiplier that is not unique) */
+    /* safeguarded Newton in ln V with psi's slope where the probe has one; where its step is not
+     * safe (or there is no slope: a multiplier that is not unique) an Illinois step, not a
+     * bisection: next to the top edge of the box psi rises like a square root (its slope grows
+     * without bound), Newton steps from below overshoot the bracket, and bisection alone took
+     * about 50 probes to the edge (roots.h, VDS_ROOT_NEWTON_ILLINOIS) */
     vds_root r;
-    vds_root_set(&r, VDS_ROOT_NEWTON, log(V_lo), f_lo, log(V_hi), f_hi, &o);
+    vds_root_set(&r, VDS_ROOT_NEWTON_ILLINOIS, log(V_lo), f_lo, log(V_hi), f_hi, &o);
     vds_root_take(&r, log(V_lo), f_lo, d_lo);
     while (vds_root_test(&r) == VDS_ROOT_CONTINUE && !c->box_empty) {
         const double t = vds_root_next(&r);

@@ -142,7 +142,7 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
         return res->status = VDS_INFEASIBLE; /* braking needs skidding wheels */
     /* warm start; not for power with a common k, whose cold start (a force split in proportion
      * to capacity: equal slips) is then the optimum itself (equal slips, equal marginal costs)
-     * and converges in one joint Newton pass */
+     * and converges in one evaluation of the joint iteration */
     int common_k = 1;
     for (size_t i = 1; i < c.n; ++i)
         common_k &= c.w[i].k == c.w[0].k;

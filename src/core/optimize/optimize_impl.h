@@ -29,7 +29,7 @@
 #include "vds/roots.h"
 
 /* Caps of the loops that are not 1-D root solves (those take vds_root_opts from the problem). */
-#define OPT_JOINT_NEWTON_STEPS 8   /* warm-start joint Newton steps before the safeguarded solve */
+#define OPT_JOINT_NEWTON_STEPS 8   /* joint iteration steps (plus 2n) before the safeguarded solve */
 #define OPT_EDGE_STEPS 60          /* steps inside the rounding edge of a speed interval */
 #define OPT_BUDGET_TOL 1e-12       /* the budget met to this relative accuracy ends the V search */
 
@@ -73,7 +73,8 @@ typedef struct {
                                        skid.c's law_ratios) */
     int capped;                     /* 1: a 1-D solve reached its cap (reported as a status) */
     int budget_reached;             /* 1: the global (skid) search reached its work budget */
-    double s_P[VDS_MAX_WHEELS];     /* speed.c: the last power-cap slip of each wheel (warm) */
+    double s_P[VDS_MAX_WHEELS];     /* speed.c: the last power-cap slip of each wheel (warm), */
+    double V_P[VDS_MAX_WHEELS], dsP_dV[VDS_MAX_WHEELS]; /* its speed and slope there */
     double V_fit, mu_fit, s_fit[VDS_MAX_WHEELS]; /* kkt.c: the fastest fitting speed probed */
     int box_empty;                  /* kkt.c: a probe found the speed interval empty */
     int last_side;                  /* kkt.c: opt_speed_side of the last probe */

@@ -15,33 +15,52 @@
 
 #include "optimize_impl.h"
 
-/* Largest s in [0, s_cap] with F(s) V / (1 - s) <= P_max: the driving-power limit. */
+/* Largest s in [0, s_cap] with F(s) V / (1 - s) <= P_max: the driving-power limit.
+ * g(s) = F(s) - Q (1 - s), Q = P_max / V, is increasing and concave on s >= 0 (F' > 0, F'' < 0),
+ * so a Newton step from a point left of the root (g < 0) lands left of it again (the tangent lies
+ * above g): the iteration rises monotonically to the root, every evaluated point left of it
+ * satisfies the limit, and a step reaching s_cap proves g(s_cap) <= 0 (the cap does not bind)
+ * without evaluating there. A start right of the root takes one step to its left (clamped at
+ * s = 0, where g = -Q < 0). The start: the wheel's last cap, moved by its slope
+ * ds_P/dV = -Q (1 - s) / (V (F' + Q)) to this V (the speed searches move V little). */
 static double slip_at_power(opt_ctx *c, size_t i, double V, double s_cap)
 {
     const double Q = c->w[i].P_max / V; /* limit on F / (1 - s) [N] */
-    if (opt_force(c, i, s_cap, NULL) <= Q * (1.0 - s_cap))
-        return s_cap;
-    /* g(s) = F(s) - Q (1 - s) rises from -Q at s = 0 to > 0 at s_cap */
-    vds_root r;
-    vds_root_set(&r, VDS_ROOT_NEWTON, 0.0, -Q, s_cap, 1.0, &c->roots);
-    /* from the last cap of this wheel (the searches in V move it little), else the middle */
-    double s = c->s_P[i] > 0.0 && c->s_P[i] < s_cap ? c->s_P[i] : 0.5 * s_cap;
-    for (;;) {
-        double dF;
-        const double g = opt_force(c, i, s, &dF) - Q * (1.0 - s);
-        vds_root_take(&r, s, g, dF + Q);
-        const vds_root_outcome o = vds_root_test(&r);
-        if (o == VDS_ROOT_CAP)
+    double s = c->s_P[i] > 0.0 ? c->s_P[i] + c->dsP_dV[i] * (V - c->V_P[i]) : 0.5 * s_cap;
+    if (!(s > 0.0 && s < s_cap))
+        s = 0.5 * s_cap;
+    double last = HUGE_VAL; /* the last step from the left */
+    for (int it = 0;; ++it) {
+        if (it >= c->roots.max_iter) {
             c->capped = 1;
-        if (o != VDS_ROOT_CONTINUE)
+            return 0.0;
+        }
+        double dF;
+        const double g = opt_force(c, i, s, &dF) - Q * (1.0 - s), step = -g / (dF + Q);
+        if (!(g < 0.0)) { /* right of the root (or on it): a step to its left, at least a few
+                             ulps (at the root, rounding can leave g >= 0 with a tiny step) */
+            if (g == 0.0)
+                break;
+            s = fmax(fmin(s + step, s * (1.0 - 4.0 * c->p->tol_rel * (double)(it + 1))), 0.0);
+            continue; /* s = 0 is left of the root: g(0) = -Q < 0 */
+        }
+        if (s + step >= s_cap)
+            return s_cap; /* the root is at or beyond s_cap: the limit holds there */
+        /* g(s) < 0, so the limit holds at s: done within the tolerance of the root, or when a
+         * step already within 1e-8 s no longer halves (rounding: quadratic convergence is over;
+         * far from the root the steps may grow, as g' falls) */
+        if (fabs(step) <= c->p->tol_rel * s || (fabs(step) > 0.5 * last && fabs(step) <= 1e-8 * s))
             break;
-        s = vds_root_next(&r);
+        last = fabs(step);
+        s += step;
     }
-    /* the root, nudged to the side where the limit holds (the bracket's lower end always does) */
-    double x = vds_root_x(&r);
-    for (int it = 0; it < OPT_EDGE_STEPS && x > r.a && opt_force(c, i, x, NULL) > Q * (1.0 - x); ++it)
-        x = fmax(r.a, x - 4.0 * c->p->tol_rel * (1.0 + (double)it) * x);
-    return c->s_P[i] = opt_force(c, i, x, NULL) > Q * (1.0 - x) ? r.a : x;
+    double dF;
+    const double F = opt_force(c, i, s, &dF); /* cached: the last point evaluated */
+    c->s_P[i] = s;
+    c->V_P[i] = V;
+    c->dsP_dV[i] = -Q * (1.0 - s) / (V * (dF + Q));
+    (void)F;
+    return s;
 }
 
 void opt_bounds_at_speed(opt_ctx *c, double V, int skid)

@@ -8,7 +8,9 @@
  * data/example-6x6.json (n = 6) when it is readable: encoder-rate samples (1 kHz) from a
  * stand-in bus whose wheels follow the commanded speeds over the nsl terrain (each wheel's
  * mu_px, k and radius at its own position, the speed varying by 5 % over 2 s), the estimator
- * every sample, the controller (ratio-sum, and power at 50 kW) every 10th.
+ * every sample, the controller (ratio-sum, and power at 50 kW for paper-4x4-ev, 100 kW for
+ * example-6x6, whose wheels need about 122 kW at their speed: 50 kW is infeasible there) every
+ * 10th.
  * Timed with clock_gettime (the timer's own cost, the median of empty readings, subtracted):
  *   estimator: one vds_estimator_update;
  *   control step: the estimator update of that sample + vds_estimate_to_input +
@@ -223,8 +225,11 @@ static int run(const char *label, const vds_vehicle_spec *spec, vds_normalizatio
         first = fmax(first, worst[k].ns);
     }
     qsort(retimed, WORST, sizeof retimed[0], cmp_double);
+    char budget[32] = "";
+    if (norm == VDS_NORM_POWER)
+        snprintf(budget, sizeof budget, " %.0f kW", 1e-3 * power_W);
     printf("%s, n = %zu, %s%s: %zu control steps, %lu held%s%s%s\n", label, spec->model.n,
-           norm == VDS_NORM_POWER ? "power" : "ratio-sum", norm == VDS_NORM_POWER ? " 50 kW" : "",
+           norm == VDS_NORM_POWER ? "power" : "ratio-sum", budget,
            nc, held, held ? " (the first: " : "", held ? vds_status_word(first_held) : "", held ? ")" : "");
     report("estimator update", t_est, ne);
     report("control step (estimator + optimizer)", t_ctrl, nc);
@@ -258,7 +263,7 @@ int main(int argc, char **argv)
     if (vds_vehicle_read_file(VDS_SOURCE_DIR "/data/example-6x6.json", &raw, err) == VDS_OK &&
         vds_drive_prepare_vehicle(&raw, 1, &six, err) == VDS_OK) /* reference dynamics */
         code = code || run("example-6x6", &six, VDS_NORM_RATIO_SUM, 0.0, seconds, seed, tc) ||
-               run("example-6x6", &six, VDS_NORM_POWER, 50000.0, seconds, seed, tc);
+               run("example-6x6", &six, VDS_NORM_POWER, 100000.0, seconds, seed, tc);
     else
         printf("example-6x6 not read: %s\n", err);
     return code;

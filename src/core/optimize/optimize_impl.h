@@ -60,6 +60,7 @@ typedef struct {
     double F_lo[VDS_MAX_WHEELS], F_hi[VDS_MAX_WHEELS]; /* forces there [N] */
     double dF_lo[VDS_MAX_WHEELS], dF_hi[VDS_MAX_WHEELS]; /* and their slopes [N] */
     int forces_ready;               /* 1: F_lo .. dF_hi belong to the current lo, hi */
+    double dlo[VDS_MAX_WHEELS], dhi[VDS_MAX_WHEELS]; /* d lo / d ln V, d hi / d ln V (speed.c) */
     double L_lo[VDS_MAX_WHEELS], L_hi[VDS_MAX_WHEELS]; /* ln m there */
     double s[VDS_MAX_WHEELS];       /* slippages of the current solution */
     double s_F[VDS_MAX_WHEELS], F_s[VDS_MAX_WHEELS], dF_s[VDS_MAX_WHEELS];

@@ -69,68 +69,127 @@ void opt_bounds_at_speed(opt_ctx *c, double V, int skid)
         const opt_wheel *w = &c->w[i];
         const double x = V / (c->veh->omega0_rad_s * w->r);
         const double L0 = skid ? w->lo0 : fmax(w->lo0, 0.0);
-        double hi = fmin(w->hi0, 1.0 - w->u_lo * x);
-        if (isfinite(w->P_max) && hi > 0.0)
-            hi = fmin(hi, slip_at_power(c, i, V, hi));
-        c->lo[i] = fmax(L0, 1.0 - w->u_max * x);
+        /* each bound and its slope in ln V: the ratio bounds 1 - u x move by -u x, the power
+         * cap by V ds_P/dV, the rest not at all */
+        double hi = w->hi0, dhi = 0.0;
+        if (1.0 - w->u_lo * x < hi) {
+            hi = 1.0 - w->u_lo * x;
+            dhi = -w->u_lo * x;
+        }
+        if (isfinite(w->P_max) && hi > 0.0) {
+            const double s_P = slip_at_power(c, i, V, hi);
+            if (s_P < hi) {
+                hi = s_P;
+                dhi = V * c->dsP_dV[i];
+            }
+        }
+        const double lo_u = 1.0 - w->u_max * x;
+        c->lo[i] = fmax(L0, lo_u);
+        c->dlo[i] = lo_u > L0 ? -w->u_max * x : 0.0;
         c->hi[i] = hi;
+        c->dhi[i] = dhi;
     }
     c->forces_ready = 0;
 }
 
-/* Margin of the lower-type conditions (>= 0 where they hold, above a speed). */
-static double margin_low(opt_ctx *c, double V, int skid)
+/* Margin of the lower-type conditions (>= 0 where they hold, above a speed): the smallest of the
+ * wheels' slip gaps hi_i - (1 - u_max x_i) and the force gap (F_sum - sum F(lo)) / sum mu R_z,
+ * each monotone in V; the slope in ln V of the smallest into *dm. */
+static double margin_low(opt_ctx *c, double V, int skid, double *dm)
 {
     opt_bounds_at_speed(c, V, skid);
-    double F_lo = 0.0, m = HUGE_VAL;
+    double F_lo = 0.0, dF_lo = 0.0, m = HUGE_VAL;
     for (size_t i = 0; i < c->n; ++i) {
-        const double x = V / (c->veh->omega0_rad_s * c->w[i].r);
-        m = fmin(m, c->hi[i] - (1.0 - c->w[i].u_max * x));
-        F_lo += opt_force(c, i, c->lo[i], NULL);
+        const double ux = c->w[i].u_max * V / (c->veh->omega0_rad_s * c->w[i].r);
+        const double gap = c->hi[i] - (1.0 - ux);
+        if (gap < m) {
+            m = gap;
+            *dm = c->dhi[i] + ux;
+        }
+        double dF;
+        F_lo += opt_force(c, i, c->lo[i], &dF);
+        dF_lo += dF * c->dlo[i];
     }
-    return fmin(m, (c->veh->F_sum_N - F_lo) / c->scale_N);
+    const double force_gap = (c->veh->F_sum_N - F_lo) / c->scale_N;
+    if (force_gap < m) {
+        m = force_gap;
+        *dm = -dF_lo / c->scale_N;
+    }
+    return m;
 }
 
-/* Margin of the upper-type conditions (>= 0 where they hold, below a speed). */
-static double margin_high(opt_ctx *c, double V, int skid)
+/* Margin of the upper-type conditions (>= 0 where they hold, below a speed): the smallest of the
+ * slip gaps hi_i - lo0_i and (sum F(hi) - F_sum) / sum mu R_z; its slope in ln V into *dm. */
+static double margin_high(opt_ctx *c, double V, int skid, double *dm)
 {
     opt_bounds_at_speed(c, V, skid);
-    double F_hi = 0.0, m = HUGE_VAL;
+    double F_hi = 0.0, dF_hi = 0.0, m = HUGE_VAL;
     for (size_t i = 0; i < c->n; ++i) {
         const double L0 = skid ? c->w[i].lo0 : fmax(c->w[i].lo0, 0.0);
-        m = fmin(m, c->hi[i] - L0);
-        F_hi += opt_force(c, i, c->hi[i], NULL);
+        if (c->hi[i] - L0 < m) {
+            m = c->hi[i] - L0;
+            *dm = c->dhi[i];
+        }
+        double dF;
+        F_hi += opt_force(c, i, c->hi[i], &dF);
+        dF_hi += dF * c->dhi[i];
     }
-    return fmin(m, (F_hi - c->veh->F_sum_N) / c->scale_N);
+    const double force_gap = (F_hi - c->veh->F_sum_N) / c->scale_N;
+    if (force_gap < m) {
+        m = force_gap;
+        *dm = dF_hi / c->scale_N;
+    }
+    return m;
 }
 
-static double margin(opt_ctx *c, double V, int skid, int upper)
+static double margin(opt_ctx *c, double V, int skid, int upper, double *dm)
 {
-    return upper ? margin_high(c, V, skid) : margin_low(c, V, skid);
+    return upper ? margin_high(c, V, skid, dm) : margin_low(c, V, skid, dm);
 }
 
 /* A margin as a value for the root stepper: holding (m >= 0) is negative, never zero. */
 static double side_value(double m) { return m >= 0.0 ? -(m + 1e-300) : -m; }
 
-/* The switch of a margin between V_a and V_b (margins of opposite signs), by regula falsi in
- * ln V; returns the end where it holds. */
+/* The switch of a margin between V_a and V_b (margins of opposite signs), by safeguarded Newton
+ * in ln V on the margin with the slope of its smallest term (the margin is a minimum of smooth
+ * terms, and two often cross zero at the same speed: a kink at the root, where regula falsi
+ * alone converges only linearly, about 50 evaluations, while Newton with the slope of the
+ * term active on each side converges from either), with Illinois steps where Newton's is not
+ * safe (roots.h, VDS_ROOT_NEWTON_ILLINOIS); returns the end where it holds. */
 double opt_switch_speed(opt_ctx *c, int upper, int skid, double V_a, double V_b)
 {
-    /* the switch to 1e-13 in ln V (the callers step inside the edge to rounding) */
+    /* the switch to 1e-13 in ln V (the callers step inside the edge to rounding): the bracket
+     * itself that narrow, since the answer is its holding end. Newton converges from one side;
+     * once its step is within the tolerance, the next point is its root moved 2 tolerances to
+     * the other side, which closes the bracket. */
     vds_root_opts o = c->roots;
-    o.tol_x_abs = 1e-13 * fmax(1.0, fabs(log(V_b)));
+    const double tol = 1e-13 * fmax(1.0, fabs(log(V_b)));
+    o.tol_x_abs = tol;
     o.tol_x_rel = 0.0;
+    o.tol_f = 0.0;
     vds_root r;
-    vds_root_set(&r, VDS_ROOT_ILLINOIS, log(V_a), side_value(margin(c, V_a, skid, upper)),
-                 log(V_b), side_value(margin(c, V_b, skid, upper)), &o);
+    double dm = 0.0;
+    const double f_a = side_value(margin(c, V_a, skid, upper, &dm));
+    vds_root_set(&r, VDS_ROOT_NEWTON_ILLINOIS, log(V_a), f_a, log(V_b),
+                 side_value(margin(c, V_b, skid, upper, &dm)), &o);
     for (;;) {
-        const double t = vds_root_next(&r);
-        vds_root_take(&r, t, side_value(margin(c, exp(t), skid, upper)), 0.0);
-        const vds_root_outcome out = vds_root_test(&r);
-        if (out == VDS_ROOT_CAP)
-            c->capped = 1;
-        if (out != VDS_ROOT_CONTINUE)
+        double t = vds_root_next(&r);
+        if (r.have_x && r.dfx != 0.0 && isfinite(r.dfx) && fabs(r.fx / r.dfx) <= tol) {
+            /* across the root, toward the end of the other sign */
+            const double toward = (r.fx < 0.0) == (r.fa < 0.0) ? 1.0 : -1.0;
+            t = fmin(fmax(r.x - r.fx / r.dfx + 2.0 * tol * toward, r.a), r.b);
+            if (!(t > r.a && t < r.b))
+                t = 0.5 * (r.a + r.b);
+        }
+        const double m = margin(c, exp(t), skid, upper, &dm);
+        vds_root_take(&r, t, side_value(m), -dm); /* side_value is -m, plus a tiny offset */
+        const double mid = 0.5 * (r.a + r.b);
+        if (r.fx == 0.0 || r.b - r.a <= tol || !(mid > r.a && mid < r.b))
             break;
+        if (r.iter >= o.max_iter) {
+            c->capped = 1;
+            break;
+        }
     }
     return r.fa < 0.0 ? exp(r.a) : exp(r.b);
 }
@@ -177,13 +236,15 @@ vds_status opt_speed_interval(opt_ctx *c, double V_top, int skid, double *V_low,
         V_small = fmin(V_small, 0.5 * c->veh->omega0_rad_s * c->w[i].r * (1.0 - c->w[i].hi0) / u_cap);
     }
     const double V_big = fmin(V_top, 1e6 * V_ref);
-    if (!(V_big > V_small) || margin_high(c, V_small, skid) < 0.0)
+    double dm;
+    if (!(V_big > V_small) || margin_high(c, V_small, skid, &dm) < 0.0)
         return VDS_INFEASIBLE;
-    *V_high = margin_high(c, V_big, skid) >= 0.0 ? V_big
-                                                  : opt_switch_speed(c, 1, skid, V_small, V_big);
-    if (margin_low(c, *V_high, skid) < 0.0)
+    *V_high = margin_high(c, V_big, skid, &dm) >= 0.0 ? V_big
+                                                       : opt_switch_speed(c, 1, skid, V_small, V_big);
+    if (margin_low(c, *V_high, skid, &dm) < 0.0)
         return VDS_INFEASIBLE;
-    *V_low = margin_low(c, V_small, skid) >= 0.0 ? V_small
-                                                 : opt_switch_speed(c, 0, skid, V_small, *V_high);
+    *V_low = margin_low(c, V_small, skid, &dm) >= 0.0
+                 ? V_small
+                 : opt_switch_speed(c, 0, skid, V_small, *V_high);
     return *V_low <= *V_high ? VDS_OK : VDS_INFEASIBLE;
 }

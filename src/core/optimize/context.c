@@ -27,6 +27,7 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
         const vds_wheel *wh = &veh->wheel[i];
         opt_wheel *w = &c->w[i];
         c->s_F[i] = NAN; /* opt_force's cache: empty */
+        c->ws_mu[i] = NAN;
         w->r = wh->r0_m;
         w->k = wh->traction.k;
         w->F_max = wh->traction.mu_px * wh->traction.R_z_N;

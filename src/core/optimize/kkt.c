@@ -118,8 +118,14 @@ static double wheel_slip_at(opt_ctx *c, size_t i, double mu, double *ds)
     ro.tol_f = 4.0 * c->p->tol_rel * (1.0 + fabs(mu));
     vds_root r;
     vds_root_set(&r, VDS_ROOT_NEWTON, c->lo[i], c->L_lo[i] - mu, c->hi[i], c->L_hi[i] - mu, &ro);
-    double s = c->s[i], d = 1.0;
-    if (!(s > c->lo[i] && s < c->hi[i])) /* ln m's linearization at s = 0: slope 2 + k, 2 */
+    /* the start: the wheel's last solve moved to this mu by its slope (the multiplier searches
+     * move mu little), else the current slip, else ln m's linearization at s = 0 (slope 2 + k
+     * for mean-speed, 2 for power) */
+    double s = isnan(c->ws_mu[i]) ? c->s[i] : c->ws_s[i] + (mu - c->ws_mu[i]) * c->ws_ds[i];
+    double d = 1.0;
+    if (!(s > c->lo[i] && s < c->hi[i]))
+        s = c->s[i];
+    if (!(s > c->lo[i] && s < c->hi[i]))
         s = fmin(fmax((mu - w->log_m0) / (c->cost == VDS_NORM_MEAN_SPEED ? w->k + 2.0 : 2.0),
                       c->lo[i]),
                  c->hi[i]);
@@ -134,7 +140,10 @@ static double wheel_slip_at(opt_ctx *c, size_t i, double mu, double *ds)
         s = vds_root_next(&r);
     }
     *ds = 1.0 / d;
-    return vds_root_x(&r);
+    c->ws_mu[i] = mu;
+    c->ws_s[i] = vds_root_x(&r);
+    c->ws_ds[i] = *ds;
+    return c->ws_s[i];
 }
 
 /* G(mu) = sum F_i(s_i(mu)) - F_sum with the slips into c->s; dG/dmu into *dG. */

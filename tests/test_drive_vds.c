@@ -40,7 +40,7 @@ static vds_drive_metrics run(const vds_terrain_spec *t, const vds_course *c,
 }
 
 /* On nsl at fixed omega_0 (the paper's setting): within 1 % of the oracle's mean speed and not
- * below locked (measured over 500 m: vds 4.1235, oracle 4.1359, locked 4.1017 m/s). */
+ * below locked (measured over 500 m: vds 4.1233, oracle 4.1359, locked 4.1017 m/s). */
 static void nsl_fixed_omega0_close_to_the_oracle(void **state)
 {
     (void)state;
@@ -64,7 +64,7 @@ static void nsl_fixed_omega0_close_to_the_oracle(void **state)
 }
 
 /* On a circle of 30 m at equal power (50 kW): less slip loss than locked, and faster (measured
- * over 500 m: slip 4214 W against 4732 W; 3.3011 against 3.2653 m/s); at equal speed (3.5 m/s)
+ * over 500 m: slip 4215 W against 4732 W; 3.3011 against 3.2653 m/s); at equal speed (3.5 m/s)
  * less slip loss and less energy per km (4475 W against 5075 W; 4209.7 against 4256.9 Wh/km). */
 static void circle_loses_less_to_slip_than_locked(void **state)
 {
@@ -96,7 +96,7 @@ static void circle_loses_less_to_slip_than_locked(void **state)
 /* A tight turn (12 m circle, fixed omega_0, 300 m): the wheels' own paths differ by several
  * percent; the estimated VDS (steering angles and yaw rate in its path speeds) is faster than
  * locked by more than 2 % with less slip loss and less energy per km, and within 1 % of the
- * oracle (measured: 4.0194 against 3.8686 and 4.0320 m/s; 7374 against 9331 W). */
+ * oracle (measured: 4.0198 against 3.8686 and 4.0320 m/s; 7376 against 9331 W). */
 static void tight_turn_beats_locked(void **state)
 {
     (void)state;

@@ -370,8 +370,8 @@ static void optimum_beats_feasible_fixed_ratios(void **state)
  * 1000 random constrained problems per n = 2..16 and normalization (tests/random_problem.h,
  * cold calls), the worst stays within WORK_PER_WHEEL n + WORK_BASE (docs/optimizer.md, "Bounds
  * on the work"). Deterministic: counts, not timings. */
-#define WORK_PER_WHEEL 1000
-#define WORK_BASE 2000
+#define WORK_PER_WHEEL 250
+#define WORK_BASE 1000
 static void work_is_bounded(void **state)
 {
     (void)state;

@@ -630,11 +630,13 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
         if (!fits)
             return VDS_INFEASIBLE; /* over the budget at the slowest admissible speed */
     }
-    /* psi is a relative gap computed from n wheels' terms: its rounding is about n 1e-16, so
-     * |psi| <= OPT_BUDGET_TOL (the budget met to a relative 1e-12) ends the search, where a
-     * tolerance in V alone would chase the rounding */
+    /* psi is a relative gap computed from n wheels' terms and from the inner solve, whose force
+     * balance and marginal costs carry their own tolerances: near the root it is noise of up to
+     * a few 1e-12 (measured: +-1.8e-12 for power at n = 2). So |psi| <= OPT_BUDGET_TOL (the
+     * budget met to a relative 1e-12) or a bracket narrower than OPT_SPEED_TOL in ln V ends the
+     * search, where a tolerance in V at rounding level would chase the noise (about 7 probes) */
     vds_root_opts o = c->roots;
-    o.tol_x_abs = c->p->tol_rel;
+    o.tol_x_abs = fmax(c->p->tol_rel, OPT_SPEED_TOL);
     o.tol_x_rel = 0.0;
     o.tol_f = OPT_BUDGET_TOL;
     if (hi_side != 0) {

@@ -158,12 +158,12 @@ static double side_value(double m) { return m >= 0.0 ? -(m + 1e-300) : -m; }
  * safe (roots.h, VDS_ROOT_NEWTON_ILLINOIS); returns the end where it holds. */
 double opt_switch_speed(opt_ctx *c, int upper, int skid, double V_a, double V_b)
 {
-    /* the switch to 1e-13 in ln V (the callers step inside the edge to rounding): the bracket
-     * itself that narrow, since the answer is its holding end. Newton converges from one side;
-     * once its step is within the tolerance, the next point is its root moved 2 tolerances to
-     * the other side, which closes the bracket. */
+    /* the switch to OPT_SPEED_TOL in ln V (the callers step inside the edge to rounding): the
+     * bracket itself that narrow, since the answer is its holding end. Newton converges from
+     * one side; once its step is within the tolerance, the next point is its root moved half a
+     * tolerance to the other side, which closes the bracket (to at most 2 tolerances). */
     vds_root_opts o = c->roots;
-    const double tol = 1e-13 * fmax(1.0, fabs(log(V_b)));
+    const double tol = OPT_SPEED_TOL * fmax(1.0, fabs(log(V_b)));
     o.tol_x_abs = tol;
     o.tol_x_rel = 0.0;
     o.tol_f = 0.0;
@@ -177,14 +177,14 @@ double opt_switch_speed(opt_ctx *c, int upper, int skid, double V_a, double V_b)
         if (r.have_x && r.dfx != 0.0 && isfinite(r.dfx) && fabs(r.fx / r.dfx) <= tol) {
             /* across the root, toward the end of the other sign */
             const double toward = (r.fx < 0.0) == (r.fa < 0.0) ? 1.0 : -1.0;
-            t = fmin(fmax(r.x - r.fx / r.dfx + 2.0 * tol * toward, r.a), r.b);
+            t = fmin(fmax(r.x - r.fx / r.dfx + 0.5 * tol * toward, r.a), r.b);
             if (!(t > r.a && t < r.b))
                 t = 0.5 * (r.a + r.b);
         }
         const double m = margin(c, exp(t), skid, upper, &dm);
         vds_root_take(&r, t, side_value(m), -dm); /* side_value is -m, plus a tiny offset */
         const double mid = 0.5 * (r.a + r.b);
-        if (r.fx == 0.0 || r.b - r.a <= tol || !(mid > r.a && mid < r.b))
+        if (r.fx == 0.0 || r.b - r.a <= 2.0 * tol || !(mid > r.a && mid < r.b))
             break;
         if (r.iter >= o.max_iter) {
             c->capped = 1;

@@ -26,7 +26,10 @@ static double root_f(int k, double x, double *df)
     case 0: *df = -sin(x) - 1.0; return cos(x) - x;          /* 0.7390851332151607 */
     case 1: *df = 3.0 * x * x; return x * x * x - 2.385;     /* cbrt(2.385) */
     case 2: *df = 1.0 / (1.0 + x * x); return atan(x - 0.5); /* an inflection: plain Newton diverges from 3 */
-    default: *df = exp(x); return exp(x) - 2.0;              /* ln 2 */
+    case 3: *df = exp(x); return exp(x) - 2.0;               /* ln 2 */
+    default: /* a square-root edge: the slope grows without bound toward x = 1; root 0.9999 */
+        *df = 0.5 / sqrt(1.0 - x);
+        return 0.01 - sqrt(1.0 - x);
     }
 }
 
@@ -36,10 +39,13 @@ static void roots_find_known_roots_with_every_method(void **state)
     const root_problem probs[] = {{"cos x - x", 0.0, 2.0, 1.9, 0.7390851332151607},
                                   {"x^3 - 2.385", 0.0, 3.0, 2.9, 1.3361534},
                                   {"atan(x - 0.5)", -10.0, 20.0, 3.0, 0.5},
-                                  {"e^x - 2", -5.0, 5.0, 4.0, 0.6931471805599453}};
-    const vds_root_method methods[] = {VDS_ROOT_NEWTON, VDS_ROOT_ILLINOIS, VDS_ROOT_BISECTION};
-    for (size_t k = 0; k < 4; ++k)
-        for (size_t m = 0; m < 3; ++m) {
+                                  {"e^x - 2", -5.0, 5.0, 4.0, 0.6931471805599453},
+                                  {"0.01 - sqrt(1 - x)", 0.0, 1.0, 0.5, 0.9999}};
+    const vds_root_method methods[] = {VDS_ROOT_NEWTON, VDS_ROOT_ILLINOIS, VDS_ROOT_BISECTION,
+                                       VDS_ROOT_NEWTON_ILLINOIS};
+    int evaluations[5][4];
+    for (size_t k = 0; k < 5; ++k)
+        for (size_t m = 0; m < 4; ++m) {
             double df;
             vds_root_opts o = vds_root_opts_default();
             o.tol_x_abs = 1e-13;
@@ -62,11 +68,18 @@ static void roots_find_known_roots_with_every_method(void **state)
             const double halvings = log2((probs[k].b - probs[k].a) / 1e-13) + 1.0;
             const double bound = methods[m] == VDS_ROOT_ILLINOIS ? 4.0 * halvings
                                  : methods[m] == VDS_ROOT_NEWTON ? 2.0 * halvings + 2.0
-                                                                 : halvings + 1.0;
+                                 : methods[m] == VDS_ROOT_NEWTON_ILLINOIS ? 6.0 * halvings + 2.0
+                                                                         : halvings + 1.0;
             if (!((double)r.iter <= bound))
                 fail_msg("%s, method %zu: %d evaluations > bound %.0f", probs[k].name, m, r.iter,
                          bound);
+            evaluations[k][m] = r.iter;
         }
+    /* at the square-root edge Newton's steps from below overshoot the bracket: NEWTON bisects
+     * (linear), NEWTON_ILLINOIS takes Illinois points instead and needs fewer evaluations */
+    printf("square-root edge: NEWTON %d, NEWTON_ILLINOIS %d evaluations\n", evaluations[4][0],
+           evaluations[4][3]);
+    assert_true(evaluations[4][3] < evaluations[4][0]);
 }
 
 static void roots_report_the_cap(void **state)

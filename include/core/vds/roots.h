@@ -44,8 +44,9 @@
  * Worst case: a bisection at least every second Newton step and every fourth Illinois step, so
  * a bracket of width W reaches width tol_x in at most 2 log2(W / tol_x) (Newton) or
  * 4 log2(W / tol_x) (Illinois) evaluations (docs/optimizer.md, "Bounds on the work"); with
- * NEWTON_ILLINOIS at most 4 log2(W / tol_x) fallbacks, and each Newton step at most half the
- * step before last.
+ * NEWTON_ILLINOIS every fourth fallback is a bisection and each Newton step is at most half the
+ * step before last (tests/test_core.c holds it to 6 log2(W / tol_x) + 2 evaluations on its
+ * problems; the cap max_iter is the guarantee).
  *
  * Real-time core: libm only, no allocation, no global state.
  */

@@ -35,11 +35,6 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
         w->log_m0 = c->cost == VDS_NORM_MEAN_SPEED ? -log(w->r * w->slope0)
                     : c->cost == VDS_NORM_POWER    ? 0.0
                                                    : log(w->r / w->slope0);
-        w->log_r = w->log_slope0 = 0.0;
-        if (!p->no_skid) {
-            w->log_r = log(w->r);
-            w->log_slope0 = log(w->slope0);
-        }
         c->scale_N += w->F_max;
         /* the torque limit as a force bounds the slip: hi0 where F = T_max / r, or s_max */
         const double F_T = p->T_max_N_m[i] / wh->r0_m;

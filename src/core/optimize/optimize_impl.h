@@ -41,7 +41,6 @@ typedef struct {
     double slope0;          /* dF/ds at s = 0: mu_px R_z k [N] */
     double log_m0;          /* ln m_i(0), the cost's marginal at zero slip: ln(r / slope0)
                                (ratio-sum), -ln(r slope0) (mean-speed), 0 (power); one log */
-    double log_r, log_slope0; /* ln r, ln slope0: only with skid allowed (skid.c) */
     double lo0, hi0;        /* slip bounds that do not depend on V */
     double u_lo;            /* lowest ratio: max(u_min, omega_0 / omega_max) */
     double u_max, P_max;    /* highest ratio, driving-power limit [W] */

@@ -87,8 +87,9 @@ static double cost(const global_ctx *g, size_t i, double s)
     return opt_phi(g->c, i, s);
 }
 
-/* ln(dF/ds), F/(dF/ds) and (d2F/ds2)/(dF/ds) of wheel i at s, any sign (exponential law):
- * F' = mu R_z k e^{-k|s|}, F / F' = sign(s) (e^{k|s|} - 1) / k, F'' / F' = -k sign(s). */
+/* ln(F'(0) / F'(s)) = k |s|, F/(dF/ds) and (d2F/ds2)/(dF/ds) of wheel i at s, any sign
+ * (exponential law): F' = mu R_z k e^{-k|s|}, F / F' = sign(s) (e^{k|s|} - 1) / k,
+ * F'' / F' = -k sign(s). */
 static double law_ratios(opt_ctx *c, size_t i, double s, double *R, double *d2)
 {
     const opt_wheel *w = &c->w[i];
@@ -96,7 +97,7 @@ static double law_ratios(opt_ctx *c, size_t i, double s, double *R, double *d2)
     const double ks = w->k * fabs(s);
     *R = (s < 0.0 ? -1.0 : 1.0) * expm1(ks) / w->k;
     *d2 = s < 0.0 ? w->k : -w->k;
-    return w->log_slope0 - ks;
+    return ks;
 }
 
 /* Marginal cost sign dphi_i/dF_i at slippage s and its derivative in s (any sign of s). */
@@ -105,18 +106,19 @@ static double marginal(const global_ctx *g, size_t i, double s, double *dm_ds)
     opt_ctx *c = g->c;
     double R, d2, m;
     const double q = 1.0 - s;
-    const double log_dF = law_ratios(c, i, s, &R, &d2); /* ln F', F/F', F''/F' */
+    /* ln F'(0)/F'(s), F/F', F''/F'; with ln m(0) = log_m0 of the cost (context.c) */
+    const double ks = law_ratios(c, i, s, &R, &d2);
     switch (c->cost) {
-    case VDS_NORM_MEAN_SPEED: /* m = 1 / (r q^2 F') */
-        m = exp(-c->w[i].log_r - 2.0 * log(q) - log_dF);
+    case VDS_NORM_MEAN_SPEED: /* m = 1 / (r q^2 F') = m(0) e^{k|s|} / q^2 */
+        m = exp(c->w[i].log_m0 - 2.0 * log(q) + ks);
         *dm_ds = m * (2.0 / q - d2);
         break;
     case VDS_NORM_POWER: /* m = 1/q + (F/F') / q^2, d(F/F')/ds = 1 - (F/F')(F''/F') */
         m = (q + R) / (q * q);
         *dm_ds = (-R * d2 * q + 2.0 * (q + R)) / (q * q * q);
         break;
-    default: /* ratio-sum: m = r / F' */
-        m = exp(c->w[i].log_r - log_dF);
+    default: /* ratio-sum: m = r / F' = m(0) e^{k|s|} */
+        m = exp(c->w[i].log_m0 + ks);
         *dm_ds = -m * d2;
         break;
     }
@@ -285,7 +287,7 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
     const opt_wheel *w = &c->w[i];
     if (c->cost == VDS_NORM_RATIO_SUM && (a >= 0.0 || b <= 0.0)) {
         /* ratio-sum, exponential law: m = (r / (mu R_z k)) e^(k |s|) in closed form */
-        const double z = (log(lambda) - w->log_r + w->log_slope0) / w->k;
+        const double z = (log(lambda) - w->log_m0) / w->k;
         return g->s[i] = fmin(fmax(a >= 0.0 ? z : -z, a), b);
     }
     /* safeguarded Newton on m(s) - lambda, increasing on [a, b] (roots.h) */

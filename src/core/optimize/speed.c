@@ -55,11 +55,10 @@ static double slip_at_power(opt_ctx *c, size_t i, double V, double s_cap)
         s += step;
     }
     double dF;
-    const double F = opt_force(c, i, s, &dF); /* cached: the last point evaluated */
+    opt_force(c, i, s, &dF); /* the slope there: cached, the last point evaluated */
     c->s_P[i] = s;
     c->V_P[i] = V;
     c->dsP_dV[i] = -Q * (1.0 - s) / (V * (dF + Q));
-    (void)F;
     return s;
 }
 

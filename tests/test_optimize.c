@@ -370,8 +370,8 @@ static void optimum_beats_feasible_fixed_ratios(void **state)
  * 1000 random constrained problems per n = 2..16 and normalization (tests/random_problem.h,
  * cold calls), the worst stays within WORK_PER_WHEEL n + WORK_BASE (docs/optimizer.md, "Bounds
  * on the work"). Deterministic: counts, not timings. */
-#define WORK_PER_WHEEL 250
-#define WORK_BASE 1000
+#define WORK_PER_WHEEL 125
+#define WORK_BASE 700
 static void work_is_bounded(void **state)
 {
     (void)state;
@@ -449,6 +449,48 @@ static void warm_start_same_answer(void **state)
         for (size_t i = 0; i < 4; ++i)
             assert_close(hot.state.u[i], cold2.state.u[i], 1e-9);
     }
+}
+
+/* With skid allowed the warm start (the last step's structure solved first, as the incumbent)
+ * changes the work, not the answer: on 120 random pairs of neighbouring steps (n = 4 and 8, a
+ * 1 % change of one wheel's friction) warm and cold agree to the speed search's tolerance, and
+ * the warm calls together do less work (law evaluations, deterministic) than the cold ones. */
+static void skid_warm_start_same_answer(void **state)
+{
+    (void)state;
+    uint64_t rng = 0x5EED5EED12345678ULL;
+    double work_cold = 0.0, work_warm = 0.0, worst = 0.0;
+    int compared = 0;
+    for (int t = 0; t < 120; ++t) {
+        const size_t n = t % 2 ? 8 : 4;
+        const vds_vehicle v = random_vehicle(&rng, n);
+        vds_opt_problem p;
+        vds_opt_problem_default(&v, (vds_normalization)(t % 3), &p);
+        p.no_skid = 0;
+        if (!(p.power_W > 0.0))
+            continue;
+        vds_opt_warm warm;
+        memset(&warm, 0, sizeof warm);
+        vds_opt_result first, cold, hot;
+        if (vds_optimize(&v, &p, &warm, &first) != VDS_OK)
+            continue;
+        vds_vehicle w = v; /* the next step: slightly different ground */
+        w.wheel[1].traction.mu_px *= 1.01;
+        assert_int_equal(vds_optimize(&w, &p, NULL, &cold), VDS_OK);
+        assert_int_equal(vds_optimize(&w, &p, &warm, &hot), VDS_OK);
+        const double d = fabs(hot.state.eta_vmp - cold.state.eta_vmp) / cold.state.eta_vmp;
+        worst = fmax(worst, d);
+        if (!(d <= 1e-11))
+            fail_msg("instance %d (n=%zu, %s): warm eta %.15f, cold %.15f", t, n,
+                     vds_normalization_name(p.norm), hot.state.eta_vmp, cold.state.eta_vmp);
+        work_cold += cold.iterations;
+        work_warm += hot.iterations;
+        ++compared;
+    }
+    printf("skid warm vs cold: %d pairs, max relative eta difference %.2g, work %.0f warm vs "
+           "%.0f cold\n", compared, worst, work_warm, work_cold);
+    assert_true(compared >= 60);
+    assert_true(work_warm < work_cold);
 }
 
 static void bad_problems_and_impossible_states(void **state)
@@ -562,6 +604,7 @@ int main(void)
         cmocka_unit_test(work_is_bounded),
         cmocka_unit_test(ratio_sum_scales),
         cmocka_unit_test(warm_start_same_answer),
+        cmocka_unit_test(skid_warm_start_same_answer),
         cmocka_unit_test(bad_problems_and_impossible_states),
         cmocka_unit_test(open_differential_hand_computation),
     };

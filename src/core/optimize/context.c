@@ -16,6 +16,7 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
     c->have_mu = c->unique_mu = c->iterations = c->capped = c->budget_reached = 0;
     c->forces_ready = c->box_empty = c->last_side = c->breaks_ready = 0;
     c->V_fit = c->mu_fit = 0.0;
+    c->have_seed = 0;
     c->veh = veh;
     c->p = p;
     c->n = veh->n;
@@ -152,3 +153,48 @@ double opt_budget_gap(opt_ctx *c, double V)
     }
     return 0.0;
 }
+
+double opt_psi_slope(opt_ctx *c, double V, double lambda, int skid)
+{
+    const double w0 = c->veh->omega0_rad_s;
+    double dPhi = 0.0, Phi = 0.0;
+    for (size_t i = 0; i < c->n; ++i) {
+        const opt_wheel *w = &c->w[i];
+        const double si = c->s[i], x = V / (w0 * w->r), q = 1.0 - si;
+        Phi += opt_phi(c, i, si);
+        double db = 0.0;
+        if (si == c->lo[i] && c->lo[i] > (skid ? w->lo0 : fmax(w->lo0, 0.0)))
+            db = -w->u_max * x;
+        else if (si == c->hi[i] && c->hi[i] < w->hi0) {
+            if (c->hi[i] == 1.0 - w->u_lo * x)
+                db = -w->u_lo * x;
+            else { /* the power cap */
+                double dF;
+                const double F = opt_force(c, i, si, &dF);
+                db = -F * V / (dF * V + w->P_max);
+            }
+        }
+        if (db == 0.0)
+            continue;
+        double dF;
+        const double F = opt_force(c, i, si, &dF);
+        double dphi; /* phi_i'(s) */
+        switch (c->cost) {
+        case VDS_NORM_MEAN_SPEED: dphi = 1.0 / (w->r * q * q); break;
+        case VDS_NORM_POWER: dphi = (dF * q + F) / (q * q); break;
+        default: dphi = w->r; break;
+        }
+        dPhi += (dphi - lambda * dF) * db;
+    }
+    switch (c->p->norm) { /* the derivatives of opt_budget_gap's scaled forms */
+    case VDS_NORM_RATIO_SUM: return (dPhi + c->p->ratio_sum * V / w0) / c->p->ratio_sum;
+    case VDS_NORM_MEAN_SPEED: return (V * dPhi + Phi * V) / w0;
+    case VDS_NORM_POWER: return (V * dPhi + Phi * V) / fmax(c->p->power_W, 1e-300);
+    case VDS_NORM_NONE: break;
+    }
+    return 0.0;
+}
+
+/* The search value at speed V: negative at or below the optimum speed, positive above it
+ * (too fast for the bounds, or over the budget); never zero. Leaves V's solution in c->s when
+ * *fits is set (the bounds admit F_sum and the inner minimum fits the budget). */

@@ -375,13 +375,17 @@ static int joint_newton(opt_ctx *c, double mu, jn_start start)
     return 1;
 }
 
-/* The safeguarded method: the breakpoint segment where G changes sign by bisection over the
- * sorted breakpoints, then safeguarded Newton in mu on it. */
+/* The safeguarded method: safeguarded Newton in mu on G, which is monotone (bisection where a
+ * step is not safe). From a warm mu inside [mu_a, mu_b] (every solve of the speed search after
+ * the first) directly; otherwise first the breakpoint segment where G changes sign, by
+ * bisection over the sorted breakpoints (the search's evaluations at far breakpoints cost a
+ * slow slip solve per wheel: up to 370 law evaluations each at n = 16), then Newton on it. */
 static vds_status bracketed_solve(opt_ctx *c, double mu_a, double mu_b)
 {
     breakpoint bp[2 * VDS_MAX_WHEELS];
-    const size_t m = sorted_breakpoints(c, bp);
-    double dG, G_a = -1.0, G_b = 1.0;
+    const int warm_mu = c->have_mu && c->mu > mu_a && c->mu < mu_b;
+    const size_t m = warm_mu ? 0 : sorted_breakpoints(c, bp);
+    double dG, G_a = -1.0, G_b = 1.0, dG_a = 0.0;
     size_t lo = 0, hi = m; /* G(bp[lo-1]) < 0 <= G(bp[hi]) in index terms, lo..hi-1 unknown */
     while (lo < hi) {
         const size_t mid = lo + (hi - lo) / 2;
@@ -394,6 +398,7 @@ static vds_status bracketed_solve(opt_ctx *c, double mu_a, double mu_b)
         if (G < 0.0) {
             mu_a = bp[mid].L;
             G_a = G;
+            dG_a = dG;
             lo = mid + 1;
         } else {
             mu_b = bp[mid].L;
@@ -406,7 +411,16 @@ static vds_status bracketed_solve(opt_ctx *c, double mu_a, double mu_b)
     o.tol_f = c->ftol_N;
     vds_root r;
     vds_root_set(&r, VDS_ROOT_NEWTON, mu_a, G_a, mu_b, G_b, &o);
+    /* between two neighbouring breakpoints every free wheel stays free, and G is concave in mu
+     * there (F concave in s, s concave in mu: ln m convex in s), so a Newton step from any point
+     * lands at or below the root and the steps then rise to it monotonically: from the warm mu
+     * if it is inside, else from the evaluated lower end (the middle of a wide bracket took
+     * up to 10 steps at n = 16, each a slip solve per wheel), else from the middle */
     double mu = c->have_mu && c->mu > mu_a && c->mu < mu_b ? c->mu : 0.5 * (mu_a + mu_b);
+    if (!(c->have_mu && c->mu > mu_a && c->mu < mu_b) && dG_a > 0.0) {
+        vds_root_take(&r, mu_a, G_a, dG_a);
+        mu = vds_root_next(&r);
+    }
     for (;;) {
         const double G = force_gap(c, mu, &dG);
         vds_root_take(&r, mu, G, dG);
@@ -502,58 +516,6 @@ static int speed_bounds_hold(opt_ctx *c, double V)
     return 1;
 }
 
-/* d psi / d ln V at the inner solution in c->s, by the envelope theorem: only the bounds that
- * move with V change the minimum, d(min sum phi) = sum over wheels on such a bound of
- * (phi_i' - lambda F_i') db_i (the bound's multiplier), with db_i / d ln V = -u_max x_i (lower
- * ratio bound), -u_lo x_i (upper ratio or motor-speed bound) or -F_i V / (F_i' V + P_max,i)
- * (the power cap: F V = P_max (1 - s)). 0 when the multiplier is not unique (every wheel at a
- * bound): the root search bisects then. */
-static double psi_slope(opt_ctx *c, double V)
-{
-    if (!c->unique_mu)
-        return 0.0;
-    const double lambda = exp(c->mu), w0 = c->veh->omega0_rad_s;
-    double dPhi = 0.0, Phi = 0.0;
-    for (size_t i = 0; i < c->n; ++i) {
-        const opt_wheel *w = &c->w[i];
-        const double si = c->s[i], x = V / (w0 * w->r), q = 1.0 - si;
-        Phi += opt_phi(c, i, si);
-        double db = 0.0;
-        if (si == c->lo[i] && c->lo[i] > fmax(w->lo0, 0.0))
-            db = -w->u_max * x;
-        else if (si == c->hi[i] && c->hi[i] < w->hi0) {
-            if (c->hi[i] == 1.0 - w->u_lo * x)
-                db = -w->u_lo * x;
-            else { /* the power cap */
-                double dF;
-                const double F = opt_force(c, i, si, &dF);
-                db = -F * V / (dF * V + w->P_max);
-            }
-        }
-        if (db == 0.0)
-            continue;
-        double dF;
-        const double F = opt_force(c, i, si, &dF);
-        double dphi; /* phi_i'(s) */
-        switch (c->cost) {
-        case VDS_NORM_MEAN_SPEED: dphi = 1.0 / (w->r * q * q); break;
-        case VDS_NORM_POWER: dphi = (dF * q + F) / (q * q); break;
-        default: dphi = w->r; break;
-        }
-        dPhi += (dphi - lambda * dF) * db;
-    }
-    switch (c->p->norm) { /* the derivatives of opt_budget_gap's scaled forms */
-    case VDS_NORM_RATIO_SUM: return (dPhi + c->p->ratio_sum * V / w0) / c->p->ratio_sum;
-    case VDS_NORM_MEAN_SPEED: return (V * dPhi + Phi * V) / w0;
-    case VDS_NORM_POWER: return (V * dPhi + Phi * V) / fmax(c->p->power_W, 1e-300);
-    case VDS_NORM_NONE: break;
-    }
-    return 0.0;
-}
-
-/* The search value at speed V: negative at or below the optimum speed, positive above it
- * (too fast for the bounds, or over the budget); never zero. Leaves V's solution in c->s when
- * *fits is set (the bounds admit F_sum and the inner minimum fits the budget). */
 static double probe(opt_ctx *c, double V, int *fits, double *slope)
 {
     double m;
@@ -574,7 +536,7 @@ static double probe(opt_ctx *c, double V, int *fits, double *slope)
     const double psi = c->p->norm == VDS_NORM_NONE ? -1.0 : opt_budget_gap(c, V);
     *fits = psi <= 0.0;
     if (c->p->norm != VDS_NORM_NONE)
-        *slope = psi_slope(c, V);
+        *slope = c->unique_mu ? opt_psi_slope(c, V, exp(c->mu), 0) : 0.0;
     if (*fits && V > c->V_fit) { /* the fastest fitting point so far: the answer's candidate */
         c->V_fit = V;
         c->mu_fit = c->mu;
@@ -598,8 +560,11 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
     double d_hi = 0.0;
     for (int k = 0;; ++k) {
         /* a Newton step from a point over the budget (aimed 20 % beyond the root, so that it
-         * lands below it), else the next factor of the list */
-        const double newton = k > 0 && hi_side == 0 && d_hi > 0.0 ? exp(-1.2 * f_hi / d_hi) : 0.0;
+         * lands below it), or on the upper-type margin from a point too fast for the bounds
+         * (aimed 10 % beyond its root, inside the box), else the next factor of the list */
+        double newton = k > 0 && hi_side == 0 && d_hi > 0.0 ? exp(-1.2 * f_hi / d_hi) : 0.0;
+        if (k > 0 && hi_side > 0 && c->side_slope < 0.0) /* f_hi = 1 - margin, margin < 0 */
+            newton = exp(-1.1 * (1.0 - f_hi) / c->side_slope);
         V_lo = k == 0 ? V_top : newton > 0.2 ? V_hi * newton : k < 6 ? V_top * steps[k] : V_lo * 0.1;
         if (!(V_lo < V_hi) && k > 0)
             V_lo = V_hi * steps[k < 6 ? k : 5];
@@ -658,29 +623,46 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
         V_hi = V_high;
         f_hi = f_high;
     }
-    /* safeguarded Newton in ln V with psi's slope where the probe has one; where its step is not
-     * safe (or there is no slope: a multiplier that is not unique) an Illinois step, not a
-     * bisection: next to the top edge of the box psi rises like a square root (its slope grows
-     * without bound), Newton steps from below overshoot the bracket, and bisection alone took
-     * about 50 probes to the edge (roots.h, VDS_ROOT_NEWTON_ILLINOIS) */
+    /* safeguarded Newton with psi's slope where the probe has one; where its step is not safe
+     * (or there is no slope: a multiplier that is not unique) an Illinois step, not a bisection
+     * (roots.h, VDS_ROOT_NEWTON_ILLINOIS). The variable is ln V, or, when the bracket ends at
+     * the top of the box (hi_side), x = -sqrt(ln V_high - ln V): next to that edge psi rises like
+     * a square root (its slope in ln V grows without bound, so Newton steps from below fall
+     * short and from above overshoot: about 10 probes there), and in x it is smooth. With
+     * ln V = ln V_high - x^2 the slope in x is -2 x d psi / d ln V, and a bracket [x_a, x_b] is
+     * x_a^2 - x_b^2 wide in ln V, the width the tolerance applies to. */
+    const int edge = hi_side != 0;
+    const double t_h = log(V_hi), tol_t = o.tol_x_abs;
+    if (edge) {
+        o.tol_x_abs = 0.0; /* the width in ln V is tested below */
+        o.tol_x_rel = 0.0;
+    }
+#define OUTER_T(x) (edge ? t_h - (x) * (x) : (x))
+    const double x_lo = edge ? -sqrt(t_h - log(V_lo)) : log(V_lo);
     vds_root r;
-    vds_root_set(&r, VDS_ROOT_NEWTON_ILLINOIS, log(V_lo), f_lo, log(V_hi), f_hi, &o);
-    vds_root_take(&r, log(V_lo), f_lo, d_lo);
+    vds_root_set(&r, VDS_ROOT_NEWTON_ILLINOIS, x_lo, f_lo, edge ? 0.0 : t_h, f_hi, &o);
+    vds_root_take(&r, x_lo, f_lo, edge ? -2.0 * x_lo * d_lo : d_lo);
     while (vds_root_test(&r) == VDS_ROOT_CONTINUE && !c->box_empty) {
-        const double t = vds_root_next(&r);
+        if (edge && (r.a * r.a - r.b * r.b <= tol_t ||
+                     (r.dfx != 0.0 && 2.0 * fabs(r.x * r.fx / r.dfx) <= tol_t)))
+            break; /* bracketed, or the next Newton step is, within tol_t in ln V */
+        const double x = vds_root_next(&r);
         double slope;
-        const double f = probe(c, exp(t), &fits, &slope);
-        vds_root_take(&r, t, f, slope);
+        const double f = probe(c, exp(OUTER_T(x)), &fits, &slope);
+        vds_root_take(&r, x, f, edge ? -2.0 * x * slope : slope);
     }
     if (vds_root_test(&r) == VDS_ROOT_CAP)
         c->capped = 1;
     /* Newton may converge from above (every point just over the budget): step down from the
-     * root by its own error until a point fits */
-    double delta = fmax(r.dfx > 0.0 && r.fx > 0.0 ? 2.0 * r.fx / r.dfx : 0.0, 1e-13);
-    for (int k = 0; k < OPT_EDGE_STEPS && c->V_fit < exp(r.x) && exp(r.x - delta) > c->V_fit;
+     * root by its own error (in ln V) until a point fits */
+    const double t_root = OUTER_T(r.x), dfdt = edge ? (r.x != 0.0 ? r.dfx / (-2.0 * r.x) : 0.0)
+                                                    : r.dfx;
+#undef OUTER_T
+    double delta = fmax(dfdt > 0.0 && r.fx > 0.0 ? 2.0 * r.fx / dfdt : 0.0, 1e-13);
+    for (int k = 0; k < OPT_EDGE_STEPS && c->V_fit < exp(t_root) && exp(t_root - delta) > c->V_fit;
          ++k, delta *= 10.0) {
         double slope;
-        probe(c, exp(r.x - delta), &fits, &slope);
+        probe(c, exp(t_root - delta), &fits, &slope);
         if (fits)
             break;
     }

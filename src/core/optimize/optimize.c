@@ -153,6 +153,11 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
         for (size_t i = 0; i < c.n; ++i)
             c.s[i] = warm->s[i];
     }
+    if (warm && warm->valid && !p->no_skid) { /* the skid solve's incumbent structure */
+        c.have_seed = 1;
+        for (size_t i = 0; i < c.n; ++i)
+            c.s_seed[i] = warm->s[i];
+    }
 
     double V = 0.0;
     int bounded = 1;

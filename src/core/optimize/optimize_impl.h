@@ -74,7 +74,7 @@ typedef struct {
     int unique_mu;                  /* 0: every wheel at a bound, any mu in an interval fits */
     int iterations;                 /* work: one-wheel law evaluations (force, marginal cost, or
                                        both), counted where they happen (opt_force, opt_ln_m,
-                                       skid.c's law_ratios) */
+                                       skid.c's marginal) */
     int capped;                     /* 1: a 1-D solve reached its cap (reported as a status) */
     int budget_reached;             /* 1: the global (skid) search reached its work budget */
     double s_P[VDS_MAX_WHEELS];     /* speed.c: the last power-cap slip of each wheel (warm), */
@@ -86,6 +86,11 @@ typedef struct {
     double breaks[VDS_MAX_WHEELS][2];
     int n_breaks[VDS_MAX_WHEELS];
     int breaks_ready;
+    double s_seed[VDS_MAX_WHEELS];  /* skid.c: slips whose structure is solved first (the
+                                       incumbent): the last step's optimum, then each speed
+                                       probe's */
+    int have_seed;
+    double side_slope;              /* speed.c: d margin / d ln V of opt_speed_side's last margin */
 } opt_ctx;
 
 /* ---- context.c ---------------------------------------------------------------------------- */
@@ -101,6 +106,13 @@ double opt_phi(opt_ctx *c, size_t i, double s);
 double opt_speed_from_budget(opt_ctx *c);
 /* psi(V) for the slippages in c->s, scaled to be relative: <= 0 where they fit the budget at V. */
 double opt_budget_gap(opt_ctx *c, double V);
+/* d psi / d ln V at the inner solution in c->s with multiplier lambda (unique), by the envelope
+ * theorem: only the bounds that move with V change the minimum, d(min sum phi) = sum over wheels
+ * on such a bound of (phi_i' - lambda F_i') db_i (the bound's multiplier), with db_i / d ln V =
+ * -u_max x_i (lower ratio bound), -u_lo x_i (upper ratio or motor-speed bound) or
+ * -F_i V / (F_i' V + P_max,i) (the power cap: F V = P_max (1 - s)). skid: the V-free lower
+ * bound is lo0 (else max(lo0, 0)). The bounds of V in c->lo, c->hi. */
+double opt_psi_slope(opt_ctx *c, double V, double lambda, int skid);
 
 /* ---- speed.c ------------------------------------------------------------------------------ */
 /* Slip bounds at speed V into c->lo, c->hi (skid: the V-free lower bounds may be negative). */
@@ -108,7 +120,7 @@ void opt_bounds_at_speed(opt_ctx *c, double V, int skid);
 /* Where the bounds at speed V stand: -1 too slow (a lower-type condition fails: some wheel
  * would need u > u_max, or sum F(lo) > F_sum), +1 too fast (an upper-type one fails), 2 both
  * (then no speed fits: V_high < V < V_low), 0 they admit sum F = F_sum; the governing margin
- * into *margin. Leaves V's bounds in c->lo, c->hi and the forces there in c->F_lo .. dF_hi. */
+ * into *margin, its slope in ln V (of its smallest term) into c->side_slope. Leaves V's bounds in c->lo, c->hi and the forces there in c->F_lo .. dF_hi. */
 int opt_speed_side(opt_ctx *c, double V, int skid, double *margin);
 /* The switch of the lower-type (upper = 0) or upper-type (upper = 1) box conditions between
  * V_a and V_b (where they differ), by regula falsi in ln V; returns the end where they hold. */

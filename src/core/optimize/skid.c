@@ -24,16 +24,37 @@
  *     depth first and a branch is cut when that bound, at the incumbent's multiplier, cannot
  *     beat the incumbent.
  *
- * In V, every V-dependent bound tightens as V rises, so the global minimum of sum phi is
- * non-decreasing in V and psi(V) is increasing: the optimum is the largest V with psi <= 0,
- * found by a grid from the no-skid optimum's speed and regula falsi (roots.h).
+ * In V: the answer is the largest V with psi(V) <= 0, and the speeds that fit form an interval
+ * [V_low, V*] for ratio-sum and mean-speed. (Not because the global minimum of sum phi rises
+ * with V: with skid the lower slip bound 1 - u_max V / (omega_0 r) falls as V rises, and so can
+ * the minimum.) A fitting solution at V2 gives one at any V1 in [V_low, V2]: the same slips with
+ * every ratio scaled by V2 / V1; the wheels whose ratio would pass u_max are put at u_max (their
+ * slip and force rise, and stay within the bounds at V1, whose upper ones, the power cap
+ * included, are looser at V1), and the other wheels' slips are lowered until sum F = F_sum again
+ * (possible above V_low, where sum F(lo) <= F_sum). Every ratio only rose, so sum u >= U
+ * (ratio-sum) and sum 1/u <= K (mean-speed) still hold. For power the argument does not close
+ * (a braking wheel's power need not fall); the search treats psi as increasing there too.
  *
- * Work: a branch is pruned when both ends of an interval already meet the force balance to the
- * tolerance (their candidates are taken, nothing between them can be better by more than the
- * tolerance), the marginal costs at the ends of every piece are computed once per bound set,
- * and the search examines at most SKID_BB_INTERVALS intervals per falling structure and
- * SKID_STRUCTURES structures per inner solve. Reaching either budget is reported
- * (VDS_BUDGET_REACHED: the point returned is feasible, the best found, but not certified).
+ * The search (opt_skid_solve): from a fitting start (the no-skid optimum's speed), Newton steps
+ * on psi with its slope from the envelope theorem (opt_psi_slope), aimed a little beyond the root
+ * so that the first probe that does not fit brackets it tightly; then safeguarded Newton in ln V
+ * with Illinois fallbacks (roots.h) to OPT_SPEED_TOL. The answer is the fastest fitting probe,
+ * with its own solution (no new solve). When skidding does not pay, one probe a tolerance above
+ * the start decides it.
+ *
+ * Work: the structure that held the last solution (the previous step's, then the previous
+ * probe's) is solved first, so the pruning starts from a good incumbent; branches are cut when
+ * the wheels left cannot balance F_sum on any of their options (cached end forces) or by the
+ * bound of 3 (cached suffix sums); an interval of the branch and bound is not subdivided when
+ * both its ends already meet the force balance to the tolerance (their candidates are taken,
+ * nothing between them can be better by more than the tolerance); the marginal costs and forces
+ * at the ends of every piece are computed once per bound set; mean-speed responses (m = lambda
+ * on a rising piece) take Newton steps on ln m from the option's last response, one log each;
+ * the multiplier of a structure without a falling wheel is found by Newton in
+ * asinh(lambda / sigma), close to ln lambda. The search examines at most SKID_BB_INTERVALS
+ * intervals per falling structure and SKID_STRUCTURES structures per inner solve. Reaching
+ * either budget is reported (VDS_BUDGET_REACHED: the point returned is feasible, the best found,
+ * but not certified).
  *
  * Real-time core: libm only, fixed-size arrays, every loop capped; the time is bounded but
  * grows as 2^n (n <= 8), so this is the offline path, not the control-loop one.
@@ -48,11 +69,13 @@
 #define BB_STACK 96             /* intervals pending in the root branch and bound */
 #define SKID_BB_INTERVALS 20000 /* intervals examined per falling structure */
 #define SKID_STRUCTURES 200000  /* structures solved per inner solve */
-#define SPEED_GRID 8            /* grid of the outer search in V above the no-skid optimum */
+#define SKID_WIDTH 0.01         /* the speed search's first step up without a slope, in ln V */
+#define SKID_OVERSHOOT 0.02     /* its Newton steps aim this much beyond the root */
 
 typedef struct {
     double a, b;   /* slip interval; a == b for a pinned wheel */
     double ma, mb; /* signed marginal costs at a and b (rising pieces; cached) */
+    double Fa, Fb; /* forces at a and b [N] (cached) */
 } piece;
 
 typedef struct {
@@ -71,11 +94,33 @@ typedef struct {
     /* incumbent */
     int found;
     double best, lambda_best, s_best[VDS_MAX_WHEELS];
+    int unique_best; /* 1: lambda_best is the incumbent's only multiplier */
     /* Lagrangian bounds at lambda_best: min over each option of sign phi - lambda F */
     double L_rise[VDS_MAX_WHEELS][OPTIONS_MAX], L_fall[VDS_MAX_WHEELS][PIECES_MAX];
     double L_any[VDS_MAX_WHEELS]; /* smallest of a wheel's options */
+    double L_tail[VDS_MAX_WHEELS + 1]; /* sum of L_any over the wheels from i on */
+    double F_lo_tail[VDS_MAX_WHEELS + 1], F_hi_tail[VDS_MAX_WHEELS + 1];
+                                  /* the least and most force of the wheels from i on [N] */
     long structures;              /* structures solved, against SKID_STRUCTURES */
+    /* mean-speed: each rising option's last response (ln lambda - ln m(0), s, ds/d that), the
+     * next one's start; ok 0: none yet */
+    double pr_L[VDS_MAX_WHEELS][OPTIONS_MAX], pr_s[VDS_MAX_WHEELS][OPTIONS_MAX];
+    double pr_ds[VDS_MAX_WHEELS][OPTIONS_MAX];
+    unsigned char pr_ok[VDS_MAX_WHEELS][OPTIONS_MAX];
+    double lambda_ln, ln_lambda; /* the last multiplier whose log was taken, and the log */
+    double lam_scale; /* a thousandth of the smallest m_i(0): solve_rising's scale */
+    double lam_start; /* the last solve's multiplier (NaN: none), solve_rising's start */
 } global_ctx;
+
+/* ln lambda, one log per multiplier (every wheel's response at one lambda shares it). */
+static double log_lambda(global_ctx *g, double lambda)
+{
+    if (!(lambda == g->lambda_ln)) {
+        g->lambda_ln = lambda;
+        g->ln_lambda = log(lambda);
+    }
+    return g->ln_lambda;
+}
 
 static double force(const global_ctx *g, size_t i, double s, double *dF)
 {
@@ -87,38 +132,31 @@ static double cost(const global_ctx *g, size_t i, double s)
     return opt_phi(g->c, i, s);
 }
 
-/* ln(F'(0) / F'(s)) = k |s|, F/(dF/ds) and (d2F/ds2)/(dF/ds) of wheel i at s, any sign
- * (exponential law): F' = mu R_z k e^{-k|s|}, F / F' = sign(s) (e^{k|s|} - 1) / k,
- * F'' / F' = -k sign(s). */
-static double law_ratios(opt_ctx *c, size_t i, double s, double *R, double *d2)
-{
-    const opt_wheel *w = &c->w[i];
-    ++c->iterations;
-    const double ks = w->k * fabs(s);
-    *R = (s < 0.0 ? -1.0 : 1.0) * expm1(ks) / w->k;
-    *d2 = s < 0.0 ? w->k : -w->k;
-    return ks;
-}
-
-/* Marginal cost sign dphi_i/dF_i at slippage s and its derivative in s (any sign of s). */
+/* Marginal cost sign dphi_i/dF_i at slippage s and its derivative in s (any sign of s), for
+ * the exponential law: F' = mu R_z k e^{-k|s|}, so ln(F'(0) / F'(s)) = k |s|, F'' / F' =
+ * -k sign(s), and F / F' = sign(s) (e^{k|s|} - 1) / k (power only); one transcendental call
+ * for ratio-sum and power, two (exp, log) for mean-speed. */
 static double marginal(const global_ctx *g, size_t i, double s, double *dm_ds)
 {
     opt_ctx *c = g->c;
-    double R, d2, m;
+    const opt_wheel *w = &c->w[i];
+    ++c->iterations;
+    const double ks = w->k * fabs(s), d2 = s < 0.0 ? w->k : -w->k; /* k |s|, F''/F' */
     const double q = 1.0 - s;
-    /* ln F'(0)/F'(s), F/F', F''/F'; with ln m(0) = log_m0 of the cost (context.c) */
-    const double ks = law_ratios(c, i, s, &R, &d2);
+    double m;
     switch (c->cost) {
     case VDS_NORM_MEAN_SPEED: /* m = 1 / (r q^2 F') = m(0) e^{k|s|} / q^2 */
-        m = exp(c->w[i].log_m0 - 2.0 * log(q) + ks);
+        m = exp(w->log_m0 - 2.0 * log(q) + ks);
         *dm_ds = m * (2.0 / q - d2);
         break;
-    case VDS_NORM_POWER: /* m = 1/q + (F/F') / q^2, d(F/F')/ds = 1 - (F/F')(F''/F') */
+    case VDS_NORM_POWER: { /* m = 1/q + (F/F') / q^2, d(F/F')/ds = 1 - (F/F')(F''/F') */
+        const double R = (s < 0.0 ? -1.0 : 1.0) * expm1(ks) / w->k;
         m = (q + R) / (q * q);
         *dm_ds = (-R * d2 * q + 2.0 * (q + R)) / (q * q * q);
         break;
+    }
     default: /* ratio-sum: m = r / F' = m(0) e^{k|s|} */
-        m = exp(c->w[i].log_m0 + ks);
+        m = exp(w->log_m0 + ks);
         *dm_ds = -m * d2;
         break;
     }
@@ -229,7 +267,8 @@ static int wheel_options(global_ctx *g, size_t i)
     if (!(lo <= hi))
         return 0;
     if (lo == hi) {
-        g->rise[i][g->n_rise[i]++] = (piece){lo, lo, 0.0, 0.0};
+        const double F = force(g, i, lo, NULL);
+        g->rise[i][g->n_rise[i]++] = (piece){lo, lo, 0.0, 0.0, F, F};
         return 1;
     }
     double br[3], ends[PIECES_MAX + 1];
@@ -249,16 +288,21 @@ static int wheel_options(global_ctx *g, size_t i)
         if (np > 0 && rising[np - 1] == r) {
             pc[np - 1].b = ends[q + 1];
         } else {
-            pc[np] = (piece){ends[q], ends[q + 1], 0.0, 0.0};
+            pc[np] = (piece){ends[q], ends[q + 1], 0.0, 0.0, 0.0, 0.0};
             rising[np++] = r;
         }
     }
     /* pins first (the deepest skid), then falling / rising pieces; rising last so that the
      * depth-first search meets the driving structure first */
+    for (int q = 0; q < np; ++q) {
+        pc[q].Fa = force(g, i, pc[q].a, NULL);
+        pc[q].Fb = force(g, i, pc[q].b, NULL);
+    }
     if (!rising[0])
-        g->rise[i][g->n_rise[i]++] = (piece){lo, lo, 0.0, 0.0};
+        g->rise[i][g->n_rise[i]++] = (piece){lo, lo, 0.0, 0.0, pc[0].Fa, pc[0].Fa};
     if (!rising[np - 1])
-        g->rise[i][g->n_rise[i]++] = (piece){hi, hi, 0.0, 0.0};
+        g->rise[i][g->n_rise[i]++] =
+            (piece){hi, hi, 0.0, 0.0, pc[np - 1].Fb, pc[np - 1].Fb};
     for (int q = np - 1; q >= 0; --q) {
         if (rising[q]) {
             double dm;
@@ -287,10 +331,51 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
     const opt_wheel *w = &c->w[i];
     if (c->cost == VDS_NORM_RATIO_SUM && (a >= 0.0 || b <= 0.0)) {
         /* ratio-sum, exponential law: m = (r / (mu R_z k)) e^(k |s|) in closed form */
-        const double z = (log(lambda) - w->log_m0) / w->k;
+        const double z = (log_lambda(g, lambda) - w->log_m0) / w->k;
         return g->s[i] = fmin(fmax(a >= 0.0 ? z : -z, a), b);
     }
-    /* safeguarded Newton on m(s) - lambda, increasing on [a, b] (roots.h) */
+    if (c->cost == VDS_NORM_MEAN_SPEED) {
+        /* mean-speed: h(s) = ln m(s) - ln lambda = log_m0 + k|s| - 2 ln(1 - s) - ln lambda is
+         * convex on a rising piece (h'' = 2 / (1 - s)^2 > 0, and the kink at 0 turns upwards),
+         * so Newton's iterates from the right of the root fall to it monotonically and a first
+         * step from its left lands on its right: no safeguard needed beyond the clip to
+         * [a, b], one log per step. From the right, on one branch of |s|, a step d leaves an
+         * error e' = h''(xi) e^2 / (2 h'(s)) with e <= 2 d when 4 C d < 1, C = 1 / ((1 - s)^2
+         * h'(s)) bounding h'' / (2 h'): e' <= 4 C d^2, and the iteration stops without another
+         * step when that is within the tolerance (and, from s > 0, keeps the root above 0) */
+        const double L = log_lambda(g, lambda) - w->log_m0;
+        const int q_o = (int)(o - g->rise[i]);
+        const double tol = c->p->tol_rel;
+        double s = 0.5 * (a + b), ds = 0.0;
+        if (g->pr_ok[i][q_o]) /* the last response moved along its slope */
+            s = fmin(fmax(g->pr_s[i][q_o] + (L - g->pr_L[i][q_o]) * g->pr_ds[i][q_o], a), b);
+        for (int it = 0;; ++it) {
+            ++c->iterations;
+            const double q = 1.0 - s;
+            const double h = w->k * fabs(s) - 2.0 * log(q) - L;
+            const double dh = (s < 0.0 ? -w->k : w->k) + 2.0 / q;
+            const double d = h / dh, s_raw = s - d;
+            const double s_new = fmin(fmax(s_raw, a), b);
+            ds = 1.0 / dh;
+            const double C4 = 4.0 / (q * q * dh), err = C4 * d * d;
+            const int done = fabs(s_new - s) <= tol * (1.0 + fabs(s_new)) ||
+                             (h > 0.0 && s_new == s_raw && C4 * d < 1.0 &&
+                              err <= tol * (1.0 + fabs(s_new)) && (s < 0.0 || s_new > err));
+            s = s_new;
+            if (done)
+                break;
+            if (it >= c->roots.max_iter) {
+                c->capped = 1;
+                break;
+            }
+        }
+        g->pr_ok[i][q_o] = 1;
+        g->pr_L[i][q_o] = L;
+        g->pr_s[i][q_o] = s;
+        g->pr_ds[i][q_o] = ds;
+        return g->s[i] = s;
+    }
+    /* power: safeguarded Newton on m(s) - lambda, increasing on [a, b] (roots.h) */
     vds_root_opts ro = c->roots;
     ro.tol_x_abs = c->p->tol_rel;
     vds_root r;
@@ -334,7 +419,7 @@ static double others_force(global_ctx *g, double lambda, double *dT)
 }
 
 /* The current slippages g->s are a point of the structure with sum F = F_sum: keep the best. */
-static void candidate(global_ctx *g, double lambda)
+static void candidate(global_ctx *g, double lambda, int unique)
 {
     double Phi = 0.0, F = 0.0;
     for (size_t i = 0; i < g->n; ++i) {
@@ -347,19 +432,16 @@ static void candidate(global_ctx *g, double lambda)
         g->found = 1;
         g->best = Phi;
         g->lambda_best = lambda;
+        g->unique_best = unique;
         memcpy(g->s_best, g->s, g->n * sizeof g->s[0]);
     }
 }
 
-/* A point between two multipliers for bisection: the middle in asinh(lambda), so that a
- * bracket spanning decades (or both signs) shrinks geometrically. */
-static double lambda_mid(double a, double b)
-{
-    return sinh(0.5 * (asinh(a) + asinh(b)));
-}
-
-/* Structure without a falling wheel: the unique lambda with sum F(lambda) = F_sum. */
-static void solve_rising(global_ctx *g)
+/* Structure without a falling wheel: the unique lambda with sum F(lambda) = F_sum. At the
+ * smallest of the pieces' lower-end marginal costs every wheel sits at its lower end, at the
+ * largest upper-end one at its upper end: the force sums there are the pieces' cached end
+ * forces, F_lo and F_hi (the enumeration's). */
+static void solve_rising(global_ctx *g, double F_lo, double F_hi)
 {
     double lam_a = HUGE_VAL, lam_b = -HUGE_VAL;
     ++g->structures;
@@ -372,45 +454,45 @@ static void solve_rising(global_ctx *g)
     }
     if (!(lam_a < lam_b)) { /* every wheel pinned */
         others_force(g, 0.0, NULL);
-        candidate(g, g->found ? g->lambda_best : 0.0);
+        candidate(g, g->found ? g->lambda_best : 0.0, 0);
         return;
     }
-    lam_a = fmax(lam_a, -1e300); /* finite ends for the asinh middle */
-    lam_b = fmin(lam_b, 1e300);
-    double x = lam_a, y = lam_b;
-    double Tx = others_force(g, x, NULL) - g->F_sum;
-    double Ty = others_force(g, y, NULL) - g->F_sum;
+    const double Tx = F_lo - g->F_sum, Ty = F_hi - g->F_sum;
     if (Tx > g->ftol || Ty < -g->ftol)
         return; /* the structure cannot carry F_sum */
-    if (Tx >= 0.0 || Ty <= 0.0) {
-        others_force(g, Tx >= 0.0 ? x : y, NULL);
-        candidate(g, Tx >= 0.0 ? x : y);
+    if (Tx >= 0.0 || Ty <= 0.0) { /* every wheel at an end: any lambda beyond it fits */
+        others_force(g, Tx >= 0.0 ? lam_a : lam_b, NULL);
+        candidate(g, Tx >= 0.0 ? lam_a : lam_b, 0);
         return;
     }
-    /* safeguarded Newton in y = asinh(lambda) (roots.h): its bisections halve a bracket that
+    /* safeguarded Newton in y = asinh(lambda / sigma) (roots.h), sigma a thousandth of the
+     * smallest m_i(0): like ln lambda where lambda is well above sigma (T is then close to
+     * linear in y, as the slips are in ln lambda), and its bisections halve a bracket that
      * spans decades, or both signs, geometrically */
+    const double sigma = g->lam_scale;
     vds_root_opts ro = g->c->roots;
     ro.tol_x_abs = 0.0;
-    ro.tol_x_rel = 1e-16; /* relative in asinh(lambda): lambda itself to about one ulp */
+    ro.tol_x_rel = 1e-16; /* relative in y: lambda itself to about one ulp */
     ro.tol_f = 0.25 * g->ftol;
     vds_root r;
-    vds_root_set(&r, VDS_ROOT_NEWTON, asinh(x), Tx, asinh(y), Ty, &ro);
-    double lam = g->found && g->lambda_best > x && g->lambda_best < y ? g->lambda_best
-                                                                       : lambda_mid(x, y);
+    vds_root_set(&r, VDS_ROOT_NEWTON, asinh(fmax(lam_a, -1e300) / sigma), Tx,
+                 asinh(fmin(lam_b, 1e300) / sigma), Ty, &ro);
+    /* from the incumbent's multiplier, else the last solve's (lam_start), else the middle */
+    const double lam_0 = g->found ? g->lambda_best : g->lam_start;
+    double lam = lam_0 > lam_a && lam_0 < lam_b ? lam_0 : sigma * sinh(vds_root_next(&r));
     for (;;) {
         double dT;
-        const double T = others_force(g, lam, &dT) - g->F_sum;
-        const double yv = asinh(lam);
-        vds_root_take(&r, yv, T, dT * cosh(yv));
+        const double T = others_force(g, lam, &dT) - g->F_sum; /* the slips at lam into g->s */
+        const double yv = asinh(lam / sigma);
+        vds_root_take(&r, yv, T, dT * sigma * cosh(yv));
         const vds_root_outcome out = vds_root_test(&r);
         if (out == VDS_ROOT_CAP)
             g->c->capped = 1;
         if (out != VDS_ROOT_CONTINUE)
             break;
-        lam = sinh(vds_root_next(&r));
+        lam = sigma * sinh(vds_root_next(&r));
     }
-    others_force(g, lam, NULL);
-    candidate(g, lam);
+    candidate(g, lam, 1);
 }
 
 /* Structure with wheel j on falling piece fp: every root of
@@ -442,7 +524,7 @@ static void falling_candidate(global_ctx *g, double s_j)
     double F_j, O;
     const double lambda = falling_point(g, s_j, &F_j, &O, NULL);
     g->s[g->j] = s_j;
-    candidate(g, lambda);
+    candidate(g, lambda, 1);
 }
 
 /* The root of T(s_j) - F_sum in [x, y] (values hx, hy of opposite signs) by regula falsi to the
@@ -537,23 +619,26 @@ static void bound_table(global_ctx *g)
         }
         for (int o = 0; o < g->n_fall[i]; ++o) { /* concave: the smaller end */
             const piece *f = &g->fall[i][o];
-            g->L_fall[i][o] = fmin(cost(g, i, f->a) - lam * force(g, i, f->a, NULL),
-                                   cost(g, i, f->b) - lam * force(g, i, f->b, NULL));
+            g->L_fall[i][o] =
+                fmin(cost(g, i, f->a) - lam * f->Fa, cost(g, i, f->b) - lam * f->Fb);
             g->L_any[i] = fmin(g->L_any[i], g->L_fall[i][o]);
         }
     }
+    g->L_tail[g->n] = 0.0;
+    for (size_t i = g->n; i-- > 0;)
+        g->L_tail[i] = g->L_tail[i + 1] + g->L_any[i];
 }
 
 /* Can a structure completing the choices of wheels < i beat the incumbent? The bound is
- * evaluated at one multiplier for all wheels, as weak duality requires. */
+ * evaluated at one multiplier for all wheels, as weak duality requires (the chosen options'
+ * bounds for the wheels < i, the smallest of each wheel's options from i on). */
 static int may_improve(const global_ctx *g, size_t i)
 {
     if (!g->found)
         return 1;
-    double L = g->lambda_best * g->F_sum;
-    for (size_t q = 0; q < g->n; ++q)
-        L += q >= i ? g->L_any[q]
-                    : (int)q == g->j ? g->L_fall[q][g->choice[q]] : g->L_rise[q][g->choice[q]];
+    double L = g->lambda_best * g->F_sum + g->L_tail[i];
+    for (size_t q = 0; q < i; ++q)
+        L += (int)q == g->j ? g->L_fall[q][g->choice[q]] : g->L_rise[q][g->choice[q]];
     return L < g->best - 1e-13 * (fabs(g->best) + 1.0);
 }
 
@@ -565,13 +650,14 @@ static void enumerate(global_ctx *g, size_t i, double F_lo, double F_hi)
         g->c->budget_reached = 1; /* structures left unexamined: not certified */
         return;
     }
+    /* the wheels from i on, on any of their options, cannot balance F_sum */
+    if (F_lo + g->F_lo_tail[i] > g->F_sum + g->ftol || F_hi + g->F_hi_tail[i] < g->F_sum - g->ftol)
+        return;
     if (i == g->n) {
-        if (F_lo > g->F_sum + g->ftol || F_hi < g->F_sum - g->ftol)
-            return;
         const int found_before = g->found;
         const double best_before = g->best;
         if (g->j < 0)
-            solve_rising(g);
+            solve_rising(g, F_lo, F_hi);
         else
             solve_falling(g, g->on[g->j]);
         if (g->found && (!found_before || g->best < best_before))
@@ -582,7 +668,7 @@ static void enumerate(global_ctx *g, size_t i, double F_lo, double F_hi)
         const piece *p = &g->rise[i][o];
         g->on[i] = p;
         g->choice[i] = o;
-        enumerate(g, i + 1, F_lo + force(g, i, p->a, NULL), F_hi + force(g, i, p->b, NULL));
+        enumerate(g, i + 1, F_lo + p->Fa, F_hi + p->Fb);
     }
     if (g->j >= 0)
         return;
@@ -591,14 +677,52 @@ static void enumerate(global_ctx *g, size_t i, double F_lo, double F_hi)
         g->on[i] = p;
         g->choice[i] = o;
         g->j = (int)i;
-        enumerate(g, i + 1, F_lo + force(g, i, p->a, NULL), F_hi + force(g, i, p->b, NULL));
+        enumerate(g, i + 1, F_lo + p->Fa, F_hi + p->Fb);
         g->j = -1;
     }
 }
 
+/* The structure that holds the slips s0 (the previous optimum), solved before the enumeration
+ * so that its pruning starts from a good incumbent: each wheel on the option whose interval
+ * holds its slip (the nearest one otherwise); at most one on a falling piece. */
+static void solve_seed(global_ctx *g, const double *s0)
+{
+    g->j = -1;
+    double F_lo = 0.0, F_hi = 0.0;
+    for (size_t i = 0; i < g->n; ++i) {
+        double d_best = HUGE_VAL;
+        for (int o = 0; o < g->n_rise[i]; ++o) {
+            const piece *p = &g->rise[i][o];
+            const double d = fmax(p->a - s0[i], s0[i] - p->b);
+            if (d < d_best) {
+                d_best = d;
+                g->on[i] = p;
+                g->choice[i] = o;
+            }
+        }
+        for (int o = 0; g->j < 0 && o < g->n_fall[i]; ++o) {
+            const piece *p = &g->fall[i][o];
+            if (s0[i] > p->a && s0[i] < p->b && d_best > 0.0) {
+                g->on[i] = p;
+                g->choice[i] = o;
+                g->j = (int)i;
+            }
+        }
+        F_lo += g->on[i]->Fa;
+        F_hi += g->on[i]->Fb;
+    }
+    if (g->j < 0)
+        solve_rising(g, F_lo, F_hi);
+    else
+        solve_falling(g, g->on[g->j]);
+    g->j = -1;
+    if (g->found)
+        bound_table(g);
+}
+
 /* Global minimum of sum phi over the current bounds c->lo, c->hi with sum F = F_sum; the
- * minimizer into c->s. */
-static vds_status global_inner(opt_ctx *c)
+ * minimizer into c->s, its multiplier into *lambda (c->unique_mu: whether it is unique). */
+static vds_status global_inner(opt_ctx *c, double *lambda)
 {
     global_ctx g;
     memset(&g, 0, sizeof g);
@@ -613,87 +737,179 @@ static vds_status global_inner(opt_ctx *c)
             return VDS_INFEASIBLE;
         g.s[i] = fmin(fmax(c->s[i], c->lo[i]), c->hi[i]);
     }
+    g.lam_start = c->have_mu ? exp(c->mu) : NAN;
+    g.lam_scale = HUGE_VAL;
+    for (size_t i = 0; i < c->n; ++i)
+        g.lam_scale = fmin(g.lam_scale, 1e-3 * exp(c->w[i].log_m0));
+    for (size_t i = c->n; i-- > 0;) { /* the wheels' force ranges, from each wheel on */
+        double F_lo = HUGE_VAL, F_hi = -HUGE_VAL;
+        for (int o = 0; o < g.n_rise[i]; ++o) {
+            F_lo = fmin(F_lo, g.rise[i][o].Fa);
+            F_hi = fmax(F_hi, g.rise[i][o].Fb);
+        }
+        for (int o = 0; o < g.n_fall[i]; ++o) {
+            F_lo = fmin(F_lo, g.fall[i][o].Fa);
+            F_hi = fmax(F_hi, g.fall[i][o].Fb);
+        }
+        g.F_lo_tail[i] = g.F_lo_tail[i + 1] + F_lo;
+        g.F_hi_tail[i] = g.F_hi_tail[i + 1] + F_hi;
+    }
+    if (c->have_seed)
+        solve_seed(&g, c->s_seed);
     enumerate(&g, 0, 0.0, 0.0);
     if (!g.found)
         return VDS_INFEASIBLE;
     memcpy(c->s, g.s_best, c->n * sizeof c->s[0]);
+    memcpy(c->s_seed, g.s_best, c->n * sizeof c->s[0]); /* the next probe's incumbent */
+    c->have_seed = 1;
     c->mu = g.lambda_best > 0.0 ? log(g.lambda_best) : -HUGE_VAL;
     c->have_mu = g.lambda_best > 0.0;
+    c->unique_mu = g.unique_best;
+    *lambda = g.lambda_best;
     return VDS_OK;
 }
 
-/* psi(V) with the global inner minimum (HUGE_VAL where the inner problem is infeasible). */
-static double psi(opt_ctx *c, double V)
-{
-    opt_bounds_at_speed(c, V, 1);
-    if (global_inner(c) != VDS_OK)
-        return HUGE_VAL;
-    return c->p->norm == VDS_NORM_NONE ? 0.0 : opt_budget_gap(c, V);
-}
+/* The fastest speed probed where psi <= 0 and the solution there: the answer, taken without a
+ * new solve (whose rounding could fall on the other side of psi = 0). */
+typedef struct {
+    double V, mu;
+    int have_mu;
+    double s[VDS_MAX_WHEELS];
+} skid_fit;
 
-/* The largest V in [V_a, V_b] with psi <= 0 (psi(V_a) <= 0 < psi(V_b)): regula falsi (roots.h),
- * the feasible end of the final bracket. */
-static double budget_root(opt_ctx *c, double V_a, double f_a, double V_b, double f_b)
+/* psi(V) with the global inner minimum (HUGE_VAL where the inner problem is infeasible) and its
+ * slope d psi / d ln V into *slope (0 where the multiplier is not unique); a point that fits and
+ * is faster than fit->V replaces it. */
+static double psi(opt_ctx *c, double V, skid_fit *fit, double *slope)
 {
-    vds_root_opts ro = c->roots;
-    ro.tol_x_abs = 0.0;
-    vds_root r;
-    /* feasible points (psi <= 0) are negative values, never zero */
-    vds_root_set(&r, VDS_ROOT_ILLINOIS, V_a, f_a - 1e-300, V_b, f_b, &ro);
-    for (;;) {
-        const double V = vds_root_next(&r);
-        const double f = psi(c, V);
-        vds_root_take(&r, V, f <= 0.0 ? f - 1e-300 : f, 0.0);
-        const vds_root_outcome out = vds_root_test(&r);
-        if (out == VDS_ROOT_CAP)
-            c->capped = 1;
-        if (out != VDS_ROOT_CONTINUE)
-            break;
+    *slope = 0.0;
+    opt_bounds_at_speed(c, V, 1);
+    double lambda;
+    if (global_inner(c, &lambda) != VDS_OK)
+        return HUGE_VAL;
+    const double f = c->p->norm == VDS_NORM_NONE ? 0.0 : opt_budget_gap(c, V);
+    if (c->unique_mu && c->p->norm != VDS_NORM_NONE)
+        *slope = opt_psi_slope(c, V, lambda, 1);
+    if (f <= 0.0 && V > fit->V) {
+        fit->V = V;
+        fit->mu = c->mu;
+        fit->have_mu = c->have_mu;
+        memcpy(fit->s, c->s, c->n * sizeof c->s[0]);
     }
-    return r.fa < 0.0 ? r.a : r.b;
+    return f;
 }
 
 vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
 {
-    double V_low, V_high;
+    double V_low, V_high, d;
     const vds_status st = opt_speed_interval(c, HUGE_VAL, 1, &V_low, &V_high);
     if (st != VDS_OK)
         return st;
-    double f_high = psi(c, V_high);
-    for (int it = 0; !isfinite(f_high) && it < OPT_EDGE_STEPS; ++it) /* inside the rounding edge */
-        f_high = psi(c, V_high *= 1.0 - 1e-15 * (double)(1 << (it < 30 ? it : 30)));
-    if (!isfinite(f_high))
-        return VDS_INFEASIBLE;
-    if (f_high <= 0.0) { /* the top speed fits the budget (always for none) */
+    skid_fit fit;
+    fit.V = 0.0;
+    if (c->p->norm == VDS_NORM_NONE) { /* psi = 0 wherever the inner problem is feasible */
+        double f_high = psi(c, V_high, &fit, &d);
+        for (int it = 0; !isfinite(f_high) && it < OPT_EDGE_STEPS; ++it) /* the rounding edge */
+            f_high = psi(c, V_high *= 1.0 - 1e-15 * (double)(1 << (it < 30 ? it : 30)), &fit, &d);
+        if (!isfinite(f_high))
+            return VDS_INFEASIBLE;
         *V_out = V_high;
         return VDS_OK;
     }
-    /* the largest speed with psi <= 0: psi on a geometric grid from the top down, from the
-     * no-skid optimum's speed (psi <= 0 there) or V_low, then regula falsi in the first
-     * bracket found */
-    double V_from = V_low, f_from = HUGE_VAL;
-    if (V_hint > V_low && V_hint < V_high && (f_from = psi(c, V_hint)) <= 0.0)
-        V_from = V_hint;
-    else
-        f_from = psi(c, V_low);
-    double V_b = V_high, f_b = f_high, V_a = -1.0, f_a = HUGE_VAL;
-    for (int k = SPEED_GRID - 1; k >= 1; --k) {
-        const double V = V_from * pow(V_high / V_from, (double)k / SPEED_GRID);
-        const double f = psi(c, V);
-        if (f <= 0.0) {
-            V_a = V;
-            f_a = f;
-            break;
+    /* psi is increasing in V (the header): the answer is the largest V with psi <= 0. From a
+     * fitting start (the no-skid optimum's speed; else down from it to the slowest admissible
+     * speed), up to a probe that does not fit: Newton's step on psi (its slope by the envelope
+     * theorem, opt_psi_slope) aimed SKID_OVERSHOOT beyond the root, so that it lands above it,
+     * plus one tolerance, so that one probe decides when skidding does not pay; without a
+     * slope, steps of SKID_WIDTH in ln V, 4x wider each time. Then safeguarded Newton in the
+     * bracket, Illinois where a step is not safe (roots.h). */
+    const double tol = fmax(c->p->tol_rel, OPT_SPEED_TOL);
+    const double t_top = log(V_high);
+    double t_a, f_a, d_a = 0.0, t_b = HUGE_VAL, f_b = HUGE_VAL, d_b = 0.0;
+    const int hinted = V_hint > V_low && V_hint < V_high;
+    if (!hinted || (f_a = psi(c, V_hint, &fit, &d_a)) > 0.0) {
+        /* no hint, or it does not fit by the inner solve's noise: down from it (one tolerance,
+         * then SKID_WIDTH, 4x wider each time) to the slowest admissible speed */
+        const double t_low = log(V_low);
+        t_b = hinted ? log(V_hint) : HUGE_VAL;
+        f_b = hinted ? f_a : HUGE_VAL;
+        d_b = d_a;
+        for (double w = tol;; w = w < SKID_WIDTH ? SKID_WIDTH : 4.0 * w) {
+            const double t = hinted && t_b - w > t_low ? t_b - w : t_low;
+            f_a = psi(c, t == t_low ? V_low : exp(t), &fit, &d_a);
+            if (f_a <= 0.0) {
+                t_a = t;
+                break;
+            }
+            if (t == t_low)
+                return VDS_INFEASIBLE; /* over the budget at the slowest admissible speed */
+            t_b = t;
+            f_b = f_a;
+            d_b = d_a;
         }
-        V_b = V;
-        f_b = f;
+    } else {
+        t_a = log(V_hint);
     }
-    if (V_a < 0.0) {
-        if (!(f_from <= 0.0))
-            return VDS_INFEASIBLE;
-        V_a = V_from;
-        f_a = f_from;
+    double step = SKID_WIDTH / 4.0;
+    while (!(t_b < HUGE_VAL)) { /* up from t_a until a probe does not fit, or the top fits */
+        double t;
+        if (d_a > 0.0) { /* Newton's step, beyond the root */
+            t = t_a + (1.0 + SKID_OVERSHOOT) * (-f_a / d_a) + tol;
+        } else {
+            step *= 4.0;
+            t = t_a + step;
+        }
+        const int top = t >= t_top;
+        const double f = psi(c, top ? V_high : exp(t), &fit, &d);
+        if (f <= 0.0) {
+            t_a = top ? t_top : t;
+            f_a = f;
+            d_a = d;
+            if (top)
+                break;
+        } else {
+            t_b = top ? t_top : t;
+            f_b = f;
+            d_b = d;
+        }
     }
-    *V_out = budget_root(c, V_a, f_a, V_b, f_b);
-    return isfinite(psi(c, *V_out)) ? VDS_OK : VDS_ERR_NO_CONVERGENCE; /* leaves c->s there */
+    if (t_b < HUGE_VAL && t_b - t_a > 1.5 * tol) { /* else bracketed to the tolerance */
+        vds_root_opts ro = c->roots;
+        ro.tol_x_abs = tol; /* near its root psi is the inner solve's noise */
+        ro.tol_x_rel = 0.0;
+        vds_root r;
+        /* fitting points (psi <= 0) are negative values, never zero (psi = 0 ends the search) */
+        vds_root_set(&r, VDS_ROOT_NEWTON_ILLINOIS, t_a, f_a - 1e-300, t_b, f_b, &ro);
+        const int from_b = fabs(f_b) < fabs(f_a) && d_b > 0.0;
+        if (from_b || d_a > 0.0) /* Newton's step from an end with a slope, the closer one */
+            vds_root_take(&r, from_b ? t_b : t_a, from_b ? f_b : f_a - 1e-300, from_b ? d_b : d_a);
+        for (;;) {
+            const vds_root_outcome out = vds_root_test(&r);
+            if (out == VDS_ROOT_CAP)
+                c->capped = 1;
+            if (out != VDS_ROOT_CONTINUE)
+                break;
+            const double t = vds_root_next(&r);
+            const double f = psi(c, exp(t), &fit, &d);
+            if (f == 0.0)
+                break; /* the root itself (it fits: the answer) */
+            vds_root_take(&r, t, f < 0.0 ? f - 1e-300 : f, d);
+        }
+        /* Newton converges from one side, often from above (every probe just over the
+         * budget): step down from its root by its own error, 10x more each time, until a
+         * point fits */
+        double delta = fmax(r.dfx > 0.0 && r.fx > 0.0 ? 2.0 * r.fx / r.dfx : 0.0, tol);
+        for (int k = 0; k < OPT_EDGE_STEPS && log(fit.V) < r.x - 1.5 * tol &&
+                        r.x - delta > log(fit.V);
+             ++k, delta *= 10.0)
+            if (psi(c, exp(r.x - delta), &fit, &d) <= 0.0)
+                break;
+    }
+    if (!(fit.V > 0.0))
+        return VDS_INFEASIBLE;
+    memcpy(c->s, fit.s, c->n * sizeof c->s[0]);
+    c->mu = fit.mu;
+    c->have_mu = fit.have_mu;
+    *V_out = fit.V;
+    return VDS_OK;
 }

@@ -197,30 +197,49 @@ int opt_speed_side(opt_ctx *c, double V, int skid, double *margin)
 {
     opt_bounds_at_speed(c, V, skid);
     double F_lo = 0.0, F_hi = 0.0, m_low = HUGE_VAL, m_high = HUGE_VAL;
+    double dF_lo = 0.0, dF_hi = 0.0, d_low = 0.0, d_high = 0.0; /* slopes in ln V */
     for (size_t i = 0; i < c->n; ++i) {
-        const double x = V / (c->veh->omega0_rad_s * c->w[i].r);
+        const double ux = c->w[i].u_max * V / (c->veh->omega0_rad_s * c->w[i].r);
         const double L0 = skid ? c->w[i].lo0 : fmax(c->w[i].lo0, 0.0);
-        m_low = fmin(m_low, c->hi[i] - (1.0 - c->w[i].u_max * x));
-        m_high = fmin(m_high, c->hi[i] - L0);
+        if (c->hi[i] - (1.0 - ux) < m_low) {
+            m_low = c->hi[i] - (1.0 - ux);
+            d_low = c->dhi[i] + ux;
+        }
+        if (c->hi[i] - L0 < m_high) {
+            m_high = c->hi[i] - L0;
+            d_high = c->dhi[i];
+        }
         F_lo += c->F_lo[i] = opt_force(c, i, c->lo[i], &c->dF_lo[i]);
         F_hi += c->F_hi[i] = opt_force(c, i, c->hi[i], &c->dF_hi[i]);
+        dF_lo += c->dF_lo[i] * c->dlo[i];
+        dF_hi += c->dF_hi[i] * c->dhi[i];
     }
     c->forces_ready = 1; /* the inner solve at these bounds reuses them */
-    m_low = fmin(m_low, (c->veh->F_sum_N - F_lo) / c->scale_N);
-    m_high = fmin(m_high, (F_hi - c->veh->F_sum_N) / c->scale_N);
+    if ((c->veh->F_sum_N - F_lo) / c->scale_N < m_low) {
+        m_low = (c->veh->F_sum_N - F_lo) / c->scale_N;
+        d_low = -dF_lo / c->scale_N;
+    }
+    if ((F_hi - c->veh->F_sum_N) / c->scale_N < m_high) {
+        m_high = (F_hi - c->veh->F_sum_N) / c->scale_N;
+        d_high = dF_hi / c->scale_N;
+    }
     if (m_high < 0.0 && m_low < 0.0) { /* both fail: V < V_low and V > V_high, none fits */
         *margin = fmin(m_low, m_high);
+        c->side_slope = 0.0;
         return 2;
     }
     if (m_high < 0.0) {
         *margin = m_high;
+        c->side_slope = d_high;
         return 1;
     }
     if (m_low < 0.0) {
         *margin = m_low;
+        c->side_slope = d_low;
         return -1;
     }
     *margin = fmin(m_low, m_high);
+    c->side_slope = m_low < m_high ? d_low : d_high;
     return 0;
 }
 

@@ -452,9 +452,12 @@ static void warm_start_same_answer(void **state)
 }
 
 /* With skid allowed the warm start (the last step's structure solved first, as the incumbent)
- * changes the work, not the answer: on 120 random pairs of neighbouring steps (n = 4 and 8, a
- * 1 % change of one wheel's friction) warm and cold agree to the speed search's tolerance, and
- * the warm calls together do less work (law evaluations, deterministic) than the cold ones. */
+ * changes the work, not the answer: on pairs of neighbouring steps (n = 4 and 8, a 1 % change of
+ * one wheel's friction; 64 of the 120 random problems are compared: those the open differential
+ * moves, so that the default power budget is positive, and that solve) warm and cold
+ * agree to the speed search's tolerance, and the warm calls together do less work (law
+ * evaluations, deterministic) than the cold ones (1.4 % less here: on random problems the
+ * incumbent saves little, each probe already starts from the previous probe's structure). */
 static void skid_warm_start_same_answer(void **state)
 {
     (void)state;

@@ -154,6 +154,7 @@ double opt_budget_gap(opt_ctx *c, double V)
     return 0.0;
 }
 
+/* d psi / d ln V by the envelope theorem (optimize_impl.h). */
 double opt_psi_slope(opt_ctx *c, double V, double lambda, int skid)
 {
     const double w0 = c->veh->omega0_rad_s;
@@ -194,7 +195,3 @@ double opt_psi_slope(opt_ctx *c, double V, double lambda, int skid)
     }
     return 0.0;
 }
-
-/* The search value at speed V: negative at or below the optimum speed, positive above it
- * (too fast for the bounds, or over the budget); never zero. Leaves V's solution in c->s when
- * *fits is set (the bounds admit F_sum and the inner minimum fits the budget). */

@@ -376,10 +376,9 @@ static int joint_newton(opt_ctx *c, double mu, jn_start start)
 }
 
 /* The safeguarded method: safeguarded Newton in mu on G, which is monotone (bisection where a
- * step is not safe). From a warm mu inside [mu_a, mu_b] (every solve of the speed search after
- * the first) directly; otherwise first the breakpoint segment where G changes sign, by
- * bisection over the sorted breakpoints (the search's evaluations at far breakpoints cost a
- * slow slip solve per wheel: up to 370 law evaluations each at n = 16), then Newton on it. */
+ * step is not safe). From a warm mu inside [mu_a, mu_b] directly; otherwise first the
+ * breakpoint segment where G changes sign, by bisection over the sorted breakpoints (whose
+ * evaluations at far breakpoints are slow slip solves), then Newton on it. */
 static vds_status bracketed_solve(opt_ctx *c, double mu_a, double mu_b)
 {
     breakpoint bp[2 * VDS_MAX_WHEELS];
@@ -411,11 +410,12 @@ static vds_status bracketed_solve(opt_ctx *c, double mu_a, double mu_b)
     o.tol_f = c->ftol_N;
     vds_root r;
     vds_root_set(&r, VDS_ROOT_NEWTON, mu_a, G_a, mu_b, G_b, &o);
-    /* between two neighbouring breakpoints every free wheel stays free, and G is concave in mu
-     * there (F concave in s, s concave in mu: ln m convex in s), so a Newton step from any point
-     * lands at or below the root and the steps then rise to it monotonically: from the warm mu
-     * if it is inside, else from the evaluated lower end (the middle of a wide bracket took
-     * up to 10 steps at n = 16, each a slip solve per wheel), else from the middle */
+    /* the start: the warm mu when it is inside (its bracket may hold breakpoints: the
+     * safeguard handles the kinks), else the lower end found by the binary search, which is
+     * evaluated: between two neighbouring breakpoints every free wheel stays free and G is
+     * concave in mu (F concave in s, s concave in mu: ln m convex in s), so the Newton steps
+     * from there rise to the root monotonically (the slope at a breakpoint is one-sided: the
+     * first step may overshoot, into the bracket's other part); else the middle */
     double mu = c->have_mu && c->mu > mu_a && c->mu < mu_b ? c->mu : 0.5 * (mu_a + mu_b);
     if (!(c->have_mu && c->mu > mu_a && c->mu < mu_b) && dG_a > 0.0) {
         vds_root_take(&r, mu_a, G_a, dG_a);
@@ -516,6 +516,9 @@ static int speed_bounds_hold(opt_ctx *c, double V)
     return 1;
 }
 
+/* The search value at speed V: negative at or below the optimum speed, positive above it
+ * (too fast for the bounds, or over the budget); never zero. Leaves V's solution in c->s when
+ * *fits is set (the bounds admit F_sum and the inner minimum fits the budget). */
 static double probe(opt_ctx *c, double V, int *fits, double *slope)
 {
     double m;
@@ -545,8 +548,14 @@ static double probe(opt_ctx *c, double V, int *fits, double *slope)
     return psi <= 0.0 ? psi - 1e-300 : psi;
 }
 
+/* ln V of the outer search's variable x: x itself, or ln V_high - x^2 next to the box's top edge
+ * (edge; t_h = ln V_high). */
+static double outer_t(int edge, double t_h, double x) { return edge ? t_h - x * x : x; }
+
 /* The largest V with probe <= 0, below V_top: a bracket from V_top down (the bounds usually cut
- * the V-free optimum by little), then regula falsi in ln V (roots.h). */
+ * the V-free optimum by little), the box's switch speeds where the bracket jumps, then
+ * safeguarded Newton with Illinois fallbacks in ln V, or next to the box's top edge in
+ * x = -sqrt(ln V_high - ln V) (roots.h). */
 static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
 {
     static const double steps[] = {1.0, 1.0 - 1e-3, 1.0 - 3e-2, 0.8, 0.5, 0.2};
@@ -562,9 +571,10 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
         /* a Newton step from a point over the budget (aimed 20 % beyond the root, so that it
          * lands below it), or on the upper-type margin from a point too fast for the bounds
          * (aimed 10 % beyond its root, inside the box), else the next factor of the list */
-        double newton = k > 0 && hi_side == 0 && d_hi > 0.0 ? exp(-1.2 * f_hi / d_hi) : 0.0;
+        double newton =
+            k > 0 && hi_side == 0 && d_hi > 0.0 ? exp(-(1.0 + OUTER_PSI_AIM) * f_hi / d_hi) : 0.0;
         if (k > 0 && hi_side > 0 && c->side_slope < 0.0) /* f_hi = 1 - margin, margin < 0 */
-            newton = exp(-1.1 * (1.0 - f_hi) / c->side_slope);
+            newton = exp(-(1.0 + OUTER_MARGIN_AIM) * (1.0 - f_hi) / c->side_slope);
         V_lo = k == 0 ? V_top : newton > 0.2 ? V_hi * newton : k < 6 ? V_top * steps[k] : V_lo * 0.1;
         if (!(V_lo < V_hi) && k > 0)
             V_lo = V_hi * steps[k < 6 ? k : 5];
@@ -628,7 +638,7 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
      * (roots.h, VDS_ROOT_NEWTON_ILLINOIS). The variable is ln V, or, when the bracket ends at
      * the top of the box (hi_side), x = -sqrt(ln V_high - ln V): next to that edge psi rises like
      * a square root (its slope in ln V grows without bound, so Newton steps from below fall
-     * short and from above overshoot: about 10 probes there), and in x it is smooth. With
+     * short and from above overshoot), and in x it is smooth. With
      * ln V = ln V_high - x^2 the slope in x is -2 x d psi / d ln V, and a bracket [x_a, x_b] is
      * x_a^2 - x_b^2 wide in ln V, the width the tolerance applies to. */
     const int edge = hi_side != 0;
@@ -637,8 +647,8 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
         o.tol_x_abs = 0.0; /* the width in ln V is tested below */
         o.tol_x_rel = 0.0;
     }
-#define OUTER_T(x) (edge ? t_h - (x) * (x) : (x))
-    const double x_lo = edge ? -sqrt(t_h - log(V_lo)) : log(V_lo);
+    /* (V_lo can reach V_hi in the steps inside the edges above: then x_lo = 0, an empty bracket) */
+    const double x_lo = edge ? -sqrt(fmax(t_h - log(V_lo), 0.0)) : log(V_lo);
     vds_root r;
     vds_root_set(&r, VDS_ROOT_NEWTON_ILLINOIS, x_lo, f_lo, edge ? 0.0 : t_h, f_hi, &o);
     vds_root_take(&r, x_lo, f_lo, edge ? -2.0 * x_lo * d_lo : d_lo);
@@ -648,17 +658,16 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
             break; /* bracketed, or the next Newton step is, within tol_t in ln V */
         const double x = vds_root_next(&r);
         double slope;
-        const double f = probe(c, exp(OUTER_T(x)), &fits, &slope);
+        const double f = probe(c, exp(outer_t(edge, t_h, x)), &fits, &slope);
         vds_root_take(&r, x, f, edge ? -2.0 * x * slope : slope);
     }
     if (vds_root_test(&r) == VDS_ROOT_CAP)
         c->capped = 1;
     /* Newton may converge from above (every point just over the budget): step down from the
      * root by its own error (in ln V) until a point fits */
-    const double t_root = OUTER_T(r.x), dfdt = edge ? (r.x != 0.0 ? r.dfx / (-2.0 * r.x) : 0.0)
-                                                    : r.dfx;
-#undef OUTER_T
-    double delta = fmax(dfdt > 0.0 && r.fx > 0.0 ? 2.0 * r.fx / dfdt : 0.0, 1e-13);
+    const double t_root = outer_t(edge, t_h, r.x);
+    const double dfdt = edge ? (r.x != 0.0 ? r.dfx / (-2.0 * r.x) : 0.0) : r.dfx;
+    double delta = fmax(dfdt > 0.0 && r.fx > 0.0 ? 2.0 * r.fx / dfdt : 0.0, OPT_SPEED_TOL);
     for (int k = 0; k < OPT_EDGE_STEPS && c->V_fit < exp(t_root) && exp(t_root - delta) > c->V_fit;
          ++k, delta *= 10.0) {
         double slope;

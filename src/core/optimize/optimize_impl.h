@@ -33,6 +33,8 @@
 #define OPT_EDGE_STEPS 60          /* steps inside the rounding edge of a speed interval */
 #define OPT_BUDGET_TOL 1e-12       /* the budget met to this relative accuracy ends the V search */
 #define OPT_SPEED_TOL 1e-13        /* or the speed bracketed to this in ln V (also the switches') */
+#define OUTER_PSI_AIM 0.2          /* the outer search's Newton steps on psi aim this far beyond */
+#define OUTER_MARGIN_AIM 0.1       /* the root, and on the bounds' margin this far into the box */
 
 /* Per-wheel constants of the exponential law (Eq. 25) and of the problem, once per call. */
 typedef struct {
@@ -120,7 +122,8 @@ void opt_bounds_at_speed(opt_ctx *c, double V, int skid);
 /* Where the bounds at speed V stand: -1 too slow (a lower-type condition fails: some wheel
  * would need u > u_max, or sum F(lo) > F_sum), +1 too fast (an upper-type one fails), 2 both
  * (then no speed fits: V_high < V < V_low), 0 they admit sum F = F_sum; the governing margin
- * into *margin, its slope in ln V (of its smallest term) into c->side_slope. Leaves V's bounds in c->lo, c->hi and the forces there in c->F_lo .. dF_hi. */
+ * into *margin, its slope in ln V (of its smallest term) into c->side_slope. Leaves V's bounds
+ * in c->lo, c->hi and the forces there in c->F_lo .. dF_hi. */
 int opt_speed_side(opt_ctx *c, double V, int skid, double *margin);
 /* The switch of the lower-type (upper = 0) or upper-type (upper = 1) box conditions between
  * V_a and V_b (where they differ), by regula falsi in ln V; returns the end where they hold. */

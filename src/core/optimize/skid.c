@@ -33,28 +33,30 @@
  * included, are looser at V1), and the other wheels' slips are lowered until sum F = F_sum again
  * (possible above V_low, where sum F(lo) <= F_sum). Every ratio only rose, so sum u >= U
  * (ratio-sum) and sum 1/u <= K (mean-speed) still hold. For power the argument does not close
- * (a braking wheel's power need not fall); the search treats psi as increasing there too.
+ * (a braking wheel's power need not fall); the search treats the fitting speeds as an interval
+ * there too.
  *
  * The search (opt_skid_solve): from a fitting start (the no-skid optimum's speed), Newton steps
  * on psi with its slope from the envelope theorem (opt_psi_slope), aimed a little beyond the root
  * so that the first probe that does not fit brackets it tightly; then safeguarded Newton in ln V
- * with Illinois fallbacks (roots.h) to OPT_SPEED_TOL. The answer is the fastest fitting probe,
- * with its own solution (no new solve). When skidding does not pay, one probe a tolerance above
- * the start decides it.
+ * with Illinois fallbacks (roots.h) to max(tol_rel, OPT_SPEED_TOL). The answer is the fastest
+ * fitting probe, with its own solution (no new solve). When skidding does not pay and the
+ * start's psi is within about a tolerance of 0, one probe a tolerance above it decides it.
  *
  * Work: the structure that held the last solution (the previous step's, then the previous
  * probe's) is solved first, so the pruning starts from a good incumbent; branches are cut when
  * the wheels left cannot balance F_sum on any of their options (cached end forces) or by the
- * bound of 3 (cached suffix sums); an interval of the branch and bound is not subdivided when
- * both its ends already meet the force balance to the tolerance (their candidates are taken,
- * nothing between them can be better by more than the tolerance); the marginal costs and forces
- * at the ends of every piece are computed once per bound set; mean-speed responses (m = lambda
- * on a rising piece) take Newton steps on ln m from the option's last response, one log each;
- * the multiplier of a structure without a falling wheel is found by Newton in
- * asinh(lambda / sigma), close to ln lambda. The search examines at most SKID_BB_INTERVALS
- * intervals per falling structure and SKID_STRUCTURES structures per inner solve. Reaching
- * either budget is reported (VDS_BUDGET_REACHED: the point returned is feasible, the best found,
- * but not certified).
+ * bound of 3 (cached suffix sums); the marginal costs and forces at the ends of every piece are
+ * computed once per bound set; mean-speed responses (m = lambda on a rising piece) take Newton
+ * steps on ln m from the option's last response, one log each; the multiplier of a structure
+ * without a falling wheel is found by Newton in asinh(lambda / sigma), close to ln lambda. An
+ * interval of the branch and bound is not subdivided when both its ends already meet the force
+ * balance to the tolerance: their candidates stand for it. That is the one step that is not
+ * proved: the enclosure does not exclude a root inside such an interval that costs less than
+ * both ends (the NLopt cross-check, docs/optimizer.md, has found none). The search examines at
+ * most SKID_BB_INTERVALS intervals per falling structure and SKID_STRUCTURES structures per inner
+ * solve. Reaching either budget is reported (VDS_BUDGET_REACHED: the point returned is feasible,
+ * the best found, but not certified).
  *
  * Real-time core: libm only, fixed-size arrays, every loop capped; the time is bounded but
  * grows as 2^n (n <= 8), so this is the offline path, not the control-loop one.
@@ -71,6 +73,7 @@
 #define SKID_STRUCTURES 200000  /* structures solved per inner solve */
 #define SKID_WIDTH 0.01         /* the speed search's first step up without a slope, in ln V */
 #define SKID_OVERSHOOT 0.02     /* its Newton steps aim this much beyond the root */
+#define SKID_BRACKET_TOLS 1.5   /* a bracket this many tolerances wide ends it */
 
 typedef struct {
     double a, b;   /* slip interval; a == b for a pinned wheel */
@@ -738,6 +741,7 @@ static vds_status global_inner(opt_ctx *c, double *lambda)
         g.s[i] = fmin(fmax(c->s[i], c->lo[i]), c->hi[i]);
     }
     g.lam_start = c->have_mu ? exp(c->mu) : NAN;
+    g.lambda_ln = NAN; /* no log taken yet */
     g.lam_scale = HUGE_VAL;
     for (size_t i = 0; i < c->n; ++i)
         g.lam_scale = fmin(g.lam_scale, 1e-3 * exp(c->w[i].log_m0));
@@ -816,26 +820,29 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
         *V_out = V_high;
         return VDS_OK;
     }
-    /* psi is increasing in V (the header): the answer is the largest V with psi <= 0. From a
-     * fitting start (the no-skid optimum's speed; else down from it to the slowest admissible
-     * speed), up to a probe that does not fit: Newton's step on psi (its slope by the envelope
-     * theorem, opt_psi_slope) aimed SKID_OVERSHOOT beyond the root, so that it lands above it,
-     * plus one tolerance, so that one probe decides when skidding does not pay; without a
-     * slope, steps of SKID_WIDTH in ln V, 4x wider each time. Then safeguarded Newton in the
-     * bracket, Illinois where a step is not safe (roots.h). */
+    /* The speeds that fit form an interval (the header): the answer is its top. From a
+     * fitting start (the no-skid optimum's speed, or the top speed when that optimum sits at
+     * it; else down from there to the slowest admissible speed), up to a probe that does not
+     * fit: Newton's step on psi (its slope by the envelope theorem, opt_psi_slope) aimed
+     * SKID_OVERSHOOT beyond the root, so that it lands above it, plus one tolerance, so that one
+     * probe decides when skidding does not pay and the start's psi is within about a tolerance
+     * of 0; without a slope, steps of SKID_WIDTH in ln V, 4x wider each time. Then safeguarded
+     * Newton in the bracket, Illinois where a step is not safe (roots.h). Every loop is capped
+     * (OPT_EDGE_STEPS probes; reaching it is reported as a capped solve). */
     const double tol = fmax(c->p->tol_rel, OPT_SPEED_TOL);
-    const double t_top = log(V_high);
-    double t_a, f_a, d_a = 0.0, t_b = HUGE_VAL, f_b = HUGE_VAL, d_b = 0.0;
-    const int hinted = V_hint > V_low && V_hint < V_high;
-    if (!hinted || (f_a = psi(c, V_hint, &fit, &d_a)) > 0.0) {
-        /* no hint, or it does not fit by the inner solve's noise: down from it (one tolerance,
-         * then SKID_WIDTH, 4x wider each time) to the slowest admissible speed */
-        const double t_low = log(V_low);
-        t_b = hinted ? log(V_hint) : HUGE_VAL;
+    const double t_top = log(V_high), t_low = log(V_low);
+    double t_a = t_low, f_a, d_a = 0.0, t_b = HUGE_VAL, f_b = HUGE_VAL, d_b = 0.0;
+    const int hinted = V_hint > V_low;
+    const double V_start = fmin(V_hint, V_high);
+    if (!hinted || (f_a = psi(c, V_start, &fit, &d_a)) > 0.0) {
+        /* no hint, or it does not fit (by the inner solve's noise, typically): down from it
+         * (one tolerance, then SKID_WIDTH, 4x wider each time) to the slowest admissible speed */
+        t_b = hinted ? log(V_start) : HUGE_VAL;
         f_b = hinted ? f_a : HUGE_VAL;
         d_b = d_a;
-        for (double w = tol;; w = w < SKID_WIDTH ? SKID_WIDTH : 4.0 * w) {
-            const double t = hinted && t_b - w > t_low ? t_b - w : t_low;
+        double w = tol;
+        for (int k = 0;; ++k, w = w < SKID_WIDTH ? SKID_WIDTH : 4.0 * w) {
+            const double t = hinted && t_b - w > t_low && k < OPT_EDGE_STEPS ? t_b - w : t_low;
             f_a = psi(c, t == t_low ? V_low : exp(t), &fit, &d_a);
             if (f_a <= 0.0) {
                 t_a = t;
@@ -848,10 +855,16 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
             d_b = d_a;
         }
     } else {
-        t_a = log(V_hint);
+        t_a = log(V_start);
+        if (V_start == V_high) /* the top fits */
+            t_b = -HUGE_VAL; /* no search */
     }
     double step = SKID_WIDTH / 4.0;
-    while (!(t_b < HUGE_VAL)) { /* up from t_a until a probe does not fit, or the top fits */
+    for (int k = 0; t_b == HUGE_VAL; ++k) { /* up from t_a until a probe does not fit */
+        if (k >= OPT_EDGE_STEPS) {
+            c->capped = 1;
+            break;
+        }
         double t;
         if (d_a > 0.0) { /* Newton's step, beyond the root */
             t = t_a + (1.0 + SKID_OVERSHOOT) * (-f_a / d_a) + tol;
@@ -873,7 +886,8 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
             d_b = d;
         }
     }
-    if (t_b < HUGE_VAL && t_b - t_a > 1.5 * tol) { /* else bracketed to the tolerance */
+    if (t_b < HUGE_VAL && t_b > -HUGE_VAL && t_b - t_a > SKID_BRACKET_TOLS * tol) {
+        /* (else bracketed to the tolerance, or the top fits) */
         vds_root_opts ro = c->roots;
         ro.tol_x_abs = tol; /* near its root psi is the inner solve's noise */
         ro.tol_x_rel = 0.0;
@@ -899,7 +913,7 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
          * budget): step down from its root by its own error, 10x more each time, until a
          * point fits */
         double delta = fmax(r.dfx > 0.0 && r.fx > 0.0 ? 2.0 * r.fx / r.dfx : 0.0, tol);
-        for (int k = 0; k < OPT_EDGE_STEPS && log(fit.V) < r.x - 1.5 * tol &&
+        for (int k = 0; k < OPT_EDGE_STEPS && log(fit.V) < r.x - SKID_BRACKET_TOLS * tol &&
                         r.x - delta > log(fit.V);
              ++k, delta *= 10.0)
             if (psi(c, exp(r.x - delta), &fit, &d) <= 0.0)

@@ -49,11 +49,12 @@
  * bound of 3 (cached suffix sums); the marginal costs and forces at the ends of every piece are
  * computed once per bound set; mean-speed responses (m = lambda on a rising piece) take Newton
  * steps on ln m from the option's last response, one log each; the multiplier of a structure
- * without a falling wheel is found by Newton in asinh(lambda / sigma), close to ln lambda. An
- * interval of the branch and bound is not subdivided when both its ends already meet the force
- * balance to the tolerance: their candidates stand for it. That is the one step that is not
- * proved: the enclosure does not exclude a root inside such an interval that costs less than
- * both ends (the NLopt cross-check, docs/optimizer.md, has found none). The search examines at
+ * without a falling wheel is found by Newton in asinh(lambda / sigma), close to ln lambda. The
+ * one step that is not proved: an interval of the branch and bound over which the force sum
+ * varies by less than the tolerance (a flat stretch, a wheel on the saturated tail of its law)
+ * is represented by its ends, and for power so is one whose two ends both meet the balance
+ * (power's cost has no monotone bound); a point inside could cost less than both ends (the NLopt
+ * cross-check, docs/optimizer.md, has found none). The search examines at
  * most SKID_BB_INTERVALS intervals per falling structure and SKID_STRUCTURES structures per inner
  * solve. Reaching either budget is reported (VDS_BUDGET_REACHED: the point returned is feasible,
  * the best found, but not certified).
@@ -560,15 +561,25 @@ static void solve_falling(global_ctx *g, const piece *fp)
     int top = 0;
     bb_interval w = {fp->a, fp->b, 0, 0, 0, 0, 0, 0};
     ++g->structures;
-    falling_point(g, w.x, &w.Fx, &w.Ox, &w.Px);
-    falling_point(g, w.y, &w.Fy, &w.Oy, &w.Py);
-    st[top++] = w;
     const double c0 = g->F_sum, tol = g->ftol;
     /* every phi_i rises with s_i for ratio-sum and mean-speed, so the cost of the falling wheel
      * and that of the others are each monotone along the interval: their smallest end values
      * bound the structure's cost there */
     const int monotone = g->c->cost != VDS_NORM_POWER;
     const size_t j = (size_t)g->j;
+    /* a point of the piece that meets the force balance is a candidate (monotone costs: every
+     * such point evaluated, once; power: the ends of the intervals taken whole, below) */
+    const double lam_x = falling_point(g, w.x, &w.Fx, &w.Ox, &w.Px);
+    if (monotone && fabs(w.Fx + w.Ox - c0) <= tol) {
+        g->s[j] = w.x;
+        candidate(g, lam_x, 1);
+    }
+    const double lam_y = falling_point(g, w.y, &w.Fy, &w.Oy, &w.Py);
+    if (monotone && fabs(w.Fy + w.Oy - c0) <= tol) {
+        g->s[j] = w.y;
+        candidate(g, lam_y, 1);
+    }
+    st[top++] = w;
     int examined = 0;
     for (; top > 0 && examined < SKID_BB_INTERVALS; ++examined) {
         const bb_interval v = st[--top];
@@ -580,10 +591,16 @@ static void solve_falling(global_ctx *g, const piece *fp)
                 g->best - 1e-13 * (fabs(g->best) + 1.0))
             continue; /* nothing in the interval beats the incumbent */
         const double hx = v.Fx + v.Ox - c0, hy = v.Fy + v.Oy - c0;
-        if ((v.Fy + v.Ox) - (v.Fx + v.Oy) <= tol || (fabs(hx) <= tol && fabs(hy) <= tol)) {
-            /* T varies by less than the tolerance over the interval (a flat stretch: a wheel
-             * on the saturated tail of its law), or both ends meet the balance: the ends'
-             * candidates stand for the interval; candidate() keeps only balanced ones */
+        if ((v.Fy + v.Ox) - (v.Fx + v.Oy) <= tol ||
+            (!monotone && fabs(hx) <= tol && fabs(hy) <= tol)) {
+            /* T varies by less than the tolerance over the interval (a flat stretch: a wheel on
+             * the saturated tail of its law), or, for power, both ends meet the balance: the
+             * ends' candidates stand for the interval (candidate() keeps only balanced ones).
+             * Not proved: a point inside could cost less than both ends. For ratio-sum and
+             * mean-speed an interval with balanced ends is split like any other (its balanced
+             * points are candidates as they are evaluated) and the monotone bound above prunes
+             * it exactly; splitting the flat stretches too took 13x the work for ratio-sum on
+             * the benchmark's course (n = 4) and raised eta by 4.5e-13 per step */
             falling_candidate(g, v.x);
             falling_candidate(g, v.y);
             continue;
@@ -598,7 +615,11 @@ static void solve_falling(global_ctx *g, const piece *fp)
         const double m = 0.5 * (v.x + v.y);
         bb_interval left = {v.x, m, v.Fx, 0, v.Ox, 0, v.Px, 0};
         bb_interval right = {m, v.y, 0, v.Fy, 0, v.Oy, 0, v.Py};
-        falling_point(g, m, &left.Fy, &left.Oy, &left.Py);
+        const double lam_m = falling_point(g, m, &left.Fy, &left.Oy, &left.Py);
+        if (monotone && fabs(left.Fy + left.Oy - c0) <= tol) {
+            g->s[j] = m;
+            candidate(g, lam_m, 1);
+        }
         right.Fx = left.Fy;
         right.Ox = left.Oy;
         right.Px = left.Py;

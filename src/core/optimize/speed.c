@@ -91,59 +91,66 @@ void opt_bounds_at_speed(opt_ctx *c, double V, int skid)
     c->forces_ready = 0;
 }
 
-/* Margin of the lower-type conditions (>= 0 where they hold, above a speed): the smallest of the
- * wheels' slip gaps hi_i - (1 - u_max x_i) and the force gap (F_sum - sum F(lo)) / sum mu R_z,
- * each monotone in V; the slope in ln V of the smallest into *dm. */
-static double margin_low(opt_ctx *c, double V, int skid, double *dm)
+/* The box conditions at speed V (its bounds into c->lo, c->hi), each margin the smallest of its
+ * terms, with that term's slope in ln V:
+ *   lower-type (>= 0 where they hold, above a speed): the wheels' slip gaps hi_i - (1 - u_max x_i)
+ *     and the force gap (F_sum - sum F(lo)) / sum mu R_z;
+ *   upper-type (>= 0 where they hold, below a speed): the slip gaps hi_i - lo0_i and
+ *     (sum F(hi) - F_sum) / sum mu R_z;
+ * each term monotone in V. Only the margins asked for (low, high) are computed, with the forces
+ * at their bounds, into c->F_lo, c->dF_lo (low) and c->F_hi, c->dF_hi (high); forces_ready is
+ * set when both were. */
+typedef struct {
+    double m_low, d_low, m_high, d_high;
+} box_margins;
+
+static box_margins margins_at(opt_ctx *c, double V, int skid, int low, int high)
 {
     opt_bounds_at_speed(c, V, skid);
-    double F_lo = 0.0, dF_lo = 0.0, m = HUGE_VAL;
+    box_margins b = {HUGE_VAL, 0.0, HUGE_VAL, 0.0};
+    double F_lo = 0.0, F_hi = 0.0, dF_lo = 0.0, dF_hi = 0.0; /* sums, slopes in ln V */
     for (size_t i = 0; i < c->n; ++i) {
-        const double ux = c->w[i].u_max * V / (c->veh->omega0_rad_s * c->w[i].r);
-        const double gap = c->hi[i] - (1.0 - ux);
-        if (gap < m) {
-            m = gap;
-            *dm = c->dhi[i] + ux;
+        if (low) {
+            const double ux = c->w[i].u_max * V / (c->veh->omega0_rad_s * c->w[i].r);
+            if (c->hi[i] - (1.0 - ux) < b.m_low) {
+                b.m_low = c->hi[i] - (1.0 - ux);
+                b.d_low = c->dhi[i] + ux;
+            }
         }
-        double dF;
-        F_lo += opt_force(c, i, c->lo[i], &dF);
-        dF_lo += dF * c->dlo[i];
+        if (high) {
+            const double L0 = skid ? c->w[i].lo0 : fmax(c->w[i].lo0, 0.0);
+            if (c->hi[i] - L0 < b.m_high) {
+                b.m_high = c->hi[i] - L0;
+                b.d_high = c->dhi[i];
+            }
+        }
+        if (low) {
+            F_lo += c->F_lo[i] = opt_force(c, i, c->lo[i], &c->dF_lo[i]);
+            dF_lo += c->dF_lo[i] * c->dlo[i];
+        }
+        if (high) {
+            F_hi += c->F_hi[i] = opt_force(c, i, c->hi[i], &c->dF_hi[i]);
+            dF_hi += c->dF_hi[i] * c->dhi[i];
+        }
     }
-    const double force_gap = (c->veh->F_sum_N - F_lo) / c->scale_N;
-    if (force_gap < m) {
-        m = force_gap;
-        *dm = -dF_lo / c->scale_N;
+    c->forces_ready = low && high; /* the inner solve at these bounds reuses them */
+    if (low && (c->veh->F_sum_N - F_lo) / c->scale_N < b.m_low) {
+        b.m_low = (c->veh->F_sum_N - F_lo) / c->scale_N;
+        b.d_low = -dF_lo / c->scale_N;
     }
-    return m;
+    if (high && (F_hi - c->veh->F_sum_N) / c->scale_N < b.m_high) {
+        b.m_high = (F_hi - c->veh->F_sum_N) / c->scale_N;
+        b.d_high = dF_hi / c->scale_N;
+    }
+    return b;
 }
 
-/* Margin of the upper-type conditions (>= 0 where they hold, below a speed): the smallest of the
- * slip gaps hi_i - lo0_i and (sum F(hi) - F_sum) / sum mu R_z; its slope in ln V into *dm. */
-static double margin_high(opt_ctx *c, double V, int skid, double *dm)
-{
-    opt_bounds_at_speed(c, V, skid);
-    double F_hi = 0.0, dF_hi = 0.0, m = HUGE_VAL;
-    for (size_t i = 0; i < c->n; ++i) {
-        const double L0 = skid ? c->w[i].lo0 : fmax(c->w[i].lo0, 0.0);
-        if (c->hi[i] - L0 < m) {
-            m = c->hi[i] - L0;
-            *dm = c->dhi[i];
-        }
-        double dF;
-        F_hi += opt_force(c, i, c->hi[i], &dF);
-        dF_hi += dF * c->dhi[i];
-    }
-    const double force_gap = (F_hi - c->veh->F_sum_N) / c->scale_N;
-    if (force_gap < m) {
-        m = force_gap;
-        *dm = dF_hi / c->scale_N;
-    }
-    return m;
-}
-
+/* One of the margins (upper: the upper-type one) and its slope into *dm. */
 static double margin(opt_ctx *c, double V, int skid, int upper, double *dm)
 {
-    return upper ? margin_high(c, V, skid, dm) : margin_low(c, V, skid, dm);
+    const box_margins b = margins_at(c, V, skid, !upper, upper);
+    *dm = upper ? b.d_high : b.d_low;
+    return upper ? b.m_high : b.m_low;
 }
 
 /* A margin as a value for the root stepper: holding (m >= 0) is negative, never zero. */
@@ -195,34 +202,8 @@ double opt_switch_speed(opt_ctx *c, int upper, int skid, double V_a, double V_b)
 
 int opt_speed_side(opt_ctx *c, double V, int skid, double *margin)
 {
-    opt_bounds_at_speed(c, V, skid);
-    double F_lo = 0.0, F_hi = 0.0, m_low = HUGE_VAL, m_high = HUGE_VAL;
-    double dF_lo = 0.0, dF_hi = 0.0, d_low = 0.0, d_high = 0.0; /* slopes in ln V */
-    for (size_t i = 0; i < c->n; ++i) {
-        const double ux = c->w[i].u_max * V / (c->veh->omega0_rad_s * c->w[i].r);
-        const double L0 = skid ? c->w[i].lo0 : fmax(c->w[i].lo0, 0.0);
-        if (c->hi[i] - (1.0 - ux) < m_low) {
-            m_low = c->hi[i] - (1.0 - ux);
-            d_low = c->dhi[i] + ux;
-        }
-        if (c->hi[i] - L0 < m_high) {
-            m_high = c->hi[i] - L0;
-            d_high = c->dhi[i];
-        }
-        F_lo += c->F_lo[i] = opt_force(c, i, c->lo[i], &c->dF_lo[i]);
-        F_hi += c->F_hi[i] = opt_force(c, i, c->hi[i], &c->dF_hi[i]);
-        dF_lo += c->dF_lo[i] * c->dlo[i];
-        dF_hi += c->dF_hi[i] * c->dhi[i];
-    }
-    c->forces_ready = 1; /* the inner solve at these bounds reuses them */
-    if ((c->veh->F_sum_N - F_lo) / c->scale_N < m_low) {
-        m_low = (c->veh->F_sum_N - F_lo) / c->scale_N;
-        d_low = -dF_lo / c->scale_N;
-    }
-    if ((F_hi - c->veh->F_sum_N) / c->scale_N < m_high) {
-        m_high = (F_hi - c->veh->F_sum_N) / c->scale_N;
-        d_high = dF_hi / c->scale_N;
-    }
+    const box_margins b = margins_at(c, V, skid, 1, 1);
+    const double m_low = b.m_low, m_high = b.m_high, d_low = b.d_low, d_high = b.d_high;
     if (m_high < 0.0 && m_low < 0.0) { /* both fail: V < V_low and V > V_high, none fits */
         *margin = fmin(m_low, m_high);
         c->side_slope = 0.0;
@@ -255,13 +236,13 @@ vds_status opt_speed_interval(opt_ctx *c, double V_top, int skid, double *V_low,
     }
     const double V_big = fmin(V_top, 1e6 * V_ref);
     double dm;
-    if (!(V_big > V_small) || margin_high(c, V_small, skid, &dm) < 0.0)
+    if (!(V_big > V_small) || margin(c, V_small, skid, 1, &dm) < 0.0)
         return VDS_INFEASIBLE;
-    *V_high = margin_high(c, V_big, skid, &dm) >= 0.0 ? V_big
-                                                       : opt_switch_speed(c, 1, skid, V_small, V_big);
-    if (margin_low(c, *V_high, skid, &dm) < 0.0)
+    *V_high = margin(c, V_big, skid, 1, &dm) >= 0.0 ? V_big
+                                                    : opt_switch_speed(c, 1, skid, V_small, V_big);
+    if (margin(c, *V_high, skid, 0, &dm) < 0.0)
         return VDS_INFEASIBLE;
-    *V_low = margin_low(c, V_small, skid, &dm) >= 0.0
+    *V_low = margin(c, V_small, skid, 0, &dm) >= 0.0
                  ? V_small
                  : opt_switch_speed(c, 0, skid, V_small, *V_high);
     return *V_low <= *V_high ? VDS_OK : VDS_INFEASIBLE;

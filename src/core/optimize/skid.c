@@ -523,6 +523,16 @@ static double falling_point(global_ctx *g, double s_j, double *F_j, double *O, d
     return lambda;
 }
 
+/* The point s_j of the falling wheel just evaluated by falling_point (the others' slips in g->s,
+ * multiplier lambda, force sum T) as a candidate, if it meets the force balance. */
+static void balanced_candidate(global_ctx *g, double s_j, double lambda, double T)
+{
+    if (fabs(T - g->F_sum) <= g->ftol) {
+        g->s[g->j] = s_j;
+        candidate(g, lambda, 1);
+    }
+}
+
 static void falling_candidate(global_ctx *g, double s_j)
 {
     double F_j, O;
@@ -570,15 +580,11 @@ static void solve_falling(global_ctx *g, const piece *fp)
     /* a point of the piece that meets the force balance is a candidate (monotone costs: every
      * such point evaluated, once; power: the ends of the intervals taken whole, below) */
     const double lam_x = falling_point(g, w.x, &w.Fx, &w.Ox, &w.Px);
-    if (monotone && fabs(w.Fx + w.Ox - c0) <= tol) {
-        g->s[j] = w.x;
-        candidate(g, lam_x, 1);
-    }
+    if (monotone)
+        balanced_candidate(g, w.x, lam_x, w.Fx + w.Ox);
     const double lam_y = falling_point(g, w.y, &w.Fy, &w.Oy, &w.Py);
-    if (monotone && fabs(w.Fy + w.Oy - c0) <= tol) {
-        g->s[j] = w.y;
-        candidate(g, lam_y, 1);
-    }
+    if (monotone)
+        balanced_candidate(g, w.y, lam_y, w.Fy + w.Oy);
     st[top++] = w;
     int examined = 0;
     for (; top > 0 && examined < SKID_BB_INTERVALS; ++examined) {
@@ -616,10 +622,8 @@ static void solve_falling(global_ctx *g, const piece *fp)
         bb_interval left = {v.x, m, v.Fx, 0, v.Ox, 0, v.Px, 0};
         bb_interval right = {m, v.y, 0, v.Fy, 0, v.Oy, 0, v.Py};
         const double lam_m = falling_point(g, m, &left.Fy, &left.Oy, &left.Py);
-        if (monotone && fabs(left.Fy + left.Oy - c0) <= tol) {
-            g->s[j] = m;
-            candidate(g, lam_m, 1);
-        }
+        if (monotone)
+            balanced_candidate(g, m, lam_m, left.Fy + left.Oy);
         right.Fx = left.Fy;
         right.Ox = left.Oy;
         right.Px = left.Py;

@@ -37,6 +37,21 @@ static void normalize(const vds_vehicle *v, const vds_opt_problem *p, double *u)
         u[i] *= c;
 }
 
+/* NLopt's starts: count of them appended to starts (ns already there, n ratios each): u_fd on
+ * every wheel, then u_fd times a random factor in [0.8, 1.25] per wheel, each normalized to the
+ * budget. Returns the new number of starts. */
+static int add_random_starts(const vds_vehicle *v, const vds_opt_problem *p, uint64_t *rng,
+                             double *starts, int ns, int count)
+{
+    const size_t n = v->n;
+    for (int k = 0; k < count; ++k, ++ns) {
+        for (size_t i = 0; i < n; ++i)
+            starts[(size_t)ns * n + i] = v->u_fd * (k == 0 ? 1.0 : test_uniform(rng, 0.8, 1.25));
+        normalize(v, p, starts + (size_t)ns * n);
+    }
+    return ns;
+}
+
 static void table2_from_the_optimizer(void **state)
 {
     (void)state;
@@ -162,11 +177,7 @@ static void random_instances_against_nlopt(void **state)
             normalize(&v, &p, starts + (size_t)ns * n);
             ++ns;
         }
-        for (int k = 0; k < 3; ++k, ++ns) {
-            for (size_t i = 0; i < n; ++i)
-                starts[(size_t)ns * n + i] = v.u_fd * (k == 0 ? 1.0 : test_uniform(&rng, 0.8, 1.25));
-            normalize(&v, &p, starts + (size_t)ns * n);
-        }
+        ns = add_random_starts(&v, &p, &rng, starts, ns, 3);
         const ref_result ref = ref_optimize(&v, &p, starts, ns, 1e-11, 1e-15, 3000);
         if (st != VDS_OK) {
             if (ref.ok && getenv("VDS_DEBUG_DUMP")) { /* the instance, to replay it */
@@ -299,11 +310,7 @@ static void large_instances_against_nlopt(void **state)
             memcpy(starts, r.state.u, n * sizeof(double));
             ++ns;
         }
-        for (int k = 0; k < 2; ++k, ++ns) {
-            for (size_t i = 0; i < n; ++i)
-                starts[(size_t)ns * n + i] = v.u_fd * (k == 0 ? 1.0 : test_uniform(&rng, 0.8, 1.25));
-            normalize(&v, &p, starts + (size_t)ns * n);
-        }
+        ns = add_random_starts(&v, &p, &rng, starts, ns, 2);
         const ref_result ref = ref_optimize(&v, &p, starts, ns, 1e-11, 1e-15, 3000);
         if (st != VDS_OK) {
             if (ref.ok)

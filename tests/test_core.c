@@ -42,10 +42,10 @@ static void roots_find_known_roots_with_every_method(void **state)
                                   {"e^x - 2", -5.0, 5.0, 4.0, 0.6931471805599453},
                                   {"0.01 - sqrt(1 - x)", 0.0, 1.0, 0.5, 0.9999}};
     const vds_root_method methods[] = {VDS_ROOT_NEWTON, VDS_ROOT_ILLINOIS, VDS_ROOT_BISECTION,
-                                       VDS_ROOT_NEWTON_ILLINOIS};
-    int evaluations[5][4];
+                                       VDS_ROOT_NEWTON_ILLINOIS, VDS_ROOT_NEWTON_MONOTONE};
+    int evaluations[5][5];
     for (size_t k = 0; k < 5; ++k)
-        for (size_t m = 0; m < 4; ++m) {
+        for (size_t m = 0; m < 5; ++m) {
             double df;
             vds_root_opts o = vds_root_opts_default();
             o.tol_x_abs = 1e-13;
@@ -69,7 +69,8 @@ static void roots_find_known_roots_with_every_method(void **state)
             const double bound = methods[m] == VDS_ROOT_ILLINOIS ? 4.0 * halvings
                                  : methods[m] == VDS_ROOT_NEWTON ? 2.0 * halvings + 2.0
                                  : methods[m] == VDS_ROOT_NEWTON_ILLINOIS ? 6.0 * halvings + 2.0
-                                                                         : halvings + 1.0;
+                                 : methods[m] == VDS_ROOT_NEWTON_MONOTONE ? 9.0 * halvings + 2.0
+                                                                          : halvings + 1.0;
             if (!((double)r.iter <= bound))
                 fail_msg("%s, method %zu: %d evaluations > bound %.0f", probs[k].name, m, r.iter,
                          bound);
@@ -80,6 +81,27 @@ static void roots_find_known_roots_with_every_method(void **state)
     printf("square-root edge: NEWTON %d, NEWTON_ILLINOIS %d evaluations\n", evaluations[4][0],
            evaluations[4][3]);
     assert_true(evaluations[4][3] < evaluations[4][0]);
+
+    /* a concave rising function from its lower end, its bracket's other end far: ln x on
+     * [0.01, 1000] from 0.01. Newton's steps rise monotonically to the root and grow at first,
+     * so NEWTON's halving rule bisects toward 1000; NEWTON_MONOTONE takes them */
+    int concave[2];
+    for (int m = 0; m < 2; ++m) {
+        vds_root_opts o = vds_root_opts_default();
+        o.tol_x_abs = 1e-13;
+        vds_root r;
+        vds_root_set(&r, m ? VDS_ROOT_NEWTON_MONOTONE : VDS_ROOT_NEWTON, 0.01, log(0.01), 1000.0,
+                     log(1000.0), &o);
+        double x = 0.01;
+        while (vds_root_take(&r, x, log(x), 1.0 / x), vds_root_test(&r) == VDS_ROOT_CONTINUE)
+            x = vds_root_next(&r);
+        assert_int_equal(vds_root_test(&r), VDS_ROOT_CONVERGED);
+        assert_close(vds_root_x(&r), 1.0, 1e-12);
+        concave[m] = r.iter;
+    }
+    printf("ln x from 0.01 in [0.01, 1000]: NEWTON %d, NEWTON_MONOTONE %d evaluations\n",
+           concave[0], concave[1]);
+    assert_true(concave[1] < concave[0]);
 }
 
 static void roots_report_the_cap(void **state)

@@ -35,9 +35,14 @@ void vds_root_set(vds_root *r, vds_root_method method, double a, double fa, doub
     r->step = r->step_old = fabs(b - a);
     r->side = 0;
     r->fallbacks = 0;
+    r->slow = 0;
     r->iter = 0;
     r->have_x = 0;
 }
+
+/* NEWTON_MONOTONE: Newton steps in a row that do not halve the step before them, before a
+ * bisection (on a concave or convex stretch such steps still approach the root) */
+#define ROOT_SLOW_STEPS 8
 
 static double tol_x(const vds_root *r, double x)
 {
@@ -50,8 +55,12 @@ static double newton_step(const vds_root *r)
     if (!r->have_x || !(r->dfx != 0.0) || !isfinite(r->dfx))
         return NAN;
     const double xn = r->x - r->fx / r->dfx;
-    /* not when the step leaves the bracket or does not halve the step before last */
-    if (!(xn > r->a && xn < r->b) || 2.0 * fabs(xn - r->x) > r->step_old)
+    /* not when the step leaves the bracket or does not halve the step before last (MONOTONE:
+     * not as the ROOT_SLOW_STEPS + 1st such step in a row) */
+    if (!(xn > r->a && xn < r->b))
+        return NAN;
+    if (2.0 * fabs(xn - r->x) > r->step_old &&
+        (r->method != VDS_ROOT_NEWTON_MONOTONE || r->slow >= ROOT_SLOW_STEPS))
         return NAN;
     return xn;
 }
@@ -75,6 +84,7 @@ void vds_root_take(vds_root *r, double x, double f, double df)
     if (r->have_x) {
         r->step_old = r->step;
         r->step = fabs(x - r->x);
+        r->slow = 2.0 * r->step > r->step_old ? r->slow + 1 : 0;
     }
     r->x = x;
     r->fx = f;
@@ -87,14 +97,16 @@ void vds_root_take(vds_root *r, double x, double f, double df)
     if (neg == (r->fa < 0.0) && x >= r->a && x <= r->b) {
         r->a = x;
         r->fa = f;
-        if (r->method != VDS_ROOT_NEWTON && r->method != VDS_ROOT_BISECTION && r->side == -1 &&
+        if (r->method != VDS_ROOT_NEWTON && r->method != VDS_ROOT_NEWTON_MONOTONE &&
+            r->method != VDS_ROOT_BISECTION && r->side == -1 &&
             isfinite(r->fb))
             r->fb *= 0.5; /* the same end twice: halve the other's weight (Illinois) */
         r->side = -1;
     } else if (x >= r->a && x <= r->b) {
         r->b = x;
         r->fb = f;
-        if (r->method != VDS_ROOT_NEWTON && r->method != VDS_ROOT_BISECTION && r->side == 1 &&
+        if (r->method != VDS_ROOT_NEWTON && r->method != VDS_ROOT_NEWTON_MONOTONE &&
+            r->method != VDS_ROOT_BISECTION && r->side == 1 &&
             isfinite(r->fa))
             r->fa *= 0.5;
         r->side = 1;
@@ -113,7 +125,8 @@ vds_root_outcome vds_root_test(const vds_root *r)
     const double mid = 0.5 * (r->a + r->b);
     if (!(mid > r->a && mid < r->b))
         return VDS_ROOT_CONVERGED; /* no double left between the ends: as close as it gets */
-    if ((r->method == VDS_ROOT_NEWTON || r->method == VDS_ROOT_NEWTON_ILLINOIS) &&
+    if ((r->method == VDS_ROOT_NEWTON || r->method == VDS_ROOT_NEWTON_ILLINOIS ||
+         r->method == VDS_ROOT_NEWTON_MONOTONE) &&
         r->dfx != 0.0 && isfinite(r->dfx) && fabs(r->fx / r->dfx) <= tol)
         return VDS_ROOT_CONVERGED; /* the next Newton step is below the tolerance (or one ulp) */
     if (r->iter >= r->opts.max_iter)
@@ -125,7 +138,8 @@ double vds_root_next(const vds_root *r)
 {
     const double mid = 0.5 * (r->a + r->b);
     switch (r->method) {
-    case VDS_ROOT_NEWTON: {
+    case VDS_ROOT_NEWTON:
+    case VDS_ROOT_NEWTON_MONOTONE: {
         const double xn = newton_step(r);
         return isnan(xn) ? mid : xn; /* bisect where the Newton step is not safe */
     }

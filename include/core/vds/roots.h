@@ -30,6 +30,15 @@
  *                       fallback (for a function whose slope grows steeply toward one end, such
  *                       as a square-root edge, where Newton steps overshoot the bracket and
  *                       bisection alone converges only linearly);
+ *   VDS_ROOT_NEWTON_MONOTONE  Newton where VDS_ROOT_NEWTON would take its step, and also where
+ *                       its step does not halve the step before last, up to 8 such steps in a
+ *                       row (the next is a bisection); a step leaving the bracket is a
+ *                       bisection. For a function convex or concave on the bracket, where
+ *                       Newton's iterates approach the root from one side (after at most one
+ *                       step past it) with steps that can shrink slowly, or grow, while the
+ *                       slope changes: there the halving rule bisects toward a far end
+ *                       (measured: a multiplier search on a segment 59 wide at n = 16 took 12
+ *                       evaluations where these steps take 7);
  *   VDS_ROOT_BISECTION  the middle of the bracket.
  * Which end a point replaces is decided by the sign of its value: a value < 0 replaces the end
  * whose value is < 0. Callers that classify points otherwise (for example "feasible" against
@@ -45,7 +54,8 @@
  * a bracket of width W reaches width tol_x in at most 2 log2(W / tol_x) (Newton) or
  * 4 log2(W / tol_x) (Illinois) evaluations (docs/optimizer.md, "Bounds on the work"); with
  * NEWTON_ILLINOIS every fourth fallback is a bisection and each Newton step is at most half the
- * step before last (tests/test_core.c holds it to 6 log2(W / tol_x) + 2 evaluations on its
+ * step before last; with NEWTON_MONOTONE at least every ninth step halves the one before it or
+ * is a bisection (the test holds it to 9 log2(W / tol_x) + 2) (tests/test_core.c holds it to 6 log2(W / tol_x) + 2 evaluations on its
  * problems; the cap max_iter is the guarantee).
  *
  * Real-time core: libm only, no allocation, no global state.
@@ -61,7 +71,8 @@ typedef enum {
     VDS_ROOT_NEWTON = 0,
     VDS_ROOT_ILLINOIS = 1,
     VDS_ROOT_BISECTION = 2,
-    VDS_ROOT_NEWTON_ILLINOIS = 3
+    VDS_ROOT_NEWTON_ILLINOIS = 3,
+    VDS_ROOT_NEWTON_MONOTONE = 4
 } vds_root_method;
 
 /** Stopping rules of a solve. */
@@ -91,6 +102,7 @@ typedef struct {
     double step, step_old; /**< the last two step lengths (Newton safeguard) */
     int side;              /**< Illinois: which end was replaced last (-1 a, +1 b, 0 none) */
     int fallbacks;         /**< NEWTON_ILLINOIS: points taken that were not Newton steps */
+    int slow;              /**< steps in a row that did not halve the step before them */
     int iter;              /**< evaluations taken */
     int have_x;            /**< 1 once a point was taken */
 } vds_root;

@@ -76,6 +76,13 @@ double opt_force(opt_ctx *c, size_t i, double s, double *dF)
     return c->F_s[i];
 }
 
+void opt_force_set(opt_ctx *c, size_t i, double s, double F, double dF)
+{
+    c->s_F[i] = s;
+    c->F_s[i] = F;
+    c->dF_s[i] = dF;
+}
+
 double opt_ln_m(opt_ctx *c, size_t i, double s, double *dlnm)
 {
     const opt_wheel *w = &c->w[i];

@@ -375,19 +375,49 @@ static int joint_newton(opt_ctx *c, double mu, jn_start start)
     return 1;
 }
 
+/* Bounds on G at a multiplier mu without a slip solve: a wheel is at its upper bound where
+ * mu >= L_hi, at its lower one where mu <= L_lo, and in between its force lies between the two
+ * (F rises with s); returns -1 where the upper bound proves G < 0, +1 where the lower bound
+ * proves G >= 0, 0 where they do not decide. */
+static int force_gap_sign(const opt_ctx *c, double mu)
+{
+    double G_low = -c->veh->F_sum_N, G_up = -c->veh->F_sum_N;
+    for (size_t i = 0; i < c->n; ++i) {
+        G_low += mu >= c->L_hi[i] ? c->F_hi[i] : c->F_lo[i];
+        G_up += mu <= c->L_lo[i] ? c->F_lo[i] : c->F_hi[i];
+    }
+    return G_up < 0.0 ? -1 : G_low >= 0.0 ? 1 : 0;
+}
+
 /* The safeguarded method: safeguarded Newton in mu on G, which is monotone (bisection where a
  * step is not safe). From a warm mu inside [mu_a, mu_b] directly; otherwise first the
- * breakpoint segment where G changes sign, by bisection over the sorted breakpoints (whose
- * evaluations at far breakpoints are slow slip solves), then Newton on it. */
-static vds_status bracketed_solve(opt_ctx *c, double mu_a, double mu_b)
+ * breakpoint segment where G changes sign, by bisection over the sorted breakpoints, each
+ * decided by force_gap_sign's bounds where they can (no work) and else by an evaluation of G
+ * (slow slip solves at far breakpoints: measured, up to about 390 law evaluations at n = 16),
+ * then Newton on it from its evaluated lower end. */
+static vds_status bracketed_solve(opt_ctx *c, double mu_a, double G_a, double mu_b, double G_b)
 {
     breakpoint bp[2 * VDS_MAX_WHEELS];
     const int warm_mu = c->have_mu && c->mu > mu_a && c->mu < mu_b;
     const size_t m = warm_mu ? 0 : sorted_breakpoints(c, bp);
-    double dG, G_a = -1.0, G_b = 1.0, dG_a = 0.0;
+    double dG, dG_a = 0.0;
     size_t lo = 0, hi = m; /* G(bp[lo-1]) < 0 <= G(bp[hi]) in index terms, lo..hi-1 unknown */
+    int a_evaluated = 0;
     while (lo < hi) {
         const size_t mid = lo + (hi - lo) / 2;
+        const int sign = force_gap_sign(c, bp[mid].L);
+        if (sign != 0) {
+            if (sign < 0) {
+                mu_a = bp[mid].L;
+                a_evaluated = 0;
+                lo = mid + 1;
+            } else {
+                mu_b = bp[mid].L;
+                G_b = 1.0; /* the sign is all the bracket needs of the upper end */
+                hi = mid;
+            }
+            continue;
+        }
         const double G = force_gap(c, bp[mid].L, &dG);
         if (G == 0.0) {
             c->mu = bp[mid].L;
@@ -398,6 +428,7 @@ static vds_status bracketed_solve(opt_ctx *c, double mu_a, double mu_b)
             mu_a = bp[mid].L;
             G_a = G;
             dG_a = dG;
+            a_evaluated = 1;
             lo = mid + 1;
         } else {
             mu_b = bp[mid].L;
@@ -405,11 +436,16 @@ static vds_status bracketed_solve(opt_ctx *c, double mu_a, double mu_b)
             hi = mid;
         }
     }
+    if (!warm_mu && !a_evaluated) { /* G < 0 there by the bounds: its value for Newton's start */
+        G_a = force_gap(c, mu_a, &dG_a);
+        if (!(G_a < 0.0)) /* rounding of the bounds' sums: the root is at mu_a */
+            G_a = -1e-300;
+    }
     vds_root_opts o = c->roots;
     o.tol_x_abs = c->p->tol_rel;
     o.tol_f = c->ftol_N;
     vds_root r;
-    vds_root_set(&r, VDS_ROOT_NEWTON, mu_a, G_a, mu_b, G_b, &o);
+    vds_root_set(&r, warm_mu ? VDS_ROOT_NEWTON : VDS_ROOT_NEWTON_MONOTONE, mu_a, G_a, mu_b, G_b, &o);
     /* the start: the warm mu when it is inside (its bracket may hold breakpoints: the
      * safeguard handles the kinks), else the lower end found by the binary search, which is
      * evaluated: between two neighbouring breakpoints every free wheel stays free and G is
@@ -481,9 +517,13 @@ vds_status opt_kkt_inner(opt_ctx *c)
     }
     if (F_sum < F_lo - c->ftol_N || F_sum > F_hi + c->ftol_N)
         return VDS_INFEASIBLE;
-    if (F_sum <= F_lo || F_sum >= F_hi) { /* every wheel at one of its bounds */
-        const int low = F_sum <= F_lo;
-        c->unique_mu = 0;
+    if (F_sum <= F_lo + c->ftol_N || F_sum >= F_hi - c->ftol_N) {
+        /* every wheel at one of its bounds meets the force balance to its tolerance: the KKT
+         * point, its multiplier the end of the breakpoints (unique unless the balance is exact
+         * there). A search for the root next to that end bisected toward it: about 40
+         * evaluations of G (measured at n = 2 and 16) */
+        const int low = F_sum <= F_lo + c->ftol_N;
+        c->unique_mu = !(F_sum <= F_lo || F_sum >= F_hi);
         for (size_t i = 0; i < c->n; ++i)
             c->s[i] = low ? c->lo[i] : c->hi[i];
         c->mu = low ? mu_a : mu_b;
@@ -497,7 +537,8 @@ vds_status opt_kkt_inner(opt_ctx *c)
     const double mu0 = c->have_mu && c->mu > mu_a && c->mu < mu_b ? c->mu : cold_mu(c);
     if (joint_newton(c, mu0, JN_INFORMED))
         return VDS_OK;
-    return bracketed_solve(c, mu_a, mu_b);
+    /* at mu_a every wheel is at its lower bound, at mu_b at its upper one */
+    return bracketed_solve(c, mu_a, F_lo - F_sum, mu_b, F_hi - F_sum);
 }
 
 /* Do the V-dependent bounds hold at the V-free solution (c->s, V)? */
@@ -570,12 +611,17 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
     for (int k = 0;; ++k) {
         /* a Newton step from a point over the budget (aimed 20 % beyond the root, so that it
          * lands below it), or on the upper-type margin from a point too fast for the bounds
-         * (aimed 10 % beyond its root, inside the box), else the next factor of the list */
+         * (aimed 10 % beyond its root, inside the box), else the next factor of the list. A
+         * step on psi that would divide V by more than 1 / OUTER_FACTOR_MIN is not taken (psi's
+         * tangent far from the root); one on the margin is cut to that factor: the margin's
+         * tangent overshoots into the box, and the list's factors near 1 would creep toward it
+         * (measured at n = 16, none: 4 probes of 16 power-cap solves each, then this factor) */
         double newton =
             k > 0 && hi_side == 0 && d_hi > 0.0 ? exp(-(1.0 + OUTER_PSI_AIM) * f_hi / d_hi) : 0.0;
         if (k > 0 && hi_side > 0 && c->side_slope < 0.0) /* f_hi = 1 - margin, margin < 0 */
-            newton = exp(-(1.0 + OUTER_MARGIN_AIM) * (1.0 - f_hi) / c->side_slope);
-        V_lo = k == 0 ? V_top : newton > 0.2 ? V_hi * newton : k < 6 ? V_top * steps[k] : V_lo * 0.1;
+            newton = fmax(exp(-(1.0 + OUTER_MARGIN_AIM) * (1.0 - f_hi) / c->side_slope),
+                          OUTER_FACTOR_MIN);
+        V_lo = k == 0 ? V_top : newton >= OUTER_FACTOR_MIN ? V_hi * newton : k < 6 ? V_top * steps[k] : V_lo * 0.1;
         if (!(V_lo < V_hi) && k > 0)
             V_lo = V_hi * steps[k < 6 ? k : 5];
         if (V_lo < V_small)
@@ -656,10 +702,19 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
         if (edge && (r.a * r.a - r.b * r.b <= tol_t ||
                      (r.dfx != 0.0 && 2.0 * fabs(r.x * r.fx / r.dfx) <= tol_t)))
             break; /* bracketed, or the next Newton step is, within tol_t in ln V */
-        const double x = vds_root_next(&r);
+        const double x = vds_root_next(&r), f_before = r.fx;
+        const int newton = r.have_x && r.dfx != 0.0 && x == r.x - r.fx / r.dfx;
         double slope;
         const double f = probe(c, exp(outer_t(edge, t_h, x)), &fits, &slope);
         vds_root_take(&r, x, f, edge ? -2.0 * x * slope : slope);
+        /* psi at the inner solves' noise: a Newton step aimed at psi's root that left psi, small
+         * and of the same sign, more than half as large (a smooth psi that close to its root
+         * falls quadratically). Near the root psi carries the inner solve's tolerances (up to
+         * about 1.4e-10, measured at n = 16, where the search then took 4-5 more probes): the
+         * step down below ends it */
+        if (newton && fabs(f) <= OPT_PSI_NOISE && (f > 0.0) == (f_before > 0.0) &&
+            fabs(f) > 0.5 * fabs(f_before))
+            break;
     }
     if (vds_root_test(&r) == VDS_ROOT_CAP)
         c->capped = 1;

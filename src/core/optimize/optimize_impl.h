@@ -33,8 +33,10 @@
 #define OPT_EDGE_STEPS 60          /* steps inside the rounding edge of a speed interval */
 #define OPT_BUDGET_TOL 1e-12       /* the budget met to this relative accuracy ends the V search */
 #define OPT_SPEED_TOL 1e-13        /* or the speed bracketed to this in ln V (also the switches') */
+#define OPT_PSI_NOISE 1e-8         /* psi this small may be the inner solves' noise (kkt.c) */
 #define OUTER_PSI_AIM 0.2          /* the outer search's Newton steps on psi aim this far beyond */
 #define OUTER_MARGIN_AIM 0.1       /* the root, and on the bounds' margin this far into the box */
+#define OUTER_FACTOR_MIN 0.2       /* the smallest factor on V of those Newton steps (see kkt.c) */
 
 /* Per-wheel constants of the exponential law (Eq. 25) and of the problem, once per call. */
 typedef struct {
@@ -100,6 +102,8 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p);
 /* F_i(s) [N] and dF_i/ds into *dF (if not NULL): one transcendental call, none at s = 0 or
  * at the wheel's last slip (cached). Any sign of s. */
 double opt_force(opt_ctx *c, size_t i, double s, double *dF);
+/* Stores F(s) = F and F'(s) = dF, computed otherwise, as wheel i's last evaluation. */
+void opt_force_set(opt_ctx *c, size_t i, double s, double F, double dF);
 /* ln m_i(s) for s >= 0 and d ln m_i / ds (if not NULL), for the cost of c. */
 double opt_ln_m(opt_ctx *c, size_t i, double s, double *dlnm);
 /* phi_i(s), any sign of s. */

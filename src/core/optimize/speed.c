@@ -36,7 +36,7 @@ static double slip_at_power(opt_ctx *c, size_t i, double V, double s_cap)
             return 0.0;
         }
         double dF;
-        const double g = opt_force(c, i, s, &dF) - Q * (1.0 - s), step = -g / (dF + Q);
+        const double F = opt_force(c, i, s, &dF), g = F - Q * (1.0 - s), step = -g / (dF + Q);
         if (!(g < 0.0)) { /* right of the root (or on it): a step to its left, at least a few
                              ulps (at the root, rounding can leave g >= 0 with a tiny step) */
             if (g == 0.0)
@@ -51,6 +51,20 @@ static double slip_at_power(opt_ctx *c, size_t i, double V, double s_cap)
          * far from the root the steps may grow, as g' falls) */
         if (fabs(step) <= c->p->tol_rel * s || (fabs(step) > 0.5 * last && fabs(step) <= 1e-8 * s))
             break;
+        /* the step's own point without an evaluation when its error is within the tolerance:
+         * from the left of the root, root - (s + h) = k F'(xi) (root - s)^2 / (2 (F'(s) + Q))
+         * <= 0.8 k h^2 for k h <= 0.1 (F'' = -k F', F' falls with s); its force and slope by
+         * Taylor's series from s (the next terms, (k h)^3 / 6 relative, are below rounding),
+         * accepted where the limit still holds there in these values */
+        const double h = step, k = c->w[i].k;
+        if (k * h <= 0.1 && k * h * h <= c->p->tol_rel * (s + h)) {
+            const double F_h = F + dF * h * (1.0 - 0.5 * k * h + k * k * h * h / 6.0);
+            if (F_h - Q * (1.0 - (s + h)) < 0.0) {
+                opt_force_set(c, i, s + h, F_h, dF * (1.0 - k * h + 0.5 * k * k * h * h));
+                s += h;
+                break;
+            }
+        }
         last = fabs(step);
         s += step;
     }
@@ -102,16 +116,31 @@ void opt_bounds_at_speed(opt_ctx *c, double V, int skid)
  * set when both were. */
 typedef struct {
     double m_low, d_low, m_high, d_high;
+    double t_low, t_high; /* the nearest zero of a term's tangent, in ln V from V (see below) */
 } box_margins;
+
+/* A margin is the smallest of its terms, all falling (upper-type) or all rising (lower-type)
+ * in ln V, so its switch is the first zero of a term: the nearest zero of the terms' tangents
+ * (*t, the smallest for falling terms, the largest for rising ones) estimates it, where the
+ * active term's tangent can aim at a zero far beyond another term's (measured at n = 16: 14
+ * margin evaluations for one switch, the Illinois fallbacks creeping by 9 % steps). */
+static void nearest_zero(double m, double dm, int falling, double *t)
+{
+    if (falling ? dm < 0.0 : dm > 0.0) {
+        const double t_m = -m / dm;
+        *t = falling ? fmin(*t, t_m) : fmax(*t, t_m);
+    }
+}
 
 static box_margins margins_at(opt_ctx *c, double V, int skid, int low, int high)
 {
     opt_bounds_at_speed(c, V, skid);
-    box_margins b = {HUGE_VAL, 0.0, HUGE_VAL, 0.0};
+    box_margins b = {HUGE_VAL, 0.0, HUGE_VAL, 0.0, -HUGE_VAL, HUGE_VAL};
     double F_lo = 0.0, F_hi = 0.0, dF_lo = 0.0, dF_hi = 0.0; /* sums, slopes in ln V */
     for (size_t i = 0; i < c->n; ++i) {
         if (low) {
             const double ux = c->w[i].u_max * V / (c->veh->omega0_rad_s * c->w[i].r);
+            nearest_zero(c->hi[i] - (1.0 - ux), c->dhi[i] + ux, 0, &b.t_low);
             if (c->hi[i] - (1.0 - ux) < b.m_low) {
                 b.m_low = c->hi[i] - (1.0 - ux);
                 b.d_low = c->dhi[i] + ux;
@@ -119,6 +148,7 @@ static box_margins margins_at(opt_ctx *c, double V, int skid, int low, int high)
         }
         if (high) {
             const double L0 = skid ? c->w[i].lo0 : fmax(c->w[i].lo0, 0.0);
+            nearest_zero(c->hi[i] - L0, c->dhi[i], 1, &b.t_high);
             if (c->hi[i] - L0 < b.m_high) {
                 b.m_high = c->hi[i] - L0;
                 b.d_high = c->dhi[i];
@@ -134,22 +164,38 @@ static box_margins margins_at(opt_ctx *c, double V, int skid, int low, int high)
         }
     }
     c->forces_ready = low && high; /* the inner solve at these bounds reuses them */
-    if (low && (c->veh->F_sum_N - F_lo) / c->scale_N < b.m_low) {
-        b.m_low = (c->veh->F_sum_N - F_lo) / c->scale_N;
-        b.d_low = -dF_lo / c->scale_N;
+    if (low) {
+        nearest_zero((c->veh->F_sum_N - F_lo) / c->scale_N, -dF_lo / c->scale_N, 0, &b.t_low);
+        if ((c->veh->F_sum_N - F_lo) / c->scale_N < b.m_low) {
+            b.m_low = (c->veh->F_sum_N - F_lo) / c->scale_N;
+            b.d_low = -dF_lo / c->scale_N;
+        }
     }
-    if (high && (F_hi - c->veh->F_sum_N) / c->scale_N < b.m_high) {
-        b.m_high = (F_hi - c->veh->F_sum_N) / c->scale_N;
-        b.d_high = dF_hi / c->scale_N;
+    if (high) {
+        nearest_zero((F_hi - c->veh->F_sum_N) / c->scale_N, dF_hi / c->scale_N, 1, &b.t_high);
+        if ((F_hi - c->veh->F_sum_N) / c->scale_N < b.m_high) {
+            b.m_high = (F_hi - c->veh->F_sum_N) / c->scale_N;
+            b.d_high = dF_hi / c->scale_N;
+        }
     }
     return b;
 }
 
-/* One of the margins (upper: the upper-type one) and its slope into *dm. */
+/* The slope that aims a Newton step on margin m (falling or rising terms) at the nearest zero
+ * t of the terms' tangents (-m / t), or the active term's slope dm where t gives none. */
+static double aiming_slope(double m, double dm, double t, int falling)
+{
+    return m != 0.0 && isfinite(t) && t != 0.0 && (m > 0.0) == (falling ? t > 0.0 : t < 0.0)
+               ? -m / t
+               : dm;
+}
+
+/* One of the margins (upper: the upper-type one) and its aiming slope into *dm. */
 static double margin(opt_ctx *c, double V, int skid, int upper, double *dm)
 {
     const box_margins b = margins_at(c, V, skid, !upper, upper);
-    *dm = upper ? b.d_high : b.d_low;
+    *dm = upper ? aiming_slope(b.m_high, b.d_high, b.t_high, 1)
+                : aiming_slope(b.m_low, b.d_low, b.t_low, 0);
     return upper ? b.m_high : b.m_low;
 }
 

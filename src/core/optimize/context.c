@@ -100,8 +100,11 @@ double opt_ln_m(opt_ctx *c, size_t i, double s, double *dlnm)
             *dlnm = 2.0 / q + w->k;
         return w->log_m0 - 2.0 * log(q) + w->k * s;
     case VDS_NORM_POWER: {
-        /* m = d(F/q)/dF = 1/q + (F/F') / q^2 = (q + R) / q^2,  R = F/F' = (e^{ks} - 1) / k */
-        const double R = expm1(w->k * s) / w->k;
+        /* m = d(F/q)/dF = 1/q + (F/F') / q^2 = (q + R) / q^2,  R = F/F' = (e^{ks} - 1) / k:
+         * from the force and slope at s when they are opt_force's last (the joint iteration,
+         * the values at the bounds and the power caps evaluate both at one slip), else one
+         * expm1 */
+        const double R = s == c->s_F[i] ? c->F_s[i] / c->dF_s[i] : expm1(w->k * s) / w->k;
         if (dlnm)
             *dlnm = w->k * R / (q + R) + 2.0 / q;
         return log((q + R) / (q * q));

@@ -687,6 +687,12 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
      * short and from above overshoot), and in x it is smooth. With
      * ln V = ln V_high - x^2 the slope in x is -2 x d psi / d ln V, and a bracket [x_a, x_b] is
      * x_a^2 - x_b^2 wide in ln V, the width the tolerance applies to. */
+    /* the steps aim at psi = -OPT_BUDGET_TOL / 2 (the value f + aim, its tolerance half
+     * OPT_BUDGET_TOL): converged there, psi is within [-OPT_BUDGET_TOL, 0] and the point fits.
+     * Aimed at psi = 0, Newton converges from above as often as from below, and a point just
+     * over the budget took one more probe below it (measured: on most of the worst problems) */
+    const double aim = 0.5 * OPT_BUDGET_TOL;
+    o.tol_f = aim;
     const int edge = hi_side != 0;
     const double t_h = log(V_hi), tol_t = o.tol_x_abs;
     if (edge) {
@@ -696,8 +702,8 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
     /* (V_lo can reach V_hi in the steps inside the edges above: then x_lo = 0, an empty bracket) */
     const double x_lo = edge ? -sqrt(fmax(t_h - log(V_lo), 0.0)) : log(V_lo);
     vds_root r;
-    vds_root_set(&r, VDS_ROOT_NEWTON_ILLINOIS, x_lo, f_lo, edge ? 0.0 : t_h, f_hi, &o);
-    vds_root_take(&r, x_lo, f_lo, edge ? -2.0 * x_lo * d_lo : d_lo);
+    vds_root_set(&r, VDS_ROOT_NEWTON_ILLINOIS, x_lo, f_lo + aim, edge ? 0.0 : t_h, f_hi + aim, &o);
+    vds_root_take(&r, x_lo, f_lo + aim, edge ? -2.0 * x_lo * d_lo : d_lo);
     while (vds_root_test(&r) == VDS_ROOT_CONTINUE && !c->box_empty) {
         if (edge && (r.a * r.a - r.b * r.b <= tol_t ||
                      (r.dfx != 0.0 && 2.0 * fabs(r.x * r.fx / r.dfx) <= tol_t)))
@@ -705,7 +711,7 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
         const double x = vds_root_next(&r), f_before = r.fx;
         const int newton = r.have_x && r.dfx != 0.0 && x == r.x - r.fx / r.dfx;
         double slope;
-        const double f = probe(c, exp(outer_t(edge, t_h, x)), &fits, &slope);
+        const double f = probe(c, exp(outer_t(edge, t_h, x)), &fits, &slope) + aim;
         vds_root_take(&r, x, f, edge ? -2.0 * x * slope : slope);
         /* psi at the inner solves' noise: a Newton step aimed at psi's root that left psi, small
          * and of the same sign, more than half as large (a smooth psi that close to its root

@@ -10,8 +10,9 @@
  *     correlation, 1 cm steps), default constraints. vds cold (no warm start) and warm (from the
  *     previous step); NLopt SLSQP with analytic gradients (tests/reference_nlopt.c) cold (from
  *     u = u_fd on the budget) and warm (from its previous step's solution), both to ftol_rel
- *     1e-12; the accuracy is max(eta_vds - eta_NLopt) (positive: vds better). Ratios: warm to
- *     warm and cold to cold.
+ *     1e-12, timed inside nlopt_optimize only (not its object's creation, nor the reference's
+ *     check of the answer: 5-17 % of the call at n = 2, under 3 % from n = 4); the accuracy is
+ *     max(eta_vds - eta_NLopt) (positive: vds better). Ratios: warm to warm and cold to cold.
  *  2. The floor: a closed-form ratio-sum reference (the multiplier and slips of the
  *     no-bound-active case, and the state at them) timed on the same instances.
  *  3. vds_evaluate (one Eq. 26 solve) on the course.
@@ -180,12 +181,12 @@ static void course_rows(size_t steps, size_t nl_steps, vds_vehicle *course, doub
             size_t m = 0;
             for (size_t k = 0; k < nl_steps && k < steps; ++k, ++m) {
                 vds_optimize(&course[k], &p, NULL, &r);
-                double t0 = now_ns();
+                /* the peer's time: inside nlopt_optimize only (its object's creation and
+                 * configuration, and the reference's check of the answer, are not counted) */
                 const ref_result c = nlopt_from(&course[k], &p, NULL);
-                t[m] = elapsed(t0);
-                t0 = now_ns();
+                t[m] = fmax(c.optimize_ns - timer_cost_ns, 0.0);
                 const ref_result w = nlopt_from(&course[k], &p, k > 0 ? prev : NULL);
-                t2[m] = elapsed(t0);
+                t2[m] = fmax(w.optimize_ns - timer_cost_ns, 0.0);
                 memcpy(prev, w.ok ? w.u : c.u, sizeof prev);
                 if (c.ok && r.status == VDS_OK)
                     gap = fmax(gap, r.state.eta_vmp - c.eta_vmp);

@@ -9,11 +9,20 @@
  * so one model evaluation (vds_evaluate) gives the objective, every constraint and every
  * gradient. The normalization is a budget (an inequality), as in vds_optimize.
  */
+#define _POSIX_C_SOURCE 200809L
 #include "reference_nlopt.h"
 
 #include <math.h>
 #include <nlopt.h>
 #include <string.h>
+#include <time.h>
+
+static double now_ns(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec * 1e9 + (double)ts.tv_nsec;
+}
 
 typedef struct {
     const vds_vehicle *veh;
@@ -191,7 +200,9 @@ ref_result ref_optimize(const vds_vehicle *veh, const vds_opt_problem *p, const 
         double x[VDS_MAX_WHEELS], f = 0.0;
         for (unsigned i = 0; i < n; ++i)
             x[i] = fmin(fmax(starts[(size_t)sidx * n + i], lb[i]), ub[i]);
+        const double t0 = now_ns();
         const nlopt_result r = nlopt_optimize(opt, x, &f);
+        best.optimize_ns += now_ns() - t0;
         nlopt_destroy(opt);
         if (r < 0)
             continue;

@@ -12,6 +12,9 @@ typedef struct {
     double u[VDS_MAX_WHEELS];
     double violation;     /* largest constraint violation of that point (relative) */
     int evaluations;      /* model evaluations, all starts */
+    double optimize_ns;   /* time inside nlopt_optimize, all starts [ns] (CLOCK_MONOTONIC): the
+                             peer's own work, without creating and configuring its object or
+                             this file's check of the answer */
 } ref_result;
 
 /* Largest relative constraint violation of ratios u for problem p (0 if feasible). */

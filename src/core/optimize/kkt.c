@@ -287,16 +287,21 @@ static int joint_newton(opt_ctx *c, double mu, jn_start start)
     }
     const int steps = OPT_JOINT_NEWTON_STEPS + 2 * (int)c->n;
     for (int it = 0; it < steps; ++it) {
-        double G = -F_sum, A = 0.0, B = 0.0, g[VDS_MAX_WHEELS], d[VDS_MAX_WHEELS],
-               dF[VDS_MAX_WHEELS], worst = 0.0;
+        /* per free wheel: g = ln m (then minus mu), its slope's inverse inv_d, F' and
+         * e = F' / (d ln m / ds), the force's rate along the linearized slip: one division */
+        double G = -F_sum, A = 0.0, B = 0.0, g[VDS_MAX_WHEELS], inv_d[VDS_MAX_WHEELS],
+               dF[VDS_MAX_WHEELS], e[VDS_MAX_WHEELS], worst = 0.0;
         for (size_t i = 0; i < c->n; ++i) {
             if (fixed[i]) {
                 G += F_fix[i];
                 continue;
             }
             G += opt_force(c, i, s[i], &dF[i]);
-            g[i] = opt_ln_m(c, i, s[i], &d[i]); /* ln m_i; minus mu below */
-            A += dF[i] / d[i]; /* d(sum F)/d(mu) along the linearized slips */
+            double d;
+            g[i] = opt_ln_m(c, i, s[i], &d); /* ln m_i; minus mu below */
+            inv_d[i] = 1.0 / d;
+            e[i] = dF[i] * inv_d[i];
+            A += e[i]; /* d(sum F)/d(mu) along the linearized slips */
         }
         if (!(A > 0.0))
             return 0; /* every wheel fixed, or a degenerate slope */
@@ -304,13 +309,13 @@ static int joint_newton(opt_ctx *c, double mu, jn_start start)
             mu = 0.0;
             for (size_t i = 0; i < c->n; ++i)
                 if (!fixed[i])
-                    mu += dF[i] / d[i] * g[i] / A;
+                    mu += e[i] * g[i] / A;
         }
         for (size_t i = 0; i < c->n; ++i) {
             if (fixed[i])
                 continue;
             g[i] -= mu;
-            B += dF[i] * g[i] / d[i];
+            B += e[i] * g[i];
             worst = fmax(worst, fabs(g[i]));
         }
         if (fabs(G) <= c->ftol_N && worst <= g_tol * (1.0 + fabs(mu))) {
@@ -332,11 +337,11 @@ static int joint_newton(opt_ctx *c, double mu, jn_start start)
         for (size_t i = 0; i < c->n; ++i) {
             if (fixed[i])
                 continue;
-            ds1[i] = (dmu1 - g[i]) / d[i];
+            ds1[i] = (dmu1 - g[i]) * inv_d[i];
             c2[i] = ln_m_curvature(c, i, s[i], dF[i]);
             h[i] = 0.5 * c2[i] * ds1[i] * ds1[i];
             H -= 0.5 * c->w[i].k * dF[i] * ds1[i] * ds1[i];
-            Bh += dF[i] * h[i] / d[i];
+            Bh += e[i] * h[i];
         }
         const double dmu2 = (Bh - H) / A;
         mu += dmu1 + dmu2;
@@ -345,7 +350,7 @@ static int joint_newton(opt_ctx *c, double mu, jn_start start)
         for (size_t i = 0; i < c->n; ++i) {
             if (fixed[i])
                 continue;
-            const double ds2 = (dmu2 - h[i]) / d[i], ds = ds1[i] + ds2;
+            const double ds2 = (dmu2 - h[i]) * inv_d[i], ds = ds1[i] + ds2;
             const double cross = fabs(2.0 * ds1[i] * ds2 + ds2 * ds2), cube = fabs(ds * ds * ds);
             const double q = 1.0 - s[i], k = c->w[i].k;
             /* |F'''| = k^2 F'; |ln m'''| <= 3 (2/q + k) ln m'' (mean-speed and power, s >= 0) */

@@ -1,6 +1,8 @@
 /* The model of Eqs. (3)-(30): analytic cases, identities, invariants and error paths. */
 #include "test_util.h"
 
+#include <float.h>
+
 #include "vds/model.h"
 #include "vds/vehicle_file.h"
 
@@ -283,6 +285,24 @@ static void traction_law_inverse_and_symmetry(void **state)
     }
     assert_true(isinf(vds_traction_slip(&t, 0.615 * 21345.0)));
     assert_close(vds_traction_slip_at_slope(&t, 1e9), 0.0, 0.0);
+    /* F and F' to a few ulps of a long-double reference, on both sides of k |s| = 0.5 where the
+     * law switches from expm1 to exp, and from 1e-9 to saturation (F' relative to 1 + k s: the
+     * rounding of the product k s itself moves e^{-k s} by up to k s ulps) */
+    const double F_max = 0.615 * 21345.0;
+    double worst_F = 0.0, worst_dF = 0.0;
+    for (double ks = 1e-9; ks < 40.0; ks *= 1.01) {
+        const double s = ks / 5.17;
+        double dF;
+        const double F = vds_traction_force(&t, s, &dF);
+        const long double F_ref = -(long double)F_max * expm1l(-5.17L * (long double)s);
+        const long double dF_ref = (long double)F_max * 5.17L * expl(-5.17L * (long double)s);
+        worst_F = fmax(worst_F, (double)fabsl((F - F_ref) / F_ref));
+        worst_dF = fmax(worst_dF, (double)fabsl((dF - dF_ref) / dF_ref) / (1.0 + ks));
+    }
+    printf("traction law against long double: max relative error F %.2g, F' / (1 + k s) %.2g\n",
+           worst_F, worst_dF);
+    assert_true(worst_F <= 4.0 * DBL_EPSILON);
+    assert_true(worst_dF <= 4.0 * DBL_EPSILON);
 }
 
 /* Eq. (2) from its parts. */

@@ -56,7 +56,8 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
 
 double opt_force(opt_ctx *c, size_t i, double s, double *dF)
 {
-    /* Eq. (25), exponential law: -expm1 keeps the digits of F near s = 0 */
+    /* Eq. (25), exponential law, as traction_impl.h: expm1 below k |s| = 0.5 (the digits of F
+     * near s = 0), exp from there (cheaper; F' = slope0 e^{-k|s|} keeps its digits) */
     const opt_wheel *w = &c->w[i];
     if (s == 0.0) { /* the no-skid bound: no transcendental call */
         ++c->iterations;
@@ -66,9 +67,17 @@ double opt_force(opt_ctx *c, size_t i, double s, double *dF)
     }
     if (s != c->s_F[i]) { /* not the last slip: evaluate */
         ++c->iterations;
-        const double em1 = expm1(-w->k * fabs(s));
+        const double ks = w->k * fabs(s);
+        double e, em1;
+        if (ks > 0.5) {
+            e = exp(-ks);
+            em1 = e - 1.0;
+        } else {
+            em1 = expm1(-ks);
+            e = 1.0 + em1;
+        }
         c->s_F[i] = s;
-        c->dF_s[i] = w->slope0 * (1.0 + em1);
+        c->dF_s[i] = w->slope0 * e;
         c->F_s[i] = s < 0.0 ? w->F_max * em1 : -w->F_max * em1;
     }
     if (dF)

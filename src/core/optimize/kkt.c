@@ -403,11 +403,10 @@ static int force_gap_sign(const opt_ctx *c, double mu)
 static vds_status bracketed_solve(opt_ctx *c, double mu_a, double G_a, double mu_b, double G_b)
 {
     breakpoint bp[2 * VDS_MAX_WHEELS];
-    const int warm_mu = c->have_mu && c->mu > mu_a && c->mu < mu_b;
-    const size_t m = warm_mu ? 0 : sorted_breakpoints(c, bp);
+    const size_t m = sorted_breakpoints(c, bp);
     double dG, dG_a = 0.0;
     size_t lo = 0, hi = m; /* G(bp[lo-1]) < 0 <= G(bp[hi]) in index terms, lo..hi-1 unknown */
-    int a_evaluated = 0;
+    int a_evaluated = 0, warm = 0;
     while (lo < hi) {
         const size_t mid = lo + (hi - lo) / 2;
         const int sign = force_gap_sign(c, bp[mid].L);
@@ -423,6 +422,9 @@ static vds_status bracketed_solve(opt_ctx *c, double mu_a, double G_a, double mu
             }
             continue;
         }
+        /* an evaluation is needed: none if the warm mu lies in the bracket found so far */
+        if ((warm = c->have_mu && c->mu > mu_a && c->mu < mu_b))
+            break;
         const double G = force_gap(c, bp[mid].L, &dG);
         if (G == 0.0) {
             c->mu = bp[mid].L;
@@ -441,7 +443,9 @@ static vds_status bracketed_solve(opt_ctx *c, double mu_a, double G_a, double mu
             hi = mid;
         }
     }
-    if (!warm_mu && !a_evaluated) { /* G < 0 there by the bounds: its value for Newton's start */
+    const int segment = lo >= hi; /* the bracket is one segment between neighbouring breakpoints */
+    warm = warm || (c->have_mu && c->mu > mu_a && c->mu < mu_b);
+    if (!warm && !a_evaluated) { /* G < 0 there by the bounds: its value for Newton's start */
         G_a = force_gap(c, mu_a, &dG_a);
         if (!(G_a < 0.0)) /* rounding of the bounds' sums: the root is at mu_a */
             G_a = -1e-300;
@@ -450,15 +454,16 @@ static vds_status bracketed_solve(opt_ctx *c, double mu_a, double G_a, double mu
     o.tol_x_abs = c->p->tol_rel;
     o.tol_f = c->ftol_N;
     vds_root r;
-    vds_root_set(&r, warm_mu ? VDS_ROOT_NEWTON : VDS_ROOT_NEWTON_MONOTONE, mu_a, G_a, mu_b, G_b, &o);
-    /* the start: the warm mu when it is inside (its bracket may hold breakpoints: the
-     * safeguard handles the kinks), else the lower end found by the binary search, which is
+    vds_root_set(&r, segment ? VDS_ROOT_NEWTON_MONOTONE : VDS_ROOT_NEWTON, mu_a, G_a, mu_b, G_b,
+                 &o);
+    /* the start: the warm mu when it is inside (a bracket of several segments may hold
+     * breakpoints: the safeguard handles the kinks), else the segment's lower end, which is
      * evaluated: between two neighbouring breakpoints every free wheel stays free and G is
      * concave in mu (F concave in s, s concave in mu: ln m convex in s), so the Newton steps
      * from there rise to the root monotonically (the slope at a breakpoint is one-sided: the
      * first step may overshoot, into the bracket's other part); else the middle */
-    double mu = c->have_mu && c->mu > mu_a && c->mu < mu_b ? c->mu : 0.5 * (mu_a + mu_b);
-    if (!(c->have_mu && c->mu > mu_a && c->mu < mu_b) && dG_a > 0.0) {
+    double mu = warm ? c->mu : 0.5 * (mu_a + mu_b);
+    if (!warm && dG_a > 0.0) {
         vds_root_take(&r, mu_a, G_a, dG_a);
         mu = vds_root_next(&r);
     }

@@ -379,6 +379,10 @@ static void optimum_beats_feasible_fixed_ratios(void **state)
  * on the work"). Deterministic: counts, not timings. */
 #define WORK_PER_WHEEL 125
 #define WORK_BASE 700
+/* none's own, tighter guard (measured worst 942 at n = 16; the code before the fourth round's
+ * margin steps took 1596 there, 1184 at n = 11, and fails it) */
+#define WORK_PER_WHEEL_NONE 60
+#define WORK_BASE_NONE 400
 static void work_is_bounded(void **state)
 {
     (void)state;
@@ -403,14 +407,16 @@ static void work_is_bounded(void **state)
                 worst = r.iterations > worst ? r.iterations : worst;
                 sum += r.iterations;
             }
+            const int bound = norms[ni] == VDS_NORM_NONE
+                                  ? WORK_PER_WHEEL_NONE * (int)n + WORK_BASE_NONE
+                                  : WORK_PER_WHEEL * (int)n + WORK_BASE;
             if (getenv("VDS_PRINT_WORK"))
                 printf("%-10s n %2zu: work mean %6.1f worst %5d (bound %d), %d solved\n",
-                       vds_normalization_name(norms[ni]), n, (double)sum / 1000.0, worst,
-                       WORK_PER_WHEEL * (int)n + WORK_BASE, solved);
-            if (worst > WORK_PER_WHEEL * (int)n + WORK_BASE)
+                       vds_normalization_name(norms[ni]), n, (double)sum / 1000.0, worst, bound,
+                       solved);
+            if (worst > bound)
                 fail_msg("n = %zu, %s: work %d above the bound %d", n,
-                         vds_normalization_name(norms[ni]), worst,
-                         WORK_PER_WHEEL * (int)n + WORK_BASE);
+                         vds_normalization_name(norms[ni]), worst, bound);
             assert_true(solved > 250);
         }
 }

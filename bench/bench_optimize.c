@@ -248,11 +248,13 @@ static void random_problem(size_t n, vds_normalization norm, vds_vehicle *v, vds
     test_random_problem(&rng_state, n, norm, v, p);
 }
 
-#define RETIME 16 /* the slowest instances of a row, timed again (best of 5) */
+#define RETIME 16 /* the slowest instances of a row, and the most work, timed again (best of 5) */
 
 /* Worst cases. One call's time can include the machine's own interruptions (another process
- * preempting this one for milliseconds): the slowest RETIME instances of each row are timed
- * again, best of 5, and "worst" is the largest of those; "raw worst" is the first timing. */
+ * preempting this one for milliseconds): the slowest RETIME instances of each row by the first
+ * timing, and the RETIME with the most work (the interruptions can crowd the slowest calls out
+ * of the first set), are timed again, best of 5, and "worst" is the largest of those; "raw
+ * worst" is the first timing. */
 static void worst_rows(size_t count, double *t, double *work)
 {
     const vds_normalization norms[] = {VDS_NORM_RATIO_SUM, VDS_NORM_MEAN_SPEED, VDS_NORM_POWER,
@@ -260,17 +262,17 @@ static void worst_rows(size_t count, double *t, double *work)
     printf("\n4. Worst cases: %zu random constrained problems per row, cold calls\n", count);
     printf("%-10s %2s  %9s %9s %10s %10s %9s  %8s %8s  %6s\n", "norm", "n", "median", "p99",
            "worst", "raw worst", "worst/med", "work med", "work max", "ok");
-    static vds_vehicle slow_v[RETIME];
-    static vds_opt_problem slow_p[RETIME];
-    double slow_t[RETIME];
+    static vds_vehicle slow_v[2 * RETIME]; /* [0, RETIME): by time; [RETIME, 2 RETIME): work */
+    static vds_opt_problem slow_p[2 * RETIME];
+    double slow_key[2 * RETIME]; /* time [ns] for the first RETIME, work for the rest */
     vds_vehicle v;
     vds_opt_problem p;
     vds_opt_result r;
     for (size_t ni = 0; ni < 4; ++ni)
         for (size_t n = 2; n <= 16; ++n) {
             size_t ok = 0;
-            for (int q = 0; q < RETIME; ++q)
-                slow_t[q] = -1.0;
+            for (int q = 0; q < 2 * RETIME; ++q)
+                slow_key[q] = -1.0;
             for (size_t k = 0; k < count; ++k) {
                 random_problem(n, norms[ni], &v, &p);
                 if (p.norm == VDS_NORM_POWER && !(p.power_W > 0.0))
@@ -282,16 +284,27 @@ static void worst_rows(size_t count, double *t, double *work)
                 ok += st == VDS_OK;
                 int low = 0; /* keep the RETIME slowest */
                 for (int q = 1; q < RETIME; ++q)
-                    if (slow_t[q] < slow_t[low])
+                    if (slow_key[q] < slow_key[low])
                         low = q;
-                if (t[k] > slow_t[low]) {
-                    slow_t[low] = t[k];
+                if (t[k] > slow_key[low]) {
+                    slow_key[low] = t[k];
+                    slow_v[low] = v;
+                    slow_p[low] = p;
+                }
+                low = RETIME; /* and the RETIME with the most work */
+                for (int q = RETIME + 1; q < 2 * RETIME; ++q)
+                    if (slow_key[q] < slow_key[low])
+                        low = q;
+                if (work[k] > slow_key[low]) {
+                    slow_key[low] = work[k];
                     slow_v[low] = v;
                     slow_p[low] = p;
                 }
             }
             double worst = 0.0;
-            for (int q = 0; q < RETIME && q < (int)count; ++q) {
+            for (int q = 0; q < 2 * RETIME; ++q) {
+                if (slow_key[q] < 0.0)
+                    continue; /* fewer instances than RETIME */
                 double best = HUGE_VAL;
                 for (int rep = 0; rep < 5; ++rep) {
                     const double t0 = now_ns();

@@ -43,7 +43,7 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
         if (isfinite(F_T) && F_T < opt_force(c, i, p->s_max, NULL))
             w->hi0 = vds_traction_slip(&wh->traction, F_T);
         c->s[i] = 0.0;
-        c->s_P[i] = c->V_P[i] = c->dsP_dV[i] = 0.0;
+        c->s_P[i] = c->V_P[i] = c->dsP_dV[i] = c->F_P[i] = c->dF_P[i] = 0.0;
         w->lo0 = p->no_skid ? 0.0 : -HUGE_VAL;
         if (!p->no_skid && F_T < w->F_max)
             w->lo0 = vds_traction_slip(&wh->traction, -F_T);

@@ -83,6 +83,7 @@ typedef struct {
     int budget_reached;             /* 1: the global (skid) search reached its work budget */
     double s_P[VDS_MAX_WHEELS];     /* speed.c: the last power-cap slip of each wheel (warm), */
     double V_P[VDS_MAX_WHEELS], dsP_dV[VDS_MAX_WHEELS]; /* its speed and slope there */
+    double F_P[VDS_MAX_WHEELS], dF_P[VDS_MAX_WHEELS];   /* the force and F' at that slip */
     double V_fit, mu_fit, s_fit[VDS_MAX_WHEELS]; /* kkt.c: the fastest fitting speed probed */
     int box_empty;                  /* kkt.c: a probe found the speed interval empty */
     int last_side;                  /* kkt.c: opt_speed_side of the last probe */

@@ -21,13 +21,22 @@
  * above g): the iteration rises monotonically to the root, every evaluated point left of it
  * satisfies the limit, and a step reaching s_cap proves g(s_cap) <= 0 (the cap does not bind)
  * without evaluating there. A start right of the root takes one step to its left (clamped at
- * s = 0, where g = -Q < 0). The start: the wheel's last cap, moved by its slope
- * ds_P/dV = -Q (1 - s) / (V (F' + Q)) to this V (the speed searches move V little). */
+ * s = 0, where g = -Q < 0). The start: the Newton step of this Q's g from the wheel's last cap,
+ * whose force and slope are kept (or from s = 0, F = 0, F' = slope0): no evaluation, and left of
+ * the root wherever that point lies (the tangent of a concave g lies above it), so that a start
+ * at or beyond s_cap already proves the cap does not bind. (The last cap moved by its slope
+ * ds_P/dV, the start before, could land right of the root: one evaluation more, and at a
+ * factor of 5 in V the linear move was far off: 4-7 evaluations per cap at n = 2.) */
 static double slip_at_power(opt_ctx *c, size_t i, double V, double s_cap)
 {
     const double Q = c->w[i].P_max / V; /* limit on F / (1 - s) [N] */
-    double s = c->s_P[i] > 0.0 ? c->s_P[i] + c->dsP_dV[i] * (V - c->V_P[i]) : 0.5 * s_cap;
-    if (!(s > 0.0 && s < s_cap))
+    double s = c->s_P[i] > 0.0 ? c->s_P[i] + (Q * (1.0 - c->s_P[i]) - c->F_P[i]) / (c->dF_P[i] + Q)
+                               : 0.0;
+    if (!(s > 0.0)) /* the tangent's root below s = 0: the Newton step from s = 0 */
+        s = Q / (c->w[i].slope0 + Q);
+    if (s >= s_cap)
+        return s_cap; /* left of the root: the limit holds at s_cap */
+    if (!(s > 0.0))
         s = 0.5 * s_cap;
     double last = HUGE_VAL; /* the last step from the left */
     for (int it = 0;; ++it) {
@@ -69,7 +78,8 @@ static double slip_at_power(opt_ctx *c, size_t i, double V, double s_cap)
         s += step;
     }
     double dF;
-    opt_force(c, i, s, &dF); /* the slope there: cached, the last point evaluated */
+    c->F_P[i] = opt_force(c, i, s, &dF); /* the slope there: cached, the last point evaluated */
+    c->dF_P[i] = dF;
     c->s_P[i] = s;
     c->V_P[i] = V;
     c->dsP_dV[i] = -Q * (1.0 - s) / (V * (dF + Q));

@@ -11,6 +11,7 @@
  * (slip gaps, force gaps relative to sum mu R_z), so it changes sign once and its switch is a
  * root found by regula falsi in ln V (roots.h).
  */
+#include <float.h>
 #include <math.h>
 
 #include "optimize_impl.h"
@@ -47,10 +48,12 @@ static double slip_at_power(opt_ctx *c, size_t i, double V, double s_cap)
         double dF;
         const double F = opt_force(c, i, s, &dF), g = F - Q * (1.0 - s), step = -g / (dF + Q);
         if (!(g < 0.0)) { /* right of the root (or on it): a step to its left, at least a few
-                             ulps (at the root, rounding can leave g >= 0 with a tiny step) */
+                             ulps (at the root, rounding can leave g >= 0 with a tiny step;
+                             a back step of 4 tol_rel s instead, more than that tolerance,
+                             took two more evaluations to come back within it) */
             if (g == 0.0)
                 break;
-            s = fmax(fmin(s + step, s * (1.0 - 4.0 * c->p->tol_rel * (double)(it + 1))), 0.0);
+            s = fmax(fmin(s + step, s * (1.0 - 4.0 * DBL_EPSILON * (double)(it + 1))), 0.0);
             continue; /* s = 0 is left of the root: g(0) = -Q < 0 */
         }
         if (s + step >= s_cap)

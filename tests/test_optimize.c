@@ -379,7 +379,7 @@ static void optimum_beats_feasible_fixed_ratios(void **state)
  * on the work"). Deterministic: counts, not timings. */
 #define WORK_PER_WHEEL 125
 #define WORK_BASE 700
-/* none's own, tighter guard (measured worst 942 at n = 16; the code before the fourth round's
+/* none's own, tighter guard (measured worst 849 at n = 16; the code before the fourth round's
  * margin steps took 1596 there, 1184 at n = 11, and fails it) */
 #define WORK_PER_WHEEL_NONE 60
 #define WORK_BASE_NONE 400

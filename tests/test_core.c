@@ -102,6 +102,45 @@ static void roots_find_known_roots_with_every_method(void **state)
     printf("ln x from 0.01 in [0.01, 1000]: NEWTON %d, NEWTON_MONOTONE %d evaluations\n",
            concave[0], concave[1]);
     assert_true(concave[1] < concave[0]);
+
+    /* the cap on steps that do not halve: x^30 - 0.5 from 1.5, where Newton's steps shrink by
+     * only 1/30 each at first; with max_slow_steps 0 NEWTON_MONOTONE is NEWTON, with the default
+     * 8 the ninth slow step is a bisection, and without a cap it creeps */
+    int creep[3];
+    const int caps[3] = {0, 8, 1000000};
+    for (int m = 0; m < 3; ++m) {
+        vds_root_opts o = vds_root_opts_default();
+        o.tol_x_abs = 1e-13;
+        o.max_iter = 2000;
+        o.max_slow_steps = caps[m];
+        vds_root r;
+        vds_root_set(&r, VDS_ROOT_NEWTON_MONOTONE, 0.0, -0.5, 1.5, pow(1.5, 30.0) - 0.5, &o);
+        double x = 1.5;
+        while (vds_root_take(&r, x, pow(x, 30.0) - 0.5, 30.0 * pow(x, 29.0)),
+               vds_root_test(&r) == VDS_ROOT_CONTINUE)
+            x = vds_root_next(&r);
+        assert_int_equal(vds_root_test(&r), VDS_ROOT_CONVERGED);
+        assert_close(vds_root_x(&r), pow(0.5, 1.0 / 30.0), 1e-12);
+        creep[m] = r.iter;
+    }
+    int newton_iter;
+    {
+        vds_root_opts o = vds_root_opts_default();
+        o.tol_x_abs = 1e-13;
+        o.max_iter = 2000;
+        vds_root r;
+        vds_root_set(&r, VDS_ROOT_NEWTON, 0.0, -0.5, 1.5, pow(1.5, 30.0) - 0.5, &o);
+        double x = 1.5;
+        while (vds_root_take(&r, x, pow(x, 30.0) - 0.5, 30.0 * pow(x, 29.0)),
+               vds_root_test(&r) == VDS_ROOT_CONTINUE)
+            x = vds_root_next(&r);
+        newton_iter = r.iter;
+    }
+    printf("x^30 - 0.5 from 1.5: NEWTON %d; NEWTON_MONOTONE with max_slow_steps 0 / 8 / 1e6: "
+           "%d / %d / %d evaluations\n",
+           newton_iter, creep[0], creep[1], creep[2]);
+    assert_int_equal(creep[0], newton_iter);
+    assert_true(creep[1] < creep[2]);
 }
 
 static void roots_report_the_cap(void **state)

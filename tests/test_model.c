@@ -291,11 +291,12 @@ static void traction_law_inverse_and_symmetry(void **state)
     const double F_max = 0.615 * 21345.0;
     double worst_F = 0.0, worst_dF = 0.0;
     for (double ks = 1e-9; ks < 40.0; ks *= 1.01) {
-        const double s = ks / 5.17;
+        const double s = ks / t.k;
         double dF;
         const double F = vds_traction_force(&t, s, &dF);
-        const long double F_ref = -(long double)F_max * expm1l(-5.17L * (long double)s);
-        const long double dF_ref = (long double)F_max * 5.17L * expl(-5.17L * (long double)s);
+        const long double k_s = (long double)t.k * (long double)s;
+        const long double F_ref = -(long double)F_max * expm1l(-k_s);
+        const long double dF_ref = (long double)F_max * (long double)t.k * expl(-k_s);
         worst_F = fmax(worst_F, (double)fabsl((F - F_ref) / F_ref));
         worst_dF = fmax(worst_dF, (double)fabsl((dF - dF_ref) / dF_ref) / (1.0 + ks));
     }

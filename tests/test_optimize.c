@@ -285,6 +285,33 @@ static void random_instances_against_nlopt(void **state)
  * more than 1e-9 in eta, never a violated constraint, and infeasible only where NLopt finds no
  * point either. The speed-dependent bounds (power caps, ratio bounds) are active on many of them:
  * the path the random small-n test reaches less often. */
+/* Two ratio-sum problems the code before the fourth round's changes called infeasible (its
+ * speed search missed the interval where the bounds admit the load); NLopt, from the uniform
+ * ratios on the budget, finds them feasible, at vds's eta. */
+static void once_missed_problems_are_solved(void **state)
+{
+    (void)state;
+    const size_t sizes[2] = {5, 15};
+    const int index[2] = {2101, 816};
+    for (int q = 0; q < 2; ++q) {
+        uint64_t rng = 0xABCDEF12ULL + sizes[q] * 7919u; /* the review's stream, ratio-sum */
+        vds_vehicle v;
+        vds_opt_problem p;
+        for (int k = 0; k <= index[q]; ++k)
+            test_random_problem(&rng, sizes[q], VDS_NORM_RATIO_SUM, &v, &p);
+        vds_opt_result r;
+        assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_OK);
+        double x[VDS_MAX_WHEELS];
+        for (size_t i = 0; i < v.n; ++i)
+            x[i] = p.ratio_sum / (double)v.n;
+        const ref_result nl = ref_optimize(&v, &p, x, 1, 1e-9, 1e-12, 5000);
+        assert_true(nl.ok);
+        printf("once missed, n = %zu: eta vds %.12f, NLopt %.12f\n", v.n, r.state.eta_vmp,
+               nl.eta_vmp);
+        assert_true(nl.eta_vmp - r.state.eta_vmp <= 1e-9);
+    }
+}
+
 static void large_instances_against_nlopt(void **state)
 {
     (void)state;
@@ -389,6 +416,8 @@ static void work_is_bounded(void **state)
     uint64_t rng = 0x5EEDB0B0ULL;
     const vds_normalization norms[] = {VDS_NORM_RATIO_SUM, VDS_NORM_MEAN_SPEED, VDS_NORM_POWER,
                                        VDS_NORM_NONE};
+    double budget_worst = 0.0; /* the largest |1 - budget_used| where the budget binds */
+    int near_misses = 0;       /* answers leaving between 5e-12 and 1e-6 of the budget */
     for (size_t ni = 0; ni < 4; ++ni)
         for (size_t n = 2; n <= 16; ++n) {
             int worst = 0;
@@ -404,6 +433,20 @@ static void work_is_bounded(void **state)
                     fail_msg("n = %zu, %s: status %s", n, vds_normalization_name(norms[ni]),
                              vds_status_name(st));
                 solved += st == VDS_OK;
+                if (st == VDS_OK && norms[ni] != VDS_NORM_NONE) {
+                    /* the budget: used up to a few OPT_BUDGET_TOL (1e-12, relative; measured
+                     * up to 3e-12 where psi's noise ends the search), or left by a bound that
+                     * depends on the speed, clearly (main before the relative psi left up to
+                     * 3.6e-11 for mean-speed) */
+                    const double left = 1.0 - r.budget_used;
+                    budget_worst = fmax(budget_worst, left < 1e-6 ? fabs(left) : 0.0);
+                    if (left < 1e-6 && left > 5e-12) {
+                        near_misses++;
+                        if (getenv("VDS_PRINT_WORK"))
+                            printf("  %s n %zu k %d: 1 - budget_used = %.3g, work %d\n",
+                                   vds_normalization_name(norms[ni]), n, k, left, r.iterations);
+                    }
+                }
                 worst = r.iterations > worst ? r.iterations : worst;
                 sum += r.iterations;
             }
@@ -419,6 +462,11 @@ static void work_is_bounded(void **state)
                          vds_normalization_name(norms[ni]), worst, bound);
             assert_true(solved > 250);
         }
+    printf("budget where it binds: max |1 - budget_used| %.2g; %d answers leave between 5e-12 and "
+           "1e-6 of it\n",
+           budget_worst, near_misses);
+    assert_true(budget_worst <= 5e-12);
+    assert_int_equal(near_misses, 0);
 }
 
 static void ratio_sum_scales(void **state)
@@ -616,6 +664,7 @@ int main(void)
         cmocka_unit_test(ratio_sum_equalizes_slope_over_radius),
         cmocka_unit_test(random_instances_against_nlopt),
         cmocka_unit_test(large_instances_against_nlopt),
+        cmocka_unit_test(once_missed_problems_are_solved),
         cmocka_unit_test(optimum_beats_feasible_fixed_ratios),
         cmocka_unit_test(work_is_bounded),
         cmocka_unit_test(ratio_sum_scales),

@@ -10,6 +10,7 @@ vds_root_opts vds_root_opts_default(void)
     o.tol_x_rel = 1e-15;
     o.tol_f = 0.0;
     o.max_iter = 200;
+    o.max_slow_steps = 8;
     return o;
 }
 
@@ -40,10 +41,6 @@ void vds_root_set(vds_root *r, vds_root_method method, double a, double fa, doub
     r->have_x = 0;
 }
 
-/* NEWTON_MONOTONE: Newton steps in a row that do not halve the step before them, before a
- * bisection (on a concave or convex stretch such steps still approach the root) */
-#define ROOT_SLOW_STEPS 8
-
 static double tol_x(const vds_root *r, double x)
 {
     return r->opts.tol_x_abs + r->opts.tol_x_rel * fabs(x);
@@ -56,11 +53,12 @@ static double newton_step(const vds_root *r)
         return NAN;
     const double xn = r->x - r->fx / r->dfx;
     /* not when the step leaves the bracket or does not halve the step before last (MONOTONE:
-     * not as the ROOT_SLOW_STEPS + 1st such step in a row) */
+     * not beyond opts.max_slow_steps such steps in a row: on a concave or convex stretch they
+     * still approach the root) */
     if (!(xn > r->a && xn < r->b))
         return NAN;
     if (2.0 * fabs(xn - r->x) > r->step_old &&
-        (r->method != VDS_ROOT_NEWTON_MONOTONE || r->slow >= ROOT_SLOW_STEPS))
+        (r->method != VDS_ROOT_NEWTON_MONOTONE || r->slow >= r->opts.max_slow_steps))
         return NAN;
     return xn;
 }

@@ -11,30 +11,34 @@
 
 #include "vds/traction.h"
 
+/* Eq. (25), the exponential law from its coefficients: F = sign(s) F_max (1 - e^{-k|s|}) [N]
+ * with F_max = mu_px R_z, and dF/ds = F_max k e^{-k|s|} into *dF_ds (if not NULL). One
+ * transcendental call: below k |s| = 0.5 expm1, which keeps the digits of F near s = 0
+ * (e^{-k|s|} = 1 + expm1 there); from 0.5 on exp, the cheaper call, where 1 - e^{-k|s|} loses no
+ * digits (the subtraction is exact up to k |s| = ln 2, within an ulp beyond) and F' is
+ * e^{-k|s|} itself (1 + expm1 lost F''s digits as e^{-k|s|} fell: 1e-12 relative at k s = 10).
+ * traction_force and the optimizer's opt_force both evaluate the law here. */
+static inline double traction_exponential(double F_max, double k, double s, double *dF_ds)
+{
+    const double ks = k * fabs(s);
+    double e, em1;
+    if (ks > 0.5) {
+        e = exp(-ks);
+        em1 = e - 1.0;
+    } else {
+        em1 = expm1(-ks);
+        e = 1.0 + em1;
+    }
+    if (dF_ds)
+        *dF_ds = F_max * k * e;
+    const double F = -F_max * em1;
+    return s < 0.0 ? -F : F;
+}
+
 static inline double traction_force(const vds_traction *t, double s, double *dF_ds)
 {
-    const double F_max = t->mu_px * t->R_z_N;
     switch (t->law) {
-    case VDS_TRACTION_EXPONENTIAL: {
-        /* Eq. (25): F = sign(s) mu_px R_z (1 - e^{-k|s|}), dF/ds = mu_px R_z k e^{-k|s|}; one
-         * transcendental call: below k |s| = 0.5 expm1, which keeps the digits of F near s = 0
-         * (e^{-k|s|} = 1 + expm1 there); from 0.5 on exp, the cheaper call (about 4.4 against
-         * 6.9 ns on this project's machine), where 1 - e^{-k|s|} loses no digits and F' is
-         * e^{-k|s|} itself (1 + expm1 lost F''s digits as e^{-k|s|} fell: 1e-12 at k s = 10) */
-        const double ks = t->k * fabs(s);
-        double e, em1;
-        if (ks > 0.5) {
-            e = exp(-ks);
-            em1 = e - 1.0;
-        } else {
-            em1 = expm1(-ks);
-            e = 1.0 + em1;
-        }
-        if (dF_ds)
-            *dF_ds = F_max * t->k * e;
-        const double F = -F_max * em1;
-        return s < 0.0 ? -F : F;
-    }
+    case VDS_TRACTION_EXPONENTIAL: return traction_exponential(t->mu_px * t->R_z_N, t->k, s, dF_ds);
     }
     if (dF_ds)
         *dF_ds = 0.0;

@@ -31,8 +31,8 @@
  *                       as a square-root edge, where Newton steps overshoot the bracket and
  *                       bisection alone converges only linearly);
  *   VDS_ROOT_NEWTON_MONOTONE  Newton where VDS_ROOT_NEWTON would take its step, and also where
- *                       its step does not halve the step before last, up to 8 such steps in a
- *                       row (the next is a bisection); a step leaving the bracket is a
+ *                       its step does not halve the step before last, up to max_slow_steps
+ *                       such steps in a row (the next such is a bisection); a step leaving the bracket is a
  *                       bisection. For a function convex or concave on the bracket, where
  *                       Newton's iterates approach the root from one side (after at most one
  *                       step past it) with steps that can shrink slowly, or grow, while the
@@ -54,9 +54,10 @@
  * a bracket of width W reaches width tol_x in at most 2 log2(W / tol_x) (Newton) or
  * 4 log2(W / tol_x) (Illinois) evaluations (docs/optimizer.md, "Bounds on the work"); with
  * NEWTON_ILLINOIS every fourth fallback is a bisection and each Newton step is at most half the
- * step before last; with NEWTON_MONOTONE at least every ninth step halves the one before it or
- * is a bisection (the test holds it to 9 log2(W / tol_x) + 2) (tests/test_core.c holds it to 6 log2(W / tol_x) + 2 evaluations on its
- * problems; the cap max_iter is the guarantee).
+ * step before last (tests/test_core.c holds it to 6 log2(W / tol_x) + 2 evaluations on its
+ * problems). NEWTON_MONOTONE gives the halving rule up for up to max_slow_steps Newton steps in a
+ * row, so it has no such bound of its own (tests/test_core.c measures it within
+ * 9 log2(W / tol_x) + 2 on its problems). The cap max_iter is the guarantee for every method.
  *
  * Real-time core: libm only, no allocation, no global state.
  */
@@ -81,6 +82,8 @@ typedef struct {
     double tol_x_rel; /**< relative tolerance on x; default 1e-15 */
     double tol_f;     /**< |f(x)| at or below this is converged; default 0 (only f = 0) */
     int max_iter;     /**< evaluations before VDS_ROOT_CAP; default 200 */
+    int max_slow_steps; /**< NEWTON_MONOTONE: Newton steps in a row that need not halve the step
+                             before last; default 8 */
 } vds_root_opts;
 
 /** The defaults above. */

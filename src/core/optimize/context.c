@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "../traction_impl.h"
 #include "optimize_impl.h"
 
 void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
@@ -56,8 +57,7 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
 
 double opt_force(opt_ctx *c, size_t i, double s, double *dF)
 {
-    /* Eq. (25), exponential law, as traction_impl.h: expm1 below k |s| = 0.5 (the digits of F
-     * near s = 0), exp from there (cheaper; F' = slope0 e^{-k|s|} keeps its digits) */
+    /* Eq. (25), exponential law: traction_impl.h's traction_exponential, cached per wheel */
     const opt_wheel *w = &c->w[i];
     if (s == 0.0) { /* the no-skid bound: no transcendental call */
         ++c->iterations;
@@ -67,18 +67,8 @@ double opt_force(opt_ctx *c, size_t i, double s, double *dF)
     }
     if (s != c->s_F[i]) { /* not the last slip: evaluate */
         ++c->iterations;
-        const double ks = w->k * fabs(s);
-        double e, em1;
-        if (ks > 0.5) {
-            e = exp(-ks);
-            em1 = e - 1.0;
-        } else {
-            em1 = expm1(-ks);
-            e = 1.0 + em1;
-        }
         c->s_F[i] = s;
-        c->dF_s[i] = w->slope0 * e;
-        c->F_s[i] = s < 0.0 ? w->F_max * em1 : -w->F_max * em1;
+        c->F_s[i] = traction_exponential(w->F_max, w->k, s, &c->dF_s[i]);
     }
     if (dF)
         *dF = c->dF_s[i];
@@ -164,8 +154,12 @@ double opt_budget_gap(opt_ctx *c, double V)
 {
     const double Phi = sum_phi(c), w0 = c->veh->omega0_rad_s;
     switch (c->p->norm) {
-    case VDS_NORM_RATIO_SUM: return (Phi + c->p->ratio_sum * V / w0) / c->p->ratio_sum;
-    case VDS_NORM_MEAN_SPEED: return (Phi - c->p->inv_ratio_sum * w0 / V) * V / w0;
+    /* each relative to its budget: 1 - sum u / U, sum (1/u) / K - 1, sum P_i / P - 1 (with
+     * sum u = -omega_0 Phi / V and sum 1/u = V Phi / omega_0), so that OPT_BUDGET_TOL is the
+     * budget's relative accuracy for every normalization (ratio-sum's gap was scaled by V /
+     * omega_0, about 0.1, and mean-speed's was absolute in sum 1/u) */
+    case VDS_NORM_RATIO_SUM: return 1.0 + w0 * Phi / (V * c->p->ratio_sum);
+    case VDS_NORM_MEAN_SPEED: return Phi * V / (w0 * c->p->inv_ratio_sum) - 1.0;
     case VDS_NORM_POWER: /* sum P_i - P, relative; P = 0 (no load) keeps the sign */
         return (Phi * V - c->p->power_W) / fmax(c->p->power_W, 1e-300);
     case VDS_NORM_NONE: break;
@@ -207,8 +201,8 @@ double opt_psi_slope(opt_ctx *c, double V, double lambda, int skid)
         dPhi += (dphi - lambda * dF) * db;
     }
     switch (c->p->norm) { /* the derivatives of opt_budget_gap's scaled forms */
-    case VDS_NORM_RATIO_SUM: return (dPhi + c->p->ratio_sum * V / w0) / c->p->ratio_sum;
-    case VDS_NORM_MEAN_SPEED: return (V * dPhi + Phi * V) / w0;
+    case VDS_NORM_RATIO_SUM: return w0 * (dPhi - Phi) / (V * c->p->ratio_sum);
+    case VDS_NORM_MEAN_SPEED: return V * (dPhi + Phi) / (w0 * c->p->inv_ratio_sum);
     case VDS_NORM_POWER: return (V * dPhi + Phi * V) / fmax(c->p->power_W, 1e-300);
     case VDS_NORM_NONE: break;
     }

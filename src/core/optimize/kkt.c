@@ -19,12 +19,21 @@
  * or a proportional split) usually converges in 1-2 evaluations; otherwise the safeguarded
  * method runs:
  * a bisection over the sorted breakpoints for the segment where G changes sign (at most
- * log2(2n) + 1 evaluations of G), then safeguarded Newton in mu on that segment (roots.h), each
- * evaluation solving every free wheel by safeguarded Newton. Both give the same KKT point.
+ * log2(2n) + 1 evaluations of G; a breakpoint is decided without one where bounds on G from the
+ * forces at the wheels' bounds settle its sign, or skipped where a warm mu lies in the bracket
+ * found so far), then Newton in mu (roots.h: VDS_ROOT_NEWTON_MONOTONE on one segment, where G
+ * is concave, else VDS_ROOT_NEWTON), each evaluation solving every free wheel by safeguarded
+ * Newton; every wheel at one of its bounds within the force tolerance is the answer without a
+ * search. Both give the same KKT point.
  *
  * The outer problem: the bounds tighten as V rises and the budget c(V) falls, so
- * psi(V) = min sum phi(V) - c(V) rises with V and the optimum is its root, or the top of the
- * speed interval where the budget is not used up (a bound depending on V decides then).
+ * psi(V) = min sum phi(V) - c(V), relative to the budget, rises with V and the optimum is its
+ * root, or the top of the speed interval where the budget is not used up (a bound depending on V
+ * decides then). outer_search brackets it from the V-free optimum's speed down (Newton steps on
+ * psi and on the bounds' margin, the box's switch speeds where the bracket jumps), then takes
+ * Newton steps aimed at psi = -OPT_BUDGET_TOL / 2, so that it converges on a point that fits,
+ * and stops at psi's noise (OPT_PSI_NOISE); docs/optimizer.md, "Bounds that depend on the
+ * speed".
  */
 #include <math.h>
 #include <string.h>
@@ -447,8 +456,12 @@ static vds_status bracketed_solve(opt_ctx *c, double mu_a, double G_a, double mu
     warm = warm || (c->have_mu && c->mu > mu_a && c->mu < mu_b);
     if (!warm && !a_evaluated) { /* G < 0 there by the bounds: its value for Newton's start */
         G_a = force_gap(c, mu_a, &dG_a);
-        if (!(G_a < 0.0)) /* rounding of the bounds' sums: the root is at mu_a */
-            G_a = -1e-300;
+        if (!(G_a < 0.0)) { /* rounding of the bounds' sums: the root is at mu_a (its slips in
+                               c->s from force_gap) */
+            c->mu = mu_a;
+            c->have_mu = 1;
+            return isnan(G_a) ? VDS_ERR_NO_CONVERGENCE : VDS_OK;
+        }
     }
     vds_root_opts o = c->roots;
     o.tol_x_abs = c->p->tol_rel;
@@ -631,7 +644,14 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
         if (k > 0 && hi_side > 0 && c->side_slope < 0.0) /* f_hi = 1 - margin, margin < 0 */
             newton = fmax(exp(-(1.0 + OUTER_MARGIN_AIM) * (1.0 - f_hi) / c->side_slope),
                           OUTER_FACTOR_MIN);
-        V_lo = k == 0 ? V_top : newton >= OUTER_FACTOR_MIN ? V_hi * newton : k < 6 ? V_top * steps[k] : V_lo * 0.1;
+        if (k >= c->roots.max_iter) { /* Newton's factors can lie near 1: the probes capped */
+            c->capped = 1;
+            return VDS_ERR_NO_CONVERGENCE;
+        }
+        V_lo = k == 0                        ? V_top
+               : newton >= OUTER_FACTOR_MIN ? V_hi * newton
+               : k < 6                      ? V_top * steps[k]
+                                            : V_lo * 0.1;
         if (!(V_lo < V_hi) && k > 0)
             V_lo = V_hi * steps[k < 6 ? k : 5];
         if (V_lo < V_small)

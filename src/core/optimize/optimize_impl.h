@@ -33,7 +33,7 @@
 #define OPT_EDGE_STEPS 60          /* steps inside the rounding edge of a speed interval */
 #define OPT_BUDGET_TOL 1e-12       /* the budget met to this relative accuracy ends the V search */
 #define OPT_SPEED_TOL 1e-13        /* or the speed bracketed to this in ln V (also the switches') */
-#define OPT_PSI_NOISE 1e-8         /* psi this small may be the inner solves' noise (kkt.c) */
+#define OPT_PSI_NOISE 1e-9         /* psi this small may be the inner solves' noise (kkt.c) */
 #define OUTER_PSI_AIM 0.2          /* the outer search's Newton steps on psi aim this far beyond */
 #define OUTER_MARGIN_AIM 0.1       /* the root, and on the bounds' margin this far into the box */
 #define OUTER_FACTOR_MIN 0.2       /* the smallest factor on V of those Newton steps (see kkt.c) */

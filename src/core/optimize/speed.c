@@ -4,12 +4,13 @@
  * With x_i = V / (omega_0 r_i), a ratio u_i = (1 - s_i) / x_i, so the bounds of wheel i at V are
  *   lower  lo_i = max(lo0_i, 1 - u_max x_i)                  (lo0_i = 0 without skid)
  *   upper  hi_i = min(hi0_i, 1 - u_lo x_i, s_P(V))           (s_P: the driving-power cap)
- * lo_i rises and hi_i falls as V rises, so the box shrinks with V. The bounds
- * admit sum F = F_sum on an interval [V_low, V_high]: above V_low the "lower-type" conditions
- * hold (every hi_i >= 1 - u_max x_i, sum F(lo) <= F_sum), below V_high the "upper-type" ones
- * (every hi_i >= lo0_i, sum F(hi) >= F_sum). Each margin is the smallest of monotone quantities
- * (slip gaps, force gaps relative to sum mu R_z), so it changes sign once and its switch is a
- * root found by regula falsi in ln V (roots.h).
+ * both fall as V rises (1 - u x falls; the power cap F(s_P) = P_max (1 - s_P) / V too). The
+ * bounds admit sum F = F_sum on an interval [V_low, V_high]: above V_low the "lower-type"
+ * conditions hold (every hi_i >= 1 - u_max x_i, sum F(lo) <= F_sum), below V_high the
+ * "upper-type" ones (every hi_i >= lo0_i, sum F(hi) >= F_sum). Each margin is the smallest of
+ * monotone quantities (slip gaps, force gaps relative to sum mu R_z), so it changes sign once,
+ * and its switch (opt_switch_speed) is found by safeguarded Newton in ln V aimed at the nearest
+ * zero of its terms' tangents, with Illinois fallbacks (roots.h).
  */
 #include <float.h>
 #include <math.h>

@@ -32,8 +32,9 @@
  *                       bisection alone converges only linearly);
  *   VDS_ROOT_NEWTON_MONOTONE  Newton where VDS_ROOT_NEWTON would take its step, and also where
  *                       its step does not halve the step before last, up to max_slow_steps
- *                       such steps in a row (the next such is a bisection); a step leaving the bracket is a
- *                       bisection. For a function convex or concave on the bracket, where
+ *                       such steps in a row (the next such is a bisection); a step leaving
+ *                       the bracket is a bisection. For a function convex or concave on the
+ *                       bracket, where
  *                       Newton's iterates approach the root from one side (after at most one
  *                       step past it) with steps that can shrink slowly, or grow, while the
  *                       slope changes: there the halving rule bisects toward a far end

@@ -67,8 +67,9 @@ static double slip_at_power(opt_ctx *c, size_t i, double V, double s_cap)
         /* the step's own point without an evaluation when its error is within the tolerance:
          * from the left of the root, root - (s + h) = k F'(xi) (root - s)^2 / (2 (F'(s) + Q))
          * <= 0.8 k h^2 for k h <= 0.1 (F'' = -k F', F' falls with s); its force and slope by
-         * Taylor's series from s (the next terms, (k h)^3 / 6 relative, are below rounding),
-         * accepted where the limit still holds there in these values */
+         * Taylor's series from s (the next terms, (k h)^3 / 6 relative, are below rounding at
+         * the default tol_rel; the truncated series overestimates F and F', so the check below
+         * errs on the safe side), accepted where the limit still holds there in these values */
         const double h = step, k = c->w[i].k;
         if (k * h <= 0.1 && k * h * h <= c->p->tol_rel * (s + h)) {
             const double F_h = F + dF * h * (1.0 - 0.5 * k * h + k * k * h * h / 6.0);

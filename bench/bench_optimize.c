@@ -255,6 +255,22 @@ static void random_problem(size_t n, vds_normalization norm, vds_vehicle *v, vds
  * timing, and the RETIME with the most work (the interruptions can crowd the slowest calls out
  * of the first set), are timed again, best of 5, and "worst" is the largest of those; "raw
  * worst" is the first timing. */
+/* Keeps (v, p) among the RETIME instances of key[0..RETIME) with the largest key (their
+ * copies in sv, sp): it replaces the smallest if value exceeds it. */
+static void keep_largest(double *key, vds_vehicle *sv, vds_opt_problem *sp, double value,
+                         const vds_vehicle *v, const vds_opt_problem *p)
+{
+    int low = 0;
+    for (int q = 1; q < RETIME; ++q)
+        if (key[q] < key[low])
+            low = q;
+    if (value > key[low]) {
+        key[low] = value;
+        sv[low] = *v;
+        sp[low] = *p;
+    }
+}
+
 static void worst_rows(size_t count, double *t, double *work)
 {
     const vds_normalization norms[] = {VDS_NORM_RATIO_SUM, VDS_NORM_MEAN_SPEED, VDS_NORM_POWER,
@@ -282,24 +298,9 @@ static void worst_rows(size_t count, double *t, double *work)
                 t[k] = elapsed(t0);
                 work[k] = (double)r.iterations;
                 ok += st == VDS_OK;
-                int low = 0; /* keep the RETIME slowest */
-                for (int q = 1; q < RETIME; ++q)
-                    if (slow_key[q] < slow_key[low])
-                        low = q;
-                if (t[k] > slow_key[low]) {
-                    slow_key[low] = t[k];
-                    slow_v[low] = v;
-                    slow_p[low] = p;
-                }
-                low = RETIME; /* and the RETIME with the most work */
-                for (int q = RETIME + 1; q < 2 * RETIME; ++q)
-                    if (slow_key[q] < slow_key[low])
-                        low = q;
-                if (work[k] > slow_key[low]) {
-                    slow_key[low] = work[k];
-                    slow_v[low] = v;
-                    slow_p[low] = p;
-                }
+                keep_largest(slow_key, slow_v, slow_p, t[k], &v, &p); /* the RETIME slowest */
+                keep_largest(slow_key + RETIME, slow_v + RETIME, slow_p + RETIME, work[k], &v,
+                             &p); /* and the RETIME with the most work */
             }
             double worst = 0.0;
             for (int q = 0; q < 2 * RETIME; ++q) {

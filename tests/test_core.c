@@ -33,6 +33,38 @@ static double root_f(int k, double x, double *df)
     }
 }
 
+/* Drives a solve of f (f(x) and f'(x) into *df) on [a, b] from x0 to its end; returns the
+ * evaluations, the outcome into *out and the root into *root. */
+static int solve_with(vds_root_method method, const vds_root_opts *o, double (*f)(double, double *),
+                      double a, double b, double x0, vds_root_outcome *out, double *root)
+{
+    double df;
+    vds_root r;
+    vds_root_set(&r, method, a, f(a, &df), b, f(b, &df), o);
+    double x = x0;
+    for (;;) {
+        const double fx = f(x, &df);
+        vds_root_take(&r, x, fx, df);
+        if ((*out = vds_root_test(&r)) != VDS_ROOT_CONTINUE)
+            break;
+        x = vds_root_next(&r);
+    }
+    *root = vds_root_x(&r);
+    return r.iter;
+}
+
+static double ln_x(double x, double *df)
+{
+    *df = 1.0 / x;
+    return log(x);
+}
+
+static double x30_minus_half(double x, double *df)
+{
+    *df = 30.0 * pow(x, 29.0);
+    return pow(x, 30.0) - 0.5;
+}
+
 static void roots_find_known_roots_with_every_method(void **state)
 {
     (void)state;
@@ -89,15 +121,12 @@ static void roots_find_known_roots_with_every_method(void **state)
     for (int m = 0; m < 2; ++m) {
         vds_root_opts o = vds_root_opts_default();
         o.tol_x_abs = 1e-13;
-        vds_root r;
-        vds_root_set(&r, m ? VDS_ROOT_NEWTON_MONOTONE : VDS_ROOT_NEWTON, 0.01, log(0.01), 1000.0,
-                     log(1000.0), &o);
-        double x = 0.01;
-        while (vds_root_take(&r, x, log(x), 1.0 / x), vds_root_test(&r) == VDS_ROOT_CONTINUE)
-            x = vds_root_next(&r);
-        assert_int_equal(vds_root_test(&r), VDS_ROOT_CONVERGED);
-        assert_close(vds_root_x(&r), 1.0, 1e-12);
-        concave[m] = r.iter;
+        vds_root_outcome out;
+        double root;
+        concave[m] = solve_with(m ? VDS_ROOT_NEWTON_MONOTONE : VDS_ROOT_NEWTON, &o, ln_x, 0.01,
+                                1000.0, 0.01, &out, &root);
+        assert_int_equal(out, VDS_ROOT_CONVERGED);
+        assert_close(root, 1.0, 1e-12);
     }
     printf("ln x from 0.01 in [0.01, 1000]: NEWTON %d, NEWTON_MONOTONE %d evaluations\n",
            concave[0], concave[1]);
@@ -108,34 +137,20 @@ static void roots_find_known_roots_with_every_method(void **state)
      * 8 the ninth slow step is a bisection, and without a cap it creeps */
     int creep[3];
     const int caps[3] = {0, 8, 1000000};
+    vds_root_opts o = vds_root_opts_default();
+    o.tol_x_abs = 1e-13;
+    o.max_iter = 2000;
+    vds_root_outcome out;
+    double root;
     for (int m = 0; m < 3; ++m) {
-        vds_root_opts o = vds_root_opts_default();
-        o.tol_x_abs = 1e-13;
-        o.max_iter = 2000;
         o.max_slow_steps = caps[m];
-        vds_root r;
-        vds_root_set(&r, VDS_ROOT_NEWTON_MONOTONE, 0.0, -0.5, 1.5, pow(1.5, 30.0) - 0.5, &o);
-        double x = 1.5;
-        while (vds_root_take(&r, x, pow(x, 30.0) - 0.5, 30.0 * pow(x, 29.0)),
-               vds_root_test(&r) == VDS_ROOT_CONTINUE)
-            x = vds_root_next(&r);
-        assert_int_equal(vds_root_test(&r), VDS_ROOT_CONVERGED);
-        assert_close(vds_root_x(&r), pow(0.5, 1.0 / 30.0), 1e-12);
-        creep[m] = r.iter;
+        creep[m] = solve_with(VDS_ROOT_NEWTON_MONOTONE, &o, x30_minus_half, 0.0, 1.5, 1.5, &out,
+                              &root);
+        assert_int_equal(out, VDS_ROOT_CONVERGED);
+        assert_close(root, pow(0.5, 1.0 / 30.0), 1e-12);
     }
-    int newton_iter;
-    {
-        vds_root_opts o = vds_root_opts_default();
-        o.tol_x_abs = 1e-13;
-        o.max_iter = 2000;
-        vds_root r;
-        vds_root_set(&r, VDS_ROOT_NEWTON, 0.0, -0.5, 1.5, pow(1.5, 30.0) - 0.5, &o);
-        double x = 1.5;
-        while (vds_root_take(&r, x, pow(x, 30.0) - 0.5, 30.0 * pow(x, 29.0)),
-               vds_root_test(&r) == VDS_ROOT_CONTINUE)
-            x = vds_root_next(&r);
-        newton_iter = r.iter;
-    }
+    const int newton_iter =
+        solve_with(VDS_ROOT_NEWTON, &o, x30_minus_half, 0.0, 1.5, 1.5, &out, &root);
     printf("x^30 - 0.5 from 1.5: NEWTON %d; NEWTON_MONOTONE with max_slow_steps 0 / 8 / 1e6: "
            "%d / %d / %d evaluations\n",
            newton_iter, creep[0], creep[1], creep[2]);

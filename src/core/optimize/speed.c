@@ -134,16 +134,22 @@ typedef struct {
     double t_low, t_high; /* the nearest zero of a term's tangent, in ln V from V (see below) */
 } box_margins;
 
-/* A margin is the smallest of its terms, all falling (upper-type) or all rising (lower-type)
- * in ln V, so its switch is the first zero of a term: the nearest zero of the terms' tangents
- * (*t, the smallest for falling terms, the largest for rising ones) estimates it, where the
+/* One term m (slope dm in ln V) of a margin: the margin (*m_min, *d_min) is the smallest term
+ * with its slope. The terms are all falling (upper-type) or all rising (lower-type) in ln V, so
+ * the switch is the first zero of a term: the nearest zero of the terms' tangents (*t, the
+ * smallest for falling terms, the largest for rising ones) estimates it, where the
  * active term's tangent can aim at a zero far beyond another term's (measured at n = 16: 14
  * margin evaluations for one switch, the Illinois fallbacks creeping by 9 % steps). */
-static void nearest_zero(double m, double dm, int falling, double *t)
+static void margin_term(double m, double dm, int falling, double *m_min, double *d_min,
+                        double *t)
 {
     if (falling ? dm < 0.0 : dm > 0.0) {
         const double t_m = -m / dm;
         *t = falling ? fmin(*t, t_m) : fmax(*t, t_m);
+    }
+    if (m < *m_min) { /* the smallest term, with its slope */
+        *m_min = m;
+        *d_min = dm;
     }
 }
 
@@ -155,19 +161,11 @@ static box_margins margins_at(opt_ctx *c, double V, int skid, int low, int high)
     for (size_t i = 0; i < c->n; ++i) {
         if (low) {
             const double ux = c->w[i].u_max * V / (c->veh->omega0_rad_s * c->w[i].r);
-            nearest_zero(c->hi[i] - (1.0 - ux), c->dhi[i] + ux, 0, &b.t_low);
-            if (c->hi[i] - (1.0 - ux) < b.m_low) {
-                b.m_low = c->hi[i] - (1.0 - ux);
-                b.d_low = c->dhi[i] + ux;
-            }
+            margin_term(c->hi[i] - (1.0 - ux), c->dhi[i] + ux, 0, &b.m_low, &b.d_low, &b.t_low);
         }
         if (high) {
             const double L0 = skid ? c->w[i].lo0 : fmax(c->w[i].lo0, 0.0);
-            nearest_zero(c->hi[i] - L0, c->dhi[i], 1, &b.t_high);
-            if (c->hi[i] - L0 < b.m_high) {
-                b.m_high = c->hi[i] - L0;
-                b.d_high = c->dhi[i];
-            }
+            margin_term(c->hi[i] - L0, c->dhi[i], 1, &b.m_high, &b.d_high, &b.t_high);
         }
         if (low) {
             F_lo += c->F_lo[i] = opt_force(c, i, c->lo[i], &c->dF_lo[i]);
@@ -179,20 +177,12 @@ static box_margins margins_at(opt_ctx *c, double V, int skid, int low, int high)
         }
     }
     c->forces_ready = low && high; /* the inner solve at these bounds reuses them */
-    if (low) {
-        nearest_zero((c->veh->F_sum_N - F_lo) / c->scale_N, -dF_lo / c->scale_N, 0, &b.t_low);
-        if ((c->veh->F_sum_N - F_lo) / c->scale_N < b.m_low) {
-            b.m_low = (c->veh->F_sum_N - F_lo) / c->scale_N;
-            b.d_low = -dF_lo / c->scale_N;
-        }
-    }
-    if (high) {
-        nearest_zero((F_hi - c->veh->F_sum_N) / c->scale_N, dF_hi / c->scale_N, 1, &b.t_high);
-        if ((F_hi - c->veh->F_sum_N) / c->scale_N < b.m_high) {
-            b.m_high = (F_hi - c->veh->F_sum_N) / c->scale_N;
-            b.d_high = dF_hi / c->scale_N;
-        }
-    }
+    if (low)
+        margin_term((c->veh->F_sum_N - F_lo) / c->scale_N, -dF_lo / c->scale_N, 0, &b.m_low,
+                    &b.d_low, &b.t_low);
+    if (high)
+        margin_term((F_hi - c->veh->F_sum_N) / c->scale_N, dF_hi / c->scale_N, 1, &b.m_high,
+                    &b.d_high, &b.t_high);
     return b;
 }
 

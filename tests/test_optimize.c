@@ -312,6 +312,39 @@ static void once_missed_problems_are_solved(void **state)
     }
 }
 
+/* The joint iteration's third-order step far from the root: Chebyshev's correction can exceed
+ * the Newton step and point the other way (measured +10.2 against -5.5 in mu), which turned the
+ * step around and fixed every wheel; Halley's rational form of the same correction is taken
+ * there (kkt.c). The three problems with the most work among 100 000 at n = 16 (power, the
+ * stream of the measurements in docs/optimizer.md): 2152, 1795 and 1716 law evaluations with
+ * Chebyshev's step, 1669, 1638 and 1576 with Halley's; each at NLopt's eta. */
+static void far_steps_keep_their_direction(void **state)
+{
+    (void)state;
+    const long index[3] = {25991, 35937, 38564};
+    uint64_t rng = 0x1234567ULL + 16u;
+    vds_vehicle v;
+    vds_opt_problem p;
+    long k = 0;
+    for (int q = 0; q < 3; ++q) {
+        for (; k <= index[q]; ++k)
+            test_random_problem(&rng, 16, VDS_NORM_POWER, &v, &p);
+        if (!(p.power_W > 0.0))
+            p.power_W = v.F_sum_N * v.omega0_rad_s * v.wheel[0].r0_m / v.u_fd;
+        vds_opt_result r;
+        assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_OK);
+        double starts[3 * VDS_MAX_WHEELS];
+        memcpy(starts, r.state.u, v.n * sizeof(double));
+        const int ns = add_random_starts(&v, &p, &rng, starts, 1, 2);
+        const ref_result nl = ref_optimize(&v, &p, starts, ns, 1e-11, 1e-15, 3000);
+        assert_true(nl.ok);
+        printf("far steps, problem %ld: work %d (at most 1700), eta vds %.12f, NLopt %.12f\n",
+               index[q], r.iterations, r.state.eta_vmp, nl.eta_vmp);
+        assert_true(nl.eta_vmp - r.state.eta_vmp <= 1e-9);
+        assert_true(r.iterations <= 1700);
+    }
+}
+
 static void large_instances_against_nlopt(void **state)
 {
     (void)state;
@@ -665,6 +698,7 @@ int main(void)
         cmocka_unit_test(random_instances_against_nlopt),
         cmocka_unit_test(large_instances_against_nlopt),
         cmocka_unit_test(once_missed_problems_are_solved),
+        cmocka_unit_test(far_steps_keep_their_direction),
         cmocka_unit_test(optimum_beats_feasible_fixed_ratios),
         cmocka_unit_test(work_is_bounded),
         cmocka_unit_test(ratio_sum_scales),

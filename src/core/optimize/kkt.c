@@ -14,9 +14,10 @@
  * breakpoints and sweeps them: exact, O(n^2) comparisons for the sort (n <= 16) and O(n)
  * arithmetic, no iteration.
  * mean-speed and power: s_i(mu) has no closed form. A joint iteration on (s, mu) with
- * Chebyshev's third-order steps (joint_newton: a quick start at the V-free bounds, else the
- * active set of the current mu; at most OPT_JOINT_NEWTON_STEPS + 2n steps, from the warm start
- * or a proportional split) usually converges in 1-2 evaluations; otherwise the safeguarded
+ * third-order steps (Chebyshev's, or Halley's far from the root; joint_newton: a quick start at
+ * the V-free bounds, else the active set of the current mu; at most OPT_JOINT_NEWTON_STEPS + 2n
+ * steps, from the warm start or a proportional split) usually converges in 1-2 evaluations;
+ * otherwise the safeguarded
  * method runs:
  * a bisection over the sorted breakpoints for the segment where G changes sign (at most
  * log2(2n) + 1 evaluations of G; a breakpoint is decided without one where bounds on G from the
@@ -267,7 +268,9 @@ typedef enum {
  *    takes past a bound is fixed there, and at convergence a fixed wheel whose KKT sign is wrong
  *    (mu above ln m at its lower bound, below it at its upper one) is freed again.
  * Each step is Chebyshev's (third order: the Newton step plus the Newton step of its own
- * second-order residual, from the exact curvatures of the law and of ln m; no law evaluation).
+ * second-order residual, from the exact curvatures of the law and of ln m; no law evaluation),
+ * or, from the informed start where that correction takes back more than half of the Newton
+ * step, Halley's rational form of it.
  * Converged when |G| <= ftol and every |ln m_i - mu| <= 4 tol_rel (1 + |mu|), or when a bound of
  * the last step's remainder (its cross and third-order terms, with |F'''| = k^2 F' and
  * |ln m'''| <= 3 (2/q + k) ln m'') is within a tenth of those: accepted then without another
@@ -352,19 +355,33 @@ static int joint_newton(opt_ctx *c, double mu, jn_start start)
             H -= 0.5 * c->w[i].k * dF[i] * ds1[i] * ds1[i];
             Bh += e[i] * h[i];
         }
-        const double dmu2 = (Bh - H) / A;
+        /* the correction, scaled by theta: Chebyshev's theta = 1 is the series' next term, valid
+         * while it is small against the Newton step. Where it takes back more than half of that
+         * step (L = dmu2 / dmu1 < -1/2: far from the root, where the Newton step overshoots), the
+         * informed start takes Halley's rational form instead, dmu1 + theta dmu2 = dmu1 / (1 - L)
+         * (theta = 1 / (1 - L), the same order near the root): Chebyshev's step had turned
+         * around there (measured at n = 16, power: dmu1 = -5.5, dmu2 = +10.2, the root 1.9
+         * below), fixed every wheel and left the problem to the safeguarded method (up to about
+         * 500 law evaluations). The quick starts keep theta = 1: Halley's form there took more
+         * work on 16 700 of 100 000 problems (power, n = 16; they give up at any bound) */
+        const double dmu2_c = (Bh - H) / A, L = dmu1 != 0.0 ? dmu2_c / dmu1 : 0.0;
+        const double theta = !quick && L < -0.5 ? 1.0 / (1.0 - L) : 1.0;
+        const double dmu2 = theta * dmu2_c;
         mu += dmu1 + dmu2;
         int clipped = 0;
         double G_rest = 0.0, g_rest = 0.0; /* bounds of the step's remainders */
         for (size_t i = 0; i < c->n; ++i) {
             if (fixed[i])
                 continue;
-            const double ds2 = (dmu2 - h[i]) * inv_d[i], ds = ds1[i] + ds2;
+            const double ds2 = theta * (dmu2_c - h[i]) * inv_d[i], ds = ds1[i] + ds2;
             const double cross = fabs(2.0 * ds1[i] * ds2 + ds2 * ds2), cube = fabs(ds * ds * ds);
             const double q = 1.0 - s[i], k = c->w[i].k;
-            /* |F'''| = k^2 F'; |ln m'''| <= 3 (2/q + k) ln m'' (mean-speed and power, s >= 0) */
-            G_rest += 0.5 * k * dF[i] * cross + k * k * dF[i] * cube / 6.0;
-            g_rest = fmax(g_rest, 0.5 * c2[i] * cross + 0.5 * (2.0 / q + k) * c2[i] * cube);
+            /* |F'''| = k^2 F'; |ln m'''| <= 3 (2/q + k) ln m'' (mean-speed and power, s >= 0);
+             * theta < 1 leaves (1 - theta) of the second-order residuals h_i, H uncancelled */
+            G_rest += 0.5 * k * dF[i] * cross + k * k * dF[i] * cube / 6.0 +
+                      (1.0 - theta) * 0.5 * k * dF[i] * ds1[i] * ds1[i];
+            g_rest = fmax(g_rest, 0.5 * c2[i] * cross + 0.5 * (2.0 / q + k) * c2[i] * cube +
+                                      (1.0 - theta) * h[i]);
             s[i] += ds;
             if (!(s[i] > c->lo[i]) || !(s[i] < c->hi[i])) { /* past a bound: fixed there */
                 if (quick)

@@ -14,8 +14,9 @@
  *     check of the answer: 5-17 % of the call at n = 2, under 3 % from n = 4); the accuracy is
  *     max(eta_vds - eta_NLopt) (positive: vds better). Ratios: warm to warm and cold to cold.
  *  2. The floor: a closed-form ratio-sum reference (the multiplier and slips of the
- *     no-bound-active case, and the state at them) timed on the same instances.
- *  3. vds_evaluate (one Eq. 26 solve) on the course.
+ *     no-bound-active case, and the state at them) timed on the same instances, n = 4 and 2.
+ *  3. vds_evaluate (one Eq. 26 solve) on the course, n = 4 and 2 (at n = 2 the least any
+ *     method that checks none's fastest ratios by the model pays).
  *  4. Worst cases: RANDOM random constrained problems per n = 2..16 and normalization (random
  *     vehicles, tight ratio bounds, torque, power and motor-speed limits): median, p99 and worst
  *     time, worst / median, and the work counter (law evaluations) median and worst.
@@ -207,39 +208,45 @@ static void floor_rows(size_t steps, vds_vehicle *course, double *t, double *t2)
 {
     vds_vehicle_spec spec;
     vds_vehicle_preset("paper-4x4", &spec);
-    make_course(&spec.model, steps, course);
-    vds_opt_problem p;
-    vds_opt_problem_default(&spec.model, VDS_NORM_RATIO_SUM, &p);
-    vds_opt_result r;
-    vds_state st;
-    vds_opt_warm warm;
-    memset(&warm, 0, sizeof warm);
-    double worst = 0.0;
-    size_t valid = 0;
-    for (size_t k = 0; k < steps; ++k) {
-        double t0 = now_ns();
-        const int ok = closed_form(&course[k], &p, &st);
-        t[k] = elapsed(t0);
-        t0 = now_ns();
-        vds_optimize(&course[k], &p, &warm, &r);
-        t2[k] = elapsed(t0);
-        if (ok) { /* where no bound is active, the two must agree */
-            worst = fmax(worst, fabs(r.state.eta_vmp - st.eta_vmp));
-            ++valid;
+    static const size_t sizes[] = {4, 2};
+    for (size_t si = 0; si < 2; ++si) {
+        const vds_vehicle base = repeated(&spec.model, sizes[si]);
+        make_course(&base, steps, course);
+        vds_opt_problem p;
+        vds_opt_problem_default(&base, VDS_NORM_RATIO_SUM, &p);
+        vds_opt_result r;
+        vds_state st;
+        vds_opt_warm warm;
+        memset(&warm, 0, sizeof warm);
+        double worst = 0.0;
+        size_t valid = 0;
+        for (size_t k = 0; k < steps; ++k) {
+            double t0 = now_ns();
+            const int ok = closed_form(&course[k], &p, &st);
+            t[k] = elapsed(t0);
+            t0 = now_ns();
+            vds_optimize(&course[k], &p, &warm, &r);
+            t2[k] = elapsed(t0);
+            if (ok) { /* where no bound is active, the two must agree */
+                worst = fmax(worst, fabs(r.state.eta_vmp - st.eta_vmp));
+                ++valid;
+            }
         }
+        const double ref = quantile(t, steps, 0.5), vds = quantile(t2, steps, 0.5);
+        printf("%s The floor, ratio-sum, n = %zu, warm: closed-form reference %.3f us, vds %.3f "
+               "us (%.2fx); on the %zu of %zu steps without an active bound, max |eta_vds - "
+               "eta_reference| = %.2g\n", si ? "  " : "\n2.", base.n, ref * 1e-3, vds * 1e-3,
+               vds / ref, valid, steps, worst);
+        const double u[VDS_MAX_WHEELS] = {4.3, 4.3, 4.3, 4.3};
+        for (size_t k = 0; k < steps; ++k) {
+            const double t0 = now_ns();
+            vds_evaluate(&course[k], u, NULL, &st);
+            t[k] = elapsed(t0);
+        }
+        printf("%s vds_evaluate, n = %zu (one Eq. 26 solve and the state): median %.3f us, p99 "
+               "%.3f us\n", si ? "  " : "3.", base.n, quantile(t, steps, 0.5) * 1e-3,
+               quantile(t, steps, 0.99) * 1e-3);
     }
-    const double ref = quantile(t, steps, 0.5), vds = quantile(t2, steps, 0.5);
-    printf("\n2. The floor, ratio-sum, n = 4, warm: closed-form reference %.3f us, vds %.3f us "
-           "(%.2fx); on the %zu of %zu steps without an active bound, max |eta_vds - "
-           "eta_reference| = %.2g\n", ref * 1e-3, vds * 1e-3, vds / ref, valid, steps, worst);
-    const double u[4] = {4.3, 4.3, 4.3, 4.3};
-    for (size_t k = 0; k < steps; ++k) {
-        const double t0 = now_ns();
-        vds_evaluate(&course[k], u, NULL, &st);
-        t[k] = elapsed(t0);
-    }
-    printf("3. vds_evaluate, n = 4 (one Eq. 26 solve and the state): median %.3f us, p99 %.3f us\n",
-           quantile(t, steps, 0.5) * 1e-3, quantile(t, steps, 0.99) * 1e-3);
 }
 
 /* A random vehicle and constrained problem (tests/random_problem.h), from the bench's stream. */

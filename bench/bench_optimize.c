@@ -20,7 +20,9 @@
  *  4. Worst cases: RANDOM random constrained problems per n = 2..16 and normalization (random
  *     vehicles, tight ratio bounds, torque, power and motor-speed limits): median, p99 and worst
  *     time, worst / median, and the work counter (law evaluations) median and worst.
- *  5. --allow-skid, the exact global (offline) path: per-step median, mean, p99 at n = 4, 8.
+ *  5. --allow-skid, the exact global (offline) path: per-step median, mean, p99 and work at
+ *     n = 4, 8 on SKID_COURSES courses (seeds 1 ..), and the largest mean / median.
+ * Each section draws from its own random stream (the course rows from the first seed).
  */
 #define _POSIX_C_SOURCE 200809L
 #include <math.h>
@@ -330,34 +332,50 @@ static void worst_rows(size_t count, double *t, double *work)
         }
 }
 
-static void skid_rows(vds_vehicle *course, double *t)
+#define SKID_COURSES 6 /* courses of the skid rows, seeds 1 .. SKID_COURSES */
+
+static void skid_rows(vds_vehicle *course, double *t, double *work)
 {
     vds_vehicle_spec spec;
     vds_vehicle_preset("paper-4x4", &spec);
     const size_t steps = 300;
     const vds_normalization norms[] = {VDS_NORM_RATIO_SUM, VDS_NORM_MEAN_SPEED, VDS_NORM_POWER};
-    printf("\n5. --allow-skid (exact global solve, offline path), %zu course steps, warm\n", steps);
-    printf("%-10s %2s  %10s %10s %10s  %s\n", "norm", "n", "median", "mean", "p99", "budget reached");
+    printf("\n5. --allow-skid (exact global solve, offline path), %zu course steps, warm, on %d "
+           "courses (seeds 1 .. %d)\n", steps, SKID_COURSES, SKID_COURSES);
+    printf("%-10s %2s %4s  %10s %10s %6s %10s  %10s %10s  %s\n", "norm", "n", "seed", "median",
+           "mean", "mean/med", "p99", "work mean", "work max", "budget reached");
     for (size_t si = 0; si < 2; ++si) {
         const vds_vehicle base = repeated(&spec.model, si ? 8 : 4);
-        make_course(&base, steps, course);
         for (size_t ni = 0; ni < 3; ++ni) {
-            vds_opt_problem p;
-            vds_opt_problem_default(&base, norms[ni], &p);
-            p.no_skid = 0;
-            vds_opt_warm warm;
-            memset(&warm, 0, sizeof warm);
-            vds_opt_result r;
-            size_t budget = 0;
-            for (size_t k = 0; k < steps; ++k) {
-                const double t0 = now_ns();
-                budget += vds_optimize(&course[k], &p, &warm, &r) == VDS_BUDGET_REACHED;
-                t[k] = elapsed(t0);
+            double worst_ratio = 0.0, med_lo = HUGE_VAL, med_hi = 0.0;
+            for (int seed = 1; seed <= SKID_COURSES; ++seed) {
+                rng_state = (uint64_t)seed; /* each course its own stream */
+                make_course(&base, steps, course);
+                vds_opt_problem p;
+                vds_opt_problem_default(&base, norms[ni], &p);
+                p.no_skid = 0;
+                vds_opt_warm warm;
+                memset(&warm, 0, sizeof warm);
+                vds_opt_result r;
+                size_t budget = 0;
+                for (size_t k = 0; k < steps; ++k) {
+                    const double t0 = now_ns();
+                    budget += vds_optimize(&course[k], &p, &warm, &r) == VDS_BUDGET_REACHED;
+                    t[k] = elapsed(t0);
+                    work[k] = (double)r.iterations;
+                }
+                const double mean = mean_of(t, steps), wmean = mean_of(work, steps);
+                const double med = quantile(t, steps, 0.5), p99 = quantile(t, steps, 0.99);
+                worst_ratio = fmax(worst_ratio, mean / med);
+                med_lo = fmin(med_lo, med);
+                med_hi = fmax(med_hi, med);
+                printf("%-10s %2zu %4d  %8.1fus %8.1fus %6.2fx %8.1fus  %10.0f %10.0f  %zu\n",
+                       vds_normalization_name(p.norm), base.n, seed, med * 1e-3, mean * 1e-3,
+                       mean / med, p99 * 1e-3, wmean, quantile(work, steps, 1.0), budget);
             }
-            const double mean = mean_of(t, steps);
-            printf("%-10s %2zu  %8.1fus %8.1fus %8.1fus  %zu\n", vds_normalization_name(p.norm),
-                   base.n, quantile(t, steps, 0.5) * 1e-3, mean * 1e-3,
-                   quantile(t, steps, 0.99) * 1e-3, budget);
+            printf("%-10s %2zu  all:  medians %.1f-%.1f us, mean / median at most %.2fx\n",
+                   vds_normalization_name(norms[ni]), base.n, med_lo * 1e-3, med_hi * 1e-3,
+                   worst_ratio);
         }
     }
 }
@@ -380,10 +398,13 @@ int main(int argc, char **argv)
     }
     timer_cost_ns = quantile(t, 10000, 0.5);
     printf("vds optimizer benchmark (timer cost %.0f ns, subtracted)\n", timer_cost_ns);
+    /* each section its own stream, so that a section's rows do not move when another changes */
     course_rows(steps, nl_steps, course, t, t2);
+    rng_state = 0x5EC7102ULL;
     floor_rows(steps, course, t, t2);
+    rng_state = 0x5EC7104ULL;
     worst_rows(random, t, t2);
-    skid_rows(course, t);
+    skid_rows(course, t, t2);
     free(course);
     free(t);
     free(t2);

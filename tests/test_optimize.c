@@ -590,6 +590,56 @@ static void skid_warm_start_same_answer(void **state)
     assert_true(work_warm < work_cold);
 }
 
+/* A skid answer at a vertex (docs/optimizer.md, "Allowing skid"): step 140 of the benchmark's
+ * skid course 1 (paper-4x4, ratio-sum, the default problem with skid allowed). Its optimum has
+ * the front wheels braking at u_max on the saturated tail of the law and the rear ones at u_min;
+ * above the speed where that vertex balances F_sum psi jumps over the budget, and the speed
+ * search bisected to the jump: 19 211 law evaluations. The vertex's own force balance gives the
+ * jump (vertex_event, skid.c): at most 6000, the same answer (the previous code's eta
+ * 4.5359724287979, to 1e-12), at NLopt's eta, with every wheel at its ratio bound. */
+static void skid_answer_at_a_vertex(void **state)
+{
+    (void)state;
+    vds_vehicle_spec spec;
+    vds_vehicle_preset("paper-4x4", &spec);
+    vds_vehicle v = spec.model;
+    static const double r0[4] = {0.50655695744568952, 0.4990060374321183, 0.50611675481989049,
+                                 0.50312719621486668};
+    static const double mu[4] = {0.56675133177122516, 0.2271424878623754, 0.57682139308444036,
+                                 0.52970174920367186};
+    static const double R_z[4] = {16364.273999999999, 16364.273999999999, 26127.741000000002,
+                                  26127.741000000002};
+    v.u_fd = 4.2999999999999998;
+    v.omega0_rad_s = 38.302829093066102;
+    v.F_sum_N = 13828.239;
+    for (size_t i = 0; i < 4; ++i) {
+        v.wheel[i].r0_m = r0[i];
+        v.wheel[i].K_x_N = 290000.0;
+        v.wheel[i].traction.law = VDS_TRACTION_EXPONENTIAL;
+        v.wheel[i].traction.mu_px = mu[i];
+        v.wheel[i].traction.R_z_N = R_z[i];
+        v.wheel[i].traction.k = 4.7991540199999996;
+    }
+    vds_opt_problem p;
+    vds_opt_problem_default(&v, VDS_NORM_RATIO_SUM, &p);
+    p.no_skid = 0;
+    vds_opt_result r;
+    assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_OK);
+    double starts[4 * VDS_MAX_WHEELS];
+    memcpy(starts, r.state.u, v.n * sizeof(double));
+    uint64_t rng = 0xE7E4ULL;
+    const int ns = add_random_starts(&v, &p, &rng, starts, 1, 3);
+    const ref_result nl = ref_optimize(&v, &p, starts, ns, 1e-11, 1e-15, 3000);
+    printf("skid at a vertex: work %d (at most 6000), eta vds %.13f, NLopt %.13f, active %u %u "
+           "%u %u\n", r.iterations, r.state.eta_vmp, nl.eta_vmp, r.active[0], r.active[1],
+           r.active[2], r.active[3]);
+    assert_true(r.iterations <= 6000);
+    assert_true(fabs(r.state.eta_vmp - 4.5359724287979) <= 1e-12 * 4.536);
+    assert_true(nl.ok && nl.eta_vmp - r.state.eta_vmp <= 1e-9);
+    for (size_t i = 0; i < 4; ++i)
+        assert_true(r.active[i] & (i < 2 ? VDS_ACTIVE_U_MAX : VDS_ACTIVE_U_MIN));
+}
+
 static void bad_problems_and_impossible_states(void **state)
 {
     (void)state;
@@ -704,6 +754,7 @@ int main(void)
         cmocka_unit_test(ratio_sum_scales),
         cmocka_unit_test(warm_start_same_answer),
         cmocka_unit_test(skid_warm_start_same_answer),
+        cmocka_unit_test(skid_answer_at_a_vertex),
         cmocka_unit_test(bad_problems_and_impossible_states),
         cmocka_unit_test(open_differential_hand_computation),
     };

@@ -75,6 +75,7 @@
 #define SKID_WIDTH 0.01         /* the speed search's first step up without a slope, in ln V */
 #define SKID_OVERSHOOT 0.02     /* its Newton steps aim this much beyond the root */
 #define SKID_BRACKET_TOLS 1.5   /* a bracket this many tolerances wide ends it */
+#define SKID_VERTEX_AFTER 3     /* bracketed probes before a vertex's balance is tried */
 
 typedef struct {
     double a, b;   /* slip interval; a == b for a pinned wheel */
@@ -828,6 +829,67 @@ static double psi(opt_ctx *c, double V, skid_fit *fit, double *slope)
     return f;
 }
 
+/* The force balance of a vertex at t = ln V: every wheel at the bound at_hi names (its upper one
+ * if set, else its lower one), sum F - F_sum, and its slope in t into *dG. */
+static double vertex_gap(opt_ctx *c, double t, const int *at_hi, double *dG)
+{
+    opt_bounds_at_speed(c, exp(t), 1);
+    double G = -c->veh->F_sum_N, d = 0.0;
+    for (size_t i = 0; i < c->n; ++i) {
+        double dF;
+        G += opt_force(c, i, at_hi[i] ? c->hi[i] : c->lo[i], &dF);
+        d += dF * (at_hi[i] ? c->dhi[i] : c->dlo[i]);
+    }
+    *dG = d;
+    return G;
+}
+
+/* After SKID_VERTEX_AFTER bracketed probes that did not close the bracket [r->a, r->b]: the
+ * answer sitting at a vertex. Measured (ratio-sum, n = 4 and 8): the fitting probe has every
+ * wheel at a ratio bound, braking wheels at u_max on the saturated tail of the law; above the
+ * speed where that vertex's forces balance F_sum a braking wheel must climb the tail, whose
+ * force varies below the double's resolution, and psi jumps over the budget: the search then
+ * took 20-40 probes of the global solve, bisecting to the jump. The jump is the root of the
+ * vertex's force balance (the fitting probe's wheels each at its nearer bound): a 1-D Newton
+ * solve on the bounds alone (n law evaluations per step). Global probes half a tolerance below
+ * and above it are taken into r: where they fit and do not, the bracket is closed; otherwise it
+ * is only narrowed, and the search goes on (the answer is never taken from the vertex solve). */
+static void vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol)
+{
+    const double t_fit = log(fit->V);
+    if (!(t_fit >= r->a && t_fit < r->b))
+        return;
+    int at_hi[VDS_MAX_WHEELS];
+    opt_bounds_at_speed(c, fit->V, 1);
+    for (size_t i = 0; i < c->n; ++i)
+        at_hi[i] = fabs(fit->s[i] - c->hi[i]) < fabs(fit->s[i] - c->lo[i]);
+    double d_a, d_b, d;
+    const double G_a = vertex_gap(c, t_fit, at_hi, &d_a), G_b = vertex_gap(c, r->b, at_hi, &d_b);
+    if (!(G_a >= 0.0 && G_b < 0.0))
+        return; /* no balance of that vertex in the bracket */
+    vds_root_opts ro = c->roots;
+    ro.tol_x_abs = 0.25 * tol;
+    ro.tol_x_rel = 0.0;
+    ro.tol_f = c->ftol_N;
+    vds_root v;
+    vds_root_set(&v, VDS_ROOT_NEWTON, t_fit, G_a, r->b, G_b, &ro);
+    vds_root_take(&v, t_fit, G_a, d_a);
+    while (vds_root_test(&v) == VDS_ROOT_CONTINUE) {
+        const double t = vds_root_next(&v);
+        vds_root_take(&v, t, vertex_gap(c, t, at_hi, &d), d);
+    }
+    const double t_v = vds_root_x(&v);
+    const double t_below = t_v - 0.5 * tol, t_above = t_v + 0.5 * tol;
+    if (t_below > r->a && t_below < r->b) {
+        const double f = psi(c, exp(t_below), fit, &d);
+        vds_root_take(r, t_below, f < 0.0 ? f - 1e-300 : f, d);
+    }
+    if (t_above > r->a && t_above < r->b) {
+        const double f = psi(c, exp(t_above), fit, &d);
+        vds_root_take(r, t_above, f < 0.0 ? f - 1e-300 : f, d);
+    }
+}
+
 vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
 {
     double V_low, V_high, d;
@@ -922,7 +984,9 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
         const int from_b = fabs(f_b) < fabs(f_a) && d_b > 0.0;
         if (from_b || d_a > 0.0) /* Newton's step from an end with a slope, the closer one */
             vds_root_take(&r, from_b ? t_b : t_a, from_b ? f_b : f_a - 1e-300, from_b ? d_b : d_a);
-        for (;;) {
+        for (int k = 0;; ++k) {
+            if (k == SKID_VERTEX_AFTER && fit.V > 0.0)
+                vertex_event(c, &r, &fit, tol);
             const vds_root_outcome out = vds_root_test(&r);
             if (out == VDS_ROOT_CAP)
                 c->capped = 1;

@@ -211,6 +211,7 @@ static void floor_rows(size_t steps, vds_vehicle *course, double *t, double *t2)
     vds_vehicle_spec spec;
     vds_vehicle_preset("paper-4x4", &spec);
     static const size_t sizes[] = {4, 2};
+    double eval_med[2], eval_p99[2];
     for (size_t si = 0; si < 2; ++si) {
         const vds_vehicle base = repeated(&spec.model, sizes[si]);
         make_course(&base, steps, course);
@@ -245,10 +246,13 @@ static void floor_rows(size_t steps, vds_vehicle *course, double *t, double *t2)
             vds_evaluate(&course[k], u, NULL, &st);
             t[k] = elapsed(t0);
         }
-        printf("%s vds_evaluate, n = %zu (one Eq. 26 solve and the state): median %.3f us, p99 "
-               "%.3f us\n", si ? "  " : "3.", base.n, quantile(t, steps, 0.5) * 1e-3,
-               quantile(t, steps, 0.99) * 1e-3);
+        eval_med[si] = quantile(t, steps, 0.5);
+        eval_p99[si] = quantile(t, steps, 0.99);
     }
+    for (size_t si = 0; si < 2; ++si) /* after both floors: each section under its number */
+        printf("%s vds_evaluate, n = %zu (one Eq. 26 solve and the state): median %.3f us, p99 "
+               "%.3f us\n", si ? "  " : "3.", sizes[si], eval_med[si] * 1e-3,
+               eval_p99[si] * 1e-3);
 }
 
 /* A random vehicle and constrained problem (tests/random_problem.h), from the bench's stream. */
@@ -341,7 +345,8 @@ static void skid_rows(vds_vehicle *course, double *t, double *work)
     const size_t steps = 300;
     const vds_normalization norms[] = {VDS_NORM_RATIO_SUM, VDS_NORM_MEAN_SPEED, VDS_NORM_POWER};
     printf("\n5. --allow-skid (exact global solve, offline path), %zu course steps, warm, on %d "
-           "courses (seeds 1 .. %d)\n", steps, SKID_COURSES, SKID_COURSES);
+           "courses (seeds 1 .. %d, tests/test_rng.h's test_seed)\n", steps, SKID_COURSES,
+           SKID_COURSES);
     printf("%-10s %2s %4s  %10s %10s %6s %10s  %10s %10s  %s\n", "norm", "n", "seed", "median",
            "mean", "mean/med", "p99", "work mean", "work max", "budget reached");
     for (size_t si = 0; si < 2; ++si) {
@@ -349,7 +354,7 @@ static void skid_rows(vds_vehicle *course, double *t, double *work)
         for (size_t ni = 0; ni < 3; ++ni) {
             double worst_ratio = 0.0, med_lo = HUGE_VAL, med_hi = 0.0;
             for (int seed = 1; seed <= SKID_COURSES; ++seed) {
-                rng_state = (uint64_t)seed; /* each course its own stream */
+                rng_state = test_seed((uint64_t)seed); /* each course its own stream */
                 make_course(&base, steps, course);
                 vds_opt_problem p;
                 vds_opt_problem_default(&base, norms[ni], &p);

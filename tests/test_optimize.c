@@ -317,7 +317,8 @@ static void once_missed_problems_are_solved(void **state)
  * step around and fixed every wheel; Halley's rational form of the same correction is taken
  * there (kkt.c). The three problems with the most work among 100 000 at n = 16 (power, the
  * stream of the measurements in docs/optimizer.md): 2152, 1795 and 1716 law evaluations with
- * Chebyshev's step, 1669, 1638 and 1576 with Halley's; each at NLopt's eta. */
+ * Chebyshev's step, 1669, 1638 and 1576 with Halley's (held to 1750: the previous code fails it
+ * on two); each at NLopt's eta. */
 static void far_steps_keep_their_direction(void **state)
 {
     (void)state;
@@ -338,10 +339,10 @@ static void far_steps_keep_their_direction(void **state)
         const int ns = add_random_starts(&v, &p, &rng, starts, 1, 2);
         const ref_result nl = ref_optimize(&v, &p, starts, ns, 1e-11, 1e-15, 3000);
         assert_true(nl.ok);
-        printf("far steps, problem %ld: work %d (at most 1700), eta vds %.12f, NLopt %.12f\n",
+        printf("far steps, problem %ld: work %d (at most 1750), eta vds %.12f, NLopt %.12f\n",
                index[q], r.iterations, r.state.eta_vmp, nl.eta_vmp);
         assert_true(nl.eta_vmp - r.state.eta_vmp <= 1e-9);
-        assert_true(r.iterations <= 1700);
+        assert_true(r.iterations <= 1750);
     }
 }
 

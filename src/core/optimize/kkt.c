@@ -340,7 +340,8 @@ static int joint_newton(opt_ctx *c, double mu, jn_start start)
                     fixed[i] = 0;
             continue;
         }
-        /* Chebyshev's step (third order): the Newton step of the linearization,
+        /* the third-order step (Chebyshev's, its correction scaled below): the Newton step of the
+         * linearization,
          *   delta s_i = (delta mu - g_i) / d_i,  sum F'_i delta s_i = -G,
          * plus the same linear solve for its second-order residuals h_i = g_i'' ds_i^2 / 2 and
          * H = sum F_i'' ds_i^2 / 2 (F'' = -k F', Eq. 25): no law evaluation */
@@ -362,8 +363,13 @@ static int joint_newton(opt_ctx *c, double mu, jn_start start)
          * (theta = 1 / (1 - L), the same order near the root): Chebyshev's step had turned
          * around there (measured at n = 16, power: dmu1 = -5.5, dmu2 = +10.2, the root 1.9
          * below), fixed every wheel and left the problem to the safeguarded method (up to about
-         * 500 law evaluations). The quick starts keep theta = 1: Halley's form there took more
-         * work on 16 700 of 100 000 problems (power, n = 16; they give up at any bound) */
+         * 500 law evaluations). The quick starts keep theta = 1 (they give up at any bound): with
+         * Halley's form there too, 20 694 of 100 000 problems (power, n = 16) took more work than
+         * with Chebyshev's step everywhere, against 2147 with the quick starts left alone. L
+         * compares the multiplier's parts of the step only: where dmu1 is near 0 and the slips
+         * are far off, L can be large and theta small (the correction then nearly dropped: a
+         * Newton step; measured on 445 of 450 101 informed steps, theta < 0.1), which the
+         * convergence test and the safeguarded method still cover */
         const double dmu2_c = (Bh - H) / A, L = dmu1 != 0.0 ? dmu2_c / dmu1 : 0.0;
         const double theta = !quick && L < -0.5 ? 1.0 / (1.0 - L) : 1.0;
         const double dmu2 = theta * dmu2_c;

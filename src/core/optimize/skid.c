@@ -845,15 +845,21 @@ static double vertex_gap(opt_ctx *c, double t, const int *at_hi, double *dG)
 }
 
 /* After SKID_VERTEX_AFTER bracketed probes that did not close the bracket [r->a, r->b]: the
- * answer sitting at a vertex. Measured (ratio-sum, n = 4 and 8): the fitting probe has every
- * wheel at a ratio bound, braking wheels at u_max on the saturated tail of the law; above the
- * speed where that vertex's forces balance F_sum a braking wheel must climb the tail, whose
- * force varies below the double's resolution, and psi jumps over the budget: the search then
- * took 20-40 probes of the global solve, bisecting to the jump. The jump is the root of the
- * vertex's force balance (the fitting probe's wheels each at its nearer bound): a 1-D Newton
- * solve on the bounds alone (n law evaluations per step). Global probes half a tolerance below
- * and above it are taken into r: where they fit and do not, the bracket is closed; otherwise it
- * is only narrowed, and the search goes on (the answer is never taken from the vertex solve). */
+ * answer sitting where psi leaps. Measured (ratio-sum, n = 4 and 8): the braking wheels at u_max
+ * on the saturated tail of the law, a driving wheel free below its upper bound that it reaches
+ * as V rises; a little above the speed where the vertex (every wheel at its nearer bound)
+ * balances F_sum a braking wheel must climb the tail, whose force varies there below the
+ * double's resolution, psi leaps over the budget, and the search bisected toward the leap:
+ * 20-40 probes of the global solve. The vertex's force balance (the fastest fitting probe's
+ * wheels each at its nearer bound) is a 1-D Newton solve on the bounds alone (n law evaluations
+ * per step; capped at max_iter, where it just ends: only global probes enter the bracket).
+ * Global probes 0.45 tolerance below and above that speed are taken into r. Measured on the six
+ * benchmark courses (351 such steps): the lower one always fitted and the upper one fitted too
+ * on all but 2 (the leap lies a little above the balance: about 4e-10 in ln V on a traced
+ * step); the saving is the bracket's fitting end moved up to the balance speed, from where the
+ * search goes on. (Tried: the upper probe first, the lower only where it does not fit, and
+ * only where a braking wheel sits on the tail: no better.) The answer is always a global
+ * probe. */
 static void vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol)
 {
     const double t_fit = log(fit->V);
@@ -879,14 +885,14 @@ static void vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol)
         vds_root_take(&v, t, vertex_gap(c, t, at_hi, &d), d);
     }
     const double t_v = vds_root_x(&v);
-    const double t_below = t_v - 0.5 * tol, t_above = t_v + 0.5 * tol;
+    const double t_below = t_v - 0.45 * tol, t_above = t_v + 0.45 * tol; /* within tol apart */
     if (t_below > r->a && t_below < r->b) {
         const double f = psi(c, exp(t_below), fit, &d);
-        vds_root_take(r, t_below, f < 0.0 ? f - 1e-300 : f, d);
+        vds_root_take(r, t_below, f <= 0.0 ? f - 1e-300 : f, d); /* fitting: negative */
     }
     if (t_above > r->a && t_above < r->b) {
         const double f = psi(c, exp(t_above), fit, &d);
-        vds_root_take(r, t_above, f < 0.0 ? f - 1e-300 : f, d);
+        vds_root_take(r, t_above, f <= 0.0 ? f - 1e-300 : f, d);
     }
 }
 

@@ -641,6 +641,53 @@ static void skid_answer_at_a_vertex(void **state)
         assert_true(r.active[i] & (i < 2 ? VDS_ACTIVE_U_MAX : VDS_ACTIVE_U_MIN));
 }
 
+/* A skid answer on psi's staircase (docs/optimizer.md, "Allowing skid", item 5): step 175 of the
+ * benchmark's skid course 4 at n = 8 (paper-4x4's axles repeated, ratio-sum, skid allowed),
+ * cold. A braking wheel climbs the saturated tail near the answer and psi steps by about 4e-7
+ * over 1e-13 in ln V; the search bisected the steps: 122 334 law evaluations. Ended at the
+ * global solve's resolution (SKID_PSI_NOISE): at most 112 000, eta within 1e-11 of the previous
+ * code's 3.0138331709473 (relative), at NLopt's. */
+static void skid_staircase_ends_at_its_resolution(void **state)
+{
+    (void)state;
+    vds_vehicle_spec spec;
+    vds_vehicle_preset("paper-4x4", &spec);
+    vds_vehicle v = spec.model;
+    static const double r0[8] = {0.51253443584600467, 0.50030332775599939, 0.49411645698347889,
+                                 0.49605519199124631, 0.49905581567914054, 0.50064592359986859,
+                                 0.49590026939032789, 0.50988044437041036};
+    static const double mu[8] = {0.46434890253196504, 0.34590369051628955, 0.52734770071945769,
+                                 0.56091613055454137, 0.46703660007094316, 0.37626525546461498,
+                                 0.5909020404347326, 0.49149705089155682};
+    v.n = 8;
+    v.u_fd = 4.2999999999999998;
+    v.omega0_rad_s = 38.302829093066102;
+    v.F_sum_N = 27656.477999999999;
+    for (size_t i = 0; i < 8; ++i) {
+        v.wheel[i].r0_m = r0[i];
+        v.wheel[i].K_x_N = 290000.0;
+        v.wheel[i].traction.law = VDS_TRACTION_EXPONENTIAL;
+        v.wheel[i].traction.mu_px = mu[i];
+        v.wheel[i].traction.R_z_N = i % 4 < 2 ? 16364.273999999999 : 26127.741000000002;
+        v.wheel[i].traction.k = 4.7991540199999996;
+    }
+    vds_opt_problem p;
+    vds_opt_problem_default(&v, VDS_NORM_RATIO_SUM, &p);
+    p.no_skid = 0;
+    vds_opt_result r;
+    assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_OK);
+    double starts[4 * VDS_MAX_WHEELS];
+    memcpy(starts, r.state.u, v.n * sizeof(double));
+    uint64_t rng = 0x57A1ULL;
+    const int ns = add_random_starts(&v, &p, &rng, starts, 1, 3);
+    const ref_result nl = ref_optimize(&v, &p, starts, ns, 1e-11, 1e-15, 3000);
+    printf("skid staircase: work %d (at most 112000), eta vds %.13f, NLopt %.13f\n",
+           r.iterations, r.state.eta_vmp, nl.eta_vmp);
+    assert_true(r.iterations <= 112000);
+    assert_true(fabs(r.state.eta_vmp - 3.0138331709473) <= 1e-11 * 3.014);
+    assert_true(nl.ok && nl.eta_vmp - r.state.eta_vmp <= 1e-9);
+}
+
 static void bad_problems_and_impossible_states(void **state)
 {
     (void)state;
@@ -756,6 +803,7 @@ int main(void)
         cmocka_unit_test(warm_start_same_answer),
         cmocka_unit_test(skid_warm_start_same_answer),
         cmocka_unit_test(skid_answer_at_a_vertex),
+        cmocka_unit_test(skid_staircase_ends_at_its_resolution),
         cmocka_unit_test(bad_problems_and_impossible_states),
         cmocka_unit_test(open_differential_hand_computation),
     };

@@ -76,6 +76,7 @@
 #define SKID_OVERSHOOT 0.02     /* its Newton steps aim this much beyond the root */
 #define SKID_BRACKET_TOLS 1.5   /* a bracket this many tolerances wide ends it */
 #define SKID_VERTEX_AFTER 3     /* bracketed probes before a vertex's balance is tried */
+#define SKID_PSI_NOISE 1e-6     /* psi this small may be the global solve's resolution */
 
 typedef struct {
     double a, b;   /* slip interval; a == b for a pinned wheel */
@@ -998,11 +999,20 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
                 c->capped = 1;
             if (out != VDS_ROOT_CONTINUE)
                 break;
-            const double t = vds_root_next(&r);
+            const double t = vds_root_next(&r), f_before = r.fx;
+            const int newton = r.have_x && r.dfx != 0.0 && t == r.x - r.fx / r.dfx;
             const double f = psi(c, exp(t), &fit, &d);
             if (f == 0.0)
                 break; /* the root itself (it fits: the answer) */
             vds_root_take(&r, t, f < 0.0 ? f - 1e-300 : f, d);
+            /* psi at the global solve's resolution: a Newton step that left psi small, of the
+             * same sign and more than half as large (a smooth psi falls quadratically there).
+             * Measured: where a braking wheel climbs the saturated tail, psi is a staircase of
+             * about 4e-7 over 1e-13 in ln V, and the search bisected it (about 13 probes of the
+             * global solve); the fastest fitting probe is the answer */
+            if (newton && fabs(f) <= SKID_PSI_NOISE && (f > 0.0) == (f_before > 0.0) &&
+                fabs(f) > 0.5 * fabs(f_before))
+                break;
         }
         /* Newton converges from one side, often from above (every probe just over the
          * budget): step down from its root by its own error, 10x more each time, until a

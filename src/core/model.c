@@ -15,7 +15,9 @@ vds_solve_opts vds_solve_opts_default(void)
     return o;
 }
 
-static int within(double v, double lo, double hi) { return isfinite(v) && v >= lo && v <= hi; }
+/* v in [lo, hi] for finite lo, hi: the comparisons are false for NaN and for an infinite v, so
+ * they are the whole test (no isfinite) */
+static int within(double v, double lo, double hi) { return v >= lo && v <= hi; }
 
 vds_status vds_vehicle_check(const vds_vehicle *veh)
 {
@@ -33,7 +35,7 @@ vds_status vds_vehicle_check(const vds_vehicle *veh)
             !within(w->K_x_N, VDS_K_X_MIN_N, VDS_K_X_MAX_N) ||
             !within(w->traction.mu_px, VDS_MU_MIN, VDS_MU_MAX) ||
             !within(w->traction.R_z_N, VDS_R_Z_MIN_N, VDS_R_Z_MAX_N) ||
-            !within(w->traction.k, VDS_K_MIN, VDS_K_MAX) || !vds_traction_law_name(w->traction.law))
+            !within(w->traction.k, VDS_K_MIN, VDS_K_MAX) || !traction_law_known(w->traction.law))
             return VDS_ERR_INVALID;
     }
     return VDS_OK;

@@ -35,6 +35,16 @@ static inline double traction_exponential(double F_max, double k, double s, doub
     return s < 0.0 ? -F : F;
 }
 
+/* 1 for a law this library evaluates (the laws vds_traction_law_name names), inline for the
+ * vehicle check of every model and optimizer call. */
+static inline int traction_law_known(vds_traction_law law)
+{
+    switch (law) {
+    case VDS_TRACTION_EXPONENTIAL: return 1;
+    }
+    return 0;
+}
+
 static inline double traction_force(const vds_traction *t, double s, double *dF_ds)
 {
     switch (t->law) {

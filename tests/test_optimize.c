@@ -346,6 +346,38 @@ static void far_steps_keep_their_direction(void **state)
     }
 }
 
+/* The speed search next to the box's top edge in x = -ln(ln V_high - ln V) for mean-speed and
+ * power (kkt.c): psi rises there like a sigmoid in the log of the distance to the edge, and in
+ * x = -sqrt(...) Newton's steps from below fell short. The two problems with the most work
+ * among 100 000 at n = 2 (mean-speed and power, the stream of docs/optimizer.md): 483 and 414
+ * law evaluations in -sqrt, 336 and 361 in -ln; held to 400, at NLopt's eta. */
+static void edge_search_in_log_distance(void **state)
+{
+    (void)state;
+    const vds_normalization norm[2] = {VDS_NORM_MEAN_SPEED, VDS_NORM_POWER};
+    const long index[2] = {40240, 30351};
+    for (int q = 0; q < 2; ++q) {
+        uint64_t rng = 0x1234567ULL + 2u;
+        vds_vehicle v;
+        vds_opt_problem p;
+        for (long k = 0; k <= index[q]; ++k)
+            test_random_problem(&rng, 2, norm[q], &v, &p);
+        if (!(p.power_W > 0.0))
+            p.power_W = v.F_sum_N * v.omega0_rad_s * v.wheel[0].r0_m / v.u_fd;
+        vds_opt_result r;
+        assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_OK);
+        double starts[3 * VDS_MAX_WHEELS];
+        memcpy(starts, r.state.u, v.n * sizeof(double));
+        const int ns = add_random_starts(&v, &p, &rng, starts, 1, 2);
+        const ref_result nl = ref_optimize(&v, &p, starts, ns, 1e-11, 1e-15, 3000);
+        printf("edge search, %s problem %ld: work %d (at most 400), eta vds %.12f, NLopt %.12f\n",
+               vds_normalization_name(norm[q]), index[q], r.iterations, r.state.eta_vmp,
+               nl.eta_vmp);
+        assert_true(nl.ok && nl.eta_vmp - r.state.eta_vmp <= 1e-9);
+        assert_true(r.iterations <= 400);
+    }
+}
+
 static void large_instances_against_nlopt(void **state)
 {
     (void)state;
@@ -797,6 +829,7 @@ int main(void)
         cmocka_unit_test(large_instances_against_nlopt),
         cmocka_unit_test(once_missed_problems_are_solved),
         cmocka_unit_test(far_steps_keep_their_direction),
+        cmocka_unit_test(edge_search_in_log_distance),
         cmocka_unit_test(optimum_beats_feasible_fixed_ratios),
         cmocka_unit_test(work_is_bounded),
         cmocka_unit_test(ratio_sum_scales),

@@ -635,9 +635,13 @@ static double probe(opt_ctx *c, double V, int *fits, double *slope)
     return psi <= 0.0 ? psi - 1e-300 : psi;
 }
 
-/* ln V of the outer search's variable x: x itself, or ln V_high - x^2 next to the box's top edge
- * (edge; t_h = ln V_high). */
-static double outer_t(int edge, double t_h, double x) { return edge ? t_h - x * x : x; }
+/* ln V of the outer search's variable x: x itself (edge 0), or next to the box's top edge
+ * (t_h = ln V_high) ln V_high - x^2 (edge 1) or ln V_high - e^{-x} (edge 2); and d ln V / dx. */
+static double outer_t(int edge, double t_h, double x)
+{
+    return edge == 2 ? t_h - exp(-x) : edge ? t_h - x * x : x;
+}
+static double outer_dt(int edge, double x) { return edge == 2 ? exp(-x) : edge ? -2.0 * x : 1.0; }
 
 /* The largest V with probe <= 0, below V_top: a bracket from V_top down (the bounds usually cut
  * the V-free optimum by little), the box's switch speeds where the bracket jumps, then
@@ -746,26 +750,33 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
      * over the budget took one more probe below it (measured: on most of the worst problems) */
     const double aim = 0.5 * OPT_BUDGET_TOL;
     o.tol_f = aim;
-    const int edge = hi_side != 0;
+    /* next to the top edge: in x = -sqrt(ln V_high - ln V) for ratio-sum, in
+     * x = -ln(ln V_high - ln V) for mean-speed and power (below) */
+    const int edge = hi_side == 0 ? 0 : c->cost == VDS_NORM_RATIO_SUM ? 1 : 2;
     const double t_h = log(V_hi), tol_t = o.tol_x_abs;
     if (edge) {
         o.tol_x_abs = 0.0; /* the width in ln V is tested below */
         o.tol_x_rel = 0.0;
     }
     /* (V_lo can reach V_hi in the steps inside the edges above: then x_lo = 0, an empty bracket) */
-    const double x_lo = edge ? -sqrt(fmax(t_h - log(V_lo), 0.0)) : log(V_lo);
+    const double d_edge = t_h - log(V_lo); /* >= 0 */
+    const double x_lo = edge == 2   ? -log(fmax(d_edge, 1e-300))
+                        : edge == 1 ? -sqrt(fmax(d_edge, 0.0))
+                                    : log(V_lo);
+    /* the upper end: V_high itself (edge 2: a thousandth of the tolerance below it) */
+    const double x_hi = edge == 2 ? fmax(-log(1e-3 * tol_t), x_lo) : edge ? 0.0 : t_h;
     vds_root r;
-    vds_root_set(&r, VDS_ROOT_NEWTON_ILLINOIS, x_lo, f_lo + aim, edge ? 0.0 : t_h, f_hi + aim, &o);
-    vds_root_take(&r, x_lo, f_lo + aim, edge ? -2.0 * x_lo * d_lo : d_lo);
+    vds_root_set(&r, VDS_ROOT_NEWTON_ILLINOIS, x_lo, f_lo + aim, x_hi, f_hi + aim, &o);
+    vds_root_take(&r, x_lo, f_lo + aim, outer_dt(edge, x_lo) * d_lo);
     while (vds_root_test(&r) == VDS_ROOT_CONTINUE && !c->box_empty) {
-        if (edge && (r.a * r.a - r.b * r.b <= tol_t ||
-                     (r.dfx != 0.0 && 2.0 * fabs(r.x * r.fx / r.dfx) <= tol_t)))
+        if (edge && (fabs(outer_t(edge, t_h, r.b) - outer_t(edge, t_h, r.a)) <= tol_t ||
+                     (r.dfx != 0.0 && fabs(outer_dt(edge, r.x) * r.fx / r.dfx) <= tol_t)))
             break; /* bracketed, or the next Newton step is, within tol_t in ln V */
         const double x = vds_root_next(&r), f_before = r.fx;
         const int newton = r.have_x && r.dfx != 0.0 && x == r.x - r.fx / r.dfx;
         double slope;
         const double f = probe(c, exp(outer_t(edge, t_h, x)), &fits, &slope) + aim;
-        vds_root_take(&r, x, f, edge ? -2.0 * x * slope : slope);
+        vds_root_take(&r, x, f, outer_dt(edge, x) * slope);
         /* psi at the inner solves' noise: a Newton step aimed at psi's root that left psi, small
          * and of the same sign, more than half as large (a smooth psi that close to its root
          * falls quadratically). Near the root psi carries the inner solve's tolerances (up to
@@ -780,7 +791,7 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
     /* Newton may converge from above (every point just over the budget): step down from the
      * root by its own error (in ln V) until a point fits */
     const double t_root = outer_t(edge, t_h, r.x);
-    const double dfdt = edge ? (r.x != 0.0 ? r.dfx / (-2.0 * r.x) : 0.0) : r.dfx;
+    const double dt_dx = outer_dt(edge, r.x), dfdt = dt_dx != 0.0 ? r.dfx / dt_dx : 0.0;
     double delta = fmax(dfdt > 0.0 && r.fx > 0.0 ? 2.0 * r.fx / dfdt : 0.0, OPT_SPEED_TOL);
     for (int k = 0; k < OPT_EDGE_STEPS && c->V_fit < exp(t_root) && exp(t_root - delta) > c->V_fit;
          ++k, delta *= 10.0) {

@@ -646,7 +646,7 @@ static double outer_dt(int edge, double x) { return edge == 2 ? exp(-x) : edge ?
 /* The largest V with probe <= 0, below V_top: a bracket from V_top down (the bounds usually cut
  * the V-free optimum by little), the box's switch speeds where the bracket jumps, then
  * safeguarded Newton with Illinois fallbacks in ln V, or next to the box's top edge in
- * x = -sqrt(ln V_high - ln V) (roots.h). */
+ * x = -sqrt(ln V_high - ln V) (ratio-sum) or -ln(ln V_high - ln V) (mean-speed, power). */
 static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
 {
     static const double steps[] = {1.0, 1.0 - 1e-3, 1.0 - 3e-2, 0.8, 0.5, 0.2};
@@ -743,7 +743,14 @@ static vds_status outer_search(opt_ctx *c, double V_top, double *V_out)
      * a square root (its slope in ln V grows without bound, so Newton steps from below fall
      * short and from above overshoot), and in x it is smooth. With
      * ln V = ln V_high - x^2 the slope in x is -2 x d psi / d ln V, and a bracket [x_a, x_b] is
-     * x_a^2 - x_b^2 wide in ln V, the width the tolerance applies to. */
+     * x_a^2 - x_b^2 wide in ln V, the width the tolerance applies to. For mean-speed and power
+     * the variable is x = -ln(ln V_high - ln V) instead: where a cap decides the speed their
+     * multiplier grows like 1 / (distance to the edge) and psi rises like a sigmoid in the log
+     * of that distance, on which Newton's steps in -sqrt fell short from below, one after the
+     * other (measured over 100 000 problems per n: the most work at n = 2 483 to 390
+     * (mean-speed) and 414 to 361 (power), at n = 12 1458 to 1235 (power); mean-speed at n = 8
+     * 1034 to 1085, every mean within 0.1 %; for ratio-sum -ln took more, 1060 to 1403 at
+     * n = 16). Its upper end is V_high less a thousandth of the tolerance (x finite). */
     /* the steps aim at psi = -OPT_BUDGET_TOL / 2 (the value f + aim, its tolerance half
      * OPT_BUDGET_TOL): converged there, psi is within [-OPT_BUDGET_TOL, 0] and the point fits.
      * Aimed at psi = 0, Newton converges from above as often as from below, and a point just

@@ -266,8 +266,8 @@ static void random_problem(size_t n, vds_normalization norm, vds_vehicle *v, vds
 /* Worst cases. One call's time can include the machine's own interruptions (another process
  * preempting this one for milliseconds): the slowest RETIME instances of each row by the first
  * timing, and the RETIME with the most work (the interruptions can crowd the slowest calls out
- * of the first set), are timed again, best of 5, and "worst" is the largest of those; "raw
- * worst" is the first timing. */
+ * of the first set), are timed again, best of 5 interleaved rounds, and "worst" is the largest
+ * of those; "raw worst" is the first timing. */
 /* Keeps (v, p) among the RETIME instances of key[0..RETIME) with the largest key (their
  * copies in sv, sp): it replaces the smallest if value exceeds it. */
 static void keep_largest(double *key, vds_vehicle *sv, vds_opt_problem *sp, double value,
@@ -315,18 +315,24 @@ static void worst_rows(size_t count, double *t, double *work)
                 keep_largest(slow_key + RETIME, slow_v + RETIME, slow_p + RETIME, work[k], &v,
                              &p); /* and the RETIME with the most work */
             }
-            double worst = 0.0;
-            for (int q = 0; q < 2 * RETIME; ++q) {
-                if (slow_key[q] < 0.0)
-                    continue; /* fewer instances than RETIME */
-                double best = HUGE_VAL;
-                for (int rep = 0; rep < 5; ++rep) {
+            /* best of 5 interleaved rounds, each timing every kept instance once: five timings
+             * in a row could all fall in one slow phase of the machine (measured: the same
+             * mean-speed problem at n = 2, 486 law evaluations, 16.2 us in one run and 13.1-13.2
+             * us in two others) */
+            double best[2 * RETIME], worst = 0.0;
+            for (int q = 0; q < 2 * RETIME; ++q)
+                best[q] = HUGE_VAL;
+            for (int rep = 0; rep < 5; ++rep)
+                for (int q = 0; q < 2 * RETIME; ++q) {
+                    if (slow_key[q] < 0.0)
+                        continue; /* fewer instances than RETIME */
                     const double t0 = now_ns();
                     vds_optimize(&slow_v[q], &slow_p[q], NULL, &r);
-                    best = fmin(best, elapsed(t0));
+                    best[q] = fmin(best[q], elapsed(t0));
                 }
-                worst = fmax(worst, best);
-            }
+            for (int q = 0; q < 2 * RETIME; ++q)
+                if (slow_key[q] >= 0.0)
+                    worst = fmax(worst, best[q]);
             const double med = quantile(t, count, 0.5), p99 = quantile(t, count, 0.99);
             const double raw = quantile(t, count, 1.0);
             const double wmed = quantile(work, count, 0.5), wmax = quantile(work, count, 1.0);

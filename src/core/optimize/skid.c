@@ -855,9 +855,9 @@ static double vertex_gap(opt_ctx *c, double t, const int *at_hi, double *dG)
  * wheels each at its nearer bound) is a 1-D Newton solve on the bounds alone (n law evaluations
  * per step; capped at max_iter, where it just ends: only global probes enter the bracket).
  * Global probes 0.45 tolerance below and above that speed are taken into r. Measured on the six
- * benchmark courses (351 such steps): the lower one always fitted and the upper one fitted too
- * on all but 2 (the leap lies a little above the balance: about 4e-10 in ln V on a traced
- * step); the saving is the bracket's fitting end moved up to the balance speed, from where the
+ * benchmark courses (632 such steps, n = 4 and 8): the lower one always fitted and the upper
+ * one fitted too on all but one (the leap lies a little above the balance: about 4e-10 in ln V
+ * on a traced step); the saving is the bracket's fitting end moved up to the balance speed, from where the
  * search goes on. (Tried: the upper probe first, the lower only where it does not fit, and
  * only where a braking wheel sits on the tail: no better.) The answer is always a global
  * probe. */

@@ -312,6 +312,19 @@ static void once_missed_problems_are_solved(void **state)
     }
 }
 
+/* vds_optimize on (v, p), which must succeed, into *r, and NLopt from its answer and `random`
+ * random starts (rng): the reference of the one-problem tests below. */
+static ref_result solve_and_reference(const vds_vehicle *v, const vds_opt_problem *p,
+                                      uint64_t *rng, int random, vds_opt_result *r)
+{
+    assert_int_equal(vds_optimize(v, p, NULL, r), VDS_OK);
+    double starts[4 * VDS_MAX_WHEELS];
+    assert_true(random <= 3);
+    memcpy(starts, r->state.u, v->n * sizeof(double));
+    const int ns = add_random_starts(v, p, rng, starts, 1, random);
+    return ref_optimize(v, p, starts, ns, 1e-11, 1e-15, 3000);
+}
+
 /* The joint iteration's third-order step far from the root: Chebyshev's correction can exceed
  * the Newton step and point the other way (measured +10.2 against -5.5 in mu), which turned the
  * step around and fixed every wheel; Halley's rational form of the same correction is taken
@@ -333,11 +346,7 @@ static void far_steps_keep_their_direction(void **state)
         if (!(p.power_W > 0.0))
             p.power_W = v.F_sum_N * v.omega0_rad_s * v.wheel[0].r0_m / v.u_fd;
         vds_opt_result r;
-        assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_OK);
-        double starts[3 * VDS_MAX_WHEELS];
-        memcpy(starts, r.state.u, v.n * sizeof(double));
-        const int ns = add_random_starts(&v, &p, &rng, starts, 1, 2);
-        const ref_result nl = ref_optimize(&v, &p, starts, ns, 1e-11, 1e-15, 3000);
+        const ref_result nl = solve_and_reference(&v, &p, &rng, 2, &r);
         assert_true(nl.ok);
         printf("far steps, problem %ld: work %d (at most 1750), eta vds %.12f, NLopt %.12f\n",
                index[q], r.iterations, r.state.eta_vmp, nl.eta_vmp);
@@ -365,11 +374,7 @@ static void edge_search_in_log_distance(void **state)
         if (!(p.power_W > 0.0))
             p.power_W = v.F_sum_N * v.omega0_rad_s * v.wheel[0].r0_m / v.u_fd;
         vds_opt_result r;
-        assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_OK);
-        double starts[3 * VDS_MAX_WHEELS];
-        memcpy(starts, r.state.u, v.n * sizeof(double));
-        const int ns = add_random_starts(&v, &p, &rng, starts, 1, 2);
-        const ref_result nl = ref_optimize(&v, &p, starts, ns, 1e-11, 1e-15, 3000);
+        const ref_result nl = solve_and_reference(&v, &p, &rng, 2, &r);
         printf("edge search, %s problem %ld: work %d (at most 400), eta vds %.12f, NLopt %.12f\n",
                vds_normalization_name(norm[q]), index[q], r.iterations, r.state.eta_vmp,
                nl.eta_vmp);
@@ -623,6 +628,31 @@ static void skid_warm_start_same_answer(void **state)
     assert_true(work_warm < work_cold);
 }
 
+/* A step of the benchmark's skid courses (bench/bench_optimize.c): paper-4x4's wheels, its axles
+ * repeated for n = 8, with the step's rolling radii and friction and its F_sum; the problem is
+ * the default ratio-sum one with skid allowed. */
+static void skid_course_step(size_t n, const double *r0, const double *mu, double F_sum_N,
+                             vds_vehicle *v, vds_opt_problem *p)
+{
+    vds_vehicle_spec spec;
+    vds_vehicle_preset("paper-4x4", &spec);
+    *v = spec.model;
+    v->n = n;
+    v->u_fd = 4.2999999999999998;
+    v->omega0_rad_s = 38.302829093066102;
+    v->F_sum_N = F_sum_N;
+    for (size_t i = 0; i < n; ++i) {
+        v->wheel[i].r0_m = r0[i];
+        v->wheel[i].K_x_N = 290000.0;
+        v->wheel[i].traction.law = VDS_TRACTION_EXPONENTIAL;
+        v->wheel[i].traction.mu_px = mu[i];
+        v->wheel[i].traction.R_z_N = i % 4 < 2 ? 16364.273999999999 : 26127.741000000002;
+        v->wheel[i].traction.k = 4.7991540199999996;
+    }
+    vds_opt_problem_default(v, VDS_NORM_RATIO_SUM, p);
+    p->no_skid = 0;
+}
+
 /* A skid answer at a vertex (docs/optimizer.md, "Allowing skid"): step 140 of the benchmark's
  * skid course 1 (paper-4x4, ratio-sum, the default problem with skid allowed). Its optimum has
  * the front wheels braking at u_max on the saturated tail of the law and the rear ones at u_min;
@@ -633,36 +663,16 @@ static void skid_warm_start_same_answer(void **state)
 static void skid_answer_at_a_vertex(void **state)
 {
     (void)state;
-    vds_vehicle_spec spec;
-    vds_vehicle_preset("paper-4x4", &spec);
-    vds_vehicle v = spec.model;
     static const double r0[4] = {0.50655695744568952, 0.4990060374321183, 0.50611675481989049,
                                  0.50312719621486668};
     static const double mu[4] = {0.56675133177122516, 0.2271424878623754, 0.57682139308444036,
                                  0.52970174920367186};
-    static const double R_z[4] = {16364.273999999999, 16364.273999999999, 26127.741000000002,
-                                  26127.741000000002};
-    v.u_fd = 4.2999999999999998;
-    v.omega0_rad_s = 38.302829093066102;
-    v.F_sum_N = 13828.239;
-    for (size_t i = 0; i < 4; ++i) {
-        v.wheel[i].r0_m = r0[i];
-        v.wheel[i].K_x_N = 290000.0;
-        v.wheel[i].traction.law = VDS_TRACTION_EXPONENTIAL;
-        v.wheel[i].traction.mu_px = mu[i];
-        v.wheel[i].traction.R_z_N = R_z[i];
-        v.wheel[i].traction.k = 4.7991540199999996;
-    }
+    vds_vehicle v;
     vds_opt_problem p;
-    vds_opt_problem_default(&v, VDS_NORM_RATIO_SUM, &p);
-    p.no_skid = 0;
+    skid_course_step(4, r0, mu, 13828.239, &v, &p);
     vds_opt_result r;
-    assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_OK);
-    double starts[4 * VDS_MAX_WHEELS];
-    memcpy(starts, r.state.u, v.n * sizeof(double));
     uint64_t rng = 0xE7E4ULL;
-    const int ns = add_random_starts(&v, &p, &rng, starts, 1, 3);
-    const ref_result nl = ref_optimize(&v, &p, starts, ns, 1e-11, 1e-15, 3000);
+    const ref_result nl = solve_and_reference(&v, &p, &rng, 3, &r);
     printf("skid at a vertex: work %d (at most 6000), eta vds %.13f, NLopt %.13f, active %u %u "
            "%u %u\n", r.iterations, r.state.eta_vmp, nl.eta_vmp, r.active[0], r.active[1],
            r.active[2], r.active[3]);
@@ -682,37 +692,18 @@ static void skid_answer_at_a_vertex(void **state)
 static void skid_staircase_ends_at_its_resolution(void **state)
 {
     (void)state;
-    vds_vehicle_spec spec;
-    vds_vehicle_preset("paper-4x4", &spec);
-    vds_vehicle v = spec.model;
     static const double r0[8] = {0.51253443584600467, 0.50030332775599939, 0.49411645698347889,
                                  0.49605519199124631, 0.49905581567914054, 0.50064592359986859,
                                  0.49590026939032789, 0.50988044437041036};
     static const double mu[8] = {0.46434890253196504, 0.34590369051628955, 0.52734770071945769,
                                  0.56091613055454137, 0.46703660007094316, 0.37626525546461498,
                                  0.5909020404347326, 0.49149705089155682};
-    v.n = 8;
-    v.u_fd = 4.2999999999999998;
-    v.omega0_rad_s = 38.302829093066102;
-    v.F_sum_N = 27656.477999999999;
-    for (size_t i = 0; i < 8; ++i) {
-        v.wheel[i].r0_m = r0[i];
-        v.wheel[i].K_x_N = 290000.0;
-        v.wheel[i].traction.law = VDS_TRACTION_EXPONENTIAL;
-        v.wheel[i].traction.mu_px = mu[i];
-        v.wheel[i].traction.R_z_N = i % 4 < 2 ? 16364.273999999999 : 26127.741000000002;
-        v.wheel[i].traction.k = 4.7991540199999996;
-    }
+    vds_vehicle v;
     vds_opt_problem p;
-    vds_opt_problem_default(&v, VDS_NORM_RATIO_SUM, &p);
-    p.no_skid = 0;
+    skid_course_step(8, r0, mu, 27656.477999999999, &v, &p);
     vds_opt_result r;
-    assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_OK);
-    double starts[4 * VDS_MAX_WHEELS];
-    memcpy(starts, r.state.u, v.n * sizeof(double));
     uint64_t rng = 0x57A1ULL;
-    const int ns = add_random_starts(&v, &p, &rng, starts, 1, 3);
-    const ref_result nl = ref_optimize(&v, &p, starts, ns, 1e-11, 1e-15, 3000);
+    const ref_result nl = solve_and_reference(&v, &p, &rng, 3, &r);
     printf("skid staircase: work %d (at most 112000), eta vds %.13f, NLopt %.13f\n",
            r.iterations, r.state.eta_vmp, nl.eta_vmp);
     assert_true(r.iterations <= 112000);

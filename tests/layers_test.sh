@@ -11,7 +11,8 @@ cd "$1"
 layer_of_header() { # a header's layer number: 0 core .. 4 cli
   case $1 in
     vds/status.h|vds/traction.h|vds/model.h|vds/vehicle.h|vds/roots.h|vds/driveline.h|\
-    vds/optimize.h|vds/controller.h|vds/estimator.h|optimize_impl.h|traction_impl.h|../traction_impl.h) echo 0 ;;
+    vds/optimize.h|vds/controller.h|vds/estimator.h|optimize_impl.h|traction_impl.h|\
+    ../traction_impl.h|model_impl.h|../model_impl.h) echo 0 ;;
     vds/vehicle_file.h|vds/terrain_file.h|*input_file.h|*json_read.h|*json_strict.h|*decimal.h) echo 1 ;;
     vds/terrain.h|vds/simulate.h|vds/qs_driveline.h|vds/drive*.h|drive_impl.h|sim_impl.h) echo 2 ;;
     vds/sweep.h|vds/study.h|vds/study_drive.h|vds/paper_reference.h|vds/fair.h|vds/warnings.h) echo 3 ;;

@@ -125,6 +125,88 @@ static void solution_satisfies_eq26_and_eq29_equals_eq30(void **state)
     assert_true(solved > 4000);
 }
 
+/* Eq. (26) in long double by bisection to the last bit: G(x) = sum F_i(1 - a_i x) - F_sum,
+ * decreasing in x, on [0, x_hi] with G(x_hi) < 0 (an independent method for the next test). */
+static long double eq26_bisection(const vds_vehicle *v, const double *a)
+{
+    long double lo = 0.0L, hi = 1.0L;
+    for (size_t i = 0; i < v->n; ++i)
+        hi = fmaxl(hi, 2.0L / (long double)a[i]);
+    for (int it = 0; it < 200; ++it) {
+        const long double mid = 0.5L * (lo + hi);
+        long double G = -(long double)v->F_sum_N;
+        for (size_t i = 0; i < v->n; ++i) {
+            const vds_traction *t = &v->wheel[i].traction;
+            const long double s = 1.0L - (long double)a[i] * mid;
+            const long double F = (long double)t->mu_px * t->R_z_N * -expm1l(-t->k * fabsl(s));
+            G += s < 0.0L ? -F : F;
+        }
+        if (G > 0.0L)
+            lo = mid;
+        else
+            hi = mid;
+    }
+    return 0.5L * (lo + hi);
+}
+
+/* The Eq. (26) solve's last Halley step, taken without another evaluation of the law
+ * (model.c's halley_last_step): against long-double bisection, the speed within the solve's
+ * tolerance (1e-15 absolute and relative, twice that for rounding) and every force within
+ * what that tolerance moves it (F' a 2e-15 <= 1e-13 of the wheel's capacity here); and along a
+ * course of the paper's wheels (mu_px +-0.1, r0 +-1 %, every ratio u_fd) two law evaluations
+ * per solve, where evaluating at the last point took three. */
+static void last_step_without_the_law(void **state)
+{
+    (void)state;
+    uint64_t rng = 0x5EC7A11ULL;
+    double worst_x = 0.0, worst_F = 0.0;
+    for (int t = 0; t < 3000; ++t) {
+        const size_t n = 2 + (size_t)(t % 15);
+        const vds_vehicle v = random_vehicle(&rng, n);
+        double u[VDS_MAX_WHEELS], a[VDS_MAX_WHEELS];
+        const double spread = t % 3 == 0 ? 0.01 : 0.3;
+        for (size_t i = 0; i < n; ++i)
+            u[i] = v.u_fd * exp(test_uniform(&rng, -spread, spread));
+        vds_state st;
+        if (vds_evaluate(&v, u, NULL, &st) != VDS_OK)
+            continue;
+        for (size_t i = 0; i < n; ++i)
+            a[i] = 1.0 - st.m_H[i];
+        const long double x_ref = eq26_bisection(&v, a);
+        const double x = 1.0 - st.s_da;
+        worst_x = fmax(worst_x, (double)fabsl((long double)x - x_ref) / (1e-15 * (1.0 + x)));
+        for (size_t i = 0; i < n; ++i) {
+            const vds_traction *tr = &v.wheel[i].traction;
+            const long double s = 1.0L - (long double)a[i] * x_ref;
+            long double F = (long double)tr->mu_px * tr->R_z_N * -expm1l(-tr->k * fabsl(s));
+            F = s < 0.0L ? -F : F;
+            worst_F = fmax(worst_F, (double)fabsl(st.F_x_N[i] - F) /
+                                        (1e-13 * tr->mu_px * tr->R_z_N));
+        }
+    }
+    print_message("    speed error / tolerance %.3f, force error / (1e-13 capacity) %.3f\n",
+                  worst_x, worst_F);
+    assert_true(worst_x <= 2.0);
+    assert_true(worst_F <= 1.0);
+
+    vds_vehicle v = equal_wheels(4, 0.2385 * 4.0 * 0.615 * 21345.0);
+    const double u[VDS_MAX_WHEELS] = {4.3, 4.3, 4.3, 4.3};
+    long evaluations = 0;
+    const int steps = 2000;
+    for (int k = 0; k < steps; ++k) {
+        for (size_t i = 0; i < 4; ++i) {
+            v.wheel[i].traction.mu_px = 0.615 + test_uniform(&rng, -0.1, 0.1);
+            v.wheel[i].r0_m = 0.4875 * (1.0 + test_uniform(&rng, -0.01, 0.01));
+        }
+        vds_state st;
+        assert_int_equal(vds_evaluate(&v, u, NULL, &st), VDS_OK);
+        evaluations += st.iterations;
+    }
+    print_message("    law evaluations per solve along the course: %.3f\n",
+                  (double)evaluations / steps);
+    assert_true((double)evaluations / steps <= 2.05);
+}
+
 /* dV_x/d(omega_i) > 0: making any one wheel turn faster (smaller u_i) never slows the vehicle. */
 static void vehicle_speed_increases_with_each_wheel_speed(void **state)
 {
@@ -322,6 +404,7 @@ int main(void)
         cmocka_unit_test(equal_wheels_equal_ratios_closed_form),
         cmocka_unit_test(kinematic_discrepancy_satisfies_eq8),
         cmocka_unit_test(solution_satisfies_eq26_and_eq29_equals_eq30),
+        cmocka_unit_test(last_step_without_the_law),
         cmocka_unit_test(vehicle_speed_increases_with_each_wheel_speed),
         cmocka_unit_test(scaling_all_ratios_divides_eta),
         cmocka_unit_test(immobilized_when_resistance_exceeds_capacity),

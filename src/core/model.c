@@ -2,6 +2,7 @@
 
 #include "vds/roots.h"
 
+#include "model_impl.h"
 #include "traction_impl.h"
 
 #include <math.h>
@@ -128,7 +129,7 @@ double vds_resistance_total(const vds_resistance *res, double mass_kg, double g_
  * from F'' = -k sign(s) F' (Eq. 25), without another call.
  */
 static double force_balance(const vds_vehicle *veh, const double *a, double x, double *dG_dx,
-                            double *d2G_dx2, double *F_N)
+                            double *d2G_dx2, double *F_N, double *dF_ds)
 {
     double G = -veh->F_sum_N, dG = 0.0, d2G = 0.0;
     for (size_t i = 0; i < veh->n; ++i) {
@@ -140,6 +141,8 @@ static double force_balance(const vds_vehicle *veh, const double *a, double x, d
         d2G -= a[i] * a[i] * (s < 0.0 ? -1.0 : 1.0) * veh->wheel[i].traction.k * dF;
         if (F_N)
             F_N[i] = F;
+        if (dF_ds)
+            dF_ds[i] = dF;
     }
     *dG_dx = dG;
     if (d2G_dx2)
@@ -171,15 +174,57 @@ static vds_status bracket(const vds_vehicle *veh, const double *a, double a_min,
     double dG;
     *x_lo = 0.0;
     *x_hi = 1.0 / a_min;
-    *G_hi = veh->F_sum_N > 0.0 ? -1.0 : force_balance(veh, a, *x_hi, &dG, NULL, NULL);
+    *G_hi = veh->F_sum_N > 0.0 ? -1.0 : force_balance(veh, a, *x_hi, &dG, NULL, NULL, NULL);
     for (int it = 0; *G_hi > 0.0; ++it) {
         if (it >= max_iter)
             return VDS_ERR_NO_CONVERGENCE;
         *x_lo = *x_hi;
         *x_hi *= 2.0;
-        *G_hi = force_balance(veh, a, *x_hi, &dG, NULL, NULL);
+        *G_hi = force_balance(veh, a, *x_hi, &dG, NULL, NULL, NULL);
     }
     return VDS_OK;
+}
+
+/*
+ * Halley's last step taken without evaluating the law again. At x the force balance G, G', G''
+ * and every wheel's F_i, F_i' are known; Halley's step is h = h_N / (1 + c h_N) with the Newton
+ * step h_N = -G / G' and c = G'' / (2 G'). By Taylor's theorem to third order the first two
+ * orders of G(x + h) cancel by the step's construction and
+ *   G(x + h) = -G' c^2 h_N h^2 + G'''(xi) h^3 / 6,
+ * where the law's F''' = k^2 F' (Eq. 25 on one side of s = 0) bounds |G'''| by
+ * (a k)_max^2 e^{(a k)_max |h|} |G'| over the step. So x + h is within
+ *   c^2 |h_N| h^2 + (a k)_max^2 e^{(a k)_max |h|} |h|^3 / 6       (G' varies as little over h)
+ * of the root. Where that is within half the solve's tolerance, x + h is the answer and each
+ * wheel's force its second-order Taylor polynomial in the slip step -a_i h,
+ *   F_i(s_i - a_i h) = F_i - F_i' a_i h + F_i'' (a_i h)^2 / 2,   F'' = -k sign(s) F',
+ * whose remainder k^2 F' e^{...} (a_i |h|)^3 / 6 is within F_i' a_i times that half tolerance:
+ * no more than the tolerance on x itself moves F_i. Not across a wheel's s = 0 (F'' jumps there),
+ * not out of the bracket, not where (a k)_max |h| > 0.1. Returns 1 with x and F updated, else 0:
+ * the iteration goes on and evaluates the law at its next point.
+ */
+static int halley_last_step(const vds_vehicle *veh, const double *a, double ak_max,
+                            const vds_root *r, double G, double dG, double d2G, double halley,
+                            double *x, double *F, const double *dF)
+{
+    const double h = -G / (dG * halley), x_new = *x + h, m = ak_max * fabs(h);
+    if (!(x_new > r->a && x_new < r->b) || !(m <= 0.1))
+        return 0;
+    const double h_N = -G / dG, c = d2G / (2.0 * dG);
+    const double bound = c * c * fabs(h_N) * h * h + m * m * 1.106 * fabs(h) / 6.0; /* e^0.1 */
+    if (!(bound <= 0.5 * (r->opts.tol_x_abs + r->opts.tol_x_rel * fabs(x_new))))
+        return 0;
+    for (size_t i = 0; i < veh->n; ++i) {
+        const double s = 1.0 - a[i] * *x, ds = -a[i] * h;
+        if (!(s * (s + ds) > 0.0))
+            return 0;
+    }
+    for (size_t i = 0; i < veh->n; ++i) {
+        const double s = 1.0 - a[i] * *x, ds = -a[i] * h;
+        const double d2F = -(s < 0.0 ? -1.0 : 1.0) * veh->wheel[i].traction.k * dF[i];
+        F[i] += dF[i] * ds + 0.5 * d2F * ds * ds;
+    }
+    *x = x_new;
+    return 1;
 }
 
 vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve_opts *opts,
@@ -187,10 +232,19 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
 {
     if (!out)
         return VDS_ERR_INVALID;
-    memset(out, 0, sizeof *out);
-    vds_status st = vds_vehicle_check(veh);
-    if (st != VDS_OK)
+    const vds_status st = vds_vehicle_check(veh);
+    if (st != VDS_OK) {
+        memset(out, 0, sizeof *out);
         return out->status = st;
+    }
+    return model_evaluate_checked(veh, u, opts, out);
+}
+
+vds_status model_evaluate_checked(const vds_vehicle *veh, const double *u,
+                                  const vds_solve_opts *opts, vds_state *out)
+{
+    vds_status st;
+    memset(out, 0, sizeof *out);
     if (!u)
         return out->status = VDS_ERR_INVALID;
     const size_t n = veh->n;
@@ -211,7 +265,8 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
     out->V_a_star_m_s = omega0 * out->r_a0_star_m; /* Eq. (21) */
 
     double a[VDS_MAX_WHEELS];
-    double a_min = HUGE_VAL, capacity_N = 0.0, traction_at_rest_N = 0.0, slope0 = 0.0;
+    double a_min = HUGE_VAL, ak_max = 0.0, capacity_N = 0.0, traction_at_rest_N = 0.0,
+           slope0 = 0.0;
     for (size_t i = 0; i < n; ++i) {
         const vds_wheel *w = &veh->wheel[i];
         out->m_H[i] = 1.0 - out->r_a0_m * u[i] / w->r0_m; /* Eq. (11) */
@@ -219,6 +274,7 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
         out->V_t_m_s[i] = out->omega_rad_s[i] * w->r0_m;  /* Eq. (3) */
         a[i] = out->r_a0_m * u[i] / w->r0_m;              /* 1 - m_Hi */
         a_min = fmin(a_min, a[i]);
+        ak_max = fmax(ak_max, a[i] * w->traction.k);
         const double F_max = w->traction.mu_px * w->traction.R_z_N, k = w->traction.k;
         capacity_N += F_max;
         traction_at_rest_N += F_max * k / (1.0 + k); /* <= F(1) = F_max (1 - e^-k) */
@@ -244,7 +300,8 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
      * evaluation fewer than Newton from the same start; the bracket and the step test are
      * Newton's) on [x_lo, x_hi]. First guess: equal slips s on the law with the capacity-weighted
      * k, sum mu R_z (1 - e^{-k s}) = F_sum, exact when every ratio is u_fd on equal wheels (two
-     * or three steps otherwise). */
+     * or three steps otherwise). The last step is taken without another evaluation where its
+     * remainder is within the tolerance (halley_last_step): two evaluations where three were. */
     vds_root_opts ro = vds_root_opts_default();
     ro.tol_x_abs = o.tol_x;
     ro.tol_x_rel = o.tol_x;
@@ -257,20 +314,24 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
     if (!(x > x_lo && x < x_hi))
         x = 0.5 * (x_lo + x_hi);
     vds_root_outcome outcome;
-    double F[VDS_MAX_WHEELS], sum_F = 0.0;
+    double F[VDS_MAX_WHEELS], dF[VDS_MAX_WHEELS], sum_F = 0.0;
     for (;;) {
         double dG, d2G;
-        const double G = force_balance(veh, a, x, &dG, &d2G, F);
+        const double G = force_balance(veh, a, x, &dG, &d2G, F, dF);
         const double halley = 1.0 - G * d2G / (2.0 * dG * dG);
         /* the correction only where it is a modest one (near the root); Newton elsewhere */
-        vds_root_take(&r, x, G, halley > 0.5 && halley < 2.0 ? dG * halley : dG);
+        const int use_halley = halley > 0.5 && halley < 2.0;
+        vds_root_take(&r, x, G, use_halley ? dG * halley : dG);
         if ((outcome = vds_root_test(&r)) != VDS_ROOT_CONTINUE)
             break;
+        if (use_halley && halley_last_step(veh, a, ak_max, &r, G, dG, d2G, halley, &x, F, dF))
+            break; /* outcome VDS_ROOT_CONTINUE: converged by the last step's bound */
         x = vds_root_next(&r);
     }
     if (outcome == VDS_ROOT_CAP)
         return out->status = VDS_ERR_NO_CONVERGENCE;
-    /* the state at the last point taken (vds_root_x), whose forces F are at hand: Eqs. (12),
+    /* the state at the last point (taken, or reached by the last step), whose forces F are at
+     * hand: Eqs. (12),
      * (13), (16), (25), (29), (30) without evaluating the law again */
     out->s_da = 1.0 - x;
     out->V_x_m_s = out->V_a_m_s * x;

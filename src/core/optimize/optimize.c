@@ -5,6 +5,7 @@
 #include <math.h>
 #include <string.h>
 
+#include "../model_impl.h"
 #include "optimize_impl.h"
 
 static vds_status check_problem(const vds_vehicle *veh, const vds_opt_problem *p)
@@ -47,15 +48,18 @@ static vds_status check_problem(const vds_vehicle *veh, const vds_opt_problem *p
     return VDS_OK;
 }
 
-/* The result at speed V with the slippages in c->s; VDS_ERR_NO_CONVERGENCE if not finite. */
-static vds_status finish(opt_ctx *c, double V, vds_opt_result *res)
+/* The result at speed V with the slippages in c->s (state_ready: res->state holds it already,
+ * from the Eq. 26 solve at the fastest ratios); VDS_ERR_NO_CONVERGENCE if not finite. */
+static vds_status finish(opt_ctx *c, double V, int state_ready, vds_opt_result *res)
 {
     const vds_vehicle *veh = c->veh;
     const vds_opt_problem *p = c->p;
-    double u[VDS_MAX_WHEELS];
-    for (size_t i = 0; i < c->n; ++i)
-        u[i] = veh->omega0_rad_s * c->w[i].r * (1.0 - c->s[i]) / V;
-    vds_state_at_speed(veh, u, V, &res->state); /* V and the slippages are known: no Eq. (26) */
+    if (!state_ready) {
+        double u[VDS_MAX_WHEELS];
+        for (size_t i = 0; i < c->n; ++i)
+            u[i] = veh->omega0_rad_s * c->w[i].r * (1.0 - c->s[i]) / V;
+        vds_state_at_speed(veh, u, V, &res->state); /* V and the slippages known: no Eq. 26 */
+    }
     res->log_lambda = c->mu;
     res->iterations = c->iterations;
     if (!(V > 0.0) || !vds_state_is_finite(&res->state))
@@ -83,23 +87,23 @@ static vds_status finish(opt_ctx *c, double V, vds_opt_result *res)
 }
 
 /* none: V_x rises with every wheel's speed (dV_x/domega_i > 0), so with bounds only the
- * fastest ratios u_i = u_lo,i are optimal whenever they meet the other constraints. */
-static int fastest_ratios(opt_ctx *c, double *V)
+ * fastest ratios u_i = u_lo,i are optimal whenever they meet the other constraints. Their
+ * Eq. (26) state goes into *fast (the result's state: the vehicle is checked already). */
+static int fastest_ratios(opt_ctx *c, double *V, vds_state *fast)
 {
     double u_fast[VDS_MAX_WHEELS];
     for (size_t i = 0; i < c->n; ++i)
         u_fast[i] = c->w[i].u_lo;
-    vds_state fast;
-    if (vds_evaluate(c->veh, u_fast, NULL, &fast) != VDS_OK)
+    if (model_evaluate_checked(c->veh, u_fast, NULL, fast) != VDS_OK)
         return 0;
     int ok = 1;
     for (size_t i = 0; i < c->n; ++i) {
-        ok &= !c->p->no_skid || fast.F_x_N[i] >= 0.0;
-        ok &= fabs(fast.torque_N_m[i]) <= c->p->T_max_N_m[i];
-        ok &= fast.power_W[i] <= c->p->P_max_W[i];
-        c->s[i] = fast.s[i];
+        ok &= !c->p->no_skid || fast->F_x_N[i] >= 0.0;
+        ok &= fabs(fast->torque_N_m[i]) <= c->p->T_max_N_m[i];
+        ok &= fast->power_W[i] <= c->p->P_max_W[i];
+        c->s[i] = fast->s[i];
     }
-    *V = fast.V_x_m_s;
+    *V = fast->V_x_m_s;
     return ok;
 }
 
@@ -160,10 +164,13 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
     }
 
     double V = 0.0;
-    int bounded = 1;
-    if (p->norm == VDS_NORM_NONE && fastest_ratios(&c, &V)) {
+    int bounded = 1, state_ready = 0;
+    if (p->norm == VDS_NORM_NONE && fastest_ratios(&c, &V, &res->state)) {
         st = VDS_OK; /* the answer sits on the ratio / motor-speed bounds */
+        state_ready = 1;
     } else {
+        if (p->norm == VDS_NORM_NONE) /* whatever fastest_ratios left */
+            memset(&res->state, 0, sizeof res->state);
         st = opt_kkt_solve(&c, &V, &bounded);
         if (!p->no_skid) {
             /* skid allowed: the exact global solve, started from the no-skid optimum's speed,
@@ -177,7 +184,7 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
     res->iterations = c.iterations; /* the work, also when the call fails */
     if (st == VDS_OK && c.capped)
         st = VDS_ERR_NO_CONVERGENCE;
-    if (st == VDS_OK && (st = finish(&c, V, res)) == VDS_OK && c.budget_reached)
+    if (st == VDS_OK && (st = finish(&c, V, state_ready, res)) == VDS_OK && c.budget_reached)
         st = VDS_BUDGET_REACHED;
     if (warm && st == VDS_OK) {
         warm->valid = 1;

@@ -687,7 +687,8 @@ static void skid_answer_at_a_vertex(void **state)
  * benchmark's skid course 4 at n = 8 (paper-4x4's axles repeated, ratio-sum, skid allowed),
  * cold. A braking wheel climbs the saturated tail near the answer and psi steps by about 4e-7
  * over 1e-13 in ln V; the search bisected the steps: 122 334 law evaluations. Ended at the
- * global solve's resolution (SKID_PSI_NOISE): at most 112 000, eta within 1e-11 of the previous
+ * global solve's resolution (SKID_PSI_NOISE): at most 112 000 (104 570; 50 915 with the steps in
+ * the log of the distance to a vertex's balance, the next test), eta within 1e-11 of the previous
  * code's 3.0138331709473 (relative), at NLopt's. */
 static void skid_staircase_ends_at_its_resolution(void **state)
 {
@@ -708,6 +709,36 @@ static void skid_staircase_ends_at_its_resolution(void **state)
            r.iterations, r.state.eta_vmp, nl.eta_vmp);
     assert_true(r.iterations <= 112000);
     assert_true(fabs(r.state.eta_vmp - 3.0138331709473) <= 1e-11 * 3.014);
+    assert_true(nl.ok && nl.eta_vmp - r.state.eta_vmp <= 1e-9);
+}
+
+/* A skid answer above a vertex's balance (docs/optimizer.md, "Allowing skid", item 6): step 167
+ * of the benchmark's skid course 4 at n = 8 (ratio-sum, skid allowed), cold. Above the speed
+ * where the vertex balances F_sum psi rises like a logarithm of the distance to it (0.12 at
+ * 5e-3 in ln V, 0.049 at 2e-7, 0.012 at 1.5e-9), and Newton's steps in ln V fell short one
+ * after the other: 129 924 law evaluations. Newton's steps in ln(ln V - t_v) reach the answer in
+ * one or two probes: at most 70 000, the same answer (the previous code's eta
+ * 3.61680025394825, to 1e-12 relative), at NLopt's. */
+static void skid_log_distance_above_a_vertex(void **state)
+{
+    (void)state;
+    static const double r0[8] = {0.51406287671119544, 0.49880820638739548, 0.49417706339077083,
+                                 0.4940498520453907,  0.5034300950266356,  0.50181430434793217,
+                                 0.49501616395015358, 0.50807345064629583};
+    static const double mu[8] = {0.41668071597097689, 0.38305302159486354, 0.57979326996792979,
+                                 0.51453771593811271, 0.45573318987476485, 0.35434123134459916,
+                                 0.59515045014117474, 0.48002871196222285};
+    vds_vehicle v;
+    vds_opt_problem p;
+    skid_course_step(8, r0, mu, 27656.477999999999, &v, &p);
+    vds_opt_result r;
+    uint64_t rng = 0x10C0ULL;
+    const ref_result nl = solve_and_reference(&v, &p, &rng, 3, &r);
+    printf("skid above a vertex: work %d (at most 70000), eta vds %.13f, NLopt %.13f\n",
+           r.iterations, r.state.eta_vmp, nl.eta_vmp);
+    assert_int_equal(r.status, VDS_OK);
+    assert_true(r.iterations <= 70000);
+    assert_true(fabs(r.state.eta_vmp - 3.61680025394825) <= 1e-12 * 3.617);
     assert_true(nl.ok && nl.eta_vmp - r.state.eta_vmp <= 1e-9);
 }
 
@@ -828,6 +859,7 @@ int main(void)
         cmocka_unit_test(skid_warm_start_same_answer),
         cmocka_unit_test(skid_answer_at_a_vertex),
         cmocka_unit_test(skid_staircase_ends_at_its_resolution),
+        cmocka_unit_test(skid_log_distance_above_a_vertex),
         cmocka_unit_test(bad_problems_and_impossible_states),
         cmocka_unit_test(open_differential_hand_computation),
     };

@@ -232,11 +232,10 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
 {
     if (!out)
         return VDS_ERR_INVALID;
+    memset(out, 0, sizeof *out);
     const vds_status st = vds_vehicle_check(veh);
-    if (st != VDS_OK) {
-        memset(out, 0, sizeof *out);
+    if (st != VDS_OK)
         return out->status = st;
-    }
     return model_evaluate_checked(veh, u, opts, out);
 }
 
@@ -244,7 +243,6 @@ vds_status model_evaluate_checked(const vds_vehicle *veh, const double *u,
                                   const vds_solve_opts *opts, vds_state *out)
 {
     vds_status st;
-    memset(out, 0, sizeof *out);
     if (!u)
         return out->status = VDS_ERR_INVALID;
     const size_t n = veh->n;

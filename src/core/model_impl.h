@@ -8,7 +8,9 @@
 
 #include "vds/model.h"
 
-/* vds_evaluate for a vehicle that vds_vehicle_check accepted: every field of out, its status. */
+/* vds_evaluate for a vehicle that vds_vehicle_check accepted, into an out whose every field is
+ * zero (vds_evaluate's memset, or vds_optimize's of its whole result): out's fields, its
+ * status; the state is checked finite (vds_state_is_finite) before VDS_OK. */
 vds_status model_evaluate_checked(const vds_vehicle *veh, const double *u,
                                   const vds_solve_opts *opts, vds_state *out);
 

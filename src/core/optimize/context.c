@@ -34,9 +34,7 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
         w->k = wh->traction.k;
         w->F_max = wh->traction.mu_px * wh->traction.R_z_N;
         w->slope0 = w->F_max * w->k;
-        w->log_m0 = c->cost == VDS_NORM_MEAN_SPEED ? -log(w->r * w->slope0)
-                    : c->cost == VDS_NORM_POWER    ? 0.0
-                                                   : log(w->r / w->slope0);
+        w->log_m0 = NAN; /* opt_ctx_costs */
         c->scale_N += w->F_max;
         /* the torque limit as a force bounds the slip: hi0 where F = T_max / r, or s_max */
         const double F_T = p->T_max_N_m[i] / wh->r0_m;
@@ -53,6 +51,16 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
         w->P_max = p->P_max_W[i];
     }
     c->ftol_N = 1e-13 * c->scale_N;
+}
+
+void opt_ctx_costs(opt_ctx *c)
+{
+    for (size_t i = 0; i < c->n; ++i) {
+        opt_wheel *w = &c->w[i];
+        w->log_m0 = c->cost == VDS_NORM_MEAN_SPEED ? -log(w->r * w->slope0)
+                    : c->cost == VDS_NORM_POWER    ? 0.0
+                                                   : log(w->r / w->slope0);
+    }
 }
 
 double opt_force(opt_ctx *c, size_t i, double s, double *dF)

@@ -62,7 +62,8 @@ static vds_status finish(opt_ctx *c, double V, int state_ready, vds_opt_result *
     }
     res->log_lambda = c->mu;
     res->iterations = c->iterations;
-    if (!(V > 0.0) || !vds_state_is_finite(&res->state))
+    /* (the Eq. 26 solve checked its own state) */
+    if (!(V > 0.0) || (!state_ready && !vds_state_is_finite(&res->state)))
         return VDS_ERR_NO_CONVERGENCE;
     const double tol = 1e-9;
     for (size_t i = 0; i < c->n; ++i) {
@@ -171,6 +172,7 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
     } else {
         if (p->norm == VDS_NORM_NONE) /* whatever fastest_ratios left */
             memset(&res->state, 0, sizeof res->state);
+        opt_ctx_costs(&c);
         st = opt_kkt_solve(&c, &V, &bounded);
         if (!p->no_skid) {
             /* skid allowed: the exact global solve, started from the no-skid optimum's speed,

@@ -100,6 +100,9 @@ typedef struct {
 
 /* ---- context.c ---------------------------------------------------------------------------- */
 void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p);
+/* Each wheel's log_m0 (one log per wheel), before the KKT or skid solve reads it: not for the
+ * "none" normalization's answer at the fastest ratios, which needs none. */
+void opt_ctx_costs(opt_ctx *c);
 /* F_i(s) [N] and dF_i/ds into *dF (if not NULL): one transcendental call, none at s = 0 or
  * at the wheel's last slip (cached). Any sign of s. */
 double opt_force(opt_ctx *c, size_t i, double s, double *dF);

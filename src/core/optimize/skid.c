@@ -77,6 +77,7 @@
 #define SKID_BRACKET_TOLS 1.5   /* a bracket this many tolerances wide ends it */
 #define SKID_VERTEX_AFTER 3     /* bracketed probes before a vertex's balance is tried */
 #define SKID_PSI_NOISE 1e-6     /* psi this small may be the global solve's resolution */
+#define SKID_LOG_STEPS 8        /* Newton steps in ln(t - t_v) above a vertex's balance */
 
 typedef struct {
     double a, b;   /* slip interval; a == b for a pinned wheel */
@@ -861,11 +862,11 @@ static double vertex_gap(opt_ctx *c, double t, const int *at_hi, double *dG)
  * search goes on. (Tried: the upper probe first, the lower only where it does not fit, and
  * only where a braking wheel sits on the tail: no better.) The answer is always a global
  * probe. */
-static void vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol)
+static double vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol)
 {
     const double t_fit = log(fit->V);
     if (!(t_fit >= r->a && t_fit < r->b))
-        return;
+        return NAN;
     int at_hi[VDS_MAX_WHEELS];
     opt_bounds_at_speed(c, fit->V, 1);
     for (size_t i = 0; i < c->n; ++i)
@@ -873,7 +874,7 @@ static void vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol)
     double d_a, d_b, d;
     const double G_a = vertex_gap(c, t_fit, at_hi, &d_a), G_b = vertex_gap(c, r->b, at_hi, &d_b);
     if (!(G_a >= 0.0 && G_b < 0.0))
-        return; /* no balance of that vertex in the bracket */
+        return NAN; /* no balance of that vertex in the bracket */
     vds_root_opts ro = c->roots;
     ro.tol_x_abs = 0.25 * tol;
     ro.tol_x_rel = 0.0;
@@ -895,6 +896,7 @@ static void vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol)
         const double f = psi(c, exp(t_above), fit, &d);
         vds_root_take(r, t_above, f <= 0.0 ? f - 1e-300 : f, d);
     }
+    return t_v;
 }
 
 vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
@@ -991,16 +993,32 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
         const int from_b = fabs(f_b) < fabs(f_a) && d_b > 0.0;
         if (from_b || d_a > 0.0) /* Newton's step from an end with a slope, the closer one */
             vds_root_take(&r, from_b ? t_b : t_a, from_b ? f_b : f_a - 1e-300, from_b ? d_b : d_a);
+        double t_v = NAN; /* the vertex's balance (vertex_event), once found */
+        int log_steps = 0;
         for (int k = 0;; ++k) {
             if (k == SKID_VERTEX_AFTER && fit.V > 0.0)
-                vertex_event(c, &r, &fit, tol);
+                t_v = vertex_event(c, &r, &fit, tol);
             const vds_root_outcome out = vds_root_test(&r);
             if (out == VDS_ROOT_CAP)
                 c->capped = 1;
             if (out != VDS_ROOT_CONTINUE)
                 break;
-            const double t = vds_root_next(&r), f_before = r.fx;
-            const int newton = r.have_x && r.dfx != 0.0 && t == r.x - r.fx / r.dfx;
+            double t = vds_root_next(&r);
+            const double f_before = r.fx;
+            int newton = r.have_x && r.dfx != 0.0 && t == r.x - r.fx / r.dfx;
+            /* above the vertex's balance t_v psi rises like a logarithm of the distance to it
+             * (traced: over distances 1e-1 to 1e-8 in ln V, psi about 0.018 per decade), where
+             * Newton's steps in t fall short one after the other (each slope 10-30x the last):
+             * Newton's step in x = ln(t - t_v) instead, from the last point, where it stays
+             * inside the bracket (at most SKID_LOG_STEPS; roots.h's step otherwise) */
+            if (isfinite(t_v) && r.x > t_v && r.dfx > 0.0 && log_steps < SKID_LOG_STEPS) {
+                const double e = r.x - t_v, t_log = t_v + e * exp(-r.fx / (r.dfx * e));
+                if (t_log > r.a && t_log < r.b) {
+                    t = t_log;
+                    newton = 1; /* Newton's, in x */
+                    ++log_steps;
+                }
+            }
             const double f = psi(c, exp(t), &fit, &d);
             if (f == 0.0)
                 break; /* the root itself (it fits: the answer) */

@@ -325,6 +325,36 @@ static ref_result solve_and_reference(const vds_vehicle *v, const vds_opt_proble
     return ref_optimize(v, p, starts, ns, 1e-11, 1e-15, 3000);
 }
 
+/* mean-speed's slip solve next to s = 1 (kkt.c's slip_near_one): where a multiplier search
+ * evaluates the force balance at a far breakpoint (mu about 50: wheels at s_max = 1 - 1e-12),
+ * Newton's steps in s fell short one after the other against the -2 ln(1 - s) of ln m, about 19
+ * law evaluations per wheel; in z = -ln(1 - s) ln m is nearly linear. Three problems with much
+ * work among 100 000 at n = 16 (mean-speed, the stream of docs/optimizer.md): 1747, 1556 and
+ * 1511 law evaluations with the steps in s, 1152, 962 and 950 in z (held to 1300: the previous
+ * code fails all three); the same eta to the last digit as before (0.62905811437215853,
+ * 0.78556439572851977, 0.75263987271560517), each at NLopt's. */
+static void mean_speed_slips_next_to_one(void **state)
+{
+    (void)state;
+    const long index[3] = {3735, 40363, 60596};
+    const double eta_before[3] = {0.62905811437215853, 0.78556439572851977, 0.75263987271560517};
+    uint64_t rng = 0x1234567ULL + 16u, rng_ref = 0x5107ULL;
+    vds_vehicle v;
+    vds_opt_problem p;
+    long k = 0;
+    for (int q = 0; q < 3; ++q) {
+        for (; k <= index[q]; ++k)
+            test_random_problem(&rng, 16, VDS_NORM_MEAN_SPEED, &v, &p);
+        vds_opt_result r;
+        const ref_result nl = solve_and_reference(&v, &p, &rng_ref, 2, &r);
+        printf("mean-speed next to s = 1, problem %ld: work %d (at most 1300), eta vds %.17g, "
+               "NLopt %.17g\n", index[q], r.iterations, r.state.eta_vmp, nl.eta_vmp);
+        assert_true(r.iterations <= 1300);
+        assert_true(fabs(r.state.eta_vmp - eta_before[q]) <= 1e-15 * eta_before[q]);
+        assert_true(nl.ok && nl.eta_vmp - r.state.eta_vmp <= 1e-9);
+    }
+}
+
 /* The joint iteration's third-order step far from the root: Chebyshev's correction can exceed
  * the Newton step and point the other way (measured +10.2 against -5.5 in mu), which turned the
  * step around and fixed every wheel; Halley's rational form of the same correction is taken
@@ -851,6 +881,7 @@ int main(void)
         cmocka_unit_test(large_instances_against_nlopt),
         cmocka_unit_test(once_missed_problems_are_solved),
         cmocka_unit_test(far_steps_keep_their_direction),
+        cmocka_unit_test(mean_speed_slips_next_to_one),
         cmocka_unit_test(edge_search_in_log_distance),
         cmocka_unit_test(optimum_beats_feasible_fixed_ratios),
         cmocka_unit_test(work_is_bounded),

@@ -107,6 +107,39 @@ static size_t sorted_breakpoints(const opt_ctx *c, breakpoint *bp)
     return m;
 }
 
+/* mean-speed where the slip is near 1 (q = 1 - s below about e^{-3}): in z = -ln q,
+ * ln m = log_m0 + 2 z + k (1 - e^{-z}), increasing and concave in z and nearly linear, where in s
+ * the -2 ln q term makes Newton's steps short one after the other (traced: about 19 law
+ * evaluations per wheel at mu = 50, next to s_max). From z0 = (mu - log_m0 - k) / 2, where
+ * ln m - mu = -k e^{-z0} < 0, Newton's steps rise to the root without passing it (the tangent
+ * of a concave function lies above it); at most max_iter steps, each one expm1. Called with
+ * L_lo < mu < L_hi, so the root lies inside the bounds (the result is clipped to them against
+ * rounding). */
+#define MEAN_SPEED_TAIL 6.0 /* mu - log_m0 - k above which slip_near_one solves (q < e^-3) */
+static double slip_near_one(opt_ctx *c, size_t i, double mu, double *ds)
+{
+    const opt_wheel *w = &c->w[i];
+    const double tol = 4.0 * c->p->tol_rel * (1.0 + fabs(mu));
+    double z = 0.5 * (mu - w->log_m0 - w->k), s = -expm1(-z);
+    ++c->iterations;
+    for (int it = 0; it < c->p->max_iter; ++it) {
+        const double g = w->log_m0 + 2.0 * z + w->k * s - mu;
+        if (!(fabs(g) > tol))
+            break;
+        z -= g / (2.0 + w->k * (1.0 - s)); /* d ln m / dz = 2 + k q */
+        s = -expm1(-z);
+        ++c->iterations;
+    }
+    const double s_in = fmin(fmax(s, c->lo[i]), c->hi[i]);
+    const double q = s_in == s ? exp(-z) : 1.0 - s_in; /* e^-z keeps q's digits next to s = 1 */
+    s = s_in;
+    *ds = 1.0 / (2.0 / q + w->k);
+    c->ws_mu[i] = mu;
+    c->ws_s[i] = s;
+    c->ws_ds[i] = *ds;
+    return s;
+}
+
 /* Slippage of wheel i at multiplier mu, clipped: lo below L_lo, hi above L_hi, else the root of
  * ln m_i(s) = mu (closed form for ratio-sum, safeguarded Newton otherwise). ds/dmu into *ds. */
 static double wheel_slip_at(opt_ctx *c, size_t i, double mu, double *ds)
@@ -121,6 +154,8 @@ static double wheel_slip_at(opt_ctx *c, size_t i, double mu, double *ds)
         *ds = 1.0 / w->k;
         return fmin(fmax((mu - w->log_m0) / w->k, c->lo[i]), c->hi[i]);
     }
+    if (c->cost == VDS_NORM_MEAN_SPEED && mu - w->log_m0 - w->k > MEAN_SPEED_TAIL)
+        return slip_near_one(c, i, mu, ds);
     /* converged at |ln m_i - mu| <= 4 tol_rel (1 + |mu|), the joint iteration's criterion: ln m
      * carries rounding of that order, so a tolerance on s alone (1e-15 s) is out of reach and
      * the safeguard would bisect to the last double (about 20 more evaluations) */

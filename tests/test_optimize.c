@@ -742,10 +742,10 @@ static void skid_staircase_ends_at_its_resolution(void **state)
     assert_true(nl.ok && nl.eta_vmp - r.state.eta_vmp <= 1e-9);
 }
 
-/* A skid answer above a vertex's balance (docs/optimizer.md, "Allowing skid", item 6): step 167
+/* A skid answer above a vertex's balance (docs/optimizer.md, "Allowing skid", item 5): step 167
  * of the benchmark's skid course 4 at n = 8 (ratio-sum, skid allowed), cold. Above the speed
  * where the vertex balances F_sum psi rises like a logarithm of the distance to it (0.12 at
- * 5e-3 in ln V, 0.049 at 2e-7, 0.012 at 1.5e-9), and Newton's steps in ln V fell short one
+ * 4.9e-3 in ln V, 0.049 at 2.3e-7, 0.012 at 1.5e-9), and Newton's steps in ln V fell short one
  * after the other: 129 924 law evaluations. Newton's steps in ln(ln V - t_v) reach the answer in
  * one or two probes: at most 70 000, the same answer (the previous code's eta
  * 3.61680025394825, to 1e-12 relative), at NLopt's. */

@@ -39,7 +39,8 @@
  * The search (opt_skid_solve): from a fitting start (the no-skid optimum's speed), Newton steps
  * on psi with its slope from the envelope theorem (opt_psi_slope), aimed a little beyond the root
  * so that the first probe that does not fit brackets it tightly; then safeguarded Newton in ln V
- * with Illinois fallbacks (roots.h) to max(tol_rel, OPT_SPEED_TOL). The answer is the fastest
+ * with Illinois fallbacks (roots.h) to max(tol_rel, OPT_SPEED_TOL), in ln(ln V - t_v) above the
+ * speed t_v where a vertex balances F_sum (vertex_event). The answer is the fastest
  * fitting probe, with its own solution (no new solve). When skidding does not pay and the
  * start's psi is within about a tolerance of 0, one probe a tolerance above it decides it.
  *
@@ -1007,7 +1008,7 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
             const double f_before = r.fx;
             int newton = r.have_x && r.dfx != 0.0 && t == r.x - r.fx / r.dfx;
             /* above the vertex's balance t_v psi rises like a logarithm of the distance to it
-             * (traced: over distances 1e-1 to 1e-8 in ln V, psi about 0.018 per decade), where
+             * (traced: over distances 5e-3 to 1.5e-9 in ln V, psi about 0.017 per decade), where
              * Newton's steps in t fall short one after the other (each slope 10-30x the last):
              * Newton's step in x = ln(t - t_v) instead, from the last point, where it stays
              * inside the bracket (at most SKID_LOG_STEPS; roots.h's step otherwise) */

@@ -221,8 +221,9 @@ static void dt_convergence(void **state)
             fail_msg("%s: halving dt changes V by %.2e, energy by %.2e, slip loss by %.2e",
                      all[k]->name, dV, dE, dS);
         /* at dt = 10 ms the estimated VDS samples its sensors at 100 Hz instead of 1 kHz (the
-         * plant's step bounds the rate): another, worse estimator (3 % slower on this circle,
-         * measured), so only the plant's part is checked for it: it completes, stuck-free, and
+         * plant's step bounds the rate): another, worse estimator (2-5 % slower on this circle,
+         * measured, and sensitive to rounding: docs/estimation.md), so only the plant's part is
+         * checked for it: it completes, stuck-free, and
          * its energy balance closes */
         if (strcmp(all[k]->name, "vds") == 0) {
             if (!(mc.completed && mc.stuck_events == 0 && fabs(mc.energy_balance_error) < 5e-3))

@@ -332,7 +332,8 @@ static ref_result solve_and_reference(const vds_vehicle *v, const vds_opt_proble
  * work among 100 000 at n = 16 (mean-speed, the stream of docs/optimizer.md): 1747, 1556 and
  * 1511 law evaluations with the steps in s, 1152, 962 and 950 in z (held to 1300: the previous
  * code fails all three); the same eta to the last digit as before (0.62905811437215853,
- * 0.78556439572851977, 0.75263987271560517), each at NLopt's. */
+ * 0.78556439572851977, 0.75263987271560517), each at NLopt's; and with tol_rel = 1e-18, below
+ * what a double resolves, no run to max_iter (below). */
 static void mean_speed_slips_next_to_one(void **state)
 {
     (void)state;
@@ -352,6 +353,19 @@ static void mean_speed_slips_next_to_one(void **state)
         assert_true(r.iterations <= 1300);
         assert_true(fabs(r.state.eta_vmp - eta_before[q]) <= 1e-15 * eta_before[q]);
         assert_true(nl.ok && nl.eta_vmp - r.state.eta_vmp <= 1e-9);
+        /* a tolerance below the double's resolution (accepted: tol_rel > 0): the steps in z end
+         * at the rounding of ln m instead of running to max_iter for every wheel (measured
+         * without that end: 9296, 7550, 9034 law evaluations; with it 1300, 1553, 1038; before
+         * the steps in z 2040, 2307, 1813), the same answer to 1e-14 */
+        vds_opt_problem tiny = p;
+        tiny.tol_rel = 1e-18;
+        tiny.max_iter = 2000;
+        vds_opt_result rt;
+        assert_int_equal(vds_optimize(&v, &tiny, NULL, &rt), VDS_OK);
+        printf("  tol_rel 1e-18: work %d (at most 2000), eta %.17g\n", rt.iterations,
+               rt.state.eta_vmp);
+        assert_true(rt.iterations <= 2000);
+        assert_true(fabs(rt.state.eta_vmp - r.state.eta_vmp) <= 1e-14 * r.state.eta_vmp);
     }
 }
 
@@ -746,8 +760,9 @@ static void skid_staircase_ends_at_its_resolution(void **state)
  * of the benchmark's skid course 4 at n = 8 (ratio-sum, skid allowed), cold. Above the speed
  * where the vertex balances F_sum psi rises like a logarithm of the distance to it (0.12 at
  * 4.9e-3 in ln V, 0.049 at 2.3e-7, 0.012 at 1.5e-9), and Newton's steps in ln V fell short one
- * after the other: 129 924 law evaluations. Newton's steps in ln(ln V - t_v) reach the answer in
- * one or two probes: at most 70 000, the same answer (the previous code's eta
+ * after the other: 129 924 law evaluations. Newton's steps in ln(ln V - t_v) come within the
+ * tolerance of the answer in two probes (the staircase there takes six more): at most 70 000,
+ * the same answer (the previous code's eta
  * 3.61680025394825, to 1e-12 relative), at NLopt's. */
 static void skid_log_distance_above_a_vertex(void **state)
 {

@@ -193,8 +193,10 @@ static vds_status bracket(const vds_vehicle *veh, const double *a, double a_min,
  *   G(x + h) = -G' c^2 h_N h^2 + G'''(xi) h^3 / 6,
  * where the law's F''' = k^2 F' (Eq. 25 on one side of s = 0) bounds |G'''| by
  * (a k)_max^2 e^{(a k)_max |h|} |G'| over the step. So x + h is within
- *   c^2 |h_N| h^2 + (a k)_max^2 e^{(a k)_max |h|} |h|^3 / 6       (G' varies as little over h)
- * of the root. Where that is within half the solve's tolerance, x + h is the answer and each
+ *   c^2 |h_N| h^2 + (a k)_max^2 e^{(a k)_max |h|} |h|^3 / 6
+ * of the root, times |G'(x)| / |G'| between x + h and the root, at most e^{0.1} (|G''| <=
+ * (a k)_max |G'|). Where the bound is within half the solve's tolerance (x + h within 0.553 of
+ * it, measured at most 0.51), x + h is the answer and each
  * wheel's force its second-order Taylor polynomial in the slip step -a_i h,
  *   F_i(s_i - a_i h) = F_i - F_i' a_i h + F_i'' (a_i h)^2 / 2,   F'' = -k sign(s) F',
  * whose remainder k^2 F' e^{...} (a_i |h|)^3 / 6 is within F_i' a_i times that half tolerance:
@@ -236,11 +238,11 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
     const vds_status st = vds_vehicle_check(veh);
     if (st != VDS_OK)
         return out->status = st;
-    return model_evaluate_checked(veh, u, opts, out);
+    return vds_evaluate_checked(veh, u, opts, out);
 }
 
-vds_status model_evaluate_checked(const vds_vehicle *veh, const double *u,
-                                  const vds_solve_opts *opts, vds_state *out)
+vds_status vds_evaluate_checked(const vds_vehicle *veh, const double *u,
+                                const vds_solve_opts *opts, vds_state *out)
 {
     vds_status st;
     if (!u)
@@ -329,8 +331,7 @@ vds_status model_evaluate_checked(const vds_vehicle *veh, const double *u,
     if (outcome == VDS_ROOT_CAP)
         return out->status = VDS_ERR_NO_CONVERGENCE;
     /* the state at the last point (taken, or reached by the last step), whose forces F are at
-     * hand: Eqs. (12),
-     * (13), (16), (25), (29), (30) without evaluating the law again */
+     * hand: Eqs. (12), (13), (16), (25), (29), (30) without evaluating the law again */
     out->s_da = 1.0 - x;
     out->V_x_m_s = out->V_a_m_s * x;
     double sum_Kr_u = 0.0, sum_Kr = 0.0;

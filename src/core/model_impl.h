@@ -1,5 +1,6 @@
 /*
- * The model's Eq. (26) solve for a vehicle already checked (not installed): vds_evaluate is the
+ * The model's Eq. (26) solve for a vehicle already checked (internal: this header is not
+ * installed; the symbol carries the library's vds_ prefix): vds_evaluate is the
  * vehicle check and this. The optimizer calls it where it has checked the vehicle itself (the
  * "none" normalization's fastest ratios), so that one call checks the vehicle once.
  */
@@ -11,7 +12,7 @@
 /* vds_evaluate for a vehicle that vds_vehicle_check accepted, into an out whose every field is
  * zero (vds_evaluate's memset, or vds_optimize's of its whole result): out's fields, its
  * status; the state is checked finite (vds_state_is_finite) before VDS_OK. */
-vds_status model_evaluate_checked(const vds_vehicle *veh, const double *u,
-                                  const vds_solve_opts *opts, vds_state *out);
+vds_status vds_evaluate_checked(const vds_vehicle *veh, const double *u,
+                                const vds_solve_opts *opts, vds_state *out);
 
 #endif

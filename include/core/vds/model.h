@@ -98,8 +98,9 @@ typedef struct {
     double eta_vmp_eq30; /**< the same via Eq. (30) [-] (a check) */
     double s_dv;         /**< generalized slippage for velocity losses [-], Eq. (22) */
     double residual_N;   /**< sum F_i - F_sum at the solution [N] */
-    int iterations;      /**< evaluations of the force balance in the Eq. (26) solve (its last
-                              Halley step may take none: docs/model.md) */
+    int iterations;      /**< evaluations of the force balance by the Eq. (26) solve's Halley
+                              iteration (not the bracket's; its last step may take none:
+                              docs/model.md); 0 in vds_optimize's result state */
     double u[VDS_MAX_WHEELS];            /**< ratios used [-] */
     double m_H[VDS_MAX_WHEELS];          /**< kinematic discrepancy factors [-], Eq. (11) */
     double s[VDS_MAX_WHEELS];            /**< tire slippages [-], Eq. (16) */

@@ -36,6 +36,7 @@
  * and stops at psi's noise (OPT_PSI_NOISE); docs/optimizer.md, "Bounds that depend on the
  * speed".
  */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -112,27 +113,41 @@ static size_t sorted_breakpoints(const opt_ctx *c, breakpoint *bp)
  * the -2 ln q term makes Newton's steps short one after the other (traced: about 19 law
  * evaluations per wheel at mu = 50, next to s_max). From z0 = (mu - log_m0 - k) / 2, where
  * ln m - mu = -k e^{-z0} < 0, Newton's steps rise to the root without passing it (the tangent
- * of a concave function lies above it); at most max_iter steps, each one expm1. Called with
+ * of a concave function lies above it); each step one exp, at most max_iter (reaching that cap
+ * sets c->capped). Called with
  * L_lo < mu < L_hi, so the root lies inside the bounds (the result is clipped to them against
  * rounding). */
 #define MEAN_SPEED_TAIL 6.0 /* mu - log_m0 - k above which slip_near_one solves (q < e^-3) */
 static double slip_near_one(opt_ctx *c, size_t i, double mu, double *ds)
 {
     const opt_wheel *w = &c->w[i];
+    /* |g| <= tol, or within the rounding of its terms (a tol_rel far below the double's
+     * resolution would otherwise run every step); z that no longer moves ends it too */
     const double tol = 4.0 * c->p->tol_rel * (1.0 + fabs(mu));
-    double z = 0.5 * (mu - w->log_m0 - w->k), s = -expm1(-z);
+    double z = 0.5 * (mu - w->log_m0 - w->k), q = exp(-z); /* z > 3: 1 - q loses no digits */
     ++c->iterations;
-    for (int it = 0; it < c->p->max_iter; ++it) {
-        const double g = w->log_m0 + 2.0 * z + w->k * s - mu;
-        if (!(fabs(g) > tol))
+    int it = 0;
+    for (;; ++it) {
+        const double g = w->log_m0 + 2.0 * z + w->k * (1.0 - q) - mu;
+        const double rounding = 8.0 * DBL_EPSILON * (fabs(w->log_m0) + 2.0 * z + w->k + fabs(mu));
+        if (!(fabs(g) > fmax(tol, rounding)))
             break;
-        z -= g / (2.0 + w->k * (1.0 - s)); /* d ln m / dz = 2 + k q */
-        s = -expm1(-z);
+        if (it == c->p->max_iter) {
+            c->capped = 1; /* reported: VDS_ERR_NO_CONVERGENCE */
+            break;
+        }
+        const double z_next = z - g / (2.0 + w->k * q); /* d ln m / dz = 2 + k q */
+        if (z_next == z)
+            break;
+        z = z_next;
+        q = exp(-z);
         ++c->iterations;
     }
-    const double s_in = fmin(fmax(s, c->lo[i]), c->hi[i]);
-    const double q = s_in == s ? exp(-z) : 1.0 - s_in; /* e^-z keeps q's digits next to s = 1 */
-    s = s_in;
+    double s = 1.0 - q;
+    if (!(s >= c->lo[i] && s <= c->hi[i])) { /* rounding at a bound */
+        s = fmin(fmax(s, c->lo[i]), c->hi[i]);
+        q = 1.0 - s;
+    }
     *ds = 1.0 / (2.0 / q + w->k);
     c->ws_mu[i] = mu;
     c->ws_s[i] = s;

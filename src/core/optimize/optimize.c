@@ -59,6 +59,8 @@ static vds_status finish(opt_ctx *c, double V, int state_ready, vds_opt_result *
         for (size_t i = 0; i < c->n; ++i)
             u[i] = veh->omega0_rad_s * c->w[i].r * (1.0 - c->s[i]) / V;
         vds_state_at_speed(veh, u, V, &res->state); /* V and the slippages known: no Eq. 26 */
+    } else {
+        res->state.iterations = 0; /* as for every normalization: the work is res->iterations */
     }
     res->log_lambda = c->mu;
     res->iterations = c->iterations;
@@ -95,7 +97,7 @@ static int fastest_ratios(opt_ctx *c, double *V, vds_state *fast)
     double u_fast[VDS_MAX_WHEELS];
     for (size_t i = 0; i < c->n; ++i)
         u_fast[i] = c->w[i].u_lo;
-    if (model_evaluate_checked(c->veh, u_fast, NULL, fast) != VDS_OK)
+    if (vds_evaluate_checked(c->veh, u_fast, NULL, fast) != VDS_OK)
         return 0;
     int ok = 1;
     for (size_t i = 0; i < c->n; ++i) {

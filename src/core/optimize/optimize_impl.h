@@ -1,7 +1,8 @@
 /*
  * Internals of the optimizer (not installed). The modules and which way they call:
  *
- *   optimize.c  problem check, dispatch, result and warm start      -> kkt.c, skid.c
+ *   optimize.c  problem check, dispatch, result and warm start      -> kkt.c, skid.c, the
+ *               (none's answer: the Eq. 26 solve at the fastest ratios)   model (model_impl.h)
  *   kkt.c       no skid: the convex KKT solve at one speed and the
  *               outer search in the speed V                          -> speed.c, context.c
  *   skid.c      skid allowed: the exact global solve                 -> speed.c, context.c

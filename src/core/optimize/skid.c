@@ -862,7 +862,8 @@ static double vertex_gap(opt_ctx *c, double t, const int *at_hi, double *dG)
  * on a traced step); the saving is the bracket's fitting end moved up to the balance speed, from where the
  * search goes on. (Tried: the upper probe first, the lower only where it does not fit, and
  * only where a braking wheel sits on the tail: no better.) The answer is always a global
- * probe. */
+ * probe. Returns the balance t_v (NaN where there is none in the bracket), above which the
+ * search steps in ln(t - t_v). */
 static double vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol)
 {
     const double t_fit = log(fit->V);

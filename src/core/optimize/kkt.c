@@ -114,9 +114,8 @@ static size_t sorted_breakpoints(const opt_ctx *c, breakpoint *bp)
  * evaluations per wheel at mu = 50, next to s_max). From z0 = (mu - log_m0 - k) / 2, where
  * ln m - mu = -k e^{-z0} < 0, Newton's steps rise to the root without passing it (the tangent
  * of a concave function lies above it); each step one exp, at most max_iter (reaching that cap
- * sets c->capped). Called with
- * L_lo < mu < L_hi, so the root lies inside the bounds (the result is clipped to them against
- * rounding). */
+ * sets c->capped). Called with L_lo < mu < L_hi, so the root lies inside the bounds (the result
+ * is clipped to them against rounding). */
 #define MEAN_SPEED_TAIL 6.0 /* mu - log_m0 - k above which slip_near_one solves (q < e^-3) */
 static double slip_near_one(opt_ctx *c, size_t i, double mu, double *ds)
 {

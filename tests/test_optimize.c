@@ -697,6 +697,25 @@ static void skid_course_step(size_t n, const double *r0, const double *mu, doubl
     p->no_skid = 0;
 }
 
+/* One such step, cold, against its measured work and the previous code's eta (relative
+ * eta_tol), and NLopt from vds's answer and 3 random starts (rng seed): the checks the skid
+ * one-step tests share; the result into *r for their own. */
+static void skid_course_check(const char *label, size_t n, const double *r0, const double *mu,
+                              double F_sum_N, uint64_t seed, int work_max, double eta_before,
+                              double eta_tol, vds_opt_result *r)
+{
+    vds_vehicle v;
+    vds_opt_problem p;
+    skid_course_step(n, r0, mu, F_sum_N, &v, &p);
+    uint64_t rng = seed;
+    const ref_result nl = solve_and_reference(&v, &p, &rng, 3, r);
+    printf("%s: work %d (at most %d), eta vds %.13f, NLopt %.13f\n", label, r->iterations,
+           work_max, r->state.eta_vmp, nl.eta_vmp);
+    assert_true(r->iterations <= work_max);
+    assert_true(fabs(r->state.eta_vmp - eta_before) <= eta_tol * eta_before);
+    assert_true(nl.ok && nl.eta_vmp - r->state.eta_vmp <= 1e-9);
+}
+
 /* A skid answer at a vertex (docs/optimizer.md, "Allowing skid"): step 140 of the benchmark's
  * skid course 1 (paper-4x4, ratio-sum, the default problem with skid allowed). Its optimum has
  * the front wheels braking at u_max on the saturated tail of the law and the rear ones at u_min;
@@ -711,18 +730,10 @@ static void skid_answer_at_a_vertex(void **state)
                                  0.50312719621486668};
     static const double mu[4] = {0.56675133177122516, 0.2271424878623754, 0.57682139308444036,
                                  0.52970174920367186};
-    vds_vehicle v;
-    vds_opt_problem p;
-    skid_course_step(4, r0, mu, 13828.239, &v, &p);
     vds_opt_result r;
-    uint64_t rng = 0xE7E4ULL;
-    const ref_result nl = solve_and_reference(&v, &p, &rng, 3, &r);
-    printf("skid at a vertex: work %d (at most 6000), eta vds %.13f, NLopt %.13f, active %u %u "
-           "%u %u\n", r.iterations, r.state.eta_vmp, nl.eta_vmp, r.active[0], r.active[1],
-           r.active[2], r.active[3]);
-    assert_true(r.iterations <= 6000);
-    assert_true(fabs(r.state.eta_vmp - 4.5359724287979) <= 1e-12 * 4.536);
-    assert_true(nl.ok && nl.eta_vmp - r.state.eta_vmp <= 1e-9);
+    skid_course_check("skid at a vertex", 4, r0, mu, 13828.239, 0xE7E4ULL, 6000, 4.5359724287979,
+                      1e-12, &r);
+    printf("  active %u %u %u %u\n", r.active[0], r.active[1], r.active[2], r.active[3]);
     for (size_t i = 0; i < 4; ++i)
         assert_true(r.active[i] & (i < 2 ? VDS_ACTIVE_U_MAX : VDS_ACTIVE_U_MIN));
 }
@@ -743,17 +754,9 @@ static void skid_staircase_ends_at_its_resolution(void **state)
     static const double mu[8] = {0.46434890253196504, 0.34590369051628955, 0.52734770071945769,
                                  0.56091613055454137, 0.46703660007094316, 0.37626525546461498,
                                  0.5909020404347326, 0.49149705089155682};
-    vds_vehicle v;
-    vds_opt_problem p;
-    skid_course_step(8, r0, mu, 27656.477999999999, &v, &p);
     vds_opt_result r;
-    uint64_t rng = 0x57A1ULL;
-    const ref_result nl = solve_and_reference(&v, &p, &rng, 3, &r);
-    printf("skid staircase: work %d (at most 112000), eta vds %.13f, NLopt %.13f\n",
-           r.iterations, r.state.eta_vmp, nl.eta_vmp);
-    assert_true(r.iterations <= 112000);
-    assert_true(fabs(r.state.eta_vmp - 3.0138331709473) <= 1e-11 * 3.014);
-    assert_true(nl.ok && nl.eta_vmp - r.state.eta_vmp <= 1e-9);
+    skid_course_check("skid staircase", 8, r0, mu, 27656.477999999999, 0x57A1ULL, 112000,
+                      3.0138331709473, 1e-11, &r);
 }
 
 /* A skid answer above a vertex's balance (docs/optimizer.md, "Allowing skid", item 5): step 167
@@ -773,18 +776,10 @@ static void skid_log_distance_above_a_vertex(void **state)
     static const double mu[8] = {0.41668071597097689, 0.38305302159486354, 0.57979326996792979,
                                  0.51453771593811271, 0.45573318987476485, 0.35434123134459916,
                                  0.59515045014117474, 0.48002871196222285};
-    vds_vehicle v;
-    vds_opt_problem p;
-    skid_course_step(8, r0, mu, 27656.477999999999, &v, &p);
     vds_opt_result r;
-    uint64_t rng = 0x10C0ULL;
-    const ref_result nl = solve_and_reference(&v, &p, &rng, 3, &r);
-    printf("skid above a vertex: work %d (at most 70000), eta vds %.13f, NLopt %.13f\n",
-           r.iterations, r.state.eta_vmp, nl.eta_vmp);
+    skid_course_check("skid above a vertex", 8, r0, mu, 27656.477999999999, 0x10C0ULL, 70000,
+                      3.61680025394825, 1e-12, &r);
     assert_int_equal(r.status, VDS_OK);
-    assert_true(r.iterations <= 70000);
-    assert_true(fabs(r.state.eta_vmp - 3.61680025394825) <= 1e-12 * 3.617);
-    assert_true(nl.ok && nl.eta_vmp - r.state.eta_vmp <= 1e-9);
 }
 
 static void bad_problems_and_impossible_states(void **state)

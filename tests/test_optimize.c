@@ -782,6 +782,108 @@ static void skid_log_distance_above_a_vertex(void **state)
     assert_int_equal(r.status, VDS_OK);
 }
 
+/* Cost phi_i of a wheel at slippage s (the normalizations' costs, docs/optimizer.md: the sum
+ * of ratios is -omega_0 sum phi / V for ratio-sum, of inverse ratios V sum phi / omega_0 for
+ * mean-speed, the power V sum phi for power), and whether the slip with force F is inside every
+ * bound of p at speed V, with a margin of 1e-12 relative (the scan's points strictly inside). */
+static double scan_phi(vds_normalization norm, double r, double s, double F)
+{
+    switch (norm) {
+    case VDS_NORM_MEAN_SPEED: return 1.0 / (r * (1.0 - s));
+    case VDS_NORM_POWER: return F / (1.0 - s);
+    default: return -r * (1.0 - s);
+    }
+}
+
+static int scan_feasible(const vds_vehicle *v, const vds_opt_problem *p, size_t i, double V,
+                         double s, double F)
+{
+    const double m = 1e-12, u = v->omega0_rad_s * v->wheel[i].r0_m * (1.0 - s) / V;
+    const double omega = v->omega0_rad_s / u, T = F * v->wheel[i].r0_m;
+    return s < p->s_max && u > 0.0 && u >= p->u_min[i] * (1.0 + m) &&
+           u <= p->u_max[i] * (1.0 - m) && omega <= p->omega_max_rad_s[i] * (1.0 - m) &&
+           fabs(T) <= p->T_max_N_m[i] * (1.0 - m) && T * omega <= p->P_max_W[i] * (1.0 - m);
+}
+
+/* sum phi at the point s_1 of the balance curve F_1(s_1) + F_2(s_2) = F_sum (s_2 by the law's
+ * inverse), HUGE_VAL where that point leaves a bound at V. */
+static double scan_point(const vds_vehicle *v, const vds_opt_problem *p, double V, double s1)
+{
+    const double F1 = vds_traction_force(&v->wheel[0].traction, s1, NULL);
+    const double F2 = v->F_sum_N - F1, F_max2 = v->wheel[1].traction.mu_px *
+                                                v->wheel[1].traction.R_z_N;
+    if (!(fabs(F2) < F_max2 * (1.0 - 1e-9)))
+        return HUGE_VAL;
+    const double s2 = vds_traction_slip(&v->wheel[1].traction, F2);
+    if (!scan_feasible(v, p, 0, V, s1, F1) || !scan_feasible(v, p, 1, V, s2, F2))
+        return HUGE_VAL;
+    return scan_phi(p->norm, v->wheel[0].r0_m, s1, F1) +
+           scan_phi(p->norm, v->wheel[1].r0_m, s2, F2);
+}
+
+/* The skid solve's inner problem, global to its tolerance (docs/optimizer.md, "Allowing skid",
+ * item 7), checked by a different method: at the answer's speed V the least sum phi over every
+ * slip of the balance curve inside the bounds (n = 2: a scan of 20 000 points of s_1 over the
+ * range its ratio bounds give at V, then 2000 around the best of them) is no lower than the
+ * answer's, to 1e-10 relative. A lower point there would fit the budget at V with room left, so
+ * a faster speed would fit. 120 random problems per normalization (random_problem.h, skid
+ * allowed): for ratio-sum and mean-speed among them answers with a wheel braking, some on the
+ * flat tail of its law (k |s| > 8); power's answers here do not brake. */
+static void skid_inner_optimum_by_scan(void **state)
+{
+    (void)state;
+    const vds_normalization norms[3] = {VDS_NORM_RATIO_SUM, VDS_NORM_MEAN_SPEED, VDS_NORM_POWER};
+    uint64_t rng = test_seed(0x5CA7ULL);
+    for (int ni = 0; ni < 3; ++ni) {
+        int solved = 0, braking = 0, tail = 0;
+        double worst = -HUGE_VAL;
+        for (int k = 0; k < 120; ++k) {
+            vds_vehicle v;
+            vds_opt_problem p;
+            test_random_problem(&rng, 2, norms[ni], &v, &p);
+            if (p.norm == VDS_NORM_POWER && !(p.power_W > 0.0))
+                continue;
+            p.no_skid = 0;
+            vds_opt_result r;
+            if (vds_optimize(&v, &p, NULL, &r) != VDS_OK)
+                continue;
+            ++solved;
+            const double V = r.state.V_x_m_s;
+            double Phi = 0.0;
+            for (size_t i = 0; i < 2; ++i) {
+                Phi += scan_phi(p.norm, v.wheel[i].r0_m, r.state.s[i], r.state.F_x_N[i]);
+                if (r.state.F_x_N[i] < 0.0) {
+                    ++braking;
+                    tail += v.wheel[i].traction.k * fabs(r.state.s[i]) > 8.0;
+                }
+            }
+            const double x1 = V / (v.omega0_rad_s * v.wheel[0].r0_m);
+            const double a = 1.0 - p.u_max[0] * x1, b = fmin(p.s_max, 1.0 - p.u_min[0] * x1);
+            double best = HUGE_VAL, s_best = a;
+            for (int q = 0; q <= 20000; ++q) {
+                const double s1 = a + (b - a) * q / 20000.0, f = scan_point(&v, &p, V, s1);
+                if (f < best) {
+                    best = f;
+                    s_best = s1;
+                }
+            }
+            const double h = (b - a) / 20000.0;
+            for (int q = -1000; q <= 1000; ++q)
+                best = fmin(best, scan_point(&v, &p, V, s_best + h * q / 1000.0));
+            const double gap = (Phi - best) / fabs(Phi);
+            worst = fmax(worst, gap);
+            if (gap > 1e-10)
+                printf("  problem %d: scan %.17g below the answer's %.17g\n", k, best, Phi);
+            assert_true(gap <= 1e-10);
+        }
+        printf("skid inner optimum by scan, %s: %d solved (%d braking wheels, %d on the tail), "
+               "the scan at most %.2g below the answer (relative)\n",
+               vds_normalization_name(norms[ni]), solved, braking, tail, worst);
+        assert_true(solved >= 100);
+        assert_true(norms[ni] == VDS_NORM_POWER || (braking >= 20 && tail >= 4));
+    }
+}
+
 static void bad_problems_and_impossible_states(void **state)
 {
     (void)state;
@@ -901,6 +1003,7 @@ int main(void)
         cmocka_unit_test(skid_answer_at_a_vertex),
         cmocka_unit_test(skid_staircase_ends_at_its_resolution),
         cmocka_unit_test(skid_log_distance_above_a_vertex),
+        cmocka_unit_test(skid_inner_optimum_by_scan),
         cmocka_unit_test(bad_problems_and_impossible_states),
         cmocka_unit_test(open_differential_hand_computation),
     };

@@ -50,12 +50,15 @@
  * bound of 3 (cached suffix sums); the marginal costs and forces at the ends of every piece are
  * computed once per bound set; mean-speed responses (m = lambda on a rising piece) take Newton
  * steps on ln m from the option's last response, one log each; the multiplier of a structure
- * without a falling wheel is found by Newton in asinh(lambda / sigma), close to ln lambda. The
- * one step that is not proved: an interval of the branch and bound over which the force sum
- * varies by less than the tolerance (a flat stretch, a wheel on the saturated tail of its law)
- * is represented by its ends, and for power so is one whose two ends both meet the balance
- * (power's cost has no monotone bound); a point inside could cost less than both ends (the NLopt
- * cross-check, docs/optimizer.md, has found none). The search examines at
+ * without a falling wheel is found by Newton in asinh(lambda / sigma), close to ln lambda.
+ * Certified: for ratio-sum and mean-speed no point meeting the balance to ftol / 2 costs less than
+ * the answer by more than the prune tolerance (solve_falling drops an interval only when its
+ * force enclosure misses the balance, its monotone cost bound cannot beat the incumbent, or it is
+ * a flat stretch with an end that misses the balance by more than ftol). The one step that is
+ * not proved, for power alone (its cost has no monotone bound): an interval over which the force
+ * sum varies by less than the tolerance, or whose two ends both meet the balance, is represented
+ * by its ends; a point inside could cost less than both (the NLopt cross-check and the scan
+ * test, docs/optimizer.md, have found none). The search examines at
  * most SKID_BB_INTERVALS intervals per falling structure and SKID_STRUCTURES structures per inner
  * solve. Reaching either budget is reported (VDS_BUDGET_REACHED: the point returned is feasible,
  * the best found, but not certified).
@@ -601,16 +604,21 @@ static void solve_falling(global_ctx *g, const piece *fp)
                 g->best - 1e-13 * (fabs(g->best) + 1.0))
             continue; /* nothing in the interval beats the incumbent */
         const double hx = v.Fx + v.Ox - c0, hy = v.Fy + v.Oy - c0;
-        if ((v.Fy + v.Ox) - (v.Fx + v.Oy) <= tol ||
-            (!monotone && fabs(hx) <= tol && fabs(hy) <= tol)) {
-            /* T varies by less than the tolerance over the interval (a flat stretch: a wheel on
-             * the saturated tail of its law), or, for power, both ends meet the balance: the
-             * ends' candidates stand for the interval (candidate() keeps only balanced ones).
-             * Not proved: a point inside could cost less than both ends. For ratio-sum and
-             * mean-speed an interval with balanced ends is split like any other (its balanced
-             * points are candidates as they are evaluated) and the monotone bound above prunes
-             * it exactly; splitting the flat stretches too took 13x the work for ratio-sum on
-             * the benchmark's course (n = 4) and raised eta by 4.5e-13 per step */
+        if (monotone && (v.Fy + v.Ox) - (v.Fx + v.Oy) <= 0.5 * tol &&
+            (!(fabs(hx) <= tol) || !(fabs(hy) <= tol))) {
+            /* a flat stretch (a wheel on the saturated tail of its law): T varies by at most
+             * tol / 2 over the interval and an end misses the balance by more than tol, so every
+             * point inside misses it by more than tol / 2: nothing here to find (its ends were
+             * candidates when they were evaluated). With both ends balanced it is split like any
+             * other interval: its balanced points become candidates as they are evaluated and
+             * the monotone bound above prunes it */
+            continue;
+        } else if (!monotone &&
+                   ((v.Fy + v.Ox) - (v.Fx + v.Oy) <= tol || (fabs(hx) <= tol && fabs(hy) <= tol))) {
+            /* power: T varies by less than the tolerance over the interval (a flat stretch), or
+             * both ends meet the balance: the ends' candidates stand for the interval
+             * (candidate() keeps only balanced ones). Not proved: power's cost has no monotone
+             * bound, and a point inside could cost less than both ends */
             falling_candidate(g, v.x);
             falling_candidate(g, v.y);
             continue;

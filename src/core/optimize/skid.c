@@ -51,14 +51,11 @@
  * computed once per bound set; mean-speed responses (m = lambda on a rising piece) take Newton
  * steps on ln m from the option's last response, one log each; the multiplier of a structure
  * without a falling wheel is found by Newton in asinh(lambda / sigma), close to ln lambda.
- * Certified: for ratio-sum and mean-speed no point meeting the balance to ftol / 2 costs less than
- * the answer by more than the prune tolerance (solve_falling drops an interval only when its
- * force enclosure misses the balance, its monotone cost bound cannot beat the incumbent, or it is
- * a flat stretch with an end that misses the balance by more than ftol). The one step that is
- * not proved, for power alone (its cost has no monotone bound): an interval over which the force
- * sum varies by less than the tolerance, or whose two ends both meet the balance, is represented
- * by its ends; a point inside could cost less than both (the NLopt cross-check and the scan
- * test, docs/optimizer.md, have found none). The search examines at
+ * Certified: no point meeting the balance to ftol / 2 costs less than the answer by more than the
+ * prune tolerance (solve_falling drops an interval only when its force enclosure misses the
+ * balance, its monotone cost bound cannot beat the incumbent, or it is a flat stretch with an end
+ * that misses the balance by more than ftol; power's marginal cost rises everywhere, so power has
+ * no falling structure: wheel_breaks). The search examines at
  * most SKID_BB_INTERVALS intervals per falling structure and SKID_STRUCTURES structures per inner
  * solve. Reaching either budget is reported (VDS_BUDGET_REACHED: the point returned is feasible,
  * the best found, but not certified).
@@ -174,47 +171,6 @@ static double marginal(const global_ctx *g, size_t i, double s, double *dm_ds)
     return m;
 }
 
-/*
- * Slippages in (lo, hi) where dm/ds changes sign, ascending; returns their number. For the
- * exponential law (F''/F' = -k for s > 0, +k for s < 0):
- *   ratio-sum   d ln m/ds = -F''/F': falls for s < 0, rises for s > 0, break at 0;
- *   mean-speed  d ln m/ds = 2/(1 - s) - F''/F': rises for s > 0; for s < 0 it falls below
- *               s = 1 - 2/k (if k < 2; else below 0);
- *   power       rises for s > 0; for s = -z < 0 the sign is that of
- *               h(z) = (1 + z)(1 + e^-kz) - (2/k)(1 - e^-kz), positive at 0 and at infinity,
- *               with one minimum (h' = 1 - e^-kz (1 + k + kz) rises): falling between its two
- *               roots when the minimum is negative (only for k < 2).
- * The pieces are labelled afterwards by the sign of dm/ds at their middle.
- */
-/* The power cost's functions of z = -s > 0 for a law coefficient k: which = 0 gives
- * h'(z) = 1 - e^{-kz} (1 + k + kz), which = 1 gives h(z). */
-static double power_h(int which, double k, double z)
-{
-    if (which == 0)
-        return 1.0 - exp(-k * z) * (1.0 + k + k * z);
-    return (1.0 + z) * (1.0 + exp(-k * z)) - (2.0 / k) * (-expm1(-k * z));
-}
-
-/* The sign change of power_h(which) on [a, b] by bisection (roots.h). */
-static double power_root(opt_ctx *c, int which, double k, double a, double b)
-{
-    vds_root_opts ro = c->roots;
-    ro.tol_x_abs = 0.0;
-    ro.tol_x_rel = 1e-15;
-    vds_root r;
-    vds_root_set(&r, VDS_ROOT_BISECTION, a, power_h(which, k, a), b, power_h(which, k, b), &ro);
-    for (;;) {
-        const double z = vds_root_next(&r);
-        vds_root_take(&r, z, power_h(which, k, z), 0.0);
-        const vds_root_outcome out = vds_root_test(&r);
-        if (out == VDS_ROOT_CAP)
-            c->capped = 1;
-        if (out != VDS_ROOT_CONTINUE)
-            break;
-    }
-    return vds_root_x(&r);
-}
-
 /* The slips where a wheel's dm/ds can change sign, from k alone: computed once per call. */
 static void law_breaks(opt_ctx *c)
 {
@@ -227,21 +183,7 @@ static void law_breaks(opt_ctx *c)
         int nt = 0;
         switch (c->cost) {
         case VDS_NORM_MEAN_SPEED: t[nt++] = k < 2.0 ? 1.0 - 2.0 / k : 0.0; break;
-        case VDS_NORM_POWER: {
-            double b = 1.0;
-            while (power_h(0, k, b) < 0.0 && b < 1e6)
-                b *= 2.0;
-            const double z_m = power_root(c, 0, k, 0.0, b); /* the minimum of h */
-            if (power_h(1, k, z_m) < 0.0) {
-                const double z1 = power_root(c, 1, k, 0.0, z_m); /* h falls through 0 */
-                double y = 2.0 * z_m + 2.0 / k;
-                while (power_h(1, k, y) < 0.0 && y < 1e6)
-                    y *= 2.0;
-                t[nt++] = -power_root(c, 1, k, z_m, y); /* and rises through 0 */
-                t[nt++] = -z1;
-            }
-            break;
-        }
+        case VDS_NORM_POWER: break; /* m rises everywhere (wheel_breaks) */
         default: t[nt++] = 0.0; break;
         }
         c->n_breaks[i] = nt;
@@ -254,10 +196,12 @@ static void law_breaks(opt_ctx *c)
  *   ratio-sum   d ln m/ds = -F''/F': falls for s < 0, rises for s > 0, break at 0;
  *   mean-speed  d ln m/ds = 2/(1 - s) - F''/F': rises for s > 0; for s < 0 it falls below
  *               s = 1 - 2/k (if k < 2; else below 0);
- *   power       rises for s > 0; for s = -z < 0 the sign is that of
- *               h(z) = (1 + z)(1 + e^-kz) - (2/k)(1 - e^-kz), positive at 0 and at infinity,
- *               with one minimum (h' = 1 - e^-kz (1 + k + kz) rises): falling between its two
- *               roots when the minimum is negative (only for k < 2).
+ *   power       rises everywhere: for s > 0 both terms of dm/ds = (k R q + 2 (q + R)) / q^3
+ *               (R = F / F', q = 1 - s) are positive; for s = -z < 0 its sign is that of
+ *               h(z) = (1 + e^-t) + (t (1 + e^-t) - 2 (1 - e^-t)) / k,  t = k z,
+ *               whose second term is 0 at t = 0 with the slope 1 - (1 + t) e^-t >= 0, so that
+ *               h > 1 for every k: no falling piece, and the branch and bound (solve_falling)
+ *               never runs for power.
  * The pieces are labelled afterwards by the sign of dm/ds at their middle.
  */
 static int wheel_breaks(const global_ctx *g, size_t i, double lo, double hi, double *br)
@@ -579,19 +523,16 @@ static void solve_falling(global_ctx *g, const piece *fp)
     bb_interval w = {fp->a, fp->b, 0, 0, 0, 0, 0, 0};
     ++g->structures;
     const double c0 = g->F_sum, tol = g->ftol;
-    /* every phi_i rises with s_i for ratio-sum and mean-speed, so the cost of the falling wheel
-     * and that of the others are each monotone along the interval: their smallest end values
-     * bound the structure's cost there */
-    const int monotone = g->c->cost != VDS_NORM_POWER;
+    /* falling pieces exist for ratio-sum and mean-speed only (wheel_breaks: power's marginal cost
+     * rises everywhere), whose every phi_i rises with s_i: the cost of the falling wheel and that
+     * of the others are each monotone along an interval, and their smallest end values bound the
+     * structure's cost there. Every point evaluated that meets the force balance is a
+     * candidate, once */
     const size_t j = (size_t)g->j;
-    /* a point of the piece that meets the force balance is a candidate (monotone costs: every
-     * such point evaluated, once; power: the ends of the intervals taken whole, below) */
     const double lam_x = falling_point(g, w.x, &w.Fx, &w.Ox, &w.Px);
-    if (monotone)
-        balanced_candidate(g, w.x, lam_x, w.Fx + w.Ox);
+    balanced_candidate(g, w.x, lam_x, w.Fx + w.Ox);
     const double lam_y = falling_point(g, w.y, &w.Fy, &w.Oy, &w.Py);
-    if (monotone)
-        balanced_candidate(g, w.y, lam_y, w.Fy + w.Oy);
+    balanced_candidate(g, w.y, lam_y, w.Fy + w.Oy);
     st[top++] = w;
     int examined = 0;
     for (; top > 0 && examined < SKID_BB_INTERVALS; ++examined) {
@@ -599,13 +540,13 @@ static void solve_falling(global_ctx *g, const piece *fp)
         /* F_j rises and the others' force falls with s_j: T is enclosed by these */
         if (v.Fx + v.Oy > c0 + tol || v.Fy + v.Ox < c0 - tol)
             continue;
-        if (monotone && g->found &&
+        if (g->found &&
             fmin(cost(g, j, v.x), cost(g, j, v.y)) + fmin(v.Px, v.Py) >=
                 g->best - 1e-13 * (fabs(g->best) + 1.0))
             continue; /* nothing in the interval beats the incumbent */
         const double hx = v.Fx + v.Ox - c0, hy = v.Fy + v.Oy - c0;
-        if (monotone && (v.Fy + v.Ox) - (v.Fx + v.Oy) <= 0.5 * tol &&
-            (!(fabs(hx) <= tol) || !(fabs(hy) <= tol))) {
+        if ((v.Fy + v.Ox) - (v.Fx + v.Oy) <= 0.5 * tol &&
+            (!(fabs(hx) <= tol) || !(fabs(hy) <= tol)))
             /* a flat stretch (a wheel on the saturated tail of its law): T varies by at most
              * tol / 2 over the interval and an end misses the balance by more than tol, so every
              * point inside misses it by more than tol / 2: nothing here to find (its ends were
@@ -613,16 +554,6 @@ static void solve_falling(global_ctx *g, const piece *fp)
              * other interval: its balanced points become candidates as they are evaluated and
              * the monotone bound above prunes it */
             continue;
-        } else if (!monotone &&
-                   ((v.Fy + v.Ox) - (v.Fx + v.Oy) <= tol || (fabs(hx) <= tol && fabs(hy) <= tol))) {
-            /* power: T varies by less than the tolerance over the interval (a flat stretch), or
-             * both ends meet the balance: the ends' candidates stand for the interval
-             * (candidate() keeps only balanced ones). Not proved: power's cost has no monotone
-             * bound, and a point inside could cost less than both ends */
-            falling_candidate(g, v.x);
-            falling_candidate(g, v.y);
-            continue;
-        }
         if (v.y - v.x <= 1e-13 * (1.0 + fabs(v.x)) || top + 2 > BB_STACK) {
             if (hx * hy < 0.0) /* a root inside */
                 falling_candidate(g, falling_root(g, v.x, hx, v.y, hy));
@@ -634,8 +565,7 @@ static void solve_falling(global_ctx *g, const piece *fp)
         bb_interval left = {v.x, m, v.Fx, 0, v.Ox, 0, v.Px, 0};
         bb_interval right = {m, v.y, 0, v.Fy, 0, v.Oy, 0, v.Py};
         const double lam_m = falling_point(g, m, &left.Fy, &left.Oy, &left.Py);
-        if (monotone)
-            balanced_candidate(g, m, lam_m, left.Fy + left.Oy);
+        balanced_candidate(g, m, lam_m, left.Fy + left.Oy);
         right.Fx = left.Fy;
         right.Ox = left.Oy;
         right.Px = left.Py;

@@ -325,6 +325,47 @@ static ref_result solve_and_reference(const vds_vehicle *v, const vds_opt_proble
     return ref_optimize(v, p, starts, ns, 1e-11, 1e-15, 3000);
 }
 
+/* Problems the code before the eighth round called infeasible (the benchmark's worst-case
+ * stream, bench/bench_optimize.c's section 4: seed 0x5EC7104, 100 000 problems per normalization
+ * and n): at the slowest speed the ratio bounds admit, the lower-type margin rounded
+ * 1 - u_max V / (omega_0 r) otherwise than the box's lower bound did, so the margin said the box
+ * held while the inner solve found its bounds crossed by an ulp and the search gave up. 23 of
+ * the first 20 000 problems per n and normalization were lost so, none now; three of them,
+ * each feasible at NLopt's eta (from vds's answer) with every constraint held. */
+static void box_edge_is_not_called_infeasible(void **state)
+{
+    (void)state;
+    static const struct { int norm; size_t n; long k; } lost[3] = {
+        {VDS_NORM_RATIO_SUM, 7, 10360}, {VDS_NORM_RATIO_SUM, 13, 1613},
+        {VDS_NORM_MEAN_SPEED, 6, 9191}};
+    uint64_t rng = 0x5EC7104ULL;
+    int q = 0;
+    for (int ni = 0; ni < 2 && q < 3; ++ni)
+        for (size_t n = 2; n <= 16 && q < 3; ++n)
+            for (long k = 0; k < 100000 && q < 3; ++k) {
+                vds_vehicle v;
+                vds_opt_problem p;
+                test_random_problem(&rng, n, (vds_normalization)ni, &v, &p);
+                if (ni != lost[q].norm || n != lost[q].n || k != lost[q].k)
+                    continue;
+                ++q;
+                vds_opt_result r;
+                uint64_t rng_nl = 0xED6EULL;
+                const ref_result nl = solve_and_reference(&v, &p, &rng_nl, 0, &r);
+                printf("box edge, %s n = %zu problem %ld: eta vds %.13f, NLopt %.13f\n",
+                       vds_normalization_name(p.norm), n, k, r.state.eta_vmp, nl.eta_vmp);
+                assert_true(nl.ok && nl.eta_vmp - r.state.eta_vmp <= 1e-9);
+                for (size_t i = 0; i < n; ++i) {
+                    assert_true(r.state.u[i] >= p.u_min[i] * (1.0 - 1e-12) &&
+                                r.state.u[i] <= p.u_max[i] * (1.0 + 1e-12));
+                    assert_true(r.state.power_W[i] <= p.P_max_W[i] * (1.0 + 1e-12));
+                    assert_true(fabs(r.state.torque_N_m[i]) <= p.T_max_N_m[i] * (1.0 + 1e-12));
+                    assert_true(r.state.omega_rad_s[i] <= p.omega_max_rad_s[i] * (1.0 + 1e-12));
+                }
+            }
+    assert_int_equal(q, 3);
+}
+
 /* mean-speed's slip solve next to s = 1 (kkt.c's slip_near_one): where a multiplier search
  * evaluates the force balance at a far breakpoint (mu about 50: wheels at s_max = 1 - 1e-12),
  * Newton's steps in s fell short one after the other against the -2 ln(1 - s) of ln m, about 19
@@ -992,6 +1033,7 @@ int main(void)
         cmocka_unit_test(random_instances_against_nlopt),
         cmocka_unit_test(large_instances_against_nlopt),
         cmocka_unit_test(once_missed_problems_are_solved),
+        cmocka_unit_test(box_edge_is_not_called_infeasible),
         cmocka_unit_test(far_steps_keep_their_direction),
         cmocka_unit_test(mean_speed_slips_next_to_one),
         cmocka_unit_test(edge_search_in_log_distance),

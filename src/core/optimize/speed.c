@@ -28,7 +28,13 @@
  * the root wherever that point lies (the tangent of a concave g lies above it), so that a start
  * at or beyond s_cap already proves the cap does not bind. (The last cap moved by its slope
  * ds_P/dV, the start before, could land right of the root: one evaluation more, and at a
- * factor of 5 in V the linear move was far off: 4-7 evaluations per cap at n = 2.) */
+ * factor of 5 in V the linear move was far off: 4-7 evaluations per cap at n = 2.)
+ * "Left of the root" is to rounding: g is a difference of two terms of about F, whose last bits
+ * are noise (about 1e-12 N), so a point where g is within 4 ulps of those terms above 0 is on
+ * the root (the limit holds to rounding: P within about 1e-15 of P_max, relative). Asking for
+ * g < 0 there stepped back and forth across the root at the tolerance's own scale (1e-15 in s
+ * against g's noise of about that much): 3 evaluations per cap where 1 or 2 suffice, 26 % of the
+ * work of the benchmark's hardest mean-speed problem at n = 16. */
 static double slip_at_power(opt_ctx *c, size_t i, double V, double s_cap)
 {
     const double Q = c->w[i].P_max / V; /* limit on F / (1 - s) [N] */
@@ -52,8 +58,8 @@ static double slip_at_power(opt_ctx *c, size_t i, double V, double s_cap)
                              ulps (at the root, rounding can leave g >= 0 with a tiny step;
                              a back step of 4 tol_rel s instead, more than that tolerance,
                              took two more evaluations to come back within it) */
-            if (g == 0.0)
-                break;
+            if (g <= 4.0 * DBL_EPSILON * (F + Q * (1.0 - s)))
+                break; /* on the root to rounding (above) */
             s = fmax(fmin(s + step, s * (1.0 - 4.0 * DBL_EPSILON * (double)(it + 1))), 0.0);
             continue; /* s = 0 is left of the root: g(0) = -Q < 0 */
         }
@@ -69,11 +75,12 @@ static double slip_at_power(opt_ctx *c, size_t i, double V, double s_cap)
          * <= 0.8 k h^2 for k h <= 0.1 (F'' = -k F', F' falls with s); its force and slope by
          * Taylor's series from s (the next terms, (k h)^3 / 6 relative, are below rounding at
          * the default tol_rel; the truncated series overestimates F and F', so the check below
-         * errs on the safe side), accepted where the limit still holds there in these values */
+         * errs on the safe side), accepted where the limit still holds there in these values,
+         * to rounding (above) */
         const double h = step, k = c->w[i].k;
         if (k * h <= 0.1 && k * h * h <= c->p->tol_rel * (s + h)) {
             const double F_h = F + dF * h * (1.0 - 0.5 * k * h + k * k * h * h / 6.0);
-            if (F_h - Q * (1.0 - (s + h)) < 0.0) {
+            if (F_h - Q * (1.0 - (s + h)) <= 4.0 * DBL_EPSILON * (F_h + Q * (1.0 - (s + h)))) {
                 opt_force_set(c, i, s + h, F_h, dF * (1.0 - k * h + 0.5 * k * k * h * h));
                 s += h;
                 break;
@@ -160,7 +167,9 @@ static box_margins margins_at(opt_ctx *c, double V, int skid, int low, int high)
     double F_lo = 0.0, F_hi = 0.0, dF_lo = 0.0, dF_hi = 0.0; /* sums, slopes in ln V */
     for (size_t i = 0; i < c->n; ++i) {
         if (low) {
-            const double ux = c->w[i].u_max * V / (c->veh->omega0_rad_s * c->w[i].r);
+            /* 1 - ux rounded as opt_bounds_at_speed's lo_i: the margin is >= 0 exactly when
+             * hi_i >= lo_i there (the inner solve's own test of the box) */
+            const double ux = c->w[i].u_max * (V / (c->veh->omega0_rad_s * c->w[i].r));
             margin_term(c->hi[i] - (1.0 - ux), c->dhi[i] + ux, 0, &b.m_low, &b.d_low, &b.t_low);
         }
         if (high) {

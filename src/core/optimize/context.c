@@ -46,7 +46,7 @@ void opt_ctx_init(opt_ctx *c, const vds_vehicle *veh, const vds_opt_problem *p)
         w->lo0 = p->no_skid ? 0.0 : -HUGE_VAL;
         if (!p->no_skid && F_T < w->F_max)
             w->lo0 = vds_traction_slip(&wh->traction, -F_T);
-        w->u_lo = fmax(p->u_min[i], veh->omega0_rad_s / p->omega_max_rad_s[i]);
+        w->u_lo = opt_max(p->u_min[i], veh->omega0_rad_s / p->omega_max_rad_s[i]);
         w->u_max = p->u_max[i];
         w->P_max = p->P_max_W[i];
     }

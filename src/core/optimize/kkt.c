@@ -335,7 +335,7 @@ static int joint_newton(opt_ctx *c, double mu, jn_start start)
     int fixed[VDS_MAX_WHEELS];
     for (size_t i = 0; i < c->n; ++i) {
         if (quick) {
-            s[i] = fmin(fmax(c->s[i], c->lo[i]), c->hi[i]); /* fmax, fmin: a NaN start is lo */
+            s[i] = opt_min(opt_max(c->lo[i], c->s[i]), c->hi[i]); /* a NaN start is lo */
             fixed[i] = s[i] <= c->lo[i] ? -1 : s[i] >= c->hi[i] ? 1 : 0;
             F_fix[i] = fixed[i] ? opt_force(c, i, s[i], NULL) : 0.0;
             continue;
@@ -377,7 +377,7 @@ static int joint_newton(opt_ctx *c, double mu, jn_start start)
                 continue;
             g[i] -= mu;
             B += e[i] * g[i];
-            worst = fmax(worst, fabs(g[i]));
+            worst = opt_max(worst, fabs(g[i]));
         }
         if (fabs(G) <= c->ftol_N && worst <= g_tol * (1.0 + fabs(mu))) {
             if (kkt_signs_hold(c, fixed, mu, !quick))
@@ -435,8 +435,8 @@ static int joint_newton(opt_ctx *c, double mu, jn_start start)
              * theta < 1 leaves (1 - theta) of the second-order residuals h_i, H uncancelled */
             G_rest += 0.5 * k * dF[i] * cross + k * k * dF[i] * cube / 6.0 +
                       (1.0 - theta) * 0.5 * k * dF[i] * ds1[i] * ds1[i];
-            g_rest = fmax(g_rest, 0.5 * c2[i] * cross + 0.5 * (2.0 / q + k) * c2[i] * cube +
-                                      (1.0 - theta) * h[i]);
+            g_rest = opt_max(g_rest, 0.5 * c2[i] * cross + 0.5 * (2.0 / q + k) * c2[i] * cube +
+                                         (1.0 - theta) * h[i]);
             s[i] += ds;
             if (!(s[i] > c->lo[i]) || !(s[i] < c->hi[i])) { /* past a bound: fixed there */
                 if (quick)
@@ -873,7 +873,7 @@ vds_status opt_kkt_solve(opt_ctx *c, double *V_out, int *speed_bounded)
     if (c->p->norm != VDS_NORM_NONE) {
         /* fast path: the bounds that do not depend on V, then V from the budget */
         for (size_t i = 0; i < c->n; ++i) {
-            c->lo[i] = fmax(c->w[i].lo0, 0.0);
+            c->lo[i] = opt_max(c->w[i].lo0, 0.0);
             c->hi[i] = c->w[i].hi0;
         }
         c->forces_ready = 0;

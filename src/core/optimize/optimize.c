@@ -137,7 +137,7 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
     double cap_lo = 0.0, capacity_N = 0.0;
     for (size_t i = 0; i < c.n; ++i) {
         const double x = c.w[i].k * p->s_max, F_T = p->T_max_N_m[i] / c.w[i].r;
-        cap_lo += fmin(c.w[i].F_max * x / (1.0 + x), F_T);
+        cap_lo += opt_min(c.w[i].F_max * x / (1.0 + x), F_T);
     }
     if (!(veh->F_sum_N < cap_lo)) {
         for (size_t i = 0; i < c.n; ++i)

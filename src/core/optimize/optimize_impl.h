@@ -35,6 +35,12 @@
 #define OPT_BUDGET_TOL 1e-12       /* the budget met to this relative accuracy ends the V search */
 #define OPT_SPEED_TOL 1e-13        /* or the speed bracketed to this in ln V (also the switches') */
 #define OPT_PSI_NOISE 1e-9         /* psi this small may be the inner solves' noise (kkt.c) */
+
+/* fmax and fmin for the hot loops, where libm's are calls (the C standard's NaN rules keep the
+ * compiler from inlining them): the larger (smaller) of a and b, a NaN b ignored as fmax does;
+ * a must not be NaN (an accumulator, or a value the problem check bounds). */
+static inline double opt_max(double a, double b) { return b > a ? b : a; }
+static inline double opt_min(double a, double b) { return b < a ? b : a; }
 #define OUTER_PSI_AIM 0.2          /* the outer search's Newton steps on psi aim this far beyond */
 #define OUTER_MARGIN_AIM 0.1       /* the root, and on the bounds' margin this far into the box */
 #define OUTER_FACTOR_MIN 0.2       /* the smallest factor on V of those Newton steps (see kkt.c) */

@@ -925,6 +925,78 @@ static void skid_inner_optimum_by_scan(void **state)
     }
 }
 
+/* Power's least sum phi at speed V, n = 3, over a 200 x 200 grid of (s_1, s_2) on the ranges the
+ * ratio bounds give at V, s_3 from the balance by the law's inverse (HUGE_VAL if no grid point
+ * is inside every bound). */
+static double scan_power3(const vds_vehicle *v, const vds_opt_problem *p, double V)
+{
+    double a[2], b[2];
+    for (size_t i = 0; i < 2; ++i) {
+        const double x = V / (v->omega0_rad_s * v->wheel[i].r0_m);
+        a[i] = 1.0 - p->u_max[i] * x;
+        b[i] = fmin(p->s_max, 1.0 - p->u_min[i] * x);
+    }
+    const double F_max3 = v->wheel[2].traction.mu_px * v->wheel[2].traction.R_z_N;
+    double best = HUGE_VAL;
+    for (int q = 0; q <= 200; ++q)
+        for (int w = 0; w <= 200; ++w) {
+            const double s1 = a[0] + (b[0] - a[0]) * q / 200.0, s2 = a[1] + (b[1] - a[1]) * w / 200.0;
+            const double F1 = vds_traction_force(&v->wheel[0].traction, s1, NULL);
+            const double F2 = vds_traction_force(&v->wheel[1].traction, s2, NULL);
+            const double F3 = v->F_sum_N - F1 - F2;
+            if (!(fabs(F3) < F_max3 * (1.0 - 1e-9)))
+                continue;
+            const double s3 = vds_traction_slip(&v->wheel[2].traction, F3);
+            if (!scan_feasible(v, p, 0, V, s1, F1) || !scan_feasible(v, p, 1, V, s2, F2) ||
+                !scan_feasible(v, p, 2, V, s3, F3))
+                continue;
+            best = fmin(best, F1 / (1.0 - s1) + F2 / (1.0 - s2) + F3 / (1.0 - s3));
+        }
+    return best;
+}
+
+/* Power with skid allowed: the speeds that fit are not proved to form an interval (a braking
+ * wheel's power need not fall as its ratio rises: docs/optimizer.md, "Allowing skid", item 4),
+ * and the search stops at the first speed above the answer that does not fit. Checked where it
+ * matters, on answers with a braking wheel (n = 3, random_problem.h, skid allowed: about 12 in
+ * 3000 problems), by a different method: at 40 speeds from the answer to twice it, the least
+ * power over a grid of the balance surface inside every bound (scan_power3) never fits the
+ * budget; the same scan 0.3 % below the answer does fit on most of them (it resolves the
+ * answer). */
+static void power_skid_no_faster_speed_fits(void **state)
+{
+    (void)state;
+    uint64_t rng = 0x3333ULL;
+    int braking = 0, resolved = 0;
+    for (int k = 0; k < 3000; ++k) {
+        vds_vehicle v;
+        vds_opt_problem p;
+        test_random_problem(&rng, 3, VDS_NORM_POWER, &v, &p);
+        if (!(p.power_W > 0.0))
+            continue;
+        p.no_skid = 0;
+        vds_opt_result r;
+        if (vds_optimize(&v, &p, NULL, &r) != VDS_OK)
+            continue;
+        if (!(r.state.F_x_N[0] < 0.0 || r.state.F_x_N[1] < 0.0 || r.state.F_x_N[2] < 0.0))
+            continue;
+        ++braking;
+        const double V_star = r.state.V_x_m_s, V_below = V_star * (1.0 - 3e-3);
+        resolved += V_below * scan_power3(&v, &p, V_below) <= p.power_W;
+        for (int q = 1; q <= 40; ++q) {
+            const double V = V_star * (1.0 + q / 40.0), P = V * scan_power3(&v, &p, V);
+            if (P <= p.power_W * (1.0 - 1e-9))
+                printf("  problem %d: answer %.9g m/s, but %.9g m/s fits (%.9g W <= %.9g W)\n", k,
+                       V_star, V, P, p.power_W);
+            assert_false(P <= p.power_W * (1.0 - 1e-9));
+        }
+    }
+    printf("power, skid: %d braking answers, no faster speed fits on the scan; the scan fits "
+           "0.3 %% below %d of them\n",
+           braking, resolved);
+    assert_true(braking >= 10 && resolved >= braking / 2);
+}
+
 static void bad_problems_and_impossible_states(void **state)
 {
     (void)state;
@@ -1046,6 +1118,7 @@ int main(void)
         cmocka_unit_test(skid_staircase_ends_at_its_resolution),
         cmocka_unit_test(skid_log_distance_above_a_vertex),
         cmocka_unit_test(skid_inner_optimum_by_scan),
+        cmocka_unit_test(power_skid_no_faster_speed_fits),
         cmocka_unit_test(bad_problems_and_impossible_states),
         cmocka_unit_test(open_differential_hand_computation),
     };

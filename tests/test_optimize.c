@@ -325,7 +325,7 @@ static ref_result solve_and_reference(const vds_vehicle *v, const vds_opt_proble
     return ref_optimize(v, p, starts, ns, 1e-11, 1e-15, 3000);
 }
 
-/* Problems the code before the eighth round called infeasible (the benchmark's worst-case
+/* Problems the code before the seventh round called infeasible (the benchmark's worst-case
  * stream, bench/bench_optimize.c's section 4: seed 0x5EC7104, 100 000 problems per normalization
  * and n): at the slowest speed the ratio bounds admit, the lower-type margin rounded
  * 1 - u_max V / (omega_0 r) otherwise than the box's lower bound did, so the margin said the box

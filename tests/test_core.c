@@ -169,7 +169,8 @@ static void roots_report_the_cap(void **state)
     vds_root_outcome out = VDS_ROOT_CONTINUE;
     double x = 1.0;
     for (int it = 0; it < 10 && out == VDS_ROOT_CONTINUE; ++it) {
-        vds_root_take(&r, x, root_f(0, x, &df), df);
+        const double f = root_f(0, x, &df); /* df set before it is passed */
+        vds_root_take(&r, x, f, df);
         out = vds_root_test(&r);
         x = vds_root_next(&r);
     }

@@ -997,6 +997,122 @@ static void power_skid_no_faster_speed_fits(void **state)
     assert_true(braking >= 10 && resolved >= braking / 2);
 }
 
+/* The review's skid streams (docs/optimizer.md, "Allowing skid", item 5): family 1 is
+ * random_problem.h's problems with skid allowed, n = 2 + id % 7, the normalization (id / 7) % 4;
+ * family 2 the same with k in [0.3, 2], braking loads in 30 % of them and ratio, torque, power and
+ * motor-speed limits drawn anew (n = 2 + id % 5). Problem id of family fam into *v, *p. */
+static void review_skid_problem(int fam, long id, vds_vehicle *v, vds_opt_problem *p)
+{
+    uint64_t rng = test_seed(1000 + (uint64_t)fam);
+    for (long q = 0; q <= id; ++q) {
+        const size_t n = 2 + (size_t)(q % (fam == 1 ? 7 : 5));
+        const vds_normalization norm = (vds_normalization)((q / (fam == 1 ? 7 : 5)) % 4);
+        test_random_problem(&rng, n, norm, v, p);
+        if (fam == 2) {
+            double cap = 0.0;
+            for (size_t i = 0; i < n; ++i) {
+                v->wheel[i].traction.k = test_uniform(&rng, 0.3, 2.0);
+                cap += v->wheel[i].traction.mu_px * v->wheel[i].traction.R_z_N;
+            }
+            if (test_uniform(&rng, 0, 1) < 0.3)
+                v->F_sum_N = test_uniform(&rng, -0.6, 0.05) * cap;
+            vds_opt_problem_default(v, norm, p);
+            if (test_uniform(&rng, 0, 1) < 0.5)
+                for (size_t i = 0; i < n; ++i) {
+                    p->u_min[i] = test_uniform(&rng, 0.6, 0.97) * v->u_fd;
+                    p->u_max[i] = test_uniform(&rng, 1.03, 1.5) * v->u_fd;
+                }
+            const double Fa = fabs(v->F_sum_N) > 0.05 * cap ? fabs(v->F_sum_N) : 0.05 * cap;
+            if (test_uniform(&rng, 0, 1) < 0.5)
+                for (size_t i = 0; i < n; ++i)
+                    p->T_max_N_m[i] = test_uniform(&rng, 0.8, 2.5) * Fa / (double)n * v->wheel[i].r0_m;
+            if (test_uniform(&rng, 0, 1) < 0.5)
+                for (size_t i = 0; i < n; ++i)
+                    p->P_max_W[i] = test_uniform(&rng, 0.8, 3.0) * Fa / (double)n * v->omega0_rad_s *
+                                    v->wheel[i].r0_m / v->u_fd;
+            if (test_uniform(&rng, 0, 1) < 0.2)
+                for (size_t i = 0; i < n; ++i)
+                    p->omega_max_rad_s[i] = v->omega0_rad_s / (test_uniform(&rng, 0.75, 0.98) * v->u_fd);
+        }
+        p->no_skid = 0;
+    }
+}
+
+/* Skid problems the review of the seventh round found (docs/optimizer.md, "Allowing skid"):
+ * family 1's 67818, where the flat-stretch rule's balance test and candidate()'s rounded to
+ * either side of ftol and the stretch was split until the interval budget ran out (reported
+ * VDS_BUDGET_REACHED at 43 173 law evaluations; the previous code's 3209); family 2's 49521,
+ * called infeasible at the slowest admissible speed, a power cap an ulp below the lower bound;
+ * family 1's 34695 and 82268, where the speed search stopped on a Newton step below the
+ * tolerance with psi at -0.24 (a slope of 1e24 at a vertex): eta 0.36 % and 19 % low. Each now
+ * solved (VDS_OK) at NLopt's eta from vds's answer and three random starts (never better by more
+ * than 1e-9), 67818 within 5000 law evaluations. */
+static void skid_review_problems(void **state)
+{
+    (void)state;
+    static const struct { int fam; long id; double eta_min; } cases[4] = {
+        {1, 67818, 0.0}, {2, 49521, 0.0}, {1, 34695, 3.80579460694}, {1, 82268, 9.2749618834}};
+    for (int q = 0; q < 4; ++q) {
+        vds_vehicle v;
+        vds_opt_problem p;
+        review_skid_problem(cases[q].fam, cases[q].id, &v, &p);
+        vds_opt_result r;
+        uint64_t rng = 0x5E71EULL + (uint64_t)(unsigned)q;
+        const ref_result nl = solve_and_reference(&v, &p, &rng, 3, &r);
+        printf("review, family %d problem %ld (%s, n = %zu): work %d, eta vds %.12f, NLopt %.12f\n",
+               cases[q].fam, cases[q].id, vds_normalization_name(p.norm), v.n, r.iterations,
+               r.state.eta_vmp, nl.eta_vmp);
+        assert_true(nl.ok && nl.eta_vmp - r.state.eta_vmp <= 1e-9);
+        assert_true(r.state.eta_vmp >= cases[q].eta_min);
+        if (q == 0)
+            assert_true(r.iterations <= 5000);
+    }
+}
+
+/* Power with skid allowed and a loose finite u_max: a looser bound never lowers the optimum.
+ * At u_max = 150-1000 u_fd the slip range reached k |s| > 709.78, where expm1 overflowed in the
+ * marginal cost's sign test, which then labelled the whole range falling: answers 2-7x too slow
+ * (0.98 at 100 u_fd, 0.45 at 300, 0.14 at 1000 on the review's first problem). Power's pieces
+ * are rising by the proof (wheel_breaks) and are labelled so without a test: over 40 random
+ * problems (n = 2..4, half braking) eta at u_max = 1000 u_fd is at least eta at 2 u_fd. */
+static void power_skid_loose_u_max(void **state)
+{
+    (void)state;
+    uint64_t rng = test_seed(4242);
+    int compared = 0;
+    for (int id = 0; id < 40; ++id) {
+        const size_t n = 2 + (size_t)(id % 3);
+        vds_vehicle v;
+        vds_opt_problem p;
+        test_random_problem(&rng, n, VDS_NORM_POWER, &v, &p);
+        double cap = 0.0;
+        for (size_t i = 0; i < n; ++i)
+            cap += v.wheel[i].traction.mu_px * v.wheel[i].traction.R_z_N;
+        if (id % 2)
+            v.F_sum_N = -test_uniform(&rng, 0.05, 0.6) * cap;
+        vds_opt_problem_default(&v, VDS_NORM_POWER, &p);
+        p.no_skid = 0;
+        double eta[2] = {0.0, 0.0};
+        int ok = 1;
+        for (int w = 0; w < 2; ++w) {
+            for (size_t i = 0; i < n; ++i)
+                p.u_max[i] = (w == 0 ? 2.0 : 1000.0) * v.u_fd;
+            vds_opt_result r;
+            ok &= vds_optimize(&v, &p, NULL, &r) == VDS_OK;
+            eta[w] = r.state.eta_vmp;
+        }
+        if (!ok)
+            continue;
+        ++compared;
+        if (eta[1] < eta[0] * (1.0 - 1e-12))
+            printf("  problem %d: eta %.17g at 2 u_fd, %.17g at 1000 u_fd\n", id, eta[0], eta[1]);
+        assert_true(eta[1] >= eta[0] * (1.0 - 1e-12));
+    }
+    printf("power, skid, u_max 2 and 1000 u_fd: %d problems, never lower with the looser bound\n",
+           compared);
+    assert_true(compared >= 10);
+}
+
 static void bad_problems_and_impossible_states(void **state)
 {
     (void)state;
@@ -1119,6 +1235,8 @@ int main(void)
         cmocka_unit_test(skid_log_distance_above_a_vertex),
         cmocka_unit_test(skid_inner_optimum_by_scan),
         cmocka_unit_test(power_skid_no_faster_speed_fits),
+        cmocka_unit_test(skid_review_problems),
+        cmocka_unit_test(power_skid_loose_u_max),
         cmocka_unit_test(bad_problems_and_impossible_states),
         cmocka_unit_test(open_differential_hand_computation),
     };

@@ -72,6 +72,7 @@ typedef struct {
     double dF_lo[VDS_MAX_WHEELS], dF_hi[VDS_MAX_WHEELS]; /* and their slopes [N] */
     int forces_ready;               /* 1: F_lo .. dF_hi belong to the current lo, hi */
     double dlo[VDS_MAX_WHEELS], dhi[VDS_MAX_WHEELS]; /* d lo / d ln V, d hi / d ln V (speed.c) */
+    double lo_u[VDS_MAX_WHEELS]; /* 1 - u_max x_i at the last bounds' speed (speed.c) */
     double ws_mu[VDS_MAX_WHEELS], ws_s[VDS_MAX_WHEELS], ws_ds[VDS_MAX_WHEELS];
                                     /* kkt.c: each wheel's last slip solve (mu, s, ds/dmu), the
                                        next one's start; ws_mu NaN: none yet */

@@ -79,6 +79,7 @@
 #define SKID_VERTEX_AFTER 3     /* bracketed probes before a vertex's balance is tried */
 #define SKID_PSI_NOISE 1e-6     /* psi this small may be the global solve's resolution */
 #define SKID_LOG_STEPS 8        /* Newton steps in ln(t - t_v) above a vertex's balance */
+#define SKID_LEAP_TOLS 32       /* a leap of psi bracketed this many tolerances wide ends it */
 
 typedef struct {
     double a, b;   /* slip interval; a == b for a pinned wheel */
@@ -237,8 +238,12 @@ static int wheel_options(global_ctx *g, size_t i)
     piece pc[PIECES_MAX];
     int rising[PIECES_MAX], np = 0;
     for (int q = 0; q + 1 < ne; ++q) {
-        double dm;
-        marginal(g, i, 0.5 * (ends[q] + ends[q + 1]), &dm);
+        /* power's marginal cost rises everywhere (wheel_breaks): no evaluation, where at a
+         * deep slip (k |s| > 709.78, a large u_max) expm1 overflowed, dm/ds came out NaN and the
+         * whole range was labelled falling (answers 2-7x too slow at u_max = 150-1000 u_fd) */
+        double dm = 1.0;
+        if (g->c->cost != VDS_NORM_POWER)
+            marginal(g, i, 0.5 * (ends[q] + ends[q + 1]), &dm);
         const int r = dm >= 0.0;
         if (np > 0 && rising[np - 1] == r) {
             pc[np - 1].b = ends[q + 1];
@@ -301,7 +306,7 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
         const double L = log_lambda(g, lambda) - w->log_m0;
         const int q_o = (int)(o - g->rise[i]);
         const double tol = c->p->tol_rel;
-        double s = 0.5 * (a + b), ds = 0.0;
+        double s = 0.5 * (a + b), ds = 0.0, s_before = NAN;
         if (g->pr_ok[i][q_o]) /* the last response moved along its slope */
             s = fmin(fmax(g->pr_s[i][q_o] + (L - g->pr_L[i][q_o]) * g->pr_ds[i][q_o], a), b);
         for (int it = 0;; ++it) {
@@ -313,9 +318,14 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
             const double s_new = fmin(fmax(s_raw, a), b);
             ds = 1.0 / dh;
             const double C4 = 4.0 / (q * q * dh), err = C4 * d * d;
-            const int done = fabs(s_new - s) <= tol * (1.0 + fabs(s_new)) ||
+            /* or back at the point before the last: at h's rounding the iterates can alternate
+             * between two points 2e-15 apart, one of them a clipped end, where tol_rel (1 + |s|)
+             * is below the noise of s (measured with k < 2, braking: to max_iter, reported as no
+             * convergence); the cycle's points are the root to rounding */
+            const int done = fabs(s_new - s) <= tol * (1.0 + fabs(s_new)) || s_new == s_before ||
                              (h > 0.0 && s_new == s_raw && C4 * d < 1.0 &&
                               err <= tol * (1.0 + fabs(s_new)) && (s < 0.0 || s_new > err));
+            s_before = s;
             s = s_new;
             if (done)
                 break;
@@ -373,8 +383,10 @@ static double others_force(global_ctx *g, double lambda, double *dT)
     return T;
 }
 
-/* The current slippages g->s are a point of the structure with sum F = F_sum: keep the best. */
-static void candidate(global_ctx *g, double lambda, int unique)
+/* The current slippages g->s are a point of the structure with sum F = F_sum: keep the best.
+ * Returns 1 if the point meets the force balance to ftol (its forces summed in wheel order) with
+ * a finite cost, a candidate whether or not it beats the incumbent; 0 if not. */
+static int candidate(global_ctx *g, double lambda, int unique)
 {
     double Phi = 0.0, F = 0.0;
     for (size_t i = 0; i < g->n; ++i) {
@@ -382,7 +394,7 @@ static void candidate(global_ctx *g, double lambda, int unique)
         F += force(g, i, g->s[i], NULL);
     }
     if (!(fabs(F - g->F_sum) <= g->ftol) || !(Phi == Phi))
-        return;
+        return 0;
     if (!g->found || Phi < g->best) {
         g->found = 1;
         g->best = Phi;
@@ -390,6 +402,7 @@ static void candidate(global_ctx *g, double lambda, int unique)
         g->unique_best = unique;
         memcpy(g->s_best, g->s, g->n * sizeof g->s[0]);
     }
+    return 1;
 }
 
 /* Structure without a falling wheel: the unique lambda with sum F(lambda) = F_sum. At the
@@ -409,7 +422,7 @@ static void solve_rising(global_ctx *g, double F_lo, double F_hi)
     }
     if (!(lam_a < lam_b)) { /* every wheel pinned */
         others_force(g, 0.0, NULL);
-        candidate(g, g->found ? g->lambda_best : 0.0, 0);
+        (void)candidate(g, g->found ? g->lambda_best : 0.0, 0);
         return;
     }
     const double Tx = F_lo - g->F_sum, Ty = F_hi - g->F_sum;
@@ -417,7 +430,7 @@ static void solve_rising(global_ctx *g, double F_lo, double F_hi)
         return; /* the structure cannot carry F_sum */
     if (Tx >= 0.0 || Ty <= 0.0) { /* every wheel at an end: any lambda beyond it fits */
         others_force(g, Tx >= 0.0 ? lam_a : lam_b, NULL);
-        candidate(g, Tx >= 0.0 ? lam_a : lam_b, 0);
+        (void)candidate(g, Tx >= 0.0 ? lam_a : lam_b, 0);
         return;
     }
     /* safeguarded Newton in y = asinh(lambda / sigma) (roots.h), sigma a thousandth of the
@@ -447,14 +460,16 @@ static void solve_rising(global_ctx *g, double F_lo, double F_hi)
             break;
         lam = sigma * sinh(vds_root_next(&r));
     }
-    candidate(g, lam, 1);
+    (void)candidate(g, lam, 1);
 }
 
 /* Structure with wheel j on falling piece fp: every root of
  * T(s_j) = F_j(s_j) + others(m_j(s_j)) = F_sum in [fp.a, fp.b] by branch and bound. An interval
- * keeps the forces F_j and the others' force O at its ends, and the others' cost P there. */
+ * keeps the forces F_j and the others' force O at its ends, the others' cost P there, and
+ * whether each end was taken as a candidate (bx, by: candidate()'s own balance test). */
 typedef struct {
     double x, y, Fx, Fy, Ox, Oy, Px, Py;
+    int bx, by;
 } bb_interval;
 
 /* F_j(s_j), the others' force at lambda = m_j(s_j) and their cost; returns lambda. */
@@ -475,13 +490,15 @@ static double falling_point(global_ctx *g, double s_j, double *F_j, double *O, d
 }
 
 /* The point s_j of the falling wheel just evaluated by falling_point (the others' slips in g->s,
- * multiplier lambda, force sum T) as a candidate, if it meets the force balance. */
-static void balanced_candidate(global_ctx *g, double s_j, double lambda, double T)
+ * multiplier lambda, force sum T) as a candidate, if it meets the force balance; returns 1 if it
+ * was taken (candidate()'s test, whose sum in wheel order can round to the other side of ftol
+ * than T's). */
+static int balanced_candidate(global_ctx *g, double s_j, double lambda, double T)
 {
-    if (fabs(T - g->F_sum) <= g->ftol) {
-        g->s[g->j] = s_j;
-        candidate(g, lambda, 1);
-    }
+    if (!(fabs(T - g->F_sum) <= g->ftol))
+        return 0;
+    g->s[g->j] = s_j;
+    return candidate(g, lambda, 1);
 }
 
 static void falling_candidate(global_ctx *g, double s_j)
@@ -489,7 +506,7 @@ static void falling_candidate(global_ctx *g, double s_j)
     double F_j, O;
     const double lambda = falling_point(g, s_j, &F_j, &O, NULL);
     g->s[g->j] = s_j;
-    candidate(g, lambda, 1);
+    (void)candidate(g, lambda, 1);
 }
 
 /* The root of T(s_j) - F_sum in [x, y] (values hx, hy of opposite signs) by regula falsi to the
@@ -520,7 +537,7 @@ static void solve_falling(global_ctx *g, const piece *fp)
 {
     bb_interval st[BB_STACK];
     int top = 0;
-    bb_interval w = {fp->a, fp->b, 0, 0, 0, 0, 0, 0};
+    bb_interval w = {fp->a, fp->b, 0, 0, 0, 0, 0, 0, 0, 0};
     ++g->structures;
     const double c0 = g->F_sum, tol = g->ftol;
     /* falling pieces exist for ratio-sum and mean-speed only (wheel_breaks: power's marginal cost
@@ -530,9 +547,9 @@ static void solve_falling(global_ctx *g, const piece *fp)
      * candidate, once */
     const size_t j = (size_t)g->j;
     const double lam_x = falling_point(g, w.x, &w.Fx, &w.Ox, &w.Px);
-    balanced_candidate(g, w.x, lam_x, w.Fx + w.Ox);
+    w.bx = balanced_candidate(g, w.x, lam_x, w.Fx + w.Ox);
     const double lam_y = falling_point(g, w.y, &w.Fy, &w.Oy, &w.Py);
-    balanced_candidate(g, w.y, lam_y, w.Fy + w.Oy);
+    w.by = balanced_candidate(g, w.y, lam_y, w.Fy + w.Oy);
     st[top++] = w;
     int examined = 0;
     for (; top > 0 && examined < SKID_BB_INTERVALS; ++examined) {
@@ -545,14 +562,15 @@ static void solve_falling(global_ctx *g, const piece *fp)
                 g->best - 1e-13 * (fabs(g->best) + 1.0))
             continue; /* nothing in the interval beats the incumbent */
         const double hx = v.Fx + v.Ox - c0, hy = v.Fy + v.Oy - c0;
-        if ((v.Fy + v.Ox) - (v.Fx + v.Oy) <= 0.5 * tol &&
-            (!(fabs(hx) <= tol) || !(fabs(hy) <= tol)))
+        if ((v.Fy + v.Ox) - (v.Fx + v.Oy) <= 0.5 * tol && !(v.bx && v.by))
             /* a flat stretch (a wheel on the saturated tail of its law): T varies by at most
-             * tol / 2 over the interval and an end misses the balance by more than tol, so every
-             * point inside misses it by more than tol / 2: nothing here to find (its ends were
-             * candidates when they were evaluated). With both ends balanced it is split like any
-             * other interval: its balanced points become candidates as they are evaluated and
-             * the monotone bound above prunes it */
+             * tol / 2 over the interval and an end was no candidate, missing the balance by more
+             * than tol (to rounding: candidate() sums the forces in wheel order, T otherwise, and
+             * the two can fall on either side of tol; keyed on T alone, such a stretch was split
+             * to the resolution until the interval budget ran out), so every point inside
+             * misses it by more than tol / 2: nothing here to find. With both ends candidates it
+             * is split like any other interval: its balanced points become candidates as they
+             * are evaluated and the monotone bound above prunes it */
             continue;
         if (v.y - v.x <= 1e-13 * (1.0 + fabs(v.x)) || top + 2 > BB_STACK) {
             if (hx * hy < 0.0) /* a root inside */
@@ -562,13 +580,14 @@ static void solve_falling(global_ctx *g, const piece *fp)
             continue;
         }
         const double m = 0.5 * (v.x + v.y);
-        bb_interval left = {v.x, m, v.Fx, 0, v.Ox, 0, v.Px, 0};
-        bb_interval right = {m, v.y, 0, v.Fy, 0, v.Oy, 0, v.Py};
+        bb_interval left = {v.x, m, v.Fx, 0, v.Ox, 0, v.Px, 0, v.bx, 0};
+        bb_interval right = {m, v.y, 0, v.Fy, 0, v.Oy, 0, v.Py, 0, v.by};
         const double lam_m = falling_point(g, m, &left.Fy, &left.Oy, &left.Py);
-        balanced_candidate(g, m, lam_m, left.Fy + left.Oy);
+        left.by = balanced_candidate(g, m, lam_m, left.Fy + left.Oy);
         right.Fx = left.Fy;
         right.Ox = left.Oy;
         right.Px = left.Py;
+        right.bx = left.by;
         st[top++] = right;
         st[top++] = left;
     }
@@ -824,7 +843,11 @@ static double vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol)
     vds_root_take(&v, t_fit, G_a, d_a);
     while (vds_root_test(&v) == VDS_ROOT_CONTINUE) {
         const double t = vds_root_next(&v);
-        vds_root_take(&v, t, vertex_gap(c, t, at_hi, &d), d);
+        /* the slope d after the call that sets it (as arguments of one call the two were
+         * evaluated in an unspecified order: d, read first, was the previous point's slope, or
+         * indeterminate the first time, and the answer depended on the compiler's choice) */
+        const double G = vertex_gap(c, t, at_hi, &d);
+        vds_root_take(&v, t, G, d);
     }
     const double t_v = vds_root_x(&v);
     const double t_below = t_v - 0.45 * tol, t_above = t_v + 0.45 * tol; /* within tol apart */
@@ -837,6 +860,17 @@ static double vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol)
         vds_root_take(r, t_above, f <= 0.0 ? f - 1e-300 : f, d);
     }
     return t_v;
+}
+
+/* 1 where roots.h's test ends the speed search by a Newton step below the tolerance although psi
+ * is not small and the bracket is wider than SKID_BRACKET_TOLS tolerances (a psi that leaps, or
+ * rises steeply, at the last point: its slope says nothing of the distance to the root). */
+static int far_from_root(const vds_root *r, double tol)
+{
+    const double mid = 0.5 * (r->a + r->b);
+    return vds_root_test(r) == VDS_ROOT_CONVERGED && r->have_x && r->fx != 0.0 &&
+           fabs(r->fx) > SKID_PSI_NOISE && r->b - r->a > SKID_BRACKET_TOLS * tol &&
+           mid > r->a && mid < r->b;
 }
 
 vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
@@ -880,6 +914,13 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
         for (int k = 0;; ++k, w = w < SKID_WIDTH ? SKID_WIDTH : 4.0 * w) {
             const double t = hinted && t_b - w > t_low && k < OPT_EDGE_STEPS ? t_b - w : t_low;
             f_a = psi(c, t == t_low ? V_low : exp(t), &fit, &d_a);
+            /* the slowest admissible speed is exact to rounding, and a power cap's slip there
+             * to its own (its Newton iteration's start is the last cap's): the inner box can
+             * come out crossed by an ulp where the margins held, so step inside it, as the
+             * top edge is stepped for none above */
+            for (int it = 0; t == t_low && !isfinite(f_a) && it < OPT_EDGE_STEPS; ++it)
+                f_a = psi(c, V_low * (1.0 + 1e-15 * (double)(1 << (it < 30 ? it : 30))), &fit,
+                          &d_a);
             if (f_a <= 0.0) {
                 t_a = t;
                 break;
@@ -934,16 +975,43 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
         if (from_b || d_a > 0.0) /* Newton's step from an end with a slope, the closer one */
             vds_root_take(&r, from_b ? t_b : t_a, from_b ? f_b : f_a - 1e-300, from_b ? d_b : d_a);
         double t_v = NAN; /* the vertex's balance (vertex_event), once found */
-        int log_steps = 0;
+        int log_steps = 0, vertex_tried = 0, far_steps = 0;
         for (int k = 0;; ++k) {
-            if (k == SKID_VERTEX_AFTER && fit.V > 0.0)
+            if (k == SKID_VERTEX_AFTER && fit.V > 0.0 && !vertex_tried) {
                 t_v = vertex_event(c, &r, &fit, tol);
-            const vds_root_outcome out = vds_root_test(&r);
+                vertex_tried = 1;
+            }
+            vds_root_outcome out = vds_root_test(&r);
+            /* a Newton step below the tolerance ends roots.h's solve; here not while psi is
+             * far from 0 in a wide bracket. Where a structure ends at a vertex's balance psi's
+             * slope there can be 1e14-1e24 with psi = -0.05 or -0.24: psi may leap over the
+             * budget right above it (the vertex is the answer) or still fit there, crossing 0
+             * a percent above (measured: the search stopped at the vertex, eta 0.36 % low).
+             * The vertex's own balance decides which (vertex_event, which probes both sides of
+             * it); where it does not close the bracket, probes 2 SKID_BRACKET_TOLS tolerances
+             * above the fitting end, 8x farther each time up to the bracket's middle (psi leaps
+             * just above a vertex: measured 9e-13 in ln V above it, where bisections took 16
+             * probes), until the leap is bracketed to SKID_LEAP_TOLS tolerances (the answer
+             * then within 3.2e-12 in ln V of it) or psi is smooth there again */
+            int far = far_from_root(&r, tol);
+            if (far && !vertex_tried && fit.V > 0.0) {
+                t_v = vertex_event(c, &r, &fit, tol);
+                vertex_tried = 1;
+                out = vds_root_test(&r);
+                far = far_from_root(&r, tol);
+            }
+            if (far)
+                out = VDS_ROOT_CONTINUE;
             if (out == VDS_ROOT_CAP)
                 c->capped = 1;
             if (out != VDS_ROOT_CONTINUE)
                 break;
             double t = vds_root_next(&r);
+            if (far) {
+                const double t_near =
+                    r.a + 2.0 * SKID_BRACKET_TOLS * tol * pow(8.0, (double)far_steps++);
+                t = r.fa < 0.0 && t_near < 0.5 * (r.a + r.b) ? t_near : 0.5 * (r.a + r.b);
+            }
             const double f_before = r.fx;
             int newton = r.have_x && r.dfx != 0.0 && t == r.x - r.fx / r.dfx;
             /* above the vertex's balance t_v psi rises like a logarithm of the distance to it
@@ -951,7 +1019,7 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
              * Newton's steps in t fall short one after the other (each slope 10-30x the last):
              * Newton's step in x = ln(t - t_v) instead, from the last point, where it stays
              * inside the bracket (at most SKID_LOG_STEPS; roots.h's step otherwise) */
-            if (isfinite(t_v) && r.x > t_v && r.dfx > 0.0 && log_steps < SKID_LOG_STEPS) {
+            if (!far && isfinite(t_v) && r.x > t_v && r.dfx > 0.0 && log_steps < SKID_LOG_STEPS) {
                 const double e = r.x - t_v, t_log = t_v + e * exp(-r.fx / (r.dfx * e));
                 if (t_log > r.a && t_log < r.b) {
                     t = t_log;
@@ -963,6 +1031,8 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
             if (f == 0.0)
                 break; /* the root itself (it fits: the answer) */
             vds_root_take(&r, t, f < 0.0 ? f - 1e-300 : f, d);
+            if (far && r.b - r.a <= SKID_LEAP_TOLS * tol)
+                break; /* psi's leap bracketed to SKID_LEAP_TOLS tolerances: the fitting end */
             /* psi at the global solve's resolution: a Newton step that left psi small, of the
              * same sign and more than half as large (a smooth psi falls quadratically there).
              * Measured: where a braking wheel climbs the saturated tail, psi is a staircase of

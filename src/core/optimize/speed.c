@@ -31,10 +31,11 @@
  * factor of 5 in V the linear move was far off: 4-7 evaluations per cap at n = 2.)
  * "Left of the root" is to rounding: g is a difference of two terms of about F, whose last bits
  * are noise (about 1e-12 N), so a point where g is within 4 ulps of those terms above 0 is on
- * the root (the limit holds to rounding: P within about 1e-15 of P_max, relative). Asking for
- * g < 0 there stepped back and forth across the root at the tolerance's own scale (1e-15 in s
- * against g's noise of about that much): 3 evaluations per cap where 1 or 2 suffice, 26 % of the
- * work of the benchmark's hardest mean-speed problem at n = 16. */
+ * the root (the limit holds to rounding: P within about 2e-15 of P_max, relative, in the
+ * solver's values). Asking for g < 0 there stepped back and forth across the root at the
+ * tolerance's own scale (1e-15 in s against g's noise of about that much): 3 evaluations per cap
+ * where 1 or 2 suffice, 26 % of the work of the benchmark's hardest mean-speed problem at
+ * n = 16. */
 static double slip_at_power(opt_ctx *c, size_t i, double V, double s_cap)
 {
     const double Q = c->w[i].P_max / V; /* limit on F / (1 - s) [N] */
@@ -119,6 +120,7 @@ void opt_bounds_at_speed(opt_ctx *c, double V, int skid)
             }
         }
         const double lo_u = 1.0 - w->u_max * x;
+        c->lo_u[i] = lo_u; /* margins_at's slip gap reads this very value */
         c->lo[i] = fmax(L0, lo_u);
         c->dlo[i] = lo_u > L0 ? -w->u_max * x : 0.0;
         c->hi[i] = hi;
@@ -167,10 +169,11 @@ static box_margins margins_at(opt_ctx *c, double V, int skid, int low, int high)
     double F_lo = 0.0, F_hi = 0.0, dF_lo = 0.0, dF_hi = 0.0; /* sums, slopes in ln V */
     for (size_t i = 0; i < c->n; ++i) {
         if (low) {
-            /* 1 - ux rounded as opt_bounds_at_speed's lo_i: the margin is >= 0 exactly when
-             * hi_i >= lo_i there (the inner solve's own test of the box) */
+            /* the slip gap from opt_bounds_at_speed's own 1 - u_max x_i (recomputed, it can
+             * round otherwise: a contracted multiply-add, say), so that the margin is >= 0
+             * exactly when hi_i >= lo_i there, the inner solve's own test of the box */
             const double ux = c->w[i].u_max * (V / (c->veh->omega0_rad_s * c->w[i].r));
-            margin_term(c->hi[i] - (1.0 - ux), c->dhi[i] + ux, 0, &b.m_low, &b.d_low, &b.t_low);
+            margin_term(c->hi[i] - c->lo_u[i], c->dhi[i] + ux, 0, &b.m_low, &b.d_low, &b.t_low);
         }
         if (high) {
             const double L0 = skid ? c->w[i].lo0 : fmax(c->w[i].lo0, 0.0);

@@ -17,6 +17,15 @@ option(VDS_BUILD_EXAMPLES "Build the example programs (examples/)" ON)
 option(VDS_FUZZ "Build the libFuzzer harnesses (clang)" OFF)
 
 set(VDS_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion)
+# No contraction of a * b + c into one rounding: the optimizer compares quantities that it
+# computes in two places (a bound and its margin), which must round alike; GCC does not contract
+# in ISO C mode anyway, clang does by default (docs/optimizer.md, "Bounds that depend on the
+# speed").
+include(CheckCCompilerFlag)
+check_c_compiler_flag(-ffp-contract=off VDS_HAVE_FP_CONTRACT_OFF)
+if(VDS_HAVE_FP_CONTRACT_OFF)
+  add_compile_options(-ffp-contract=off)
+endif()
 if(VDS_WERROR)
   list(APPEND VDS_WARNINGS -Werror)
 endif()

@@ -51,11 +51,12 @@
  * computed once per bound set; mean-speed responses (m = lambda on a rising piece) take Newton
  * steps on ln m from the option's last response, one log each; the multiplier of a structure
  * without a falling wheel is found by Newton in asinh(lambda / sigma), close to ln lambda.
- * Certified: no point meeting the balance to ftol / 2 costs less than the answer by more than the
- * prune tolerance (solve_falling drops an interval only when its force enclosure misses the
- * balance, its monotone cost bound cannot beat the incumbent, or it is a flat stretch with an end
- * that misses the balance by more than ftol; power's marginal cost rises everywhere, so power has
- * no falling structure: wheel_breaks). The search examines at
+ * Certified: no point of the box that meets the balance exactly costs less than the answer by
+ * more than about the prune tolerance (one meeting it to ftol can cost lambda ftol less);
+ * solve_falling loses no point meeting it to ftol / 2: it drops an interval only when its force
+ * enclosure misses the balance, its monotone cost bound cannot beat the incumbent, or it is a
+ * flat stretch with an end that was no candidate; power's marginal cost rises everywhere, so
+ * power has no falling structure (wheel_breaks). The search examines at
  * most SKID_BB_INTERVALS intervals per falling structure and SKID_STRUCTURES structures per inner
  * solve. Reaching either budget is reported (VDS_BUDGET_REACHED: the point returned is feasible,
  * the best found, but not certified).

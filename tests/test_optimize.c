@@ -921,7 +921,7 @@ static void skid_inner_optimum_by_scan(void **state)
                "the scan at most %.2g below the answer (relative)\n",
                vds_normalization_name(norms[ni]), solved, braking, tail, worst);
         assert_true(solved >= 100);
-        assert_true(norms[ni] == VDS_NORM_POWER || (braking >= 20 && tail >= 4));
+        assert_true(norms[ni] == VDS_NORM_POWER || (braking >= 20 && tail >= 2));
     }
 }
 

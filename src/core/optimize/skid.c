@@ -821,9 +821,12 @@ static double vertex_gap(opt_ctx *c, double t, const int *at_hi, double *dG)
  * search goes on. (Tried: the upper probe first, the lower only where it does not fit, and
  * only where a braking wheel sits on the tail: no better.) The answer is always a global
  * probe. Returns the balance t_v (NaN where there is none in the bracket), above which the
- * search steps in ln(t - t_v). */
-static double vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol)
+ * search steps in ln(t - t_v), and into *t_end where the vertex misses the balance by ftol
+ * (NaN if not found): the end of the plateau where psi can stay at the vertex's own value,
+ * the far search's first probe (opt_skid_solve). */
+static double vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol, double *t_end)
 {
+    *t_end = NAN;
     const double t_fit = log(fit->V);
     if (!(t_fit >= r->a && t_fit < r->b))
         return NAN;
@@ -851,6 +854,18 @@ static double vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol)
         vds_root_take(&v, t, G, d);
     }
     const double t_v = vds_root_x(&v);
+    /* where the vertex misses the balance by ftol: up to there it still meets it (to ftol) and
+     * psi can stay at the vertex's own value, a plateau; Newton's steps on G + ftol from t_v
+     * (G falls with t; at most 4, each n law evaluations) */
+    double t_e = t_v;
+    for (int it = 0; it < 4; ++it) {
+        const double G_e = vertex_gap(c, t_e, at_hi, &d) + c->ftol_N;
+        if (!(G_e > 0.0) || !(d < 0.0))
+            break;
+        t_e -= G_e / d;
+    }
+    if (t_e > t_v && t_e < r->b)
+        *t_end = t_e;
     const double t_below = t_v - 0.45 * tol, t_above = t_v + 0.45 * tol; /* within tol apart */
     if (t_below > r->a && t_below < r->b) {
         const double f = psi(c, exp(t_below), fit, &d);
@@ -977,9 +992,10 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
             vds_root_take(&r, from_b ? t_b : t_a, from_b ? f_b : f_a - 1e-300, from_b ? d_b : d_a);
         double t_v = NAN; /* the vertex's balance (vertex_event), once found */
         int log_steps = 0, vertex_tried = 0, far_steps = 0;
+        double t_end = NAN; /* the end of the vertex's plateau (vertex_event), once found */
         for (int k = 0;; ++k) {
             if (k == SKID_VERTEX_AFTER && fit.V > 0.0 && !vertex_tried) {
-                t_v = vertex_event(c, &r, &fit, tol);
+                t_v = vertex_event(c, &r, &fit, tol, &t_end);
                 vertex_tried = 1;
             }
             vds_root_outcome out = vds_root_test(&r);
@@ -996,7 +1012,7 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
              * then within 3.2e-12 in ln V of it) or psi is smooth there again */
             int far = far_from_root(&r, tol);
             if (far && !vertex_tried && fit.V > 0.0) {
-                t_v = vertex_event(c, &r, &fit, tol);
+                t_v = vertex_event(c, &r, &fit, tol, &t_end);
                 vertex_tried = 1;
                 out = vds_root_test(&r);
                 far = far_from_root(&r, tol);
@@ -1009,8 +1025,13 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
                 break;
             double t = vds_root_next(&r);
             if (far) {
+                /* the first probe just past the vertex's plateau where it is known */
+                const double t_plateau = t_end + SKID_BRACKET_TOLS * tol;
                 const double t_near =
-                    r.a + 2.0 * SKID_BRACKET_TOLS * tol * pow(8.0, (double)far_steps++);
+                    far_steps == 0 && t_plateau > r.a && t_plateau < r.b
+                        ? t_plateau
+                        : r.a + 2.0 * SKID_BRACKET_TOLS * tol * pow(8.0, (double)far_steps);
+                ++far_steps;
                 t = r.fa < 0.0 && t_near < 0.5 * (r.a + r.b) ? t_near : 0.5 * (r.a + r.b);
             }
             const double f_before = r.fx;

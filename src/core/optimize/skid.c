@@ -1005,11 +1005,13 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
              * budget right above it (the vertex is the answer) or still fit there, crossing 0
              * a percent above (measured: the search stopped at the vertex, eta 0.36 % low).
              * The vertex's own balance decides which (vertex_event, which probes both sides of
-             * it); where it does not close the bracket, probes 2 SKID_BRACKET_TOLS tolerances
+             * it); where it does not close the bracket, a probe just past the end of the
+             * vertex's plateau (where the vertex misses the balance by ftol: 1.5e-12 in ln V
+             * above its balance on a traced step), then probes 2 SKID_BRACKET_TOLS tolerances
              * above the fitting end, 8x farther each time up to the bracket's middle (psi leaps
              * just above a vertex: measured 9e-13 in ln V above it, where bisections took 16
-             * probes), until the leap is bracketed to SKID_LEAP_TOLS tolerances (the answer
-             * then within 3.2e-12 in ln V of it) or psi is smooth there again */
+             * probes), until a leap is bracketed to SKID_LEAP_TOLS tolerances (the answer then
+             * within 3.2e-12 in ln V of it) or psi is smooth there again */
             int far = far_from_root(&r, tol);
             if (far && !vertex_tried && fit.V > 0.0) {
                 t_v = vertex_event(c, &r, &fit, tol, &t_end);

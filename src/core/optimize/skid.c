@@ -878,13 +878,14 @@ static double vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol, d
     return t_v;
 }
 
-/* 1 where roots.h's test ends the speed search by a Newton step below the tolerance although psi
- * is not small and the bracket is wider than SKID_BRACKET_TOLS tolerances (a psi that leaps, or
- * rises steeply, at the last point: its slope says nothing of the distance to the root). */
-static int far_from_root(const vds_root *r, double tol)
+/* 1 where roots.h's test (its outcome out) ends the speed search by a Newton step below the
+ * tolerance although psi is not small and the bracket is wider than SKID_BRACKET_TOLS tolerances
+ * (a psi that leaps, or rises steeply, at the last point: its slope says nothing of the distance
+ * to the root). */
+static int far_from_root(const vds_root *r, vds_root_outcome out, double tol)
 {
     const double mid = 0.5 * (r->a + r->b);
-    return vds_root_test(r) == VDS_ROOT_CONVERGED && r->have_x && r->fx != 0.0 &&
+    return out == VDS_ROOT_CONVERGED && r->have_x && r->fx != 0.0 &&
            fabs(r->fx) > SKID_PSI_NOISE && r->b - r->a > SKID_BRACKET_TOLS * tol &&
            mid > r->a && mid < r->b;
 }
@@ -1012,12 +1013,12 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
              * just above a vertex: measured 9e-13 in ln V above it, where bisections took 16
              * probes), until a leap is bracketed to SKID_LEAP_TOLS tolerances (the answer then
              * within 3.2e-12 in ln V of it) or psi is smooth there again */
-            int far = far_from_root(&r, tol);
+            int far = far_from_root(&r, out, tol);
             if (far && !vertex_tried && fit.V > 0.0) {
                 t_v = vertex_event(c, &r, &fit, tol, &t_end);
                 vertex_tried = 1;
                 out = vds_root_test(&r);
-                far = far_from_root(&r, tol);
+                far = far_from_root(&r, out, tol);
             }
             if (far)
                 out = VDS_ROOT_CONTINUE;

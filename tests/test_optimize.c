@@ -846,20 +846,38 @@ static int scan_feasible(const vds_vehicle *v, const vds_opt_problem *p, size_t 
            fabs(T) <= p->T_max_N_m[i] * (1.0 - m) && T * omega <= p->P_max_W[i] * (1.0 - m);
 }
 
-/* sum phi at the point s_1 of the balance curve F_1(s_1) + F_2(s_2) = F_sum (s_2 by the law's
- * inverse), HUGE_VAL where that point leaves a bound at V. */
-static double scan_point(const vds_vehicle *v, const vds_opt_problem *p, double V, double s1)
+/* sum phi at the point of the balance sum F_i = F_sum given by the slips s[0 .. n - 2] of all
+ * wheels but the last (its slip by the law's inverse), HUGE_VAL where that point leaves a bound
+ * at V. */
+static double scan_point(const vds_vehicle *v, const vds_opt_problem *p, double V, const double *s)
 {
-    const double F1 = vds_traction_force(&v->wheel[0].traction, s1, NULL);
-    const double F2 = v->F_sum_N - F1, F_max2 = v->wheel[1].traction.mu_px *
-                                                v->wheel[1].traction.R_z_N;
-    if (!(fabs(F2) < F_max2 * (1.0 - 1e-9)))
+    const size_t last = v->n - 1;
+    double F[VDS_MAX_WHEELS], F_last = v->F_sum_N;
+    for (size_t i = 0; i < last; ++i) {
+        F[i] = vds_traction_force(&v->wheel[i].traction, s[i], NULL);
+        F_last -= F[i];
+    }
+    const double F_max = v->wheel[last].traction.mu_px * v->wheel[last].traction.R_z_N;
+    if (!(fabs(F_last) < F_max * (1.0 - 1e-9)))
         return HUGE_VAL;
-    const double s2 = vds_traction_slip(&v->wheel[1].traction, F2);
-    if (!scan_feasible(v, p, 0, V, s1, F1) || !scan_feasible(v, p, 1, V, s2, F2))
-        return HUGE_VAL;
-    return scan_phi(p->norm, v->wheel[0].r0_m, s1, F1) +
-           scan_phi(p->norm, v->wheel[1].r0_m, s2, F2);
+    const double s_last = vds_traction_slip(&v->wheel[last].traction, F_last);
+    double Phi = 0.0;
+    for (size_t i = 0; i <= last; ++i) {
+        const double si = i < last ? s[i] : s_last, Fi = i < last ? F[i] : F_last;
+        if (!scan_feasible(v, p, i, V, si, Fi))
+            return HUGE_VAL;
+        Phi += scan_phi(p->norm, v->wheel[i].r0_m, si, Fi);
+    }
+    return Phi;
+}
+
+/* The slip range [*a, *b] wheel i's ratio bounds (and s_max) give at speed V. */
+static void scan_range(const vds_vehicle *v, const vds_opt_problem *p, size_t i, double V,
+                       double *a, double *b)
+{
+    const double x = V / (v->omega0_rad_s * v->wheel[i].r0_m);
+    *a = 1.0 - p->u_max[i] * x;
+    *b = fmin(p->s_max, 1.0 - p->u_min[i] * x);
 }
 
 /* The skid solve's inner problem, global to its tolerance (docs/optimizer.md, "Allowing skid",
@@ -898,19 +916,21 @@ static void skid_inner_optimum_by_scan(void **state)
                     tail += v.wheel[i].traction.k * fabs(r.state.s[i]) > 8.0;
                 }
             }
-            const double x1 = V / (v.omega0_rad_s * v.wheel[0].r0_m);
-            const double a = 1.0 - p.u_max[0] * x1, b = fmin(p.s_max, 1.0 - p.u_min[0] * x1);
+            double a, b;
+            scan_range(&v, &p, 0, V, &a, &b);
             double best = HUGE_VAL, s_best = a;
             for (int q = 0; q <= 20000; ++q) {
-                const double s1 = a + (b - a) * q / 20000.0, f = scan_point(&v, &p, V, s1);
+                const double s1 = a + (b - a) * q / 20000.0, f = scan_point(&v, &p, V, &s1);
                 if (f < best) {
                     best = f;
                     s_best = s1;
                 }
             }
             const double h = (b - a) / 20000.0;
-            for (int q = -1000; q <= 1000; ++q)
-                best = fmin(best, scan_point(&v, &p, V, s_best + h * q / 1000.0));
+            for (int q = -1000; q <= 1000; ++q) {
+                const double s1 = s_best + h * q / 1000.0;
+                best = fmin(best, scan_point(&v, &p, V, &s1));
+            }
             const double gap = (Phi - best) / fabs(Phi);
             worst = fmax(worst, gap);
             if (gap > 1e-10)
@@ -931,26 +951,13 @@ static void skid_inner_optimum_by_scan(void **state)
 static double scan_power3(const vds_vehicle *v, const vds_opt_problem *p, double V)
 {
     double a[2], b[2];
-    for (size_t i = 0; i < 2; ++i) {
-        const double x = V / (v->omega0_rad_s * v->wheel[i].r0_m);
-        a[i] = 1.0 - p->u_max[i] * x;
-        b[i] = fmin(p->s_max, 1.0 - p->u_min[i] * x);
-    }
-    const double F_max3 = v->wheel[2].traction.mu_px * v->wheel[2].traction.R_z_N;
+    for (size_t i = 0; i < 2; ++i)
+        scan_range(v, p, i, V, &a[i], &b[i]);
     double best = HUGE_VAL;
     for (int q = 0; q <= 200; ++q)
         for (int w = 0; w <= 200; ++w) {
-            const double s1 = a[0] + (b[0] - a[0]) * q / 200.0, s2 = a[1] + (b[1] - a[1]) * w / 200.0;
-            const double F1 = vds_traction_force(&v->wheel[0].traction, s1, NULL);
-            const double F2 = vds_traction_force(&v->wheel[1].traction, s2, NULL);
-            const double F3 = v->F_sum_N - F1 - F2;
-            if (!(fabs(F3) < F_max3 * (1.0 - 1e-9)))
-                continue;
-            const double s3 = vds_traction_slip(&v->wheel[2].traction, F3);
-            if (!scan_feasible(v, p, 0, V, s1, F1) || !scan_feasible(v, p, 1, V, s2, F2) ||
-                !scan_feasible(v, p, 2, V, s3, F3))
-                continue;
-            best = fmin(best, F1 / (1.0 - s1) + F2 / (1.0 - s2) + F3 / (1.0 - s3));
+            const double s[2] = {a[0] + (b[0] - a[0]) * q / 200.0, a[1] + (b[1] - a[1]) * w / 200.0};
+            best = fmin(best, scan_point(v, p, V, s));
         }
     return best;
 }
@@ -1017,22 +1024,8 @@ static void review_skid_problem(int fam, long id, vds_vehicle *v, vds_opt_proble
             if (test_uniform(&rng, 0, 1) < 0.3)
                 v->F_sum_N = test_uniform(&rng, -0.6, 0.05) * cap;
             vds_opt_problem_default(v, norm, p);
-            if (test_uniform(&rng, 0, 1) < 0.5)
-                for (size_t i = 0; i < n; ++i) {
-                    p->u_min[i] = test_uniform(&rng, 0.6, 0.97) * v->u_fd;
-                    p->u_max[i] = test_uniform(&rng, 1.03, 1.5) * v->u_fd;
-                }
             const double Fa = fabs(v->F_sum_N) > 0.05 * cap ? fabs(v->F_sum_N) : 0.05 * cap;
-            if (test_uniform(&rng, 0, 1) < 0.5)
-                for (size_t i = 0; i < n; ++i)
-                    p->T_max_N_m[i] = test_uniform(&rng, 0.8, 2.5) * Fa / (double)n * v->wheel[i].r0_m;
-            if (test_uniform(&rng, 0, 1) < 0.5)
-                for (size_t i = 0; i < n; ++i)
-                    p->P_max_W[i] = test_uniform(&rng, 0.8, 3.0) * Fa / (double)n * v->omega0_rad_s *
-                                    v->wheel[i].r0_m / v->u_fd;
-            if (test_uniform(&rng, 0, 1) < 0.2)
-                for (size_t i = 0; i < n; ++i)
-                    p->omega_max_rad_s[i] = v->omega0_rad_s / (test_uniform(&rng, 0.75, 0.98) * v->u_fd);
+            test_random_limits(&rng, v, 0.5, 0.5, Fa, p);
         }
         p->no_skid = 0;
     }

@@ -956,7 +956,8 @@ static double scan_power3(const vds_vehicle *v, const vds_opt_problem *p, double
     double best = HUGE_VAL;
     for (int q = 0; q <= 200; ++q)
         for (int w = 0; w <= 200; ++w) {
-            const double s[2] = {a[0] + (b[0] - a[0]) * q / 200.0, a[1] + (b[1] - a[1]) * w / 200.0};
+            const double s[2] = {a[0] + (b[0] - a[0]) * q / 200.0,
+                                 a[1] + (b[1] - a[1]) * w / 200.0};
             best = fmin(best, scan_point(v, p, V, s));
         }
     return best;

@@ -805,7 +805,7 @@ static void skid_staircase_ends_at_its_resolution(void **state)
  * where the vertex balances F_sum psi rises like a logarithm of the distance to it (0.12 at
  * 4.9e-3 in ln V, 0.049 at 2.3e-7, 0.012 at 1.5e-9), and Newton's steps in ln V fell short one
  * after the other: 129 924 law evaluations. Newton's steps in ln(ln V - t_v) come within the
- * tolerance of the answer in two probes (the staircase there takes six more): at most 70 000,
+ * tolerance of the answer in two probes (the staircase there takes four more: 47 633; six and 52 928 before a stalled psi was probed geometrically): at most 70 000,
  * the same answer (the previous code's eta
  * 3.61680025394825, to 1e-12 relative), at NLopt's. */
 static void skid_log_distance_above_a_vertex(void **state)
@@ -821,6 +821,44 @@ static void skid_log_distance_above_a_vertex(void **state)
     skid_course_check("skid above a vertex", 8, r0, mu, 27656.477999999999, 0x10C0ULL, 70000,
                       3.61680025394825, 1e-12, &r);
     assert_int_equal(r.status, VDS_OK);
+}
+
+/* The speed search's two ends on psi's resolution (docs/optimizer.md, "Allowing skid", item 5),
+ * steps 290 and 294 of the benchmark's skid course 4 at n = 8 (ratio-sum, skid allowed), cold.
+ * At step 290's answer psi took only the values 6.7e-11 and -1.1e-10 on its last five probes,
+ * while the bracket was halved to 1.5 tolerances: 112 361 law evaluations. At step 294 psi sat at
+ * -1.55e-6 on a plateau below a leap, Newton's steps went up about one tolerance each with psi
+ * unchanged, then bisection from the bracket's middle: 107 582. Now the search ends on a Newton
+ * step that crossed 0 at the resolution in a bracket of at most 32 tolerances, and a stalled psi
+ * is probed geometrically from the fitting end: at most 90 000 and 75 000 (81 493 and 61 034), eta
+ * within 1e-12 of the previous code's (relative), at NLopt's, and the speed at most 32
+ * tolerances (3.2e-12 in ln V) below the previous code's, which was bracketed to 1.5. */
+static void skid_search_ends_at_psi_resolution(void **state)
+{
+    (void)state;
+    static const double r0[2][8] = {
+        {0.50832978539840046, 0.49710974117955686, 0.50026191097691519, 0.49361721057397362,
+         0.49505597534063256, 0.50526517802805171, 0.49854005939849033, 0.50462176217097832},
+        {0.50727776645507139, 0.4974121846029525, 0.50014587793020071, 0.49485826975812836,
+         0.49488695014283407, 0.50785301052069087, 0.50139751240478214, 0.50533122178714407}};
+    static const double mu[2][8] = {
+        {0.56409821547893668, 0.47253358749302143, 0.70889854035103494, 0.6645126297264583,
+         0.56265356947065404, 0.48120932169576386, 0.4659486556114798, 0.57581326871205674},
+        {0.59815454377660293, 0.49741895110412954, 0.69324205582261123, 0.72651120764032273,
+         0.55982812363897705, 0.46316131965568585, 0.51901465765982047, 0.55939249174099814}};
+    static const char *label[2] = {"skid staircase of two values", "skid plateau below a leap"};
+    static const int work_max[2] = {90000, 75000};
+    static const double eta_before[2] = {2.06087849453561, 3.53625274158082};
+    static const double V_before[2] = {9.1852052350821509, 15.785901862464415};
+    for (int q = 0; q < 2; ++q) {
+        vds_opt_result r;
+        skid_course_check(label[q], 8, r0[q], mu[q], 27656.477999999999, (uint64_t)(0x290 + q),
+                          work_max[q], eta_before[q], 1e-12, &r);
+        assert_int_equal(r.status, VDS_OK);
+        const double below = log(V_before[q] / r.state.V_x_m_s);
+        printf("  speed %.17g, %.2g in ln V below the previous code's\n", r.state.V_x_m_s, below);
+        assert_true(below <= 32e-13);
+    }
 }
 
 /* Cost phi_i of a wheel at slippage s (the normalizations' costs, docs/optimizer.md: the sum
@@ -1227,6 +1265,7 @@ int main(void)
         cmocka_unit_test(skid_answer_at_a_vertex),
         cmocka_unit_test(skid_staircase_ends_at_its_resolution),
         cmocka_unit_test(skid_log_distance_above_a_vertex),
+        cmocka_unit_test(skid_search_ends_at_psi_resolution),
         cmocka_unit_test(skid_inner_optimum_by_scan),
         cmocka_unit_test(power_skid_no_faster_speed_fits),
         cmocka_unit_test(skid_review_problems),

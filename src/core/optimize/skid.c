@@ -992,7 +992,7 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
         if (from_b || d_a > 0.0) /* Newton's step from an end with a slope, the closer one */
             vds_root_take(&r, from_b ? t_b : t_a, from_b ? f_b : f_a - 1e-300, from_b ? d_b : d_a);
         double t_v = NAN; /* the vertex's balance (vertex_event), once found */
-        int log_steps = 0, vertex_tried = 0, far_steps = 0;
+        int log_steps = 0, vertex_tried = 0, far_steps = 0, stalled = 0;
         double t_end = NAN; /* the end of the vertex's plateau (vertex_event), once found */
         for (int k = 0;; ++k) {
             if (k == SKID_VERTEX_AFTER && fit.V > 0.0 && !vertex_tried) {
@@ -1013,7 +1013,9 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
              * just above a vertex: measured 9e-13 in ln V above it, where bisections took 16
              * probes), until a leap is bracketed to SKID_LEAP_TOLS tolerances (the answer then
              * within 3.2e-12 in ln V of it) or psi is smooth there again */
-            int far = far_from_root(&r, out, tol);
+            /* or psi stalled on a plateau (below): probed the same way */
+            int far = far_from_root(&r, out, tol) ||
+                      (stalled && out == VDS_ROOT_CONTINUE && r.b - r.a > SKID_BRACKET_TOLS * tol);
             if (far && !vertex_tried && fit.V > 0.0) {
                 t_v = vertex_event(c, &r, &fit, tol, &t_end);
                 vertex_tried = 1;
@@ -1052,19 +1054,36 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
                     ++log_steps;
                 }
             }
+            const double h_up = t - r.a; /* the step up from the fitting end */
             const double f = psi(c, exp(t), &fit, &d);
             if (f == 0.0)
                 break; /* the root itself (it fits: the answer) */
             vds_root_take(&r, t, f < 0.0 ? f - 1e-300 : f, d);
             if (far && r.b - r.a <= SKID_LEAP_TOLS * tol)
                 break; /* psi's leap bracketed to SKID_LEAP_TOLS tolerances: the fitting end */
-            /* psi at the global solve's resolution: a Newton step that left psi small, of the
-             * same sign and more than half as large (a smooth psi falls quadratically there).
-             * Measured: where a braking wheel climbs the saturated tail, psi is a staircase of
-             * about 4e-7 over 1e-13 in ln V, and the search bisected it (about 13 probes of the
-             * global solve); the fastest fitting probe is the answer */
-            if (newton && fabs(f) <= SKID_PSI_NOISE && (f > 0.0) == (f_before > 0.0) &&
-                fabs(f) > 0.5 * fabs(f_before))
+            /* psi stalled: a step of at most SKID_LEAP_TOLS tolerances up from the fitting end
+             * (Newton's or a far probe) fitted again with psi moved by at most a thousandth.
+             * Measured (step 294 of the benchmark's skid course 4, n = 8): psi at -1.55e-6 on
+             * a plateau 6 tolerances wide below a leap, its slope 1.4e7 from the envelope
+             * theorem, so that each Newton step went up about one tolerance, psi unchanged:
+             * five such probes, then roots.h's bisection from the bracket's middle, six more.
+             * The next probes are the far ones (geometric from the fitting end), which bracket
+             * the leap to SKID_LEAP_TOLS tolerances in two */
+            stalled = (newton || far) && f < 0.0 && f_before < 0.0 &&
+                      fabs(f - f_before) <= 1e-3 * fabs(f_before) && h_up <= SKID_LEAP_TOLS * tol;
+            /* psi at the global solve's resolution: a Newton step that left psi small and more
+             * than half as large (a smooth psi falls quadratically there), of the same sign, or
+             * of the other sign in a bracket of at most SKID_LEAP_TOLS tolerances (psi jumped
+             * across 0 by more than Newton's step could: the answer then within 3.2e-12 in ln V
+             * of the jump, as for a leap). Measured: where a braking wheel climbs the saturated
+             * tail, psi is a staircase of about 4e-7 over 1e-13 in ln V, and the search bisected
+             * it (about 13 probes of the global solve); at the answer of step 290 of course 4
+             * (n = 8) the last five probes, within 7.2e-13 in ln V, found psi at only two
+             * values, 6.7e-11 and -1.1e-10 (a staircase again), while the bracket was halved to
+             * 1.5 tolerances: four of them after one of the other sign. The fastest fitting
+             * probe is the answer */
+            if (newton && fabs(f) <= SKID_PSI_NOISE && fabs(f) > 0.5 * fabs(f_before) &&
+                ((f > 0.0) == (f_before > 0.0) || r.b - r.a <= SKID_LEAP_TOLS * tol))
                 break;
         }
         /* Newton converges from one side, often from above (every probe just over the

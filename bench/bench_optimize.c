@@ -21,7 +21,9 @@
  *     vehicles, tight ratio bounds, torque, power and motor-speed limits): median, p99 and worst
  *     time, worst / median, and the work counter (law evaluations) median and worst.
  *  5. --allow-skid, the exact global (offline) path: per-step median, mean, p99 and work at
- *     n = 4, 8 on SKID_COURSES courses (seeds 1 ..), and the largest mean / median.
+ *     n = 4, 8 on SKID_COURSES courses (seeds 1 ..), and the largest mean / median; a step's
+ *     time is the least of SKID_RUNS runs of its course, and the work's mean / median (the
+ *     deterministic measure) is printed too.
  * Each section draws from its own random stream (the course rows from the first seed).
  */
 #define _POSIX_C_SOURCE 200809L
@@ -343,6 +345,7 @@ static void worst_rows(size_t count, double *t, double *work)
 }
 
 #define SKID_COURSES 6 /* courses of the skid rows, seeds 1 .. SKID_COURSES */
+#define SKID_RUNS 3    /* runs of each course: a step's time is its least */
 
 static void skid_rows(vds_vehicle *course, double *t, double *work)
 {
@@ -351,10 +354,11 @@ static void skid_rows(vds_vehicle *course, double *t, double *work)
     const size_t steps = 300;
     const vds_normalization norms[] = {VDS_NORM_RATIO_SUM, VDS_NORM_MEAN_SPEED, VDS_NORM_POWER};
     printf("\n5. --allow-skid (exact global solve, offline path), %zu course steps, warm, on %d "
-           "courses (seeds 1 .. %d, tests/test_rng.h's test_seed)\n", steps, SKID_COURSES,
-           SKID_COURSES);
-    printf("%-10s %2s %4s  %10s %10s %6s %10s  %10s %10s  %s\n", "norm", "n", "seed", "median",
-           "mean", "mean/med", "p99", "work mean", "work max", "budget reached");
+           "courses (seeds 1 .. %d, tests/test_rng.h's test_seed); a step's time the least of "
+           "%d runs of its course; w m/med: the work's mean / median\n", steps, SKID_COURSES,
+           SKID_COURSES, SKID_RUNS);
+    printf("%-10s %2s %4s  %10s %10s %6s %10s  %10s %10s %7s  %s\n", "norm", "n", "seed", "median",
+           "mean", "mean/med", "p99", "work mean", "work max", "w m/med", "budget reached");
     for (size_t si = 0; si < 2; ++si) {
         const vds_vehicle base = repeated(&spec.model, si ? 8 : 4);
         for (size_t ni = 0; ni < 3; ++ni) {
@@ -365,24 +369,36 @@ static void skid_rows(vds_vehicle *course, double *t, double *work)
                 vds_opt_problem p;
                 vds_opt_problem_default(&base, norms[ni], &p);
                 p.no_skid = 0;
-                vds_opt_warm warm;
-                memset(&warm, 0, sizeof warm);
-                vds_opt_result r;
+                /* SKID_RUNS runs of the course, each step's time the least over them: one
+                 * timing per step moved the mean / median by the machine's phases (a phase
+                 * that changes within a course moves the mean and not the median); the work,
+                 * the same in every run, is the deterministic measure */
                 size_t budget = 0;
-                for (size_t k = 0; k < steps; ++k) {
-                    const double t0 = now_ns();
-                    budget += vds_optimize(&course[k], &p, &warm, &r) == VDS_BUDGET_REACHED;
-                    t[k] = elapsed(t0);
-                    work[k] = (double)r.iterations;
+                for (int run = 0; run < SKID_RUNS; ++run) {
+                    vds_opt_warm warm;
+                    memset(&warm, 0, sizeof warm);
+                    vds_opt_result r;
+                    for (size_t k = 0; k < steps; ++k) {
+                        const double t0 = now_ns();
+                        const vds_status st = vds_optimize(&course[k], &p, &warm, &r);
+                        const double e = elapsed(t0);
+                        t[k] = run == 0 ? e : fmin(t[k], e);
+                        if (run == 0) {
+                            budget += st == VDS_BUDGET_REACHED;
+                            work[k] = (double)r.iterations;
+                        }
+                    }
                 }
                 const double mean = mean_of(t, steps), wmean = mean_of(work, steps);
                 const double med = quantile(t, steps, 0.5), p99 = quantile(t, steps, 0.99);
                 worst_ratio = fmax(worst_ratio, mean / med);
                 med_lo = fmin(med_lo, med);
                 med_hi = fmax(med_hi, med);
-                printf("%-10s %2zu %4d  %8.1fus %8.1fus %6.2fx %8.1fus  %10.0f %10.0f  %zu\n",
+                const double wmax = quantile(work, steps, 1.0), wmed = quantile(work, steps, 0.5);
+                printf("%-10s %2zu %4d  %8.1fus %8.1fus %6.2fx %8.1fus  "
+                       "%10.0f %10.0f %6.2fx  %zu\n",
                        vds_normalization_name(p.norm), base.n, seed, med * 1e-3, mean * 1e-3,
-                       mean / med, p99 * 1e-3, wmean, quantile(work, steps, 1.0), budget);
+                       mean / med, p99 * 1e-3, wmean, wmax, wmean / wmed, budget);
             }
             printf("%-10s %2zu  all:  medians %.1f-%.1f us, mean / median at most %.2fx\n",
                    vds_normalization_name(norms[ni]), base.n, med_lo * 1e-3, med_hi * 1e-3,

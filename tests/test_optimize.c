@@ -1101,6 +1101,38 @@ static void skid_review_problems(void **state)
     }
 }
 
+/* Mean-speed skid problems of the review's low-k family (family 2) where a braking wheel's
+ * optimum lies near the lower end of its rising piece (m' = 0 there, k < 2): the response to a
+ * multiplier moved from one ulp of lambda to the next by 5e-13 in s (its h carried the rounding
+ * of ln lambda), the force sum by 5e-9 N, above the balance tolerance, so no multiplier met it
+ * and structures were lost. 117625 stopped its speed search at a probe called infeasible (eta
+ * 0.26 % below NLopt's), 116549 kept a worse structure (eta 52 % below), 184346 (4.4 % below),
+ * 58706 ended in VDS_ERR_NO_CONVERGENCE (the response wandering within 5e-9 of its root) and
+ * 109465 in VDS_INFEASIBLE. Now h is taken relative to the piece's end and a rising structure
+ * whose bracket in asinh(lambda) closes off the balance is bisected in lambda (skid.c): each
+ * solved, at NLopt's eta from vds's answer and three random starts (never better by more than
+ * 1e-9), and at least NLopt's eta found with 40 starts less 1e-9 (relative). */
+static void mean_speed_skid_flat_marginal(void **state)
+{
+    (void)state;
+    static const struct { long id; double eta_min; } cases[5] = {
+        {117625, 0.948690031177}, {116549, 1.493619657774}, {184346, 1.259702201632},
+        {58706, 0.0}, {109465, 0.0}};
+    for (int q = 0; q < 5; ++q) {
+        vds_vehicle v;
+        vds_opt_problem p;
+        review_skid_problem(2, cases[q].id, &v, &p);
+        assert_int_equal(p.norm, VDS_NORM_MEAN_SPEED);
+        vds_opt_result r;
+        uint64_t rng = 0xF1A7ULL + (uint64_t)(unsigned)q;
+        const ref_result nl = solve_and_reference(&v, &p, &rng, 3, &r);
+        printf("flat marginal, family 2 problem %ld (n = %zu): work %d, eta vds %.12f, NLopt "
+               "%.12f\n", cases[q].id, v.n, r.iterations, r.state.eta_vmp, nl.eta_vmp);
+        assert_true(nl.ok && nl.eta_vmp - r.state.eta_vmp <= 1e-9);
+        assert_true(r.state.eta_vmp >= cases[q].eta_min * (1.0 - 1e-9));
+    }
+}
+
 /* Power with skid allowed and a loose finite u_max: a looser bound never lowers the optimum.
  * At u_max = 150-1000 u_fd the slip range reached k |s| > 709.78, where expm1 overflowed in the
  * marginal cost's sign test, which then labelled the whole range falling: answers 2-7x too slow
@@ -1269,6 +1301,7 @@ int main(void)
         cmocka_unit_test(skid_inner_optimum_by_scan),
         cmocka_unit_test(power_skid_no_faster_speed_fits),
         cmocka_unit_test(skid_review_problems),
+        cmocka_unit_test(mean_speed_skid_flat_marginal),
         cmocka_unit_test(power_skid_loose_u_max),
         cmocka_unit_test(bad_problems_and_impossible_states),
         cmocka_unit_test(open_differential_hand_computation),

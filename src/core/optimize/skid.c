@@ -64,6 +64,7 @@
  * Real-time core: libm only, fixed-size arrays, every loop capped; the time is bounded but
  * grows as 2^n (n <= 8), so this is the offline path, not the control-loop one.
  */
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -81,6 +82,7 @@
 #define SKID_PSI_NOISE 1e-6     /* psi this small may be the global solve's resolution */
 #define SKID_LOG_STEPS 8        /* Newton steps in ln(t - t_v) above a vertex's balance */
 #define SKID_LEAP_TOLS 32       /* a leap of psi bracketed this many tolerances wide ends it */
+#define SKID_POLISH_STEPS 64    /* halvings of lambda where solve_rising's bracket missed ftol */
 
 typedef struct {
     double a, b;   /* slip interval; a == b for a pinned wheel */
@@ -303,8 +305,19 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
          * [a, b], one log per step. From the right, on one branch of |s|, a step d leaves an
          * error e' = h''(xi) e^2 / (2 h'(s)) with e <= 2 d when 4 C d < 1, C = 1 / ((1 - s)^2
          * h'(s)) bounding h'' / (2 h'): e' <= 4 C d^2, and the iteration stops without another
-         * step when that is within the tolerance (and, from s > 0, keeps the root above 0) */
-        const double L = log_lambda(g, lambda) - w->log_m0;
+         * step when that is within the tolerance (and, from s > 0, keeps the root above 0).
+         * h is taken relative to the piece's lower end a, h = k (|s| - |a|) - 2 ln((1 - s) /
+         * (1 - a)) - ln(lambda / m(a)), with log1p for both logs. Written as ln m - ln lambda
+         * (each about -8.5 on the review's problems) h carried their rounding, 2e-15, that of
+         * ln lambda changing from one ulp of lambda to the next; where a is the end of a falling
+         * piece (m' = 0 there: a braking wheel with k < 2) h' at the root was 4e-3, so s jumped
+         * by 5e-13 between neighbouring multipliers and the force sum by 5e-9 N, above the
+         * balance tolerance (1.9e-9 N): no multiplier met it, the structure was lost, and the
+         * speed search stopped at a probe wrongly called infeasible (0.26 % below NLopt's eta
+         * on one problem, 110 % on another). Relative to a, h is exact to about eps in its
+         * terms */
+        const double L = log1p((lambda - o->ma) / o->ma); /* lambda > m(a) = o->ma > 0 here */
+        const double a_abs = fabs(a), q_a = 1.0 - a;
         const int q_o = (int)(o - g->rise[i]);
         const double tol = c->p->tol_rel;
         double s = 0.5 * (a + b), ds = 0.0, s_before = NAN;
@@ -312,8 +325,8 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
             s = fmin(fmax(g->pr_s[i][q_o] + (L - g->pr_L[i][q_o]) * g->pr_ds[i][q_o], a), b);
         for (int it = 0;; ++it) {
             ++c->iterations;
-            const double q = 1.0 - s;
-            const double h = w->k * fabs(s) - 2.0 * log(q) - L;
+            const double q = 1.0 - s, ln_q = log1p((a - s) / q_a); /* ln((1 - s) / (1 - a)) */
+            const double h = w->k * (fabs(s) - a_abs) - 2.0 * ln_q - L;
             const double dh = (s < 0.0 ? -w->k : w->k) + 2.0 / q;
             const double d = h / dh, s_raw = s - d;
             const double s_new = fmin(fmax(s_raw, a), b);
@@ -322,8 +335,15 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
             /* or back at the point before the last: at h's rounding the iterates can alternate
              * between two points 2e-15 apart, one of them a clipped end, where tol_rel (1 + |s|)
              * is below the noise of s (measured with k < 2, braking: to max_iter, reported as no
-             * convergence); the cycle's points are the root to rounding */
+             * convergence); the cycle's points are the root to rounding. Or h within the
+             * rounding of its terms: where the root is within 4e-8 of a, h' there is 1e-7 and
+             * h's rounding moves s by 1e-9; the iterates wandered there without a step below
+             * tol_rel to max_iter (5 of the review's 200 000 low-k problems: NO_CONVERGENCE);
+             * every such point is the root to rounding */
+            const double rounding =
+                8.0 * DBL_EPSILON * (w->k * fabs(fabs(s) - a_abs) + 2.0 * fabs(ln_q) + fabs(L));
             const int done = fabs(s_new - s) <= tol * (1.0 + fabs(s_new)) || s_new == s_before ||
+                             fabs(h) <= rounding ||
                              (h > 0.0 && s_new == s_raw && C4 * d < 1.0 &&
                               err <= tol * (1.0 + fabs(s_new)) && (s < 0.0 || s_new > err));
             s_before = s;
@@ -461,7 +481,27 @@ static void solve_rising(global_ctx *g, double F_lo, double F_hi)
             break;
         lam = sigma * sinh(vds_root_next(&r));
     }
-    (void)candidate(g, lam, 1);
+    if (candidate(g, lam, 1) || !(r.fa < 0.0 && r.fb > 0.0))
+        return;
+    /* y's resolution is coarser than lambda's (at y = 8.5 one ulp of y is 8 ulps of lambda):
+     * where the force sum rises steeply in lambda (1.25e10 N per unit on a traced problem,
+     * 2.7e-9 N per ulp of y) the bracket in y closed with neither end meeting the balance.
+     * Bisection in lambda itself, between the bracket's ends, until a point meets it (the
+     * bracket left is a few ulps of y wide, which four or five halvings close; at most
+     * SKID_POLISH_STEPS) */
+    double la = sigma * sinh(r.a), lb = sigma * sinh(r.b);
+    for (int it = 0; it < SKID_POLISH_STEPS; ++it) {
+        const double lm = 0.5 * (la + lb);
+        if (!(lm > la && lm < lb))
+            break;
+        const double T = others_force(g, lm, NULL) - g->F_sum;
+        if (candidate(g, lm, 1))
+            break;
+        if (T < 0.0)
+            la = lm;
+        else
+            lb = lm;
+    }
 }
 
 /* Structure with wheel j on falling piece fp: every root of

@@ -805,8 +805,9 @@ static void skid_staircase_ends_at_its_resolution(void **state)
  * where the vertex balances F_sum psi rises like a logarithm of the distance to it (0.12 at
  * 4.9e-3 in ln V, 0.049 at 2.3e-7, 0.012 at 1.5e-9), and Newton's steps in ln V fell short one
  * after the other: 129 924 law evaluations. Newton's steps in ln(ln V - t_v) come within the
- * tolerance of the answer in two probes (the staircase there takes four more: 47 633; six and 52 928 before a stalled psi was probed geometrically): at most 70 000,
- * the same answer (the previous code's eta
+ * tolerance of the answer in two probes (the staircase there takes four more: 47 633; six and
+ * 52 928 before a stalled psi was probed geometrically): at most 70 000, the same answer (the
+ * previous code's eta
  * 3.61680025394825, to 1e-12 relative), at NLopt's. */
 static void skid_log_distance_above_a_vertex(void **state)
 {
@@ -1076,15 +1077,20 @@ static void review_skid_problem(int fam, long id, vds_vehicle *v, vds_opt_proble
  * VDS_BUDGET_REACHED at 43 173 law evaluations; the previous code's 3209); family 2's 49521,
  * called infeasible at the slowest admissible speed, a power cap an ulp below the lower bound;
  * family 1's 34695 and 82268, where the speed search stopped on a Newton step below the
- * tolerance with psi at -0.24 (a slope of 1e24 at a vertex): eta 0.36 % and 19 % low. Each now
- * solved (VDS_OK) at NLopt's eta from vds's answer and three random starts (never better by more
- * than 1e-9), 67818 within 5000 law evaluations. */
+ * tolerance with psi at -0.24 (a slope of 1e24 at a vertex): eta 0.36 % and 19 % low. From the
+ * review of the eighth round, family 1's 127270 (mean-speed), where Newton's steps from above
+ * reached psi = 2.2e-16 and the vertex step still ran, giving the bracket a fitting end far below
+ * from which Illinois crept up in halvings: 39 847 law evaluations (1953 before the response's
+ * rounding changed). Each now solved (VDS_OK) at NLopt's eta from vds's answer and three random
+ * starts (never better by more than 1e-9), 67818 within 5000 law evaluations and 127270 within
+ * 4000 (2298). */
 static void skid_review_problems(void **state)
 {
     (void)state;
-    static const struct { int fam; long id; double eta_min; } cases[4] = {
-        {1, 67818, 0.0}, {2, 49521, 0.0}, {1, 34695, 3.80579460694}, {1, 82268, 9.2749618834}};
-    for (int q = 0; q < 4; ++q) {
+    static const struct { int fam; long id; double eta_min; int work_max; } cases[5] = {
+        {1, 67818, 0.0, 5000},          {2, 49521, 0.0, 0},    {1, 34695, 3.80579460694, 0},
+        {1, 82268, 9.2749618834, 0}, {1, 127270, 0.0, 4000}};
+    for (int q = 0; q < 5; ++q) {
         vds_vehicle v;
         vds_opt_problem p;
         review_skid_problem(cases[q].fam, cases[q].id, &v, &p);
@@ -1096,8 +1102,8 @@ static void skid_review_problems(void **state)
                r.state.eta_vmp, nl.eta_vmp);
         assert_true(nl.ok && nl.eta_vmp - r.state.eta_vmp <= 1e-9);
         assert_true(r.state.eta_vmp >= cases[q].eta_min);
-        if (q == 0)
-            assert_true(r.iterations <= 5000);
+        if (cases[q].work_max > 0)
+            assert_true(r.iterations <= cases[q].work_max);
     }
 }
 
@@ -1107,18 +1113,20 @@ static void skid_review_problems(void **state)
  * of ln lambda), the force sum by 5e-9 N, above the balance tolerance, so no multiplier met it
  * and structures were lost. 117625 stopped its speed search at a probe called infeasible (eta
  * 0.26 % below NLopt's), 116549 kept a worse structure (eta 52 % below), 184346 (4.4 % below),
- * 58706 ended in VDS_ERR_NO_CONVERGENCE (the response wandering within 5e-9 of its root) and
- * 109465 in VDS_INFEASIBLE. Now h is taken relative to the piece's end and a rising structure
- * whose bracket in asinh(lambda) closes off the balance is bisected in lambda (skid.c): each
+ * 58706 ended in VDS_ERR_NO_CONVERGENCE (the response wandering within 5e-9 of its root),
+ * 109465 in VDS_INFEASIBLE, and 160548, solved once h was relative, stayed 4.6e-6 below (the
+ * force sum 4e-8 N apart at neighbouring multipliers). Now h is taken relative to the piece's
+ * end, a rising structure whose bracket in asinh(lambda) closes off the balance is bisected in
+ * lambda, and where no multiplier meets it, in the slip of its steepest wheel (skid.c): each
  * solved, at NLopt's eta from vds's answer and three random starts (never better by more than
- * 1e-9), and at least NLopt's eta found with 40 starts less 1e-9 (relative). */
+ * 1e-9, absolute), and at least the eta NLopt found with 40 starts less 1e-9 (relative). */
 static void mean_speed_skid_flat_marginal(void **state)
 {
     (void)state;
-    static const struct { long id; double eta_min; } cases[5] = {
+    static const struct { long id; double eta_min; } cases[6] = {
         {117625, 0.948690031177}, {116549, 1.493619657774}, {184346, 1.259702201632},
-        {58706, 0.0}, {109465, 0.0}};
-    for (int q = 0; q < 5; ++q) {
+        {58706, 1.707552153044},  {109465, 1.656796802688}, {160548, 1.749137451553}};
+    for (int q = 0; q < 6; ++q) {
         vds_vehicle v;
         vds_opt_problem p;
         review_skid_problem(2, cases[q].id, &v, &p);

@@ -64,7 +64,6 @@
  * Real-time core: libm only, fixed-size arrays, every loop capped; the time is bounded but
  * grows as 2^n (n <= 8), so this is the offline path, not the control-loop one.
  */
-#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -314,8 +313,11 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
          * by 5e-13 between neighbouring multipliers and the force sum by 5e-9 N, above the
          * balance tolerance (1.9e-9 N): no multiplier met it, the structure was lost, and the
          * speed search stopped at a probe wrongly called infeasible (0.26 % below NLopt's eta
-         * on one problem, 110 % on another). Relative to a, h is exact to about eps in its
-         * terms */
+         * on one problem, 110 % on another), and where the root lies within 4e-8 of a (h' =
+         * 1e-7 there) the iterates wandered within 5e-9 of it without a step below tol_rel to
+         * max_iter (5 of the review's 200 000 low-k problems: NO_CONVERGENCE). Relative to a,
+         * h is exact to about eps in its terms (log1p costs more than log: +7 % instructions
+         * on mean-speed's skid solves, measured on the review's family 1) */
         const double L = log1p((lambda - o->ma) / o->ma); /* lambda > m(a) = o->ma > 0 here */
         const double a_abs = fabs(a), q_a = 1.0 - a;
         const int q_o = (int)(o - g->rise[i]);
@@ -335,15 +337,8 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
             /* or back at the point before the last: at h's rounding the iterates can alternate
              * between two points 2e-15 apart, one of them a clipped end, where tol_rel (1 + |s|)
              * is below the noise of s (measured with k < 2, braking: to max_iter, reported as no
-             * convergence); the cycle's points are the root to rounding. Or h within the
-             * rounding of its terms: where the root is within 4e-8 of a, h' there is 1e-7 and
-             * h's rounding moves s by 1e-9; the iterates wandered there without a step below
-             * tol_rel to max_iter (5 of the review's 200 000 low-k problems: NO_CONVERGENCE);
-             * every such point is the root to rounding */
-            const double rounding =
-                8.0 * DBL_EPSILON * (w->k * fabs(fabs(s) - a_abs) + 2.0 * fabs(ln_q) + fabs(L));
+             * convergence); the cycle's points are the root to rounding */
             const int done = fabs(s_new - s) <= tol * (1.0 + fabs(s_new)) || s_new == s_before ||
-                             fabs(h) <= rounding ||
                              (h > 0.0 && s_new == s_raw && C4 * d < 1.0 &&
                               err <= tol * (1.0 + fabs(s_new)) && (s < 0.0 || s_new > err));
             s_before = s;
@@ -496,12 +491,55 @@ static void solve_rising(global_ctx *g, double F_lo, double F_hi)
             break;
         const double T = others_force(g, lm, NULL) - g->F_sum;
         if (candidate(g, lm, 1))
-            break;
+            return;
         if (T < 0.0)
             la = lm;
         else
             lb = lm;
     }
+    /* The bracket closed to neighbouring doubles of lambda with neither meeting the balance:
+     * the force sum too steep in lambda for any double (measured: -2.1e-8 and +1.9e-8 N at
+     * neighbouring multipliers, a braking wheel 3.7e-5 above the flat end of its rising piece,
+     * family 2's 160548, whose answer was 4.6e-6 below NLopt's). Solved instead in the slip of
+     * the wheel it is steepest in (the largest dF / dm), lambda = m(s) there, the others'
+     * responses at it: the sum rises with that slip, by its own force and by the others' at a
+     * rising lambda. Bisection over the wheel's piece until a point meets the balance (at
+     * most SKID_POLISH_STEPS halvings) */
+    size_t i_s = g->n;
+    double steepest = 0.0;
+    for (size_t i = 0; i < g->n; ++i) {
+        const piece *o = g->on[i];
+        if (!(g->s[i] > o->a && g->s[i] < o->b))
+            continue;
+        double dm, dF;
+        marginal(g, i, g->s[i], &dm);
+        force(g, i, g->s[i], &dF);
+        if (dm > 0.0 && dF / dm > steepest) {
+            steepest = dF / dm;
+            i_s = i;
+        }
+    }
+    if (i_s == g->n)
+        return;
+    const piece *o = g->on[i_s];
+    double sa = o->a, sb = o->b;
+    g->j = (int)i_s; /* others_force skips it */
+    for (int it = 0; it < SKID_POLISH_STEPS; ++it) {
+        const double sm = 0.5 * (sa + sb);
+        if (!(sm > sa && sm < sb))
+            break;
+        double dm;
+        const double lm = marginal(g, i_s, sm, &dm);
+        const double T = force(g, i_s, sm, NULL) + others_force(g, lm, NULL) - g->F_sum;
+        g->s[i_s] = sm;
+        if (candidate(g, lm, 1))
+            break;
+        if (T < 0.0)
+            sa = sm;
+        else
+            sb = sm;
+    }
+    g->j = -1;
 }
 
 /* Structure with wheel j on falling piece fp: every root of
@@ -754,8 +792,16 @@ static void solve_seed(global_ctx *g, const double *s0)
  * minimizer into c->s, its multiplier into *lambda (c->unique_mu: whether it is unique). */
 static vds_status global_inner(opt_ctx *c, double *lambda)
 {
+    /* not memset: the context is 12.6 kB, and zeroing it took 8.6 % of mean-speed's skid
+     * instructions; every field is written before it is read (the incumbent's and the bound
+     * table's once found, the responses' once pr_ok is set), but for these */
     global_ctx g;
-    memset(&g, 0, sizeof g);
+    g.found = 0;
+    g.structures = 0;
+    g.best = g.lambda_best = 0.0;
+    g.unique_best = 0;
+    g.F_lo_tail[c->n] = g.F_hi_tail[c->n] = 0.0;
+    memset(g.pr_ok, 0, sizeof g.pr_ok);
     g.c = c;
     g.n = c->n;
     g.F_sum = c->veh->F_sum_N;
@@ -1035,7 +1081,13 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
         int log_steps = 0, vertex_tried = 0, far_steps = 0, stalled = 0;
         double t_end = NAN; /* the end of the vertex's plateau (vertex_event), once found */
         for (int k = 0;; ++k) {
-            if (k == SKID_VERTEX_AFTER && fit.V > 0.0 && !vertex_tried) {
+            /* (not where the search has converged: Newton's steps from above came to psi =
+             * 2.2e-16 there on a traced problem, family 1's 127270; the vertex's probes far
+             * below then gave the bracket a new fitting end, and Illinois crept up from it, each
+             * probe halving the distance, the retained end's psi halved too: 38 probes, 20x the
+             * work; the step down after the loop finds the fitting point in one or two) */
+            if (k == SKID_VERTEX_AFTER && fit.V > 0.0 && !vertex_tried &&
+                vds_root_test(&r) == VDS_ROOT_CONTINUE) {
                 t_v = vertex_event(c, &r, &fit, tol, &t_end);
                 vertex_tried = 1;
             }
@@ -1060,7 +1112,8 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
                 t_v = vertex_event(c, &r, &fit, tol, &t_end);
                 vertex_tried = 1;
                 out = vds_root_test(&r);
-                far = far_from_root(&r, out, tol);
+                far = far_from_root(&r, out, tol) || (stalled && out == VDS_ROOT_CONTINUE &&
+                                                      r.b - r.a > SKID_BRACKET_TOLS * tol);
             }
             if (far)
                 out = VDS_ROOT_CONTINUE;

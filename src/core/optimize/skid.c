@@ -1167,8 +1167,8 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
             /* psi at the global solve's resolution: a Newton step that left psi small and more
              * than half as large (a smooth psi falls quadratically there), of the same sign, or
              * of the other sign in a bracket of at most SKID_LEAP_TOLS tolerances (psi jumped
-             * across 0 by more than Newton's step could: the answer then within 3.2e-12 in ln V
-             * of the jump, as for a leap). Measured: where a braking wheel climbs the saturated
+             * across 0 by more than Newton's step could: the answer then within 32 tolerances
+             * of the jump in ln V, 3.2e-12 at the default tol_rel, as for a leap). Measured: where a braking wheel climbs the saturated
              * tail, psi is a staircase of about 4e-7 over 1e-13 in ln V, and the search bisected
              * it (about 13 probes of the global solve); at the answer of step 290 of course 4
              * (n = 8) the last five probes, within 7.2e-13 in ln V, found psi at only two

@@ -118,6 +118,7 @@ typedef struct {
     double pr_L[VDS_MAX_WHEELS][OPTIONS_MAX], pr_s[VDS_MAX_WHEELS][OPTIONS_MAX];
     double pr_ds[VDS_MAX_WHEELS][OPTIONS_MAX];
     unsigned char pr_ok[VDS_MAX_WHEELS][OPTIONS_MAX];
+    unsigned char pr_rel[VDS_MAX_WHEELS][OPTIONS_MAX]; /* 1: that L relative to m(a) (response) */
     double lambda_ln, ln_lambda; /* the last multiplier whose log was taken, and the log */
     double lam_scale; /* a thousandth of the smallest m_i(0): solve_rising's scale */
     double lam_start; /* the last solve's multiplier (NaN: none), solve_rising's start */
@@ -316,19 +317,26 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
          * on one problem, 110 % on another), and where the root lies within 4e-8 of a (h' =
          * 1e-7 there) the iterates wandered within 5e-9 of it without a step below tol_rel to
          * max_iter (5 of the review's 200 000 low-k problems: NO_CONVERGENCE). Relative to a,
-         * h is exact to about eps in its terms (log1p costs more than log: +7 % instructions
-         * on mean-speed's skid solves, measured on the review's family 1) */
-        const double L = log1p((lambda - o->ma) / o->ma); /* lambda > m(a) = o->ma > 0 here */
-        const double a_abs = fabs(a), q_a = 1.0 - a;
+         * h is exact to about eps in its terms. It is taken so only where lambda < 1.0625
+         * m(a): log1p is slower than log and sits on the iteration's chain (taken everywhere
+         * it made mean-speed's skid solves 40 % slower on a benchmark course, +6 % instructions);
+         * farther from a, ln(lambda / m(a)) > 0.06, s - a > 0.2 (1 - a) and h' > 0.2, where the
+         * absolute form's 2e-15 moves s by 1e-14 and the force sum by 1e-10 N, below ftol */
+        const int rel = lambda < 1.0625 * o->ma;
+        const double L = rel ? log1p((lambda - o->ma) / o->ma) /* lambda > m(a) = o->ma > 0 */
+                             : log_lambda(g, lambda) - w->log_m0;
+        const double a_abs = fabs(a), inv_qa = 1.0 / (1.0 - a);
         const int q_o = (int)(o - g->rise[i]);
         const double tol = c->p->tol_rel;
         double s = 0.5 * (a + b), ds = 0.0, s_before = NAN;
-        if (g->pr_ok[i][q_o]) /* the last response moved along its slope */
+        if (g->pr_ok[i][q_o] && g->pr_rel[i][q_o] == rel) /* the last response, moved along its
+                                                           * slope (its L in the same form) */
             s = fmin(fmax(g->pr_s[i][q_o] + (L - g->pr_L[i][q_o]) * g->pr_ds[i][q_o], a), b);
         for (int it = 0;; ++it) {
             ++c->iterations;
-            const double q = 1.0 - s, ln_q = log1p((a - s) / q_a); /* ln((1 - s) / (1 - a)) */
-            const double h = w->k * (fabs(s) - a_abs) - 2.0 * ln_q - L;
+            const double q = 1.0 - s;
+            const double h = rel ? w->k * (fabs(s) - a_abs) - 2.0 * log1p((a - s) * inv_qa) - L
+                                 : w->k * fabs(s) - 2.0 * log(q) - L;
             const double dh = (s < 0.0 ? -w->k : w->k) + 2.0 / q;
             const double d = h / dh, s_raw = s - d;
             const double s_new = fmin(fmax(s_raw, a), b);
@@ -351,6 +359,7 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
             }
         }
         g->pr_ok[i][q_o] = 1;
+        g->pr_rel[i][q_o] = (unsigned char)rel;
         g->pr_L[i][q_o] = L;
         g->pr_s[i][q_o] = s;
         g->pr_ds[i][q_o] = ds;
@@ -1168,9 +1177,10 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
              * than half as large (a smooth psi falls quadratically there), of the same sign, or
              * of the other sign in a bracket of at most SKID_LEAP_TOLS tolerances (psi jumped
              * across 0 by more than Newton's step could: the answer then within 32 tolerances
-             * of the jump in ln V, 3.2e-12 at the default tol_rel, as for a leap). Measured: where a braking wheel climbs the saturated
-             * tail, psi is a staircase of about 4e-7 over 1e-13 in ln V, and the search bisected
-             * it (about 13 probes of the global solve); at the answer of step 290 of course 4
+             * of the jump in ln V, 3.2e-12 at the default tol_rel, as for a leap). Measured:
+             * where a braking wheel climbs the saturated tail, psi is a staircase of about 4e-7
+             * over 1e-13 in ln V, and the search bisected it (about 13 probes of the global
+             * solve); at the answer of step 290 of course 4
              * (n = 8) the last five probes, within 7.2e-13 in ln V, found psi at only two
              * values, 6.7e-11 and -1.1e-10 (a staircase again), while the bracket was halved to
              * 1.5 tolerances: four of them after one of the other sign. The fastest fitting

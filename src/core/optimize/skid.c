@@ -325,13 +325,13 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
         const int rel = lambda < 1.0625 * o->ma;
         const double L = rel ? log1p((lambda - o->ma) / o->ma) /* lambda > m(a) = o->ma > 0 */
                              : log_lambda(g, lambda) - w->log_m0;
-        const double a_abs = fabs(a), inv_qa = 1.0 / (1.0 - a);
+        const double a_abs = fabs(a), inv_qa = rel ? 1.0 / (1.0 - a) : 0.0;
         const int q_o = (int)(o - g->rise[i]);
         const double tol = c->p->tol_rel;
         double s = 0.5 * (a + b), ds = 0.0, s_before = NAN;
         if (g->pr_ok[i][q_o] && g->pr_rel[i][q_o] == rel) /* the last response, moved along its
                                                            * slope (its L in the same form) */
-            s = fmin(fmax(g->pr_s[i][q_o] + (L - g->pr_L[i][q_o]) * g->pr_ds[i][q_o], a), b);
+            s = opt_min(opt_max(g->pr_s[i][q_o] + (L - g->pr_L[i][q_o]) * g->pr_ds[i][q_o], a), b);
         for (int it = 0;; ++it) {
             ++c->iterations;
             const double q = 1.0 - s;
@@ -339,7 +339,7 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
                                  : w->k * fabs(s) - 2.0 * log(q) - L;
             const double dh = (s < 0.0 ? -w->k : w->k) + 2.0 / q;
             const double d = h / dh, s_raw = s - d;
-            const double s_new = fmin(fmax(s_raw, a), b);
+            const double s_new = opt_min(opt_max(s_raw, a), b);
             ds = 1.0 / dh;
             const double C4 = 4.0 / (q * q * dh), err = C4 * d * d;
             /* or back at the point before the last: at h's rounding the iterates can alternate

@@ -1083,7 +1083,7 @@ static void review_skid_problem(int fam, long id, vds_vehicle *v, vds_opt_proble
  * from which Illinois crept up in halvings: 39 847 law evaluations (1953 before the response's
  * rounding changed). Each now solved (VDS_OK) at NLopt's eta from vds's answer and three random
  * starts (never better by more than 1e-9), 67818 within 5000 law evaluations and 127270 within
- * 4000 (2298). */
+ * 4000 (1965). */
 static void skid_review_problems(void **state)
 {
     (void)state;

@@ -1141,6 +1141,33 @@ static void mean_speed_skid_flat_marginal(void **state)
     }
 }
 
+/* Skid with a looser tol_rel (1e-9): the review of the eighth round found the answers far below
+ * the default tolerance's, power's speed 95 % lower on family 2's 12952 and 52 % on family 1's
+ * 54643, mean-speed's 19 % on family 1's 58107, 659 of the 400 000 called infeasible: the
+ * responses' slips were solved to tol_rel, far more coarsely than the force balance's tolerance
+ * asks, and structures were lost. Now the responses keep SKID_RESPONSE_TOL (1e-15) whatever
+ * tol_rel is, and tol_rel sets the speed search's tolerance only: each solved, eta within 1e-6
+ * (relative) of the default tolerance's (the previous code: 17.750 against 1.026 on 12952). */
+static void skid_loose_tolerance(void **state)
+{
+    (void)state;
+    static const struct { int fam; long id; } cases[3] = {{2, 12952}, {1, 54643}, {1, 58107}};
+    for (int q = 0; q < 3; ++q) {
+        vds_vehicle v;
+        vds_opt_problem p;
+        review_skid_problem(cases[q].fam, cases[q].id, &v, &p);
+        vds_opt_result r_def, r_loose;
+        assert_int_equal(vds_optimize(&v, &p, NULL, &r_def), VDS_OK);
+        p.tol_rel = 1e-9;
+        assert_int_equal(vds_optimize(&v, &p, NULL, &r_loose), VDS_OK);
+        const double rel = (r_loose.state.eta_vmp - r_def.state.eta_vmp) / r_def.state.eta_vmp;
+        printf("loose tolerance, family %d problem %ld (%s): eta %.12f at 1e-15, %.12f at 1e-9 "
+               "(%.2g)\n", cases[q].fam, cases[q].id, vds_normalization_name(p.norm),
+               r_def.state.eta_vmp, r_loose.state.eta_vmp, rel);
+        assert_true(fabs(rel) <= 1e-6);
+    }
+}
+
 /* Power with skid allowed and a loose finite u_max: a looser bound never lowers the optimum.
  * At u_max = 150-1000 u_fd the slip range reached k |s| > 709.78, where expm1 overflowed in the
  * marginal cost's sign test, which then labelled the whole range falling: answers 2-7x too slow
@@ -1310,6 +1337,7 @@ int main(void)
         cmocka_unit_test(power_skid_no_faster_speed_fits),
         cmocka_unit_test(skid_review_problems),
         cmocka_unit_test(mean_speed_skid_flat_marginal),
+        cmocka_unit_test(skid_loose_tolerance),
         cmocka_unit_test(power_skid_loose_u_max),
         cmocka_unit_test(bad_problems_and_impossible_states),
         cmocka_unit_test(open_differential_hand_computation),

@@ -70,7 +70,7 @@ typedef struct {
     double s_max;      /**< largest slippage allowed, < 1 (s = 1 is a wheel with V_x = 0); default
                             1 - 1e-12 (the model's immobilization test, s = 1, to 1e-13) */
     double tol_rel;    /**< relative tolerance of the 1-D solves; default 1e-15 (with skid
-                            allowed keep the default: a looser one can lose structures, see
+                            allowed, the speed search's only: the inner responses keep 1e-15,
                             docs/optimizer.md, "Allowing skid", item 7) */
     int max_iter;      /**< iteration cap of each 1-D solve; default 200 */
 } vds_opt_problem;

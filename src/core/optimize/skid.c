@@ -82,6 +82,10 @@
 #define SKID_LOG_STEPS 8        /* Newton steps in ln(t - t_v) above a vertex's balance */
 #define SKID_LEAP_TOLS 32       /* a leap of psi bracketed this many tolerances wide ends it */
 #define SKID_POLISH_STEPS 64    /* halvings of lambda where solve_rising's bracket missed ftol */
+#define SKID_RESPONSE_TOL 1e-15 /* the responses' slips at least this fine, whatever tol_rel:
+                                 * solved to a looser tol_rel (1e-9) they missed the balance
+                                 * tolerance ftol and structures were lost (power's speed 95 %
+                                 * low, 659 of a review's 400 000 problems called infeasible) */
 
 typedef struct {
     double a, b;   /* slip interval; a == b for a pinned wheel */
@@ -327,7 +331,7 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
                              : log_lambda(g, lambda) - w->log_m0;
         const double a_abs = fabs(a), inv_qa = rel ? 1.0 / (1.0 - a) : 0.0;
         const int q_o = (int)(o - g->rise[i]);
-        const double tol = c->p->tol_rel;
+        const double tol = fmin(c->p->tol_rel, SKID_RESPONSE_TOL);
         double s = 0.5 * (a + b), ds = 0.0, s_before = NAN;
         if (g->pr_ok[i][q_o] && g->pr_rel[i][q_o] == rel) /* the last response, moved along its
                                                            * slope (its L in the same form) */
@@ -367,7 +371,7 @@ static double response(global_ctx *g, size_t i, const piece *o, double lambda)
     }
     /* power: safeguarded Newton on m(s) - lambda, increasing on [a, b] (roots.h) */
     vds_root_opts ro = c->roots;
-    ro.tol_x_abs = c->p->tol_rel;
+    ro.tol_x_abs = ro.tol_x_rel = fmin(c->p->tol_rel, SKID_RESPONSE_TOL);
     vds_root r;
     vds_root_set(&r, VDS_ROOT_NEWTON, a, o->ma - lambda, b, o->mb - lambda, &ro);
     double s = g->s[i];

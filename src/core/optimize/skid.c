@@ -434,6 +434,44 @@ static int candidate(global_ctx *g, double lambda, int unique)
     return 1;
 }
 
+/* A point of a structure without a falling wheel, parameterised by x: the multiplier itself
+ * (g->j < 0), or the slip of wheel g->j with lambda = m_j(x) there and the others' responses at
+ * it (falling_point's evaluation; solve_rising's last resort). The slips into g->s, lambda into
+ * *lambda; returns sum F - F_sum, which rises with x either way. */
+static double falling_point(global_ctx *g, double s_j, double *F_j, double *O, double *P);
+
+static double rising_point(global_ctx *g, double x, double *lambda)
+{
+    if (g->j < 0) {
+        *lambda = x;
+        return others_force(g, x, NULL) - g->F_sum;
+    }
+    double F_j, O;
+    *lambda = falling_point(g, x, &F_j, &O, NULL);
+    g->s[g->j] = x;
+    return F_j + O - g->F_sum;
+}
+
+/* Bisection of that force sum over [xa, xb] until a point is a candidate (at most
+ * SKID_POLISH_STEPS halvings, or until no double lies between the ends); 1 if one was. */
+static int rising_bisect(global_ctx *g, double xa, double xb)
+{
+    for (int it = 0; it < SKID_POLISH_STEPS; ++it) {
+        const double xm = 0.5 * (xa + xb);
+        if (!(xm > xa && xm < xb))
+            return 0;
+        double lambda;
+        const double T = rising_point(g, xm, &lambda);
+        if (candidate(g, lambda, 1))
+            return 1;
+        if (T < 0.0)
+            xa = xm;
+        else
+            xb = xm;
+    }
+    return 0;
+}
+
 /* Structure without a falling wheel: the unique lambda with sum F(lambda) = F_sum. At the
  * smallest of the pieces' lower-end marginal costs every wheel sits at its lower end, at the
  * largest upper-end one at its upper end: the force sums there are the pieces' cached end
@@ -497,19 +535,8 @@ static void solve_rising(global_ctx *g, double F_lo, double F_hi)
      * Bisection in lambda itself, between the bracket's ends, until a point meets it (the
      * bracket left is a few ulps of y wide, which four or five halvings close; at most
      * SKID_POLISH_STEPS) */
-    double la = sigma * sinh(r.a), lb = sigma * sinh(r.b);
-    for (int it = 0; it < SKID_POLISH_STEPS; ++it) {
-        const double lm = 0.5 * (la + lb);
-        if (!(lm > la && lm < lb))
-            break;
-        const double T = others_force(g, lm, NULL) - g->F_sum;
-        if (candidate(g, lm, 1))
-            return;
-        if (T < 0.0)
-            la = lm;
-        else
-            lb = lm;
-    }
+    if (rising_bisect(g, sigma * sinh(r.a), sigma * sinh(r.b)))
+        return;
     /* The bracket closed to neighbouring doubles of lambda with neither meeting the balance:
      * the force sum too steep in lambda for any double (measured: -2.1e-8 and +1.9e-8 N at
      * neighbouring multipliers, a braking wheel 3.7e-5 above the flat end of its rising piece,
@@ -534,24 +561,8 @@ static void solve_rising(global_ctx *g, double F_lo, double F_hi)
     }
     if (i_s == g->n)
         return;
-    const piece *o = g->on[i_s];
-    double sa = o->a, sb = o->b;
-    g->j = (int)i_s; /* others_force skips it */
-    for (int it = 0; it < SKID_POLISH_STEPS; ++it) {
-        const double sm = 0.5 * (sa + sb);
-        if (!(sm > sa && sm < sb))
-            break;
-        double dm;
-        const double lm = marginal(g, i_s, sm, &dm);
-        const double T = force(g, i_s, sm, NULL) + others_force(g, lm, NULL) - g->F_sum;
-        g->s[i_s] = sm;
-        if (candidate(g, lm, 1))
-            break;
-        if (T < 0.0)
-            sa = sm;
-        else
-            sb = sm;
-    }
+    g->j = (int)i_s; /* rising_point's variable, which others_force skips */
+    (void)rising_bisect(g, g->on[i_s]->a, g->on[i_s]->b);
     g->j = -1;
 }
 
@@ -977,16 +988,20 @@ static double vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol, d
     return t_v;
 }
 
-/* 1 where roots.h's test (its outcome out) ends the speed search by a Newton step below the
- * tolerance although psi is not small and the bracket is wider than SKID_BRACKET_TOLS tolerances
- * (a psi that leaps, or rises steeply, at the last point: its slope says nothing of the distance
- * to the root). */
-static int far_from_root(const vds_root *r, vds_root_outcome out, double tol)
+/* 1 where the speed search's next probe is a far one (opt_skid_solve): roots.h's test (its
+ * outcome out) ends it by a Newton step below the tolerance although psi is not small and the
+ * bracket is wider than SKID_BRACKET_TOLS tolerances (a psi that leaps, or rises steeply, at the
+ * last point: its slope says nothing of the distance to the root), or psi stalled on a plateau
+ * (stalled) and the search goes on in such a bracket. */
+static int far_from_root(const vds_root *r, vds_root_outcome out, double tol, int stalled)
 {
     const double mid = 0.5 * (r->a + r->b);
+    if (!(r->b - r->a > SKID_BRACKET_TOLS * tol))
+        return 0;
+    if (stalled && out == VDS_ROOT_CONTINUE)
+        return 1;
     return out == VDS_ROOT_CONVERGED && r->have_x && r->fx != 0.0 &&
-           fabs(r->fx) > SKID_PSI_NOISE && r->b - r->a > SKID_BRACKET_TOLS * tol &&
-           mid > r->a && mid < r->b;
+           fabs(r->fx) > SKID_PSI_NOISE && mid > r->a && mid < r->b;
 }
 
 vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
@@ -1099,12 +1114,13 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
              * below then gave the bracket a new fitting end, and Illinois crept up from it, each
              * probe halving the distance, the retained end's psi halved too: 38 probes, 20x the
              * work; the step down after the loop finds the fitting point in one or two) */
+            vds_root_outcome out = vds_root_test(&r);
             if (k == SKID_VERTEX_AFTER && fit.V > 0.0 && !vertex_tried &&
-                vds_root_test(&r) == VDS_ROOT_CONTINUE) {
+                out == VDS_ROOT_CONTINUE) {
                 t_v = vertex_event(c, &r, &fit, tol, &t_end);
                 vertex_tried = 1;
+                out = vds_root_test(&r);
             }
-            vds_root_outcome out = vds_root_test(&r);
             /* a Newton step below the tolerance ends roots.h's solve; here not while psi is
              * far from 0 in a wide bracket. Where a structure ends at a vertex's balance psi's
              * slope there can be 1e14-1e24 with psi = -0.05 or -0.24: psi may leap over the
@@ -1118,15 +1134,13 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
              * just above a vertex: measured 9e-13 in ln V above it, where bisections took 16
              * probes), until a leap is bracketed to SKID_LEAP_TOLS tolerances (the answer then
              * within 3.2e-12 in ln V of it) or psi is smooth there again */
-            /* or psi stalled on a plateau (below): probed the same way */
-            int far = far_from_root(&r, out, tol) ||
-                      (stalled && out == VDS_ROOT_CONTINUE && r.b - r.a > SKID_BRACKET_TOLS * tol);
+            /* (or psi stalled on a plateau, below: probed the same way) */
+            int far = far_from_root(&r, out, tol, stalled);
             if (far && !vertex_tried && fit.V > 0.0) {
                 t_v = vertex_event(c, &r, &fit, tol, &t_end);
                 vertex_tried = 1;
                 out = vds_root_test(&r);
-                far = far_from_root(&r, out, tol) || (stalled && out == VDS_ROOT_CONTINUE &&
-                                                      r.b - r.a > SKID_BRACKET_TOLS * tol);
+                far = far_from_root(&r, out, tol, stalled);
             }
             if (far)
                 out = VDS_ROOT_CONTINUE;

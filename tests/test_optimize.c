@@ -1212,6 +1212,68 @@ static void power_skid_loose_u_max(void **state)
     assert_true(compared >= 10);
 }
 
+/* The result is not cleared first (optimize.c): a call that succeeds writes every field and
+ * every entry at i < n, one that fails leaves it zeroed but for the status, the normalization,
+ * the work and speed_bounded, whatever the caller's struct held. Against calls on a zeroed
+ * result, bit for bit, every normalization, with and without skid. */
+static void result_written_whatever_it_held(void **state)
+{
+    (void)state;
+    uint64_t rng = test_seed(41);
+    int failed = 0, solved = 0;
+    for (int t = 0; t < 400; ++t) {
+        const size_t n = 2 + (size_t)(t % 5);
+        vds_vehicle v = random_vehicle(&rng, n);
+        if (t % 7 == 0) /* some immobilized */
+            v.F_sum_N *= 3.0;
+        vds_opt_problem p;
+        vds_opt_problem_default(&v, (vds_normalization)(t % 4), &p);
+        p.no_skid = t % 3 != 0;
+        vds_opt_result zeroed, garbage;
+        memset(&zeroed, 0, sizeof zeroed);
+        memset(&garbage, 0xA5, sizeof garbage); /* every double a finite junk value */
+        const vds_status st = vds_optimize(&v, &p, NULL, &zeroed);
+        assert_int_equal(vds_optimize(&v, &p, NULL, &garbage), st);
+        assert_int_equal(garbage.status, st);
+        assert_int_equal(garbage.norm, p.norm);
+        assert_int_equal(garbage.iterations, zeroed.iterations);
+        assert_int_equal(garbage.speed_bounded, zeroed.speed_bounded);
+        assert_true(memcmp(&garbage.log_lambda, &zeroed.log_lambda, sizeof(double)) == 0);
+        assert_true(memcmp(&garbage.budget_used, &zeroed.budget_used, sizeof(double)) == 0);
+        const vds_state *a = &garbage.state, *b = &zeroed.state;
+        if (st != VDS_OK && st != VDS_BUDGET_REACHED) {
+            ++failed;
+            vds_opt_result z;
+            memset(&z, 0, sizeof z);
+            z.status = st;
+            z.norm = p.norm;
+            z.iterations = zeroed.iterations;
+            z.speed_bounded = zeroed.speed_bounded;
+            assert_true(memcmp(&garbage, &z, sizeof z) == 0);
+            assert_true(memcmp(&zeroed, &z, sizeof z) == 0);
+            continue;
+        }
+        ++solved;
+        assert_int_equal(a->n, n);
+        assert_int_equal(a->status, b->status);
+        assert_int_equal(a->iterations, b->iterations);
+        const double sa[] = {a->r_a0_m, a->r_a0_star_m, a->s_da, a->V_a_m_s, a->V_a_star_m_s,
+                             a->V_x_m_s, a->eta_vmp, a->eta_vmp_eq30, a->s_dv, a->residual_N};
+        const double sb[] = {b->r_a0_m, b->r_a0_star_m, b->s_da, b->V_a_m_s, b->V_a_star_m_s,
+                             b->V_x_m_s, b->eta_vmp, b->eta_vmp_eq30, b->s_dv, b->residual_N};
+        assert_true(memcmp(sa, sb, sizeof sa) == 0);
+        for (size_t i = 0; i < n; ++i) {
+            const double wa[] = {a->u[i], a->m_H[i], a->s[i], a->F_x_N[i], a->torque_N_m[i],
+                                 a->omega_rad_s[i], a->V_t_m_s[i], a->power_W[i]};
+            const double wb[] = {b->u[i], b->m_H[i], b->s[i], b->F_x_N[i], b->torque_N_m[i],
+                                 b->omega_rad_s[i], b->V_t_m_s[i], b->power_W[i]};
+            assert_true(memcmp(wa, wb, sizeof wa) == 0);
+            assert_int_equal(garbage.active[i], zeroed.active[i]);
+        }
+    }
+    assert_true(failed >= 40 && solved >= 200); /* both kinds, and more than a few */
+}
+
 static void bad_problems_and_impossible_states(void **state)
 {
     (void)state;
@@ -1339,6 +1401,7 @@ int main(void)
         cmocka_unit_test(mean_speed_skid_flat_marginal),
         cmocka_unit_test(skid_loose_tolerance),
         cmocka_unit_test(power_skid_loose_u_max),
+        cmocka_unit_test(result_written_whatever_it_held),
         cmocka_unit_test(bad_problems_and_impossible_states),
         cmocka_unit_test(open_differential_hand_computation),
     };

@@ -153,16 +153,19 @@ static double force_balance(const vds_vehicle *veh, const double *a, double x, d
 /* Every number of a state that the caller reads is finite (the "never NaN with VDS_OK" rule). */
 int vds_state_is_finite(const vds_state *st)
 {
-    /* v * 0 is +-0 for a finite v and NaN for an infinite or NaN one, so the sum of the
-     * products is 0 exactly when every value is finite: one branch instead of 10 + 8 n */
-    double z = st->r_a0_m * 0.0 + st->r_a0_star_m * 0.0 + st->s_da * 0.0 + st->V_a_m_s * 0.0 +
-               st->V_a_star_m_s * 0.0 + st->V_x_m_s * 0.0 + st->eta_vmp * 0.0 +
-               st->eta_vmp_eq30 * 0.0 + st->s_dv * 0.0 + st->residual_N * 0.0;
-    for (size_t i = 0; i < st->n && i < VDS_MAX_WHEELS; ++i)
-        z += st->u[i] * 0.0 + st->m_H[i] * 0.0 + st->s[i] * 0.0 + st->F_x_N[i] * 0.0 +
-             st->torque_N_m[i] * 0.0 + st->omega_rad_s[i] * 0.0 + st->V_t_m_s[i] * 0.0 +
-             st->power_W[i] * 0.0;
-    return z == 0.0;
+    /* v * 0 is +-0 for a finite v and NaN for an infinite or NaN one, so a sum of the products
+     * is 0 exactly when every value is finite: one branch instead of 10 + 8 n. Four sums, not
+     * one: a single chain of 10 + 8 n dependent additions is the latency of the test */
+    double z0 = st->r_a0_m * 0.0 + st->r_a0_star_m * 0.0 + st->s_da * 0.0 + st->V_a_m_s * 0.0;
+    double z1 = st->V_a_star_m_s * 0.0 + st->V_x_m_s * 0.0 + st->eta_vmp * 0.0;
+    double z2 = st->eta_vmp_eq30 * 0.0 + st->s_dv * 0.0 + st->residual_N * 0.0, z3 = 0.0;
+    for (size_t i = 0; i < st->n && i < VDS_MAX_WHEELS; ++i) {
+        z0 += st->u[i] * 0.0 + st->m_H[i] * 0.0;
+        z1 += st->s[i] * 0.0 + st->F_x_N[i] * 0.0;
+        z2 += st->torque_N_m[i] * 0.0 + st->omega_rad_s[i] * 0.0;
+        z3 += st->V_t_m_s[i] * 0.0 + st->power_W[i] * 0.0;
+    }
+    return (z0 + z1) + (z2 + z3) == 0.0;
 }
 
 /* The bracket [x_lo, x_hi] of the Eq. (26) root: G(x_lo) > 0 >= G(x_hi). x_hi = 1 / a_min puts

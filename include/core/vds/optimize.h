@@ -128,7 +128,11 @@ typedef struct {
  * @param[in]     veh   vehicle (omega_0, F_sum, wheels)
  * @param[in]     p     problem
  * @param[in,out] warm  warm start, or NULL
- * @param[out]    res   result; res->state holds u, omega, torque, power, s, F_x, eta, V_x
+ * @param[out]    res   result; res->state holds u, omega, torque, power, s, F_x, eta, V_x.
+ *                      Not cleared first: a call that returns VDS_OK or VDS_BUDGET_REACHED
+ *                      writes every field and every array entry at i < n (entries at i >= n
+ *                      keep what they held); any other status leaves *res zeroed but for
+ *                      status, norm, iterations (the work) and speed_bounded
  * @return VDS_OK; VDS_IMMOBILIZED if no ratios move the vehicle; VDS_INFEASIBLE if the
  *         normalization and constraints exclude every solution; VDS_BUDGET_REACHED (skid
  *         allowed) with a feasible but not certified result; VDS_ERR_INVALID for a bad problem or

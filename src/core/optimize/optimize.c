@@ -59,9 +59,8 @@ static vds_status finish(opt_ctx *c, double V, int state_ready, vds_opt_result *
         for (size_t i = 0; i < c->n; ++i)
             u[i] = veh->omega0_rad_s * c->w[i].r * (1.0 - c->s[i]) / V;
         vds_state_at_speed(veh, u, V, &res->state); /* V and the slippages known: no Eq. 26 */
-    } else {
-        res->state.iterations = 0; /* as for every normalization: the work is res->iterations */
     }
+    res->state.iterations = 0; /* for every normalization: the work is res->iterations */
     res->log_lambda = c->mu;
     res->iterations = c->iterations;
     /* (the Eq. 26 solve checked its own state) */
@@ -110,27 +109,25 @@ static int fastest_ratios(opt_ctx *c, double *V, vds_state *fast)
     return ok;
 }
 
-vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_opt_warm *warm,
+/* vds_optimize's solve: the status; res->iterations and res->speed_bounded as the call left
+ * them, the rest of *res meaningful only for VDS_OK and VDS_BUDGET_REACHED. */
+static vds_status solve(const vds_vehicle *veh, const vds_opt_problem *p, vds_opt_warm *warm,
                         vds_opt_result *res)
 {
-    if (!res)
-        return VDS_ERR_INVALID;
-    memset(res, 0, sizeof *res);
-    res->norm = p ? p->norm : VDS_NORM_RATIO_SUM;
     vds_status st = vds_vehicle_check(veh);
     if (st != VDS_OK)
-        return res->status = st;
+        return st;
     if (!p || check_problem(veh, p) != VDS_OK)
-        return res->status = VDS_ERR_INVALID;
+        return VDS_ERR_INVALID;
 
     opt_ctx c;
     opt_ctx_init(&c, veh, p);
     if (!(veh->F_sum_N > -c.scale_N))
-        return res->status = VDS_NO_EQUILIBRIUM; /* as vds_evaluate: beyond every braking limit */
+        return VDS_NO_EQUILIBRIUM; /* as vds_evaluate: beyond every braking limit */
     /* sum F(hi0) <= F_sum: no slips within the V-free bounds carry the load. Checked cheaply
      * first (F(hi0) < mu R_z), with the law only when that does not decide */
     if (!(veh->F_sum_N < c.scale_N))
-        return res->status = VDS_IMMOBILIZED;
+        return VDS_IMMOBILIZED;
     /* capacity sum F(hi0) > F_sum, or the vehicle cannot move: decided without the law when
      * a lower bound of it suffices (1 - e^-x >= x / (1 + x), and F(hi0) = T_max / r at a torque
      * cap), else with it */
@@ -143,10 +140,10 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
         for (size_t i = 0; i < c.n; ++i)
             capacity_N += opt_force(&c, i, c.w[i].hi0, NULL);
         if (!(veh->F_sum_N < capacity_N))
-            return res->status = VDS_IMMOBILIZED;
+            return VDS_IMMOBILIZED;
     }
     if (p->no_skid && veh->F_sum_N < 0.0)
-        return res->status = VDS_INFEASIBLE; /* braking needs skidding wheels */
+        return VDS_INFEASIBLE; /* braking needs skidding wheels */
     /* warm start; not for power with a common k, whose cold start (a force split in proportion
      * to capacity: equal slips) is then the optimum itself (equal slips, equal marginal costs)
      * and converges in one evaluation of the joint iteration */
@@ -172,8 +169,7 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
         st = VDS_OK; /* the answer sits on the ratio / motor-speed bounds */
         state_ready = 1;
     } else {
-        if (p->norm == VDS_NORM_NONE) /* whatever fastest_ratios left */
-            memset(&res->state, 0, sizeof res->state);
+        /* (whatever fastest_ratios left in res->state, finish overwrites) */
         opt_ctx_costs(&c);
         st = opt_kkt_solve(&c, &V, &bounded);
         if (!p->no_skid) {
@@ -196,5 +192,27 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
         for (size_t i = 0; i < c.n; ++i)
             warm->s[i] = res->state.s[i];
     }
+    return st;
+}
+
+vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_opt_warm *warm,
+                        vds_opt_result *res)
+{
+    if (!res)
+        return VDS_ERR_INVALID;
+    /* not a memset of the whole result first (1.2 kB: 10-18 % of a warm call at n = 2): a call
+     * that succeeds writes every field and every array entry at i < n (those at i >= n are
+     * left as they were); one that fails leaves a zeroed result, but for the status, the
+     * normalization, the work and speed_bounded */
+    res->iterations = 0;
+    res->speed_bounded = 0;
+    const vds_status st = solve(veh, p, warm, res);
+    if (st != VDS_OK && st != VDS_BUDGET_REACHED) {
+        const int work = res->iterations, bounded = res->speed_bounded;
+        memset(res, 0, sizeof *res);
+        res->iterations = work;
+        res->speed_bounded = bounded;
+    }
+    res->norm = p ? p->norm : VDS_NORM_RATIO_SUM;
     return res->status = st;
 }

@@ -9,9 +9,10 @@
 
 #include "vds/model.h"
 
-/* vds_evaluate for a vehicle that vds_vehicle_check accepted, into an out whose every field is
- * zero (vds_evaluate's memset, or vds_optimize's of its whole result): out's fields, its
- * status; the state is checked finite (vds_state_is_finite) before VDS_OK. */
+/* vds_evaluate for a vehicle that vds_vehicle_check accepted: on VDS_OK every field of out and
+ * every entry at i < n written, the state checked finite (vds_state_is_finite); on any other
+ * status a part of it (vds_evaluate zeroes out before, vds_optimize its result after a failed
+ * call). */
 vds_status vds_evaluate_checked(const vds_vehicle *veh, const double *u,
                                 const vds_solve_opts *opts, vds_state *out);
 

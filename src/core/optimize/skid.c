@@ -1004,6 +1004,24 @@ static int far_from_root(const vds_root *r, vds_root_outcome out, double tol, in
            fabs(r->fx) > SKID_PSI_NOISE && mid > r->a && mid < r->b;
 }
 
+/* psi at an end V_end of the admissible speeds, stepped inside it while psi is not finite (by
+ * 1e-15 relative, doubling, at most OPT_EDGE_STEPS times; inward +1 at the lower end, -1 at the
+ * upper): an end is exact to rounding, and a power cap's slip there to its own (its Newton
+ * iteration starts from the last cap's), so that the inner box can come out crossed by an ulp
+ * where the margins held. *V_used (if not NULL): the speed of the last probe. */
+static double psi_inside_end(opt_ctx *c, double V_end, double inward, skid_fit *fit, double *d,
+                             double *V_used)
+{
+    double V = V_end, f = psi(c, V, fit, d);
+    for (int it = 0; !isfinite(f) && it < OPT_EDGE_STEPS; ++it) {
+        V = V_end * (1.0 + inward * 1e-15 * (double)(1 << (it < 30 ? it : 30)));
+        f = psi(c, V, fit, d);
+    }
+    if (V_used)
+        *V_used = V;
+    return f;
+}
+
 vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
 {
     double V_low, V_high, d;
@@ -1013,12 +1031,8 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
     skid_fit fit;
     fit.V = 0.0;
     if (c->p->norm == VDS_NORM_NONE) { /* psi = 0 wherever the inner problem is feasible */
-        double f_high = psi(c, V_high, &fit, &d);
-        for (int it = 0; !isfinite(f_high) && it < OPT_EDGE_STEPS; ++it) /* the rounding edge */
-            f_high = psi(c, V_high *= 1.0 - 1e-15 * (double)(1 << (it < 30 ? it : 30)), &fit, &d);
-        if (!isfinite(f_high))
+        if (!isfinite(psi_inside_end(c, V_high, -1.0, &fit, &d, V_out)))
             return VDS_INFEASIBLE;
-        *V_out = V_high;
         return VDS_OK;
     }
     /* The speeds that fit form an interval (the header): the answer is its top. From a
@@ -1044,14 +1058,8 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
         double w = tol;
         for (int k = 0;; ++k, w = w < SKID_WIDTH ? SKID_WIDTH : 4.0 * w) {
             const double t = hinted && t_b - w > t_low && k < OPT_EDGE_STEPS ? t_b - w : t_low;
-            f_a = psi(c, t == t_low ? V_low : exp(t), &fit, &d_a);
-            /* the slowest admissible speed is exact to rounding, and a power cap's slip there
-             * to its own (its Newton iteration's start is the last cap's): the inner box can
-             * come out crossed by an ulp where the margins held, so step inside it, as the
-             * top edge is stepped for none above */
-            for (int it = 0; t == t_low && !isfinite(f_a) && it < OPT_EDGE_STEPS; ++it)
-                f_a = psi(c, V_low * (1.0 + 1e-15 * (double)(1 << (it < 30 ? it : 30))), &fit,
-                          &d_a);
+            f_a = t == t_low ? psi_inside_end(c, V_low, 1.0, &fit, &d_a, NULL)
+                             : psi(c, exp(t), &fit, &d_a);
             if (f_a <= 0.0) {
                 t_a = t;
                 break;

@@ -72,7 +72,8 @@ static vds_status finish(opt_ctx *c, double V, int state_ready, vds_opt_result *
         const double ui = res->state.u[i];
         if (ui <= p->u_min[i] * (1.0 + tol)) a |= VDS_ACTIVE_U_MIN;
         if (ui >= p->u_max[i] * (1.0 - tol)) a |= VDS_ACTIVE_U_MAX;
-        if (veh->omega0_rad_s / ui >= p->omega_max_rad_s[i] * (1.0 - tol)) a |= VDS_ACTIVE_OMEGA_MAX;
+        if (veh->omega0_rad_s / ui >= p->omega_max_rad_s[i] * (1.0 - tol))
+            a |= VDS_ACTIVE_OMEGA_MAX;
         if (p->no_skid && fabs(res->state.s[i]) <= tol) a |= VDS_ACTIVE_NO_SKID;
         if (fabs(res->state.torque_N_m[i]) >= p->T_max_N_m[i] * (1.0 - tol)) a |= VDS_ACTIVE_T_MAX;
         if (res->state.power_W[i] >= p->P_max_W[i] * (1.0 - tol)) a |= VDS_ACTIVE_P_MAX;

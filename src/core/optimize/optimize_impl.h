@@ -30,7 +30,8 @@
 #include "vds/roots.h"
 
 /* Caps of the loops that are not 1-D root solves (those take vds_root_opts from the problem). */
-#define OPT_JOINT_NEWTON_STEPS 8   /* joint iteration steps (plus 2n) before the safeguarded solve */
+#define OPT_JOINT_NEWTON_STEPS 8   /* joint iteration steps (plus 2n) before the safeguarded
+                                      solve */
 #define OPT_EDGE_STEPS 60          /* steps inside the rounding edge of a speed interval */
 #define OPT_BUDGET_TOL 1e-12       /* the budget met to this relative accuracy ends the V search */
 #define OPT_SPEED_TOL 1e-13        /* or the speed bracketed to this in ln V (also the switches') */

@@ -927,11 +927,11 @@ static double vertex_gap(opt_ctx *c, double t, const int *at_hi, double *dG)
  * Global probes 0.45 tolerance below and above that speed are taken into r. Measured on the six
  * benchmark courses (632 such steps, n = 4 and 8): the lower one always fitted and the upper
  * one fitted too on all but one (the leap lies a little above the balance: about 4e-10 in ln V
- * on a traced step); the saving is the bracket's fitting end moved up to the balance speed, from where the
- * search goes on. (Tried: the upper probe first, the lower only where it does not fit, and
- * only where a braking wheel sits on the tail: no better.) The answer is always a global
- * probe. Returns the balance t_v (NaN where there is none in the bracket), above which the
- * search steps in ln(t - t_v), and into *t_end where the vertex misses the balance by ftol
+ * on a traced step); the saving is the bracket's fitting end moved up to the balance speed,
+ * from where the search goes on. (Tried: the upper probe first, the lower only where it does
+ * not fit, and only where a braking wheel sits on the tail: no better.) The answer is always a
+ * global probe. Returns the balance t_v (NaN where there is none in the bracket), above which
+ * the search steps in ln(t - t_v), and into *t_end where the vertex misses the balance by ftol
  * (NaN if not found): the end of the plateau where psi can stay at the vertex's own value,
  * the far search's first probe (opt_skid_solve). */
 static double vertex_event(opt_ctx *c, vds_root *r, skid_fit *fit, double tol, double *t_end)

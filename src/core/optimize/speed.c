@@ -295,7 +295,8 @@ vds_status opt_speed_interval(opt_ctx *c, double V_top, int skid, double *V_low,
     double V_small = HUGE_VAL;
     for (size_t i = 0; i < c->n; ++i) {
         const double u_cap = isfinite(c->w[i].u_max) ? c->w[i].u_max : 1e6 * c->veh->u_fd;
-        V_small = fmin(V_small, 0.5 * c->veh->omega0_rad_s * c->w[i].r * (1.0 - c->w[i].hi0) / u_cap);
+        V_small = fmin(V_small,
+                       0.5 * c->veh->omega0_rad_s * c->w[i].r * (1.0 - c->w[i].hi0) / u_cap);
     }
     const double V_big = fmin(V_top, 1e6 * V_ref);
     double dm;

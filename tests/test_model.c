@@ -270,6 +270,58 @@ static void immobilized_when_resistance_exceeds_capacity(void **state)
     assert_true(st.V_x_m_s > 0.0 && st.V_x_m_s < 1e-3);
 }
 
+/* out is not cleared first (model.c): a solve that succeeds writes every field and entry at
+ * i < n, whatever out held; one that fails (immobilized, no equilibrium, a bad ratio or
+ * vehicle) leaves exactly what it leaves in a zeroed out (model.h): bit for bit. */
+static void state_written_whatever_it_held(void **state)
+{
+    (void)state;
+    uint64_t rng = test_seed(43);
+    int failed = 0, solved = 0;
+    for (int t = 0; t < 600; ++t) {
+        const size_t n = 2 + (size_t)(t % 7);
+        vds_vehicle v = random_vehicle(&rng, n);
+        double u[VDS_MAX_WHEELS];
+        for (size_t i = 0; i < n; ++i)
+            u[i] = v.u_fd * test_uniform(&rng, 0.3, 2.0);
+        switch (t % 6) {
+        case 1: v.F_sum_N = 5e6; break;               /* immobilized */
+        case 2: v.F_sum_N = -5e6; break;              /* beyond every braking limit */
+        case 3: u[n - 1] = 1e9 * v.u_fd; break;       /* a bad ratio, after the good ones */
+        case 4: if (t % 12 == 4) v.wheel[n - 1].traction.k = -1.0; break; /* a bad vehicle */
+        default: break;
+        }
+        vds_state zeroed, garbage;
+        memset(&zeroed, 0, sizeof zeroed);
+        memset(&garbage, 0xA5, sizeof garbage);
+        const vds_status st = vds_evaluate(&v, u, NULL, &zeroed);
+        assert_int_equal(vds_evaluate(&v, u, NULL, &garbage), st);
+        if (st != VDS_OK) {
+            ++failed;
+            assert_true(memcmp(&garbage, &zeroed, sizeof zeroed) == 0);
+            continue;
+        }
+        ++solved;
+        assert_int_equal(garbage.n, n);
+        assert_int_equal(garbage.status, VDS_OK);
+        assert_int_equal(garbage.iterations, zeroed.iterations);
+        const vds_state *a = &garbage, *b = &zeroed;
+        const double sa[] = {a->r_a0_m, a->r_a0_star_m, a->s_da, a->V_a_m_s, a->V_a_star_m_s,
+                             a->V_x_m_s, a->eta_vmp, a->eta_vmp_eq30, a->s_dv, a->residual_N};
+        const double sb[] = {b->r_a0_m, b->r_a0_star_m, b->s_da, b->V_a_m_s, b->V_a_star_m_s,
+                             b->V_x_m_s, b->eta_vmp, b->eta_vmp_eq30, b->s_dv, b->residual_N};
+        assert_true(memcmp(sa, sb, sizeof sa) == 0);
+        for (size_t i = 0; i < n; ++i) {
+            const double wa[] = {a->u[i], a->m_H[i], a->s[i], a->F_x_N[i], a->torque_N_m[i],
+                                 a->omega_rad_s[i], a->V_t_m_s[i], a->power_W[i]};
+            const double wb[] = {b->u[i], b->m_H[i], b->s[i], b->F_x_N[i], b->torque_N_m[i],
+                                 b->omega_rad_s[i], b->V_t_m_s[i], b->power_W[i]};
+            assert_true(memcmp(wa, wb, sizeof wa) == 0);
+        }
+    }
+    assert_true(failed >= 250 && solved >= 250);
+}
+
 /* Downhill (F_sum < 0) the wheels brake: s < 0 for equal wheels; beyond the braking capacity
  * there is no equilibrium. */
 static void negative_resistance_brakes_and_has_a_limit(void **state)
@@ -408,6 +460,7 @@ int main(void)
         cmocka_unit_test(vehicle_speed_increases_with_each_wheel_speed),
         cmocka_unit_test(scaling_all_ratios_divides_eta),
         cmocka_unit_test(immobilized_when_resistance_exceeds_capacity),
+        cmocka_unit_test(state_written_whatever_it_held),
         cmocka_unit_test(negative_resistance_brakes_and_has_a_limit),
         cmocka_unit_test(invalid_inputs_are_rejected),
         cmocka_unit_test(axle_equivalent_wheels_equal_real_wheels),

@@ -237,11 +237,21 @@ vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve
 {
     if (!out)
         return VDS_ERR_INVALID;
-    memset(out, 0, sizeof *out);
-    const vds_status st = vds_vehicle_check(veh);
-    if (st != VDS_OK)
+    vds_status st = vds_vehicle_check(veh);
+    if (st != VDS_OK) {
+        memset(out, 0, sizeof *out);
         return out->status = st;
-    return vds_evaluate_checked(veh, u, opts, out);
+    }
+    /* not a memset of out first (1.1 kB: a real share of a sub-microsecond call): a solve that
+     * succeeds writes every field and every entry at i < n. One that fails leaves what it
+     * computed before it failed (the ratios' part of the state, for an immobilized vehicle)
+     * and zeros elsewhere: so it is solved again on a zeroed out, the same deterministic
+     * function of its inputs (failures are rare; their cost does not matter) */
+    if ((st = vds_evaluate_checked(veh, u, opts, out)) != VDS_OK) {
+        memset(out, 0, sizeof *out);
+        st = vds_evaluate_checked(veh, u, opts, out);
+    }
+    return st;
 }
 
 vds_status vds_evaluate_checked(const vds_vehicle *veh, const double *u,

@@ -138,7 +138,9 @@ void vds_kinematic_discrepancy(const vds_vehicle *veh, const double *u, double *
  * @param[in]  veh   vehicle (checked)
  * @param[in]  u     n ratios u_i [-], each in [1e-6, 1e6] u_fd
  * @param[in]  opts  stopping rules; NULL for the defaults
- * @param[out] out   result
+ * @param[out] out   result: on VDS_OK every field and every entry at i < n written (entries
+ *                   at i >= n keep what they held); on any other status zeros but for what
+ *                   the status above names
  * @return out->status
  */
 vds_status vds_evaluate(const vds_vehicle *veh, const double *u, const vds_solve_opts *opts,

@@ -1044,6 +1044,162 @@ static void power_skid_no_faster_speed_fits(void **state)
     assert_true(braking >= 10 && resolved >= braking / 2);
 }
 
+/* Power's least sum phi at speed V, n = 2 or 3, by a scan of the balance surface inside every
+ * bound: n = 2 2000 points of s_1 over the range its ratio bounds give at V, n = 3 a 100 x 100
+ * grid of (s_1, s_2) (s_n from the balance by the law's inverse); then again within two steps of
+ * the best point, ten times (a window 2.5e-4 as wide each time) (HUGE_VAL if no point is inside
+ * every bound). */
+static double scan_power_fine(const vds_vehicle *v, const vds_opt_problem *p, double V)
+{
+    const int m = v->n == 2 ? 2000 : 100, dims = (int)v->n - 1;
+    double lo[2], hi[2], best = HUGE_VAL, at[2] = {0.0, 0.0};
+    for (int i = 0; i < dims; ++i)
+        scan_range(v, p, (size_t)i, V, &lo[i], &hi[i]);
+    for (int pass = 0; pass < 11; ++pass) {
+        double step[2] = {0.0, 0.0};
+        for (int i = 0; i < dims; ++i)
+            step[i] = (hi[i] - lo[i]) / m;
+        for (int q = 0; q <= m; ++q)
+            for (int w = 0; w <= (dims == 2 ? m : 0); ++w) {
+                const double sl[2] = {lo[0] + step[0] * q, lo[1] + step[1] * w};
+                const double Phi = scan_point(v, p, V, sl);
+                if (Phi < best) {
+                    best = Phi;
+                    at[0] = sl[0];
+                    at[1] = sl[1];
+                }
+            }
+        if (!(best < HUGE_VAL))
+            break;
+        for (int i = 0; i < dims; ++i) { /* two steps either side of the best, in the range */
+            double a, b;
+            scan_range(v, p, (size_t)i, V, &a, &b);
+            lo[i] = fmax(a, at[i] - 2.0 * step[i]);
+            hi[i] = fmin(b, at[i] + 2.0 * step[i]);
+        }
+    }
+    return best;
+}
+
+/* The counterexample to the interval property (docs/optimizer.md, "Allowing skid", item 8):
+ * n = 3, every r0 0.5 m, omega_0 20 rad/s (V_a* = 10 m/s, eta = V / 10), F_sum 17050 N; wheel
+ * A (mu 0.8, R_z 20650 N, k 10.6) never slower than 10 m/s (u_max 1), B (0.5, 1000 N, k 0.5) at
+ * 1 .. 5.5 m/s (u_max 10, omega_max 11 rad/s), C (0.8, 29170 N, k 2.7) at 0.1 .. 100 m/s. */
+static void island_problem(double P_W, vds_vehicle *v, vds_opt_problem *p)
+{
+    memset(v, 0, sizeof *v);
+    v->n = 3;
+    v->u_fd = 1.0;
+    v->omega0_rad_s = 20.0;
+    v->F_sum_N = 17050.0;
+    const double mu[3] = {0.8, 0.5, 0.8}, R_z[3] = {20650.0, 1000.0, 29170.0};
+    const double k[3] = {10.6, 0.5, 2.7}, u_max[3] = {1.0, 10.0, 100.0};
+    for (size_t i = 0; i < 3; ++i) {
+        v->wheel[i].r0_m = 0.5;
+        v->wheel[i].K_x_N = 1e5;
+        v->wheel[i].traction.law = VDS_TRACTION_EXPONENTIAL;
+        v->wheel[i].traction.mu_px = mu[i];
+        v->wheel[i].traction.R_z_N = R_z[i];
+        v->wheel[i].traction.k = k[i];
+    }
+    vds_opt_problem_default(v, VDS_NORM_POWER, p);
+    p->no_skid = 0;
+    p->power_W = P_W;
+    for (size_t i = 0; i < 3; ++i)
+        p->u_max[i] = u_max[i];
+    p->omega_max_rad_s[1] = 11.0;
+}
+
+/* The answer fits and is the fastest speed that does: the model at its ratios (vds_evaluate)
+ * gives its speed and a power within the budget, the scan fits 0.1 % below it (with below; the
+ * scan resolves the answer) and at no speed from 0.01 % above it to twice it. */
+static void power_answer_is_the_fastest_fit(const vds_vehicle *v, const vds_opt_problem *p,
+                                            const vds_opt_result *r, int below)
+{
+    vds_state m;
+    assert_int_equal(vds_evaluate(v, r->state.u, NULL, &m), VDS_OK);
+    assert_close(m.V_x_m_s, r->state.V_x_m_s, 1e-9 * r->state.V_x_m_s);
+    double P_sum = 0.0;
+    for (size_t i = 0; i < v->n; ++i)
+        P_sum += m.power_W[i];
+    assert_true(P_sum <= p->power_W + 1e-9 * fabs(p->power_W));
+    const double V = r->state.V_x_m_s;
+    if (below)
+        assert_true(0.999 * V * scan_power_fine(v, p, 0.999 * V) <= p->power_W);
+    for (int q = 0; q <= 40; ++q) {
+        const double W = V * (1.0001 + q / 40.0);
+        assert_false(W * scan_power_fine(v, p, W) <= p->power_W);
+    }
+}
+
+/* Power with skid allowed: the speeds that fit need not be one interval (docs/optimizer.md,
+ * "Allowing skid", item 8), and the answer is found past a gap, or above a slowest speed that
+ * does not fit. The island of island_problem at three budgets: eta as a bisection on the least
+ * power of an independent evaluator gave it (grid and NLopt checked; the search stopped at the
+ * no-skid optimum's 0.29-0.52 before), the answer the fastest fit by the scan. Then n = 2 with
+ * a braking load (F_sum -500 N, P 1000 W, wheel 1 at u_max 10, wheel 2 at 1.2), called
+ * infeasible before, where the answer is none's (the fastest ratios, which need -50 kW); and a
+ * driving load with the no-skid problem infeasible (F_sum 300 N, P 14 kW, wheel 1 at 1 .. 5 m/s,
+ * wheel 2 at 8 m/s or more), where 5.75 m/s fits (eta 0.575 by the scan's point). */
+static void power_skid_islands(void **state)
+{
+    (void)state;
+    const double budget[3] = {166700.0, 167000.0, 167500.0};
+    const double eta[3] = {0.802648472, 0.830361102, 0.847980328};
+    for (int j = 0; j < 3; ++j) {
+        vds_vehicle v;
+        vds_opt_problem p;
+        island_problem(budget[j], &v, &p);
+        vds_opt_result r;
+        assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_OK);
+        assert_close(r.state.eta_vmp, eta[j], 1e-8);
+        power_answer_is_the_fastest_fit(&v, &p, &r, 1);
+        vds_opt_problem q = p;
+        q.no_skid = 1;
+        vds_opt_result r0;
+        assert_int_equal(vds_optimize(&v, &q, NULL, &r0), VDS_OK);
+        assert_true(r0.state.eta_vmp < 0.53); /* the run the search stopped at */
+    }
+    for (int j = 0; j < 2; ++j) {
+        vds_vehicle v;
+        memset(&v, 0, sizeof v);
+        v.n = 2;
+        v.u_fd = 1.0;
+        v.omega0_rad_s = 20.0;
+        v.F_sum_N = j == 0 ? -500.0 : 300.0;
+        for (size_t i = 0; i < 2; ++i) {
+            v.wheel[i].r0_m = 0.5;
+            v.wheel[i].K_x_N = 1e5;
+            v.wheel[i].traction.law = VDS_TRACTION_EXPONENTIAL;
+            v.wheel[i].traction.mu_px = 0.8;
+            v.wheel[i].traction.R_z_N = 5000.0;
+            v.wheel[i].traction.k = 10.0;
+        }
+        vds_opt_problem p;
+        vds_opt_problem_default(&v, VDS_NORM_POWER, &p);
+        p.no_skid = 0;
+        p.power_W = j == 0 ? 1000.0 : 14000.0;
+        p.u_max[0] = 10.0;
+        p.u_max[1] = j == 0 ? 1.2 : 1.25;
+        if (j == 1)
+            p.omega_max_rad_s[0] = 10.0;
+        vds_opt_result r;
+        assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_OK);
+        /* (j = 0: the answer at the top of the admissible speeds, every wheel at u_min, where
+         * the scan's grid steps over the sliver of balanced points below it) */
+        power_answer_is_the_fastest_fit(&v, &p, &r, j == 1);
+        if (j == 0) {
+            vds_opt_problem q = p;
+            q.norm = VDS_NORM_NONE;
+            vds_opt_result rn;
+            assert_int_equal(vds_optimize(&v, &q, NULL, &rn), VDS_OK);
+            assert_close(r.state.eta_vmp, rn.state.eta_vmp, 1e-9 * rn.state.eta_vmp);
+        } else {
+            assert_true(r.state.eta_vmp >= 0.575 && r.state.eta_vmp <= 0.6);
+        }
+    }
+}
+
 /* The review's skid streams (docs/optimizer.md, "Allowing skid", item 5): family 1 is
  * random_problem.h's problems with skid allowed, n = 2 + id % 7, the normalization (id / 7) % 4;
  * family 2 the same with k in [0.3, 2], braking loads in 30 % of them and ratio, torque, power and
@@ -1081,16 +1237,18 @@ static void review_skid_problem(int fam, long id, vds_vehicle *v, vds_opt_proble
  * review of the eighth round, family 1's 127270 (mean-speed), where Newton's steps from above
  * reached psi = 2.2e-16 and the vertex step still ran, giving the bracket a fitting end far below
  * from which Illinois crept up in halvings: 39 847 law evaluations (1953 before the response's
- * rounding changed). Each now solved (VDS_OK) at NLopt's eta from vds's answer and three random
+ * rounding changed). From the tenth round, family 1's 144274 (power, n = 6), called infeasible
+ * at the slowest admissible speed where faster ones fit (the branch and bound of item 8 finds
+ * eta 0.96457648). Each now solved (VDS_OK) at NLopt's eta from vds's answer and three random
  * starts (never better by more than 1e-9), 67818 within 5000 law evaluations and 127270 within
  * 4000 (1965). */
 static void skid_review_problems(void **state)
 {
     (void)state;
-    static const struct { int fam; long id; double eta_min; int work_max; } cases[5] = {
+    static const struct { int fam; long id; double eta_min; int work_max; } cases[6] = {
         {1, 67818, 0.0, 5000},          {2, 49521, 0.0, 0},    {1, 34695, 3.80579460694, 0},
-        {1, 82268, 9.2749618834, 0}, {1, 127270, 0.0, 4000}};
-    for (int q = 0; q < 5; ++q) {
+        {1, 82268, 9.2749618834, 0}, {1, 127270, 0.0, 4000}, {1, 144274, 0.964576484, 0}};
+    for (int q = 0; q < 6; ++q) {
         vds_vehicle v;
         vds_opt_problem p;
         review_skid_problem(cases[q].fam, cases[q].id, &v, &p);
@@ -1397,6 +1555,7 @@ int main(void)
         cmocka_unit_test(skid_search_ends_at_psi_resolution),
         cmocka_unit_test(skid_inner_optimum_by_scan),
         cmocka_unit_test(power_skid_no_faster_speed_fits),
+        cmocka_unit_test(power_skid_islands),
         cmocka_unit_test(skid_review_problems),
         cmocka_unit_test(mean_speed_skid_flat_marginal),
         cmocka_unit_test(skid_loose_tolerance),

@@ -882,8 +882,10 @@ vds_status opt_kkt_solve(opt_ctx *c, double *V_out, int *speed_bounded)
             return st;
         const double V = opt_speed_from_budget(c);
         if (c->p->norm == VDS_NORM_POWER && c->p->power_W >= 0.0 && c->veh->F_sum_N <= 0.0) {
-            /* no load (or downhill): the wheels need no power at any speed, so a budget P >= 0
-             * never binds and the bounds decide (V from the budget is P / 0 here) */
+            /* no load (or downhill): without skid every F_i >= 0, so no wheel has a force and
+             * none needs power at any speed; a budget P >= 0 never binds and the bounds decide
+             * (V from the budget is P / 0 here). (With skid a wheel can be made to drive by
+             * its u_max while another brakes: skid.c) */
         } else if (!(V > 0.0) || !isfinite(V)) {
             return VDS_INFEASIBLE;
         } else if (speed_bounds_hold(c, V)) {

@@ -32,9 +32,11 @@
  * slip and force rise, and stay within the bounds at V1, whose upper ones, the power cap
  * included, are looser at V1), and the other wheels' slips are lowered until sum F = F_sum again
  * (possible above V_low, where sum F(lo) <= F_sum). Every ratio only rose, so sum u >= U
- * (ratio-sum) and sum 1/u <= K (mean-speed) still hold. For power the argument does not close
- * (a braking wheel's power need not fall); the search treats the fitting speeds as an interval
- * there too.
+ * (ratio-sum) and sum 1/u <= K (mean-speed) still hold. For power the argument does not close,
+ * and the property is false (docs/optimizer.md, "Allowing skid", item 8: a counterexample with
+ * the answer 2.3x the no-skid optimum's speed past a gap): the top of the run found is checked
+ * by a sufficient condition (power_runs_are_one), and where that fails a branch and bound over
+ * ln V (power_island, with power_floor's lower bound) looks for a faster run.
  *
  * The search (opt_skid_solve): from a fitting start (the no-skid optimum's speed), Newton steps
  * on psi with its slope from the envelope theorem (opt_psi_slope), aimed a little beyond the root
@@ -82,6 +84,12 @@
 #define SKID_LOG_STEPS 8        /* Newton steps in ln(t - t_v) above a vertex's balance */
 #define SKID_LEAP_TOLS 32       /* a leap of psi bracketed this many tolerances wide ends it */
 #define SKID_POLISH_STEPS 64    /* halvings of lambda where solve_rising's bracket missed ftol */
+#define SKID_ISLAND_NODES 4000  /* power: intervals of the branch and bound over the speeds */
+#define SKID_ISLAND_DEPTH 96    /* its stack */
+#define SKID_ISLAND_RES 1e-9    /* its resolution in ln V */
+#define SKID_ISLAND_NEAR 1e-6   /* it does not look this close above the run's top, in ln V */
+#define SKID_ISLAND_MARGIN 1e-9 /* its floor beats the budget by this much, relative, to prune */
+#define SKID_ISLAND_RUNS 8      /* runs of fitting speeds it may start */
 #define SKID_RESPONSE_TOL 1e-15 /* the responses' slips at least this fine, whatever tol_rel:
                                  * solved to a looser tol_rel (1e-9) they missed the balance
                                  * tolerance ftol and structures were lost (power's speed 95 %
@@ -1022,23 +1030,19 @@ static double psi_inside_end(opt_ctx *c, double V_end, double inward, skid_fit *
     return f;
 }
 
-vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
+/* The top of a run of fitting speeds: from a fitting start (the hint, when it fits; else down
+ * from it, or from the top, to the slowest admissible speed, V_low), up to the first speed that
+ * does not fit, into fit (which keeps the fastest fitting point of every call); VDS_INFEASIBLE
+ * where no speed down to V_low fits. */
+static vds_status skid_search(opt_ctx *c, double V_hint, double V_low, double V_high,
+                              skid_fit *fit_out)
 {
-    double V_low, V_high, d;
-    const vds_status st = opt_speed_interval(c, HUGE_VAL, 1, &V_low, &V_high);
-    if (st != VDS_OK)
-        return st;
-    skid_fit fit;
-    fit.V = 0.0;
-    if (c->p->norm == VDS_NORM_NONE) { /* psi = 0 wherever the inner problem is feasible */
-        if (!isfinite(psi_inside_end(c, V_high, -1.0, &fit, &d, V_out)))
-            return VDS_INFEASIBLE;
-        return VDS_OK;
-    }
-    /* The speeds that fit form an interval (the header): the answer is its top. From a
-     * fitting start (the no-skid optimum's speed, or the top speed when that optimum sits at
-     * it; else down from there to the slowest admissible speed), up to a probe that does not
-     * fit: Newton's step on psi (its slope by the envelope theorem, opt_psi_slope) aimed
+    double d;
+    skid_fit fit = *fit_out;
+    /* The top of the run of fitting speeds (for ratio-sum and mean-speed the one run: the
+     * header; for power the caller looks above it). From a fitting start (the no-skid
+     * optimum's speed, or the top speed when that optimum sits at it; else down from there to
+     * the slowest admissible speed), up to a probe that does not fit: Newton's step on psi (its slope by the envelope theorem, opt_psi_slope) aimed
      * SKID_OVERSHOOT beyond the root, so that it lands above it, plus one tolerance, so that one
      * probe decides when skidding does not pay and the start's psi is within about a tolerance
      * of 0; without a slope, steps of SKID_WIDTH in ln V, 4x wider each time. Then safeguarded
@@ -1225,8 +1229,143 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
             if (psi(c, exp(r.x - delta), &fit, &d) <= 0.0)
                 break;
     }
-    if (!(fit.V > 0.0))
-        return VDS_INFEASIBLE;
+    *fit_out = fit;
+    return fit.V > 0.0 ? VDS_OK : VDS_INFEASIBLE;
+}
+
+/* Power: a lower bound of the least wheel power sum P_i over the speeds [V_a, V_b]. At a speed V
+ * the power is V phi(s) (phi_i = F_i / (1 - s_i) depends on the slip alone), and the bounds on
+ * each slip fall as V rises (speed.c): the lower one is least at V_b, the upper one (with the
+ * power cap, phi_i <= P_max,i / V) greatest at V_a. So the inner problem on the box
+ * [lo(V_b), hi(V_a)] holds every speed's in [V_a, V_b], and its least sum phi, Phi, bounds
+ * theirs from below: sum P_i >= V Phi >= min(V_a Phi, V_b Phi). HUGE_VAL where that box holds
+ * no balanced point (then none of the speeds has one). The bound tends to the least power at V
+ * as the interval shrinks to V. */
+static double power_floor(opt_ctx *c, double V_a, double V_b)
+{
+    double lo[VDS_MAX_WHEELS];
+    opt_bounds_at_speed(c, V_b, 1);
+    memcpy(lo, c->lo, c->n * sizeof lo[0]);
+    opt_bounds_at_speed(c, V_a, 1);
+    memcpy(c->lo, lo, c->n * sizeof lo[0]);
+    double lambda;
+    if (global_inner(c, &lambda) != VDS_OK)
+        return HUGE_VAL;
+    double Phi = 0.0;
+    for (size_t i = 0; i < c->n; ++i)
+        Phi += opt_phi(c, i, c->s[i]);
+    return Phi >= 0.0 ? V_a * Phi : V_b * Phi;
+}
+
+/* Power: 1 where no speed in (V0, V_high] can fit when V0 does and the speed just above V0 does
+ * not (V0 the top of a run of fitting speeds), by the sufficient condition proved in
+ * docs/optimizer.md ("Allowing skid", item 8): in x = 1/V the slip bounds as forces, l_i(x) =
+ * max(F(lo0_i), F(1 - 1/(alpha_i x))) and h_i(x) = min(F(hi0_i), F(1 - 1/(beta_i x))), with
+ * alpha_i = omega_0 r_i / u_max,i and beta_i = omega_0 r_i / u_lo,i the wheel's slowest and
+ * fastest speeds, are convex and concave on [1/V_high, 1/V0]; with phi_i convex in F_i, a
+ * convex combination of fitting points at two speeds then fits at every speed between.
+ * F(1 - 1/(c x)) is concave where the wheel drives (V < c) and, where it brakes, convex for
+ * k V / c >= 2 and concave for k V / c <= 2. So, for every wheel: (L) above V0 it is not made to
+ * drive by its u_max and k V0 >= 2 alpha (V0 >= alpha max(1, 2 / k)), or its torque bound holds
+ * its lowest slip instead (V0 >= alpha (1 - lo0)); (U) V_high <= beta max(1, 2 / k). */
+static int power_runs_are_one(const opt_ctx *c, double V0, double V_high)
+{
+    for (size_t i = 0; i < c->n; ++i) {
+        const opt_wheel *w = &c->w[i];
+        const double wr = c->veh->omega0_rad_s * w->r, k_term = fmax(1.0, 2.0 / w->k);
+        const double alpha = wr / w->u_max, beta = w->u_lo > 0.0 ? wr / w->u_lo : HUGE_VAL;
+        const int L = V0 >= alpha * k_term || V0 >= alpha * (1.0 - w->lo0);
+        const int U = V_high <= beta * k_term;
+        if (!(L && U))
+            return 0;
+    }
+    return 1;
+}
+
+/* Power: the fastest speed in (V_from, V_high] ([V_low, V_high] with from_low) that fits, by a
+ * branch and bound in ln V: an interval is dropped when power_floor proves every speed in it
+ * over the budget, else its top is probed and, where that does not fit, it is halved, the upper
+ * half first (so the first top that fits is the fastest fitting probe). An interval narrower
+ * within SKID_ISLAND_NEAR above V_from is dropped: right above the top of a run psi rises
+ * from 0, and the floor of an interval there falls short of the budget by about as much as psi
+ * rises over it (measured on the counterexample: intervals of 1e-9 undecided up to 2.7e-8 above
+ * the top), so that a fit that close is not looked for. An interval narrower than
+ * SKID_ISLAND_RES whose ends do not fit is not resolved: its top goes into *t_open (the same
+ * happens right above the top of a run not yet found, from above, and is harmless there: the
+ * caller reports VDS_BUDGET_REACHED only for one more than SKID_ISLAND_NEAR above the answer),
+ * and reaching SKID_ISLAND_NODES intervals is reported so. Returns 1 with the probe in fit
+ * (psi's own update), else 0. */
+static int power_island(opt_ctx *c, double V_from, int from_low, double V_high, skid_fit *fit,
+                        double *t_open)
+{
+    double a_st[SKID_ISLAND_DEPTH], b_st[SKID_ISLAND_DEPTH], d;
+    const double t_from = log(V_from), t_top = log(V_high), P = c->p->power_W;
+    int top = 0, nodes = 0;
+    a_st[top] = t_from;
+    b_st[top++] = t_top;
+    while (top > 0) {
+        const double a = a_st[--top], b = b_st[top];
+        if (!from_low && b <= t_from + SKID_ISLAND_NEAR)
+            continue; /* a fit there is within SKID_ISLAND_NEAR of V_from */
+        if (++nodes > SKID_ISLAND_NODES) {
+            c->budget_reached = 1;
+            return 0;
+        }
+        const double V_b = b >= t_top ? V_high : exp(b); /* the top itself, not its log's exp */
+        const double floor_W = power_floor(c, exp(a), V_b);
+        if (floor_W - P > SKID_ISLAND_MARGIN * (fabs(P) + fabs(floor_W)))
+            continue; /* every speed in [a, b] over the budget */
+        if (psi(c, V_b, fit, &d) <= 0.0)
+            return 1;
+        if (b - a <= SKID_ISLAND_RES || top + 2 > SKID_ISLAND_DEPTH) {
+            if (psi(c, exp(a), fit, &d) <= 0.0)
+                return 1;
+            *t_open = fmax(*t_open, b); /* not resolved (the caller decides) */
+            continue;
+        }
+        const double mid = 0.5 * (a + b);
+        a_st[top] = a; /* the lower half, below */
+        b_st[top++] = mid;
+        a_st[top] = mid; /* the upper half, next */
+        b_st[top++] = b;
+    }
+    return 0;
+}
+
+vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
+{
+    double V_low, V_high, d;
+    vds_status st = opt_speed_interval(c, HUGE_VAL, 1, &V_low, &V_high);
+    if (st != VDS_OK)
+        return st;
+    skid_fit fit;
+    fit.V = 0.0;
+    if (c->p->norm == VDS_NORM_NONE) { /* psi = 0 wherever the inner problem is feasible */
+        if (!isfinite(psi_inside_end(c, V_high, -1.0, &fit, &d, V_out)))
+            return VDS_INFEASIBLE;
+        return VDS_OK;
+    }
+    st = skid_search(c, V_hint, V_low, V_high, &fit);
+    /* For ratio-sum and mean-speed the fitting speeds are an interval (the header), and the top
+     * of the run found is the answer. For power they need not be (docs/optimizer.md, "Allowing
+     * skid", item 8: a counterexample where the no-skid optimum sat 57 % below the answer, and
+     * the slowest admissible speed can fail where faster ones fit): unless the sufficient
+     * condition holds, the branch and bound looks above the run (or, where none fitted, over
+     * every admissible speed), and a fit found starts a new run, at most SKID_ISLAND_RUNS */
+    double t_open = -HUGE_VAL; /* the highest interval the branch and bound left open */
+    for (int run = 0; c->p->norm == VDS_NORM_POWER && run < SKID_ISLAND_RUNS; ++run) {
+        if (st == VDS_OK && (fit.V >= V_high || power_runs_are_one(c, fit.V, V_high)))
+            break;
+        if (!power_island(c, st == VDS_OK ? fit.V : V_low, st != VDS_OK, V_high, &fit, &t_open))
+            break;
+        st = skid_search(c, fit.V, V_low, V_high, &fit);
+        if (run + 1 == SKID_ISLAND_RUNS)
+            c->budget_reached = 1;
+    }
+    if (t_open > (st == VDS_OK ? log(fit.V) : -HUGE_VAL) + SKID_ISLAND_NEAR)
+        c->budget_reached = 1; /* a fit there not excluded */
+    if (st != VDS_OK)
+        return st;
     memcpy(c->s, fit.s, c->n * sizeof c->s[0]);
     c->mu = fit.mu;
     c->have_mu = fit.have_mu;

@@ -1237,7 +1237,7 @@ static void review_skid_problem(int fam, long id, vds_vehicle *v, vds_opt_proble
  * review of the eighth round, family 1's 127270 (mean-speed), where Newton's steps from above
  * reached psi = 2.2e-16 and the vertex step still ran, giving the bracket a fitting end far below
  * from which Illinois crept up in halvings: 39 847 law evaluations (1953 before the response's
- * rounding changed). From the tenth round, family 1's 144274 (power, n = 6), called infeasible
+ * rounding changed). From the ninth round, family 1's 144274 (power, n = 6), called infeasible
  * at the slowest admissible speed where faster ones fit (the branch and bound of item 8 finds
  * eta 0.96457648). Each now solved (VDS_OK) at NLopt's eta from vds's answer and three random
  * starts (never better by more than 1e-9), 67818 within 5000 law evaluations and 127270 within

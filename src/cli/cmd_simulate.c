@@ -52,7 +52,8 @@ static const cli_opt simulate_opts[] = {
      .help = "ratio-sum U or mean-speed K (power always holds the reference driveline's power at "
              "each instant)", .dval = NAN, .deflt = "n u_fd or n / u_fd", .lo = 1e-6, .hi = 1e12},
     {.name = "allow-skid", .kind = CLI_CLEAR, .offset = offsetof(simulate_args, no_skid), .ival = 1,
-     .help = "let the VDS skid wheels (exact global solve, ~17 ms per step; at most 8 wheels)"},
+     .help = "let the VDS skid wheels (exact global solve, ~0.05 ms per step at 4 wheels; at "
+             "most 8 wheels)"},
     {.name = "runs", .kind = CLI_WHOLE, .offset = offsetof(simulate_args, course.runs),
      .metavar = "N", .help = "Monte Carlo over seeds S .. S+N-1", .dval = 1, .lo = 1, .hi = 100000},
     CLI_THREADS_OPTION(simulate_args, course),

@@ -1285,8 +1285,8 @@ static int power_runs_are_one(const opt_ctx *c, double V0, double V_high)
 /* Power: the fastest speed in (V_from, V_high] ([V_low, V_high] with from_low) that fits, by a
  * branch and bound in ln V: an interval is dropped when power_floor proves every speed in it
  * over the budget, else its top is probed and, where that does not fit, it is halved, the upper
- * half first (so the first top that fits is the fastest fitting probe). An interval narrower
- * within SKID_ISLAND_NEAR above V_from is dropped: right above the top of a run psi rises
+ * half first (so the first top that fits is the fastest fitting probe). An interval within
+ * SKID_ISLAND_NEAR above V_from is dropped: right above the top of a run psi rises
  * from 0, and the floor of an interval there falls short of the budget by about as much as psi
  * rises over it (measured on the counterexample: intervals of 1e-9 undecided up to 2.7e-8 above
  * the top), so that a fit that close is not looked for. An interval narrower than
@@ -1362,10 +1362,12 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
         if (run + 1 == SKID_ISLAND_RUNS)
             c->budget_reached = 1;
     }
-    if (t_open > (st == VDS_OK ? log(fit.V) : -HUGE_VAL) + SKID_ISLAND_NEAR)
+    if (st != VDS_OK) /* nothing fits, certified; or not, where power's search left it open */
+        return c->p->norm == VDS_NORM_POWER && (c->budget_reached || t_open > -HUGE_VAL)
+                   ? VDS_ERR_NO_CONVERGENCE
+                   : st;
+    if (t_open > log(fit.V) + SKID_ISLAND_NEAR)
         c->budget_reached = 1; /* a fit there not excluded */
-    if (st != VDS_OK)
-        return st;
     memcpy(c->s, fit.s, c->n * sizeof c->s[0]);
     c->mu = fit.mu;
     c->have_mu = fit.have_mu;

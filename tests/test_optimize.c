@@ -1111,10 +1111,11 @@ static void island_problem(double P_W, vds_vehicle *v, vds_opt_problem *p)
 }
 
 /* The answer fits and is the fastest speed that does: the model at its ratios (vds_evaluate)
- * gives its speed and a power within the budget, the scan fits 0.1 % below it (with below; the
- * scan resolves the answer) and at no speed from 0.01 % above it to twice it. */
+ * gives its speed and a power within the budget; with scan > 0, the scan fits at no speed from
+ * 0.01 % above it to twice it, and with scan > 1 it fits 0.1 % below it (the scan resolves the
+ * answer). (The scan needs finite ratio bounds.) */
 static void power_answer_is_the_fastest_fit(const vds_vehicle *v, const vds_opt_problem *p,
-                                            const vds_opt_result *r, int below)
+                                            const vds_opt_result *r, int scan)
 {
     vds_state m;
     assert_int_equal(vds_evaluate(v, r->state.u, NULL, &m), VDS_OK);
@@ -1124,9 +1125,9 @@ static void power_answer_is_the_fastest_fit(const vds_vehicle *v, const vds_opt_
         P_sum += m.power_W[i];
     assert_true(P_sum <= p->power_W + 1e-9 * fabs(p->power_W));
     const double V = r->state.V_x_m_s;
-    if (below)
+    if (scan > 1)
         assert_true(0.999 * V * scan_power_fine(v, p, 0.999 * V) <= p->power_W);
-    for (int q = 0; q <= 40; ++q) {
+    for (int q = 0; q <= 40 && scan > 0; ++q) {
         const double W = V * (1.0001 + q / 40.0);
         assert_false(W * scan_power_fine(v, p, W) <= p->power_W);
     }
@@ -1153,7 +1154,7 @@ static void power_skid_islands(void **state)
         vds_opt_result r;
         assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_OK);
         assert_close(r.state.eta_vmp, eta[j], 1e-8);
-        power_answer_is_the_fastest_fit(&v, &p, &r, 1);
+        power_answer_is_the_fastest_fit(&v, &p, &r, 2);
         vds_opt_problem q = p;
         q.no_skid = 1;
         vds_opt_result r0;
@@ -1187,7 +1188,7 @@ static void power_skid_islands(void **state)
         assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_OK);
         /* (j = 0: the answer at the top of the admissible speeds, every wheel at u_min, where
          * the scan's grid steps over the sliver of balanced points below it) */
-        power_answer_is_the_fastest_fit(&v, &p, &r, j == 1);
+        power_answer_is_the_fastest_fit(&v, &p, &r, j == 1 ? 2 : 1);
         if (j == 0) {
             vds_opt_problem q = p;
             q.norm = VDS_NORM_NONE;
@@ -1197,6 +1198,82 @@ static void power_skid_islands(void **state)
         } else {
             assert_true(r.state.eta_vmp >= 0.575 && r.state.eta_vmp <= 0.6);
         }
+    }
+}
+
+/* Two power skid problems from the review of the ninth round (every other field the default,
+ * K_x 1e5 N): with P = 0 (a braking load, F_sum -5510 N, n = 3) psi had no scale (the gap was
+ * divided by 1e-300) and the speed search ended capped, VDS_ERR_NO_CONVERGENCE; the answer is
+ * 69.1147643 m/s, where P = 1e-6 W converges too. And two wheels with no u_max and a torque
+ * limit (n = 3, P 3375.47 W): the slowest admissible speed, 1e-11 m/s, was searched for across
+ * a margin that rounding holds at exactly 0, 200 steps of half a tolerance, and the cap made the
+ * answer VDS_ERR_NO_CONVERGENCE; a scan fits at 7.3429 m/s (model-checked by the review). Both
+ * now VDS_OK, the answer the fastest fit by the scan. */
+static void power_skid_review_cases(void **state)
+{
+    (void)state;
+    for (int j = 0; j < 2; ++j) {
+        vds_vehicle v;
+        memset(&v, 0, sizeof v);
+        v.n = 3;
+        static const double r0[2][3] = {{0.64359298126481823, 0.64120832752352663,
+                                         0.3827303997191539},
+                                        {0.41649365518363701, 0.30618732926690823,
+                                         0.34179908880446774}};
+        static const double mu[2][3] = {{0.70420011977740005, 0.66119510174725249,
+                                         1.1119081261073347},
+                                        {0.56223716031136572, 0.85189716028272089,
+                                         1.4927055473939841}};
+        static const double R_z[2][3] = {{10750.456675959484, 725.29466039662304,
+                                          28637.889294735822},
+                                         {6127.672610790315, 18513.138248308605,
+                                          4712.8303254947805}};
+        static const double k[2][3] = {{26.179954851207615, 0.67042895787243295,
+                                        4.460380067585775},
+                                       {0.55437092918299269, 0.080707241157001119,
+                                        42.216046877269868}};
+        v.u_fd = j == 0 ? 1.0 : 7.0277819596555835;
+        v.omega0_rad_s = j == 0 ? 16.226093432830929 : 278.964909907893;
+        v.F_sum_N = j == 0 ? -5510.08653084056 : 293.30437987709274;
+        for (size_t i = 0; i < 3; ++i) {
+            v.wheel[i].r0_m = r0[j][i];
+            v.wheel[i].K_x_N = 1e5;
+            v.wheel[i].traction.law = VDS_TRACTION_EXPONENTIAL;
+            v.wheel[i].traction.mu_px = mu[j][i];
+            v.wheel[i].traction.R_z_N = R_z[j][i];
+            v.wheel[i].traction.k = k[j][i];
+        }
+        vds_opt_problem p;
+        vds_opt_problem_default(&v, VDS_NORM_POWER, &p);
+        p.no_skid = 0;
+        if (j == 0) {
+            p.power_W = 0.0;
+            p.u_max[0] = 0.86082842881724475;
+            p.u_max[1] = 8.4998376453549707;
+            p.u_max[2] = 40.45130280687831;
+            p.omega_max_rad_s[1] = 6.887352697321381;
+        } else {
+            p.power_W = 3375.4680559184262;
+            static const double u_min[3] = {0.0, 6.1405259460133861, 12.81787291187371};
+            static const double T_max[3] = {HUGE_VAL, 332.76868296344668, 143.79906436131284};
+            static const double P_max[3] = {HUGE_VAL, 955.53562224654797, 11896.233209622631};
+            for (size_t i = 0; i < 3; ++i) {
+                p.u_min[i] = u_min[i];
+                p.u_max[i] = i == 0 ? 11.911891561043504 : HUGE_VAL;
+                p.T_max_N_m[i] = T_max[i];
+                p.P_max_W[i] = P_max[i];
+            }
+        }
+        vds_opt_result r;
+        assert_int_equal(vds_optimize(&v, &p, NULL, &r), VDS_OK);
+        printf("power skid review case %d: V %.10g m/s, work %d\n", j, r.state.V_x_m_s,
+               r.iterations);
+        if (j == 0)
+            assert_close(r.state.V_x_m_s, 69.1147643, 1e-6);
+        else
+            assert_true(r.state.V_x_m_s >= 7.3429);
+        /* (j = 1: no u_max on two wheels, which the scan cannot grid: the model check only) */
+        power_answer_is_the_fastest_fit(&v, &p, &r, j == 0 ? 1 : 0);
     }
 }
 
@@ -1556,6 +1633,7 @@ int main(void)
         cmocka_unit_test(skid_inner_optimum_by_scan),
         cmocka_unit_test(power_skid_no_faster_speed_fits),
         cmocka_unit_test(power_skid_islands),
+        cmocka_unit_test(power_skid_review_cases),
         cmocka_unit_test(skid_review_problems),
         cmocka_unit_test(mean_speed_skid_flat_marginal),
         cmocka_unit_test(skid_loose_tolerance),

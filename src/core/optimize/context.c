@@ -158,6 +158,17 @@ double opt_speed_from_budget(opt_ctx *c)
     return 0.0;
 }
 
+/* The power budget's scale: P, or for a budget below a billionth of the wheels' capacity at the
+ * reference speed (sum mu R_z omega_0 r_1 / u_fd) that instead. With P = 0 (a braking load may
+ * regenerate) the gap was divided by 1e-300: psi then had no scale, and the skid speed search's
+ * absolute tests (its noise level, a bracket's psi) never ended it (VDS_ERR_NO_CONVERGENCE,
+ * found by the ninth round's review). Any P the paper's problems use is far above the floor. */
+static double power_scale(const opt_ctx *c)
+{
+    const double V_ref = c->veh->omega0_rad_s * c->w[0].r / c->veh->u_fd;
+    return fmax(c->p->power_W, 1e-9 * c->scale_N * V_ref);
+}
+
 double opt_budget_gap(opt_ctx *c, double V)
 {
     const double Phi = sum_phi(c), w0 = c->veh->omega0_rad_s;
@@ -168,8 +179,8 @@ double opt_budget_gap(opt_ctx *c, double V)
      * omega_0, about 0.1, and mean-speed's was absolute in sum 1/u) */
     case VDS_NORM_RATIO_SUM: return 1.0 + w0 * Phi / (V * c->p->ratio_sum);
     case VDS_NORM_MEAN_SPEED: return Phi * V / (w0 * c->p->inv_ratio_sum) - 1.0;
-    case VDS_NORM_POWER: /* sum P_i - P, relative; P = 0 (no load) keeps the sign */
-        return (Phi * V - c->p->power_W) / fmax(c->p->power_W, 1e-300);
+    case VDS_NORM_POWER: /* sum P_i - P, relative to power_scale (P but for a tiny P) */
+        return (Phi * V - c->p->power_W) / power_scale(c);
     case VDS_NORM_NONE: break;
     }
     return 0.0;
@@ -211,7 +222,7 @@ double opt_psi_slope(opt_ctx *c, double V, double lambda, int skid)
     switch (c->p->norm) { /* the derivatives of opt_budget_gap's scaled forms */
     case VDS_NORM_RATIO_SUM: return w0 * (dPhi - Phi) / (V * c->p->ratio_sum);
     case VDS_NORM_MEAN_SPEED: return V * (dPhi + Phi) / (w0 * c->p->inv_ratio_sum);
-    case VDS_NORM_POWER: return (V * dPhi + Phi * V) / fmax(c->p->power_W, 1e-300);
+    case VDS_NORM_POWER: return (V * dPhi + Phi * V) / power_scale(c);
     case VDS_NORM_NONE: break;
     }
     return 0.0;

@@ -90,6 +90,7 @@
 #define SKID_ISLAND_NEAR 1e-6   /* it does not look this close above the run's top, in ln V */
 #define SKID_ISLAND_MARGIN 1e-9 /* its floor beats the budget by this much, relative, to prune */
 #define SKID_ISLAND_RUNS 8      /* runs of fitting speeds it may start */
+#define SKID_ISLAND_COARSE 16   /* its first probes, evenly in ln V from the top */
 #define SKID_RESPONSE_TOL 1e-15 /* the responses' slips at least this fine, whatever tol_rel:
                                  * solved to a looser tol_rel (1e-9) they missed the balance
                                  * tolerance ftol and structures were lost (power's speed 95 %
@@ -1249,63 +1250,91 @@ static double power_floor(opt_ctx *c, double V_a, double V_b)
     opt_bounds_at_speed(c, V_a, 1);
     memcpy(c->lo, lo, c->n * sizeof lo[0]);
     double lambda;
-    if (global_inner(c, &lambda) != VDS_OK)
-        return HUGE_VAL;
+    if (global_inner(c, &lambda) != VDS_OK) {
+        /* no balanced point: a proof only where the force sums at the box's ends miss F_sum
+         * (the review found the inner solve calling a balancing box infeasible, at 1.9e7 m/s),
+         * else no bound */
+        double F_lo = 0.0, F_hi = 0.0;
+        int empty = 0;
+        for (size_t i = 0; i < c->n; ++i) {
+            empty |= !(c->lo[i] <= c->hi[i]);
+            F_lo += opt_force(c, i, c->lo[i], NULL);
+            F_hi += opt_force(c, i, c->hi[i], NULL);
+        }
+        const double F_sum = c->veh->F_sum_N;
+        return empty || F_lo > F_sum + c->ftol_N || F_hi < F_sum - c->ftol_N ? HUGE_VAL
+                                                                             : -HUGE_VAL;
+    }
     double Phi = 0.0;
     for (size_t i = 0; i < c->n; ++i)
         Phi += opt_phi(c, i, c->s[i]);
     return Phi >= 0.0 ? V_a * Phi : V_b * Phi;
 }
 
-/* Power: 1 where no speed in (V0, V_high] can fit when V0 does and the speed just above V0 does
- * not (V0 the top of a run of fitting speeds), by the sufficient condition proved in
- * docs/optimizer.md ("Allowing skid", item 8): in x = 1/V the slip bounds as forces, l_i(x) =
+/* Power: the speed up to which no faster run than V0's can start, when V0 fits and the speed just
+ * above it does not (V0 the top of a run of fitting speeds), by the sufficient condition proved
+ * in docs/optimizer.md ("Allowing skid", item 8): in x = 1/V the slip bounds as forces, l_i(x) =
  * max(F(lo0_i), F(1 - 1/(alpha_i x))) and h_i(x) = min(F(hi0_i), F(1 - 1/(beta_i x))), with
  * alpha_i = omega_0 r_i / u_max,i and beta_i = omega_0 r_i / u_lo,i the wheel's slowest and
- * fastest speeds, are convex and concave on [1/V_high, 1/V0]; with phi_i convex in F_i, a
- * convex combination of fitting points at two speeds then fits at every speed between.
- * F(1 - 1/(c x)) is concave where the wheel drives (V < c) and, where it brakes, convex for
- * k V / c >= 2 and concave for k V / c <= 2. So, for every wheel: (L) above V0 it is not made to
- * drive by its u_max and k V0 >= 2 alpha (V0 >= alpha max(1, 2 / k)), or its torque bound holds
- * its lowest slip instead (V0 >= alpha (1 - lo0)); (U) V_high <= beta max(1, 2 / k). */
-static int power_runs_are_one(const opt_ctx *c, double V0, double V_high)
+ * fastest speeds, convex and concave on [1/V2, 1/V0]; with phi_i convex in F_i, a convex
+ * combination of fitting points at V0 and V2 then fits at every speed between, so no V2 in that
+ * range fits. F(1 - 1/(c x)) is concave where the wheel drives (V < c) and, where it brakes,
+ * convex for k V / c >= 2 and concave for k V / c <= 2. So: (L) for every wheel, above V0 it is
+ * not made to drive by its u_max and k V0 >= 2 alpha (V0 >= alpha max(1, 2 / k)), or its torque
+ * bound holds its lowest slip instead (V0 >= alpha (1 - lo0)); then (U) holds up to the least
+ * beta max(1, 2 / k), the speed returned. V0 where (L) fails. */
+static double power_run_bound(const opt_ctx *c, double V0)
 {
+    double V_U = HUGE_VAL;
     for (size_t i = 0; i < c->n; ++i) {
         const opt_wheel *w = &c->w[i];
         const double wr = c->veh->omega0_rad_s * w->r, k_term = fmax(1.0, 2.0 / w->k);
         const double alpha = wr / w->u_max, beta = w->u_lo > 0.0 ? wr / w->u_lo : HUGE_VAL;
-        const int L = V0 >= alpha * k_term || V0 >= alpha * (1.0 - w->lo0);
-        const int U = V_high <= beta * k_term;
-        if (!(L && U))
-            return 0;
+        if (!(V0 >= alpha * k_term || V0 >= alpha * (1.0 - w->lo0)))
+            return V0; /* (L) fails */
+        V_U = fmin(V_U, beta * k_term);
     }
-    return 1;
+    return fmax(V_U, V0);
 }
 
-/* Power: the fastest speed in (V_from, V_high] ([V_low, V_high] with from_low) that fits, by a
- * branch and bound in ln V: an interval is dropped when power_floor proves every speed in it
- * over the budget, else its top is probed and, where that does not fit, it is halved, the upper
- * half first (so the first top that fits is the fastest fitting probe). An interval within
- * SKID_ISLAND_NEAR above V_from is dropped: right above the top of a run psi rises
- * from 0, and the floor of an interval there falls short of the budget by about as much as psi
- * rises over it (measured on the counterexample: intervals of 1e-9 undecided up to 2.7e-8 above
- * the top), so that a fit that close is not looked for. An interval narrower than
- * SKID_ISLAND_RES whose ends do not fit is not resolved: its top goes into *t_open (the same
- * happens right above the top of a run not yet found, from above, and is harmless there: the
- * caller reports VDS_BUDGET_REACHED only for one more than SKID_ISLAND_NEAR above the answer),
- * and reaching SKID_ISLAND_NODES intervals is reported so. Returns 1 with the probe in fit
- * (psi's own update), else 0. */
-static int power_island(opt_ctx *c, double V_from, int from_low, double V_high, skid_fit *fit,
+/* Power: a speed in [V_from, V_high] that fits, the fastest of those probed, by a branch and
+ * bound in ln V, after SKID_ISLAND_COARSE probes down from the top: an interval is dropped when
+ * power_floor proves every speed in it over the budget, else its top is probed and, where that
+ * does not fit, it is halved, the upper half first (so the first top that fits is the fastest
+ * fitting probe). With near (V_from the top of a run), an interval within SKID_ISLAND_NEAR above
+ * V_from is dropped: right above the top of a run psi rises from 0, and the floor of an interval
+ * there falls short of the budget by about as much as psi rises over it (measured on the
+ * counterexample: intervals of 1e-9 undecided up to 2.7e-8 above the top), so that a fit that
+ * close is not looked for. An interval narrower than SKID_ISLAND_RES whose ends do not fit is
+ * not resolved: its top goes into *t_open (the same happens right above the top of a run not
+ * yet found, from above, and is harmless there: the caller reports VDS_BUDGET_REACHED only for
+ * one more than SKID_ISLAND_NEAR above the answer), and reaching SKID_ISLAND_NODES intervals
+ * is reported so. Returns 1 with the probe in fit (psi's own update), else 0. */
+static int power_island(opt_ctx *c, double V_from, int near, double V_high, skid_fit *fit,
                         double *t_open)
 {
     double a_st[SKID_ISLAND_DEPTH], b_st[SKID_ISLAND_DEPTH], d;
+    int tried_st[SKID_ISLAND_DEPTH]; /* the interval's top already probed (it did not fit) */
     const double t_from = log(V_from), t_top = log(V_high), P = c->p->power_W;
+    /* first SKID_ISLAND_COARSE probes down from the top, evenly in ln V: a fit among them starts
+     * a run at once (the review: depth first, the branch and bound spent its budget above a run
+     * it had not found; a run found this way is searched above like any other) */
+    for (int j = 0; j < SKID_ISLAND_COARSE; ++j) {
+        const double t = t_top - (t_top - t_from) * (double)j / SKID_ISLAND_COARSE;
+        const double f = j == 0 ? psi_inside_end(c, V_high, -1.0, fit, &d, NULL)
+                                : psi(c, exp(t), fit, &d);
+        if (f <= 0.0 && (!near || t > t_from + SKID_ISLAND_NEAR))
+            return 1;
+    }
     int top = 0, nodes = 0;
     a_st[top] = t_from;
-    b_st[top++] = t_top;
+    b_st[top] = t_top;
+    tried_st[top++] = 1; /* the top, by the first coarse probe */
     while (top > 0) {
-        const double a = a_st[--top], b = b_st[top];
-        if (!from_low && b <= t_from + SKID_ISLAND_NEAR)
+        --top;
+        const double a = a_st[top], b = b_st[top];
+        const int tried = tried_st[top];
+        if (near && b <= t_from + SKID_ISLAND_NEAR)
             continue; /* a fit there is within SKID_ISLAND_NEAR of V_from */
         if (++nodes > SKID_ISLAND_NODES) {
             c->budget_reached = 1;
@@ -1315,7 +1344,7 @@ static int power_island(opt_ctx *c, double V_from, int from_low, double V_high, 
         const double floor_W = power_floor(c, exp(a), V_b);
         if (floor_W - P > SKID_ISLAND_MARGIN * (fabs(P) + fabs(floor_W)))
             continue; /* every speed in [a, b] over the budget */
-        if (psi(c, V_b, fit, &d) <= 0.0)
+        if (!tried && psi(c, V_b, fit, &d) <= 0.0)
             return 1;
         if (b - a <= SKID_ISLAND_RES || top + 2 > SKID_ISLAND_DEPTH) {
             if (psi(c, exp(a), fit, &d) <= 0.0)
@@ -1325,9 +1354,11 @@ static int power_island(opt_ctx *c, double V_from, int from_low, double V_high, 
         }
         const double mid = 0.5 * (a + b);
         a_st[top] = a; /* the lower half, below */
-        b_st[top++] = mid;
-        a_st[top] = mid; /* the upper half, next */
-        b_st[top++] = b;
+        b_st[top] = mid;
+        tried_st[top++] = 0;
+        a_st[top] = mid; /* the upper half, next: its top is this one's */
+        b_st[top] = b;
+        tried_st[top++] = 1;
     }
     return 0;
 }
@@ -1354,11 +1385,15 @@ vds_status opt_skid_solve(opt_ctx *c, double V_hint, double *V_out)
      * every admissible speed), and a fit found starts a new run, at most SKID_ISLAND_RUNS */
     double t_open = -HUGE_VAL; /* the highest interval the branch and bound left open */
     for (int run = 0; c->p->norm == VDS_NORM_POWER && run < SKID_ISLAND_RUNS; ++run) {
-        if (st == VDS_OK && (fit.V >= V_high || power_runs_are_one(c, fit.V, V_high)))
+        /* above the run's top: nothing fits up to power_run_bound; beyond it, the search */
+        const double V_from = st == VDS_OK ? power_run_bound(c, fit.V) : V_low;
+        if (st == VDS_OK && V_from >= V_high)
             break;
-        if (!power_island(c, st == VDS_OK ? fit.V : V_low, st != VDS_OK, V_high, &fit, &t_open))
+        if (!power_island(c, V_from, st == VDS_OK && V_from == fit.V, V_high, &fit, &t_open))
             break;
         st = skid_search(c, fit.V, V_low, V_high, &fit);
+        if (fit.V > 0.0)
+            st = VDS_OK; /* (a restart that went down from a hint in the noise keeps its fit) */
         if (run + 1 == SKID_ISLAND_RUNS)
             c->budget_reached = 1;
     }

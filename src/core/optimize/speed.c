@@ -253,7 +253,12 @@ double opt_switch_speed(opt_ctx *c, int upper, int skid, double V_a, double V_b)
         const double m = margin(c, exp(t), skid, upper, &dm);
         vds_root_take(&r, t, side_value(m), -dm); /* side_value is -m, plus a tiny offset */
         const double mid = 0.5 * (r.a + r.b);
-        if (r.fx == 0.0 || r.b - r.a <= 2.0 * tol || !(mid > r.a && mid < r.b))
+        /* m = 0 exactly: on the switch to rounding, where the margin holds (it is the answer).
+         * Without this stop a margin that rounding holds at 0 over a stretch (the review of the
+         * ninth round: terms of 1e-12 at 1e-11 m/s, a wheel with no u_max and a torque limit)
+         * took Newton's half-tolerance steps across it one after the other, 200 of them, and
+         * the cap made every answer of such problems VDS_ERR_NO_CONVERGENCE */
+        if (r.fx == 0.0 || m == 0.0 || r.b - r.a <= 2.0 * tol || !(mid > r.a && mid < r.b))
             break;
         if (r.iter >= o.max_iter) {
             c->capped = 1;

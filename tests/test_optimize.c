@@ -1002,11 +1002,10 @@ static double scan_power3(const vds_vehicle *v, const vds_opt_problem *p, double
     return best;
 }
 
-/* Power with skid allowed: the speeds that fit are not proved to form an interval (a braking
- * wheel's power need not fall as its ratio rises: docs/optimizer.md, "Allowing skid", item 4),
- * and the search stops at the first speed above the answer that does not fit. Checked where it
- * matters, on answers with a braking wheel (n = 3, random_problem.h, skid allowed: about 12 in
- * 3000 problems), by a different method: at 40 speeds from the answer to twice it, the least
+/* Power with skid allowed: the speeds that fit need not form an interval (docs/optimizer.md,
+ * "Allowing skid", item 8), and the search above the first speed that does not fit is certified
+ * by a sufficient condition or a branch and bound. Checked on answers with a braking wheel
+ * (n = 3, random_problem.h, skid allowed: about 12 in 3000 problems), by a different method: at 40 speeds from the answer to twice it, the least
  * power over a grid of the balance surface inside every bound (scan_power3) never fits the
  * budget; the same scan 0.3 % below the answer does fit on most of them (it resolves the
  * answer). */

@@ -35,7 +35,7 @@
  * (ratio-sum) and sum 1/u <= K (mean-speed) still hold. For power the argument does not close,
  * and the property is false (docs/optimizer.md, "Allowing skid", item 8: a counterexample with
  * the answer 2.3x the no-skid optimum's speed past a gap): the top of the run found is checked
- * by a sufficient condition (power_runs_are_one), and where that fails a branch and bound over
+ * by a sufficient condition (power_run_bound), and where that fails a branch and bound over
  * ln V (power_island, with power_floor's lower bound) looks for a faster run.
  *
  * The search (opt_skid_solve): from a fitting start (the no-skid optimum's speed), Newton steps

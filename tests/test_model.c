@@ -304,20 +304,7 @@ static void state_written_whatever_it_held(void **state)
         ++solved;
         assert_int_equal(garbage.n, n);
         assert_int_equal(garbage.status, VDS_OK);
-        assert_int_equal(garbage.iterations, zeroed.iterations);
-        const vds_state *a = &garbage, *b = &zeroed;
-        const double sa[] = {a->r_a0_m, a->r_a0_star_m, a->s_da, a->V_a_m_s, a->V_a_star_m_s,
-                             a->V_x_m_s, a->eta_vmp, a->eta_vmp_eq30, a->s_dv, a->residual_N};
-        const double sb[] = {b->r_a0_m, b->r_a0_star_m, b->s_da, b->V_a_m_s, b->V_a_star_m_s,
-                             b->V_x_m_s, b->eta_vmp, b->eta_vmp_eq30, b->s_dv, b->residual_N};
-        assert_true(memcmp(sa, sb, sizeof sa) == 0);
-        for (size_t i = 0; i < n; ++i) {
-            const double wa[] = {a->u[i], a->m_H[i], a->s[i], a->F_x_N[i], a->torque_N_m[i],
-                                 a->omega_rad_s[i], a->V_t_m_s[i], a->power_W[i]};
-            const double wb[] = {b->u[i], b->m_H[i], b->s[i], b->F_x_N[i], b->torque_N_m[i],
-                                 b->omega_rad_s[i], b->V_t_m_s[i], b->power_W[i]};
-            assert_true(memcmp(wa, wb, sizeof wa) == 0);
-        }
+        test_assert_same_state(&garbage, &zeroed);
     }
     assert_true(failed >= 250 && solved >= 250);
 }

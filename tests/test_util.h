@@ -23,6 +23,27 @@
                      fabs(a_ - b_), t_);                                                     \
     } while (0)
 
+/* a and b hold the same state bit for bit: n, status, iterations, every scalar and every
+ * per-wheel value at i < n (the entries at i >= n are not compared: nothing writes them). */
+static inline void test_assert_same_state(const vds_state *a, const vds_state *b)
+{
+    assert_int_equal(a->n, b->n);
+    assert_int_equal(a->status, b->status);
+    assert_int_equal(a->iterations, b->iterations);
+    const double sa[] = {a->r_a0_m, a->r_a0_star_m, a->s_da, a->V_a_m_s, a->V_a_star_m_s,
+                         a->V_x_m_s, a->eta_vmp, a->eta_vmp_eq30, a->s_dv, a->residual_N};
+    const double sb[] = {b->r_a0_m, b->r_a0_star_m, b->s_da, b->V_a_m_s, b->V_a_star_m_s,
+                         b->V_x_m_s, b->eta_vmp, b->eta_vmp_eq30, b->s_dv, b->residual_N};
+    assert_true(memcmp(sa, sb, sizeof sa) == 0);
+    for (size_t i = 0; i < a->n && i < VDS_MAX_WHEELS; ++i) {
+        const double wa[] = {a->u[i], a->m_H[i], a->s[i], a->F_x_N[i], a->torque_N_m[i],
+                             a->omega_rad_s[i], a->V_t_m_s[i], a->power_W[i]};
+        const double wb[] = {b->u[i], b->m_H[i], b->s[i], b->F_x_N[i], b->torque_N_m[i],
+                             b->omega_rad_s[i], b->V_t_m_s[i], b->power_W[i]};
+        assert_true(memcmp(wa, wb, sizeof wa) == 0);
+    }
+}
+
 /* Ranges [lo, hi) of a random vehicle's parameters. omega_0 is drawn through the theoretical
  * speed V = omega_0 r_mean / u_fd, F_sum as a fraction of sum mu R_z. */
 typedef struct {

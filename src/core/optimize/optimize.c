@@ -201,7 +201,7 @@ vds_status vds_optimize(const vds_vehicle *veh, const vds_opt_problem *p, vds_op
 {
     if (!res)
         return VDS_ERR_INVALID;
-    /* not a memset of the whole result first (1.2 kB: 10-18 % of a warm call at n = 2): a call
+    /* not a memset of the whole result first (1.2 kB: 5-7 % of a warm call at n = 2): a call
      * that succeeds writes every field and every array entry at i < n (those at i >= n are
      * left as they were); one that fails leaves a zeroed result, but for the status, the
      * normalization, the work and speed_bounded */

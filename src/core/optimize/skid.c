@@ -1036,25 +1036,25 @@ static double psi_inside_end(opt_ctx *c, double V_end, double inward, skid_fit *
  * does not fit, into fit (which keeps the fastest fitting point of every call); VDS_INFEASIBLE
  * where no speed down to V_low fits. */
 static vds_status skid_search(opt_ctx *c, double V_hint, double V_low, double V_high,
-                              skid_fit *fit_out)
+                              skid_fit *fit)
 {
     double d;
-    skid_fit fit = *fit_out;
     /* The top of the run of fitting speeds (for ratio-sum and mean-speed the one run: the
      * header; for power the caller looks above it). From a fitting start (the no-skid
      * optimum's speed, or the top speed when that optimum sits at it; else down from there to
-     * the slowest admissible speed), up to a probe that does not fit: Newton's step on psi (its slope by the envelope theorem, opt_psi_slope) aimed
-     * SKID_OVERSHOOT beyond the root, so that it lands above it, plus one tolerance, so that one
-     * probe decides when skidding does not pay and the start's psi is within about a tolerance
-     * of 0; without a slope, steps of SKID_WIDTH in ln V, 4x wider each time. Then safeguarded
-     * Newton in the bracket, Illinois where a step is not safe (roots.h). Every loop is capped
-     * (OPT_EDGE_STEPS probes; reaching it is reported as a capped solve). */
+     * the slowest admissible speed), up to a probe that does not fit: Newton's step on psi
+     * (its slope by the envelope theorem, opt_psi_slope) aimed SKID_OVERSHOOT beyond the root,
+     * so that it lands above it, plus one tolerance, so that one probe decides when skidding
+     * does not pay and the start's psi is within about a tolerance of 0; without a slope,
+     * steps of SKID_WIDTH in ln V, 4x wider each time. Then safeguarded Newton in the bracket,
+     * Illinois where a step is not safe (roots.h). Every loop is capped (OPT_EDGE_STEPS probes;
+     * reaching it is reported as a capped solve). */
     const double tol = fmax(c->p->tol_rel, OPT_SPEED_TOL);
     const double t_top = log(V_high), t_low = log(V_low);
     double t_a = t_low, f_a, d_a = 0.0, t_b = HUGE_VAL, f_b = HUGE_VAL, d_b = 0.0;
     const int hinted = V_hint > V_low;
     const double V_start = fmin(V_hint, V_high);
-    if (!hinted || (f_a = psi(c, V_start, &fit, &d_a)) > 0.0) {
+    if (!hinted || (f_a = psi(c, V_start, fit, &d_a)) > 0.0) {
         /* no hint, or it does not fit (by the inner solve's noise, typically): down from it
          * (one tolerance, then SKID_WIDTH, 4x wider each time) to the slowest admissible speed */
         t_b = hinted ? log(V_start) : HUGE_VAL;
@@ -1063,8 +1063,8 @@ static vds_status skid_search(opt_ctx *c, double V_hint, double V_low, double V_
         double w = tol;
         for (int k = 0;; ++k, w = w < SKID_WIDTH ? SKID_WIDTH : 4.0 * w) {
             const double t = hinted && t_b - w > t_low && k < OPT_EDGE_STEPS ? t_b - w : t_low;
-            f_a = t == t_low ? psi_inside_end(c, V_low, 1.0, &fit, &d_a, NULL)
-                             : psi(c, exp(t), &fit, &d_a);
+            f_a = t == t_low ? psi_inside_end(c, V_low, 1.0, fit, &d_a, NULL)
+                             : psi(c, exp(t), fit, &d_a);
             if (f_a <= 0.0) {
                 t_a = t;
                 break;
@@ -1094,7 +1094,7 @@ static vds_status skid_search(opt_ctx *c, double V_hint, double V_low, double V_
             t = t_a + step;
         }
         const int top = t >= t_top;
-        const double f = psi(c, top ? V_high : exp(t), &fit, &d);
+        const double f = psi(c, top ? V_high : exp(t), fit, &d);
         if (f <= 0.0) {
             t_a = top ? t_top : t;
             f_a = f;
@@ -1128,9 +1128,9 @@ static vds_status skid_search(opt_ctx *c, double V_hint, double V_low, double V_
              * probe halving the distance, the retained end's psi halved too: 38 probes, 20x the
              * work; the step down after the loop finds the fitting point in one or two) */
             vds_root_outcome out = vds_root_test(&r);
-            if (k == SKID_VERTEX_AFTER && fit.V > 0.0 && !vertex_tried &&
+            if (k == SKID_VERTEX_AFTER && fit->V > 0.0 && !vertex_tried &&
                 out == VDS_ROOT_CONTINUE) {
-                t_v = vertex_event(c, &r, &fit, tol, &t_end);
+                t_v = vertex_event(c, &r, fit, tol, &t_end);
                 vertex_tried = 1;
                 out = vds_root_test(&r);
             }
@@ -1149,8 +1149,8 @@ static vds_status skid_search(opt_ctx *c, double V_hint, double V_low, double V_
              * within 3.2e-12 in ln V of it) or psi is smooth there again */
             /* (or psi stalled on a plateau, below: probed the same way) */
             int far = far_from_root(&r, out, tol, stalled);
-            if (far && !vertex_tried && fit.V > 0.0) {
-                t_v = vertex_event(c, &r, &fit, tol, &t_end);
+            if (far && !vertex_tried && fit->V > 0.0) {
+                t_v = vertex_event(c, &r, fit, tol, &t_end);
                 vertex_tried = 1;
                 out = vds_root_test(&r);
                 far = far_from_root(&r, out, tol, stalled);
@@ -1188,7 +1188,7 @@ static vds_status skid_search(opt_ctx *c, double V_hint, double V_low, double V_
                 }
             }
             const double h_up = t - r.a; /* the step up from the fitting end */
-            const double f = psi(c, exp(t), &fit, &d);
+            const double f = psi(c, exp(t), fit, &d);
             if (f == 0.0)
                 break; /* the root itself (it fits: the answer) */
             vds_root_take(&r, t, f < 0.0 ? f - 1e-300 : f, d);
@@ -1211,11 +1211,10 @@ static vds_status skid_search(opt_ctx *c, double V_hint, double V_low, double V_
              * of the jump in ln V, 3.2e-12 at the default tol_rel, as for a leap). Measured:
              * where a braking wheel climbs the saturated tail, psi is a staircase of about 4e-7
              * over 1e-13 in ln V, and the search bisected it (about 13 probes of the global
-             * solve); at the answer of step 290 of course 4
-             * (n = 8) the last five probes, within 7.2e-13 in ln V, found psi at only two
-             * values, 6.7e-11 and -1.1e-10 (a staircase again), while the bracket was halved to
-             * 1.5 tolerances: four of them after one of the other sign. The fastest fitting
-             * probe is the answer */
+             * solve); at the answer of step 290 of course 4 (n = 8) the last five probes,
+             * within 7.2e-13 in ln V, found psi at only two values, 6.7e-11 and -1.1e-10 (a
+             * staircase again), while the bracket was halved to 1.5 tolerances: four of them
+             * after one of the other sign. The fastest fitting probe is the answer */
             if (newton && fabs(f) <= SKID_PSI_NOISE && fabs(f) > 0.5 * fabs(f_before) &&
                 ((f > 0.0) == (f_before > 0.0) || r.b - r.a <= SKID_LEAP_TOLS * tol))
                 break;
@@ -1224,14 +1223,13 @@ static vds_status skid_search(opt_ctx *c, double V_hint, double V_low, double V_
          * budget): step down from its root by its own error, 10x more each time, until a
          * point fits */
         double delta = fmax(r.dfx > 0.0 && r.fx > 0.0 ? 2.0 * r.fx / r.dfx : 0.0, tol);
-        for (int k = 0; k < OPT_EDGE_STEPS && log(fit.V) < r.x - SKID_BRACKET_TOLS * tol &&
-                        r.x - delta > log(fit.V);
+        for (int k = 0; k < OPT_EDGE_STEPS && log(fit->V) < r.x - SKID_BRACKET_TOLS * tol &&
+                        r.x - delta > log(fit->V);
              ++k, delta *= 10.0)
-            if (psi(c, exp(r.x - delta), &fit, &d) <= 0.0)
+            if (psi(c, exp(r.x - delta), fit, &d) <= 0.0)
                 break;
     }
-    *fit_out = fit;
-    return fit.V > 0.0 ? VDS_OK : VDS_INFEASIBLE;
+    return fit->V > 0.0 ? VDS_OK : VDS_INFEASIBLE;
 }
 
 /* Power: a lower bound of the least wheel power sum P_i over the speeds [V_a, V_b]. At a speed V
